@@ -1,0 +1,15 @@
+set(classes
+  vtkPARCCubeFilter
+  vtkSlabBalancer)
+
+# The algorithms in plain C++ (no VTK object model): the cube lattice and its min/max pass,
+# the visible-value set, and the slab partitions. Not wrapped; tested directly in C++.
+set(nowrap_classes
+  vtkPARCCubeGrid
+  vtkPARCOpacitySupport
+  vtkPARCSlabPartition)
+
+vtk_module_add_module(PARC::Filters
+  CLASSES ${classes}
+  NOWRAP_CLASSES ${nowrap_classes})
+vtk_module_compile_features(PARC::Filters PUBLIC cxx_std_14)

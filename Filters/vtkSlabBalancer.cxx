@@ -1,0 +1,289 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkSlabBalancer.h"
+
+#include "vtkPARCSlabPartition.h"
+
+#include "vtkDataArray.h"
+#include "vtkDataObject.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkTable.h"
+
+#include <algorithm>
+#include <exception>
+#include <vector>
+
+vtkStandardNewMacro(vtkSlabBalancer);
+vtkCxxSetObjectMacro(vtkSlabBalancer, SlabCosts, vtkDataArray);
+
+//------------------------------------------------------------------------------
+class vtkSlabBalancer::vtkInternals
+{
+public:
+  vtkparc::SlabPartition Partition;
+  int Axis = 2;
+  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int SlabWidth = 1;
+
+  void Clear() { this->Partition = vtkparc::SlabPartition(); }
+  bool Valid(int piece) const { return piece >= 0 && piece < this->Partition.GetNumberOfPieces(); }
+
+  void Extent(int piece, int ext[6]) const
+  {
+    std::copy(this->WholeExtent, this->WholeExtent + 6, ext);
+    const int a = this->Axis;
+    const int lo = this->WholeExtent[2 * a];
+    const int hi = this->WholeExtent[2 * a + 1];
+    const int first = this->Partition.Cuts[piece];
+    const int end = this->Partition.Cuts[piece + 1];
+    ext[2 * a] = std::min(lo + first * this->SlabWidth, hi);
+    // [a w, b w]: the shared last sample is the overlap interpolation needs.
+    ext[2 * a + 1] = first < end ? std::min(lo + end * this->SlabWidth, hi) : ext[2 * a] - 1;
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkSlabBalancer::vtkSlabBalancer()
+  : Internals(new vtkInternals)
+{
+}
+
+//------------------------------------------------------------------------------
+vtkSlabBalancer::~vtkSlabBalancer()
+{
+  this->SetSlabCosts(nullptr);
+  delete this->Internals;
+}
+
+//------------------------------------------------------------------------------
+vtkMTimeType vtkSlabBalancer::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->SlabCosts)
+  {
+    t = std::max(t, this->SlabCosts->GetMTime());
+  }
+  return t;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkSlabBalancer::GetMethodAsString()
+{
+  switch (this->Method)
+  {
+    case NAIVE:
+      return "Naive";
+    case MIN_MAX:
+      return "MinMax";
+    default:
+      return "MinSquaredDeviation";
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkSlabBalancer::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkSlabBalancer::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkInternals& internals = *this->Internals;
+  internals.Clear();
+  vtkTable* output = vtkTable::GetData(outputVector);
+  if (this->SlabAxis < 0 || this->SlabAxis > 2)
+  {
+    vtkErrorMacro(<< "SlabAxis " << this->SlabAxis << " is not 0, 1 or 2.");
+    return 0;
+  }
+  if (this->NumberOfPieces < 1)
+  {
+    vtkErrorMacro(<< "NumberOfPieces is " << this->NumberOfPieces << "; it must be at least 1.");
+    return 0;
+  }
+
+  vtkDataArray* costs = nullptr;
+  int wext[6];
+  int width = 1;
+  vtkDataObject* input =
+    this->GetNumberOfInputConnections(0) > 0 ? vtkDataObject::GetData(inputVector[0]) : nullptr;
+  if (input)
+  {
+    const char* names[3] = { "SlabCountsX", "SlabCountsY", "SlabCountsZ" };
+    vtkFieldData* fd = input->GetFieldData();
+    costs = fd ? fd->GetArray(names[this->SlabAxis]) : nullptr;
+    vtkDataArray* extent = fd ? fd->GetArray("WholeExtent") : nullptr;
+    vtkDataArray* cubeSize = fd ? fd->GetArray("CubeSize") : nullptr;
+    if (!costs || !extent || extent->GetNumberOfValues() != 6 || !cubeSize ||
+      cubeSize->GetNumberOfValues() != 3)
+    {
+      vtkErrorMacro(<< "The input has no '" << names[this->SlabAxis]
+                    << "', 'WholeExtent' and 'CubeSize' field data; connect a vtkPARCCubeFilter.");
+      return 0;
+    }
+    for (int i = 0; i < 6; ++i)
+    {
+      wext[i] = static_cast<int>(extent->GetComponent(i, 0));
+    }
+    width = static_cast<int>(cubeSize->GetComponent(this->SlabAxis, 0));
+  }
+  else
+  {
+    costs = this->SlabCosts;
+    if (!costs)
+    {
+      vtkErrorMacro(<< "No slab costs: connect a vtkPARCCubeFilter or call SetSlabCosts().");
+      return 0;
+    }
+    width = this->SlabWidth;
+    std::copy(this->WholeExtent, this->WholeExtent + 6, wext);
+    if (wext[0] > wext[1] || wext[2] > wext[3] || wext[4] > wext[5])
+    {
+      // Derived: the slabs along the axis, one sample across it.
+      std::fill(wext, wext + 6, 0);
+      wext[2 * this->SlabAxis + 1] = static_cast<int>(costs->GetNumberOfTuples()) * std::max(width, 1);
+    }
+  }
+  if (costs->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(<< "Slab costs have " << costs->GetNumberOfComponents() << " components; 1 is needed.");
+    return 0;
+  }
+  if (width < 1)
+  {
+    vtkErrorMacro(<< "SlabWidth " << width << " must be at least 1.");
+    return 0;
+  }
+  std::vector<double> values(static_cast<std::size_t>(costs->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = costs->GetComponent(static_cast<vtkIdType>(i), 0);
+  }
+  try
+  {
+    internals.Partition = vtkparc::PartitionSlabs(
+      values, this->NumberOfPieces, static_cast<vtkparc::PartitionMethod>(this->Method));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    internals.Clear();
+    return 0;
+  }
+  internals.Axis = this->SlabAxis;
+  std::copy(wext, wext + 6, internals.WholeExtent);
+  internals.SlabWidth = width;
+
+  // ---- one row per piece
+  const int pieces = internals.Partition.GetNumberOfPieces();
+  vtkNew<vtkIntArray> pieceColumn, firstColumn, endColumn, countColumn, extentColumn;
+  vtkNew<vtkDoubleArray> costColumn;
+  pieceColumn->SetName("Piece");
+  firstColumn->SetName("FirstSlab");
+  endColumn->SetName("EndSlab");
+  countColumn->SetName("NumberOfSlabs");
+  costColumn->SetName("Cost");
+  extentColumn->SetName("Extent");
+  extentColumn->SetNumberOfComponents(6);
+  extentColumn->SetNumberOfTuples(pieces);
+  for (int p = 0; p < pieces; ++p)
+  {
+    const int first = internals.Partition.Cuts[p];
+    const int end = internals.Partition.Cuts[p + 1];
+    pieceColumn->InsertNextValue(p);
+    firstColumn->InsertNextValue(first);
+    endColumn->InsertNextValue(end);
+    countColumn->InsertNextValue(end - first);
+    costColumn->InsertNextValue(internals.Partition.PieceCosts[p]);
+    int ext[6];
+    internals.Extent(p, ext);
+    for (int c = 0; c < 6; ++c)
+    {
+      extentColumn->SetTypedComponent(p, c, ext[c]);
+    }
+  }
+  output->AddColumn(pieceColumn);
+  output->AddColumn(firstColumn);
+  output->AddColumn(endColumn);
+  output->AddColumn(countColumn);
+  output->AddColumn(costColumn);
+  output->AddColumn(extentColumn);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkSlabBalancer::GetNumberOfSlabs() const
+{
+  const auto& cuts = this->Internals->Partition.Cuts;
+  return cuts.empty() ? 0 : cuts.back();
+}
+
+double vtkSlabBalancer::GetPieceCost(int piece) const
+{
+  return this->Internals->Valid(piece) ? this->Internals->Partition.PieceCosts[piece] : 0.0;
+}
+
+void vtkSlabBalancer::GetPieceSlabRange(int piece, int range[2]) const
+{
+  range[0] = range[1] = 0;
+  if (this->Internals->Valid(piece))
+  {
+    range[0] = this->Internals->Partition.Cuts[piece];
+    range[1] = this->Internals->Partition.Cuts[piece + 1];
+  }
+}
+
+void vtkSlabBalancer::GetPieceExtent(int piece, int extent[6]) const
+{
+  if (!this->Internals->Valid(piece))
+  {
+    const int empty[6] = { 0, -1, 0, -1, 0, -1 };
+    std::copy(empty, empty + 6, extent);
+    return;
+  }
+  this->Internals->Extent(piece, extent);
+}
+
+double vtkSlabBalancer::GetMaximumPieceCost() const
+{
+  return this->Internals->Partition.GetMaximumCost();
+}
+
+double vtkSlabBalancer::GetTotalCost() const
+{
+  return this->Internals->Partition.GetTotalCost();
+}
+
+double vtkSlabBalancer::GetImbalance() const
+{
+  return this->Internals->Partition.GetImbalance();
+}
+
+double vtkSlabBalancer::GetSquaredDeviation() const
+{
+  return this->Internals->Partition.GetSquaredDeviation();
+}
+
+//------------------------------------------------------------------------------
+void vtkSlabBalancer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfPieces: " << this->NumberOfPieces << "\n";
+  os << indent << "Method: " << this->GetMethodAsString() << "\n";
+  os << indent << "SlabAxis: " << this->SlabAxis << "\n";
+  os << indent << "SlabCosts: " << this->SlabCosts << "\n";
+  os << indent << "WholeExtent: (" << this->WholeExtent[0] << ", " << this->WholeExtent[1] << ", "
+     << this->WholeExtent[2] << ", " << this->WholeExtent[3] << ", " << this->WholeExtent[4] << ", "
+     << this->WholeExtent[5] << ")\n";
+  os << indent << "SlabWidth: " << this->SlabWidth << "\n";
+}

@@ -1,0 +1,8 @@
+# The plugin reuses the module targets the top level built (MODULES without MODULE_FILES),
+# adding only client-server wrapping and the server-manager XML.
+paraview_add_plugin(PARCPlugin
+  REQUIRED_ON_SERVER
+  VERSION "${PROJECT_VERSION}"
+  MODULES PARC::Filters
+  SERVER_MANAGER_XML PARCFilters.xml
+  XML_DOCUMENTATION OFF) # ON needs Qt5 Help at configure time
