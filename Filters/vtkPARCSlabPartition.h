@@ -21,6 +21,7 @@
  *   programming with Knuth's monotone cut positions (the cost is a convex function of a
  *   range sum, so it satisfies the quadrangle inequality). Among equal optima the DP keeps,
  *   from the last cut backwards, the smallest cut position.
+ * When every cost is zero all partitions are optimal and every method returns the naive one.
  */
 #ifndef vtkPARCSlabPartition_h
 #define vtkPARCSlabPartition_h

@@ -4,6 +4,7 @@
 
 #include "vtkPARCSlabPartition.h"
 
+#include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkDoubleArray.h"
@@ -11,8 +12,10 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
 
 #include <algorithm>
@@ -21,6 +24,7 @@
 
 vtkStandardNewMacro(vtkSlabBalancer);
 vtkCxxSetObjectMacro(vtkSlabBalancer, SlabCosts, vtkDataArray);
+vtkCxxSetObjectMacro(vtkSlabBalancer, Controller, vtkMultiProcessController);
 
 //------------------------------------------------------------------------------
 class vtkSlabBalancer::vtkInternals
@@ -52,12 +56,14 @@ public:
 vtkSlabBalancer::vtkSlabBalancer()
   : Internals(new vtkInternals)
 {
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
 //------------------------------------------------------------------------------
 vtkSlabBalancer::~vtkSlabBalancer()
 {
   this->SetSlabCosts(nullptr);
+  this->SetController(nullptr);
   delete this->Internals;
 }
 
@@ -101,73 +107,56 @@ int vtkSlabBalancer::RequestData(
   vtkInternals& internals = *this->Internals;
   internals.Clear();
   vtkTable* output = vtkTable::GetData(outputVector);
+  // Local checks only set `ok`: a distributed update must still reach the collectives below.
+  bool ok = true;
   if (this->SlabAxis < 0 || this->SlabAxis > 2)
   {
     vtkErrorMacro(<< "SlabAxis " << this->SlabAxis << " is not 0, 1 or 2.");
-    return 0;
+    ok = false;
   }
   if (this->NumberOfPieces < 1)
   {
     vtkErrorMacro(<< "NumberOfPieces is " << this->NumberOfPieces << "; it must be at least 1.");
-    return 0;
+    ok = false;
   }
 
-  vtkDataArray* costs = nullptr;
-  int wext[6];
-  int width = 1;
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int requestPieces = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  const int requestPiece = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
   vtkDataObject* input =
     this->GetNumberOfInputConnections(0) > 0 ? vtkDataObject::GetData(inputVector[0]) : nullptr;
-  if (input)
+  const bool distributed = input && requestPieces > 1 && this->Controller &&
+    this->Controller->GetNumberOfProcesses() > 1;
+
+  std::vector<double> values;
+  int wext[6] = { 0, -1, 0, -1, 0, -1 };
+  int width = 1;
+  ok = ok && this->GatherCosts(input, values, wext, width);
+  if (distributed)
   {
-    const char* names[3] = { "SlabCountsX", "SlabCountsY", "SlabCountsZ" };
-    vtkFieldData* fd = input->GetFieldData();
-    costs = fd ? fd->GetArray(names[this->SlabAxis]) : nullptr;
-    vtkDataArray* extent = fd ? fd->GetArray("WholeExtent") : nullptr;
-    vtkDataArray* cubeSize = fd ? fd->GetArray("CubeSize") : nullptr;
-    if (!costs || !extent || extent->GetNumberOfValues() != 6 || !cubeSize ||
-      cubeSize->GetNumberOfValues() != 3)
+    // Every rank takes part in every collective, also after a local error, so none waits
+    // forever: agree on the slab count first (-1 marks an error), then sum the costs.
+    long long local[2] = { ok ? static_cast<long long>(values.size()) : -1,
+      ok ? -static_cast<long long>(values.size()) : 1 };
+    long long global[2];
+    this->Controller->AllReduce(local, global, 2, vtkCommunicator::MIN_OP);
+    if (global[0] < 0 || global[0] != -global[1])
     {
-      vtkErrorMacro(<< "The input has no '" << names[this->SlabAxis]
-                    << "', 'WholeExtent' and 'CubeSize' field data; connect a vtkPARCCubeFilter.");
+      if (ok)
+      {
+        vtkErrorMacro(<< "The ranks disagree on the number of slabs (or one has bad input); "
+                         "no partition computed.");
+      }
       return 0;
     }
-    for (int i = 0; i < 6; ++i)
-    {
-      wext[i] = static_cast<int>(extent->GetComponent(i, 0));
-    }
-    width = static_cast<int>(cubeSize->GetComponent(this->SlabAxis, 0));
+    std::vector<double> summed(values.size());
+    this->Controller->AllReduce(values.data(), summed.data(), static_cast<vtkIdType>(values.size()),
+      vtkCommunicator::SUM_OP);
+    values.swap(summed);
   }
-  else
+  else if (!ok)
   {
-    costs = this->SlabCosts;
-    if (!costs)
-    {
-      vtkErrorMacro(<< "No slab costs: connect a vtkPARCCubeFilter or call SetSlabCosts().");
-      return 0;
-    }
-    width = this->SlabWidth;
-    std::copy(this->WholeExtent, this->WholeExtent + 6, wext);
-    if (wext[0] > wext[1] || wext[2] > wext[3] || wext[4] > wext[5])
-    {
-      // Derived: the slabs along the axis, one sample across it.
-      std::fill(wext, wext + 6, 0);
-      wext[2 * this->SlabAxis + 1] = static_cast<int>(costs->GetNumberOfTuples()) * std::max(width, 1);
-    }
-  }
-  if (costs->GetNumberOfComponents() != 1)
-  {
-    vtkErrorMacro(<< "Slab costs have " << costs->GetNumberOfComponents() << " components; 1 is needed.");
     return 0;
-  }
-  if (width < 1)
-  {
-    vtkErrorMacro(<< "SlabWidth " << width << " must be at least 1.");
-    return 0;
-  }
-  std::vector<double> values(static_cast<std::size_t>(costs->GetNumberOfTuples()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-  {
-    values[i] = costs->GetComponent(static_cast<vtkIdType>(i), 0);
   }
   try
   {
@@ -184,7 +173,11 @@ int vtkSlabBalancer::RequestData(
   std::copy(wext, wext + 6, internals.WholeExtent);
   internals.SlabWidth = width;
 
-  // ---- one row per piece
+  // ---- one row per piece (from piece 0 only when distributed: the rows are the same everywhere)
+  if (distributed && requestPiece != 0)
+  {
+    return 1;
+  }
   const int pieces = internals.Partition.GetNumberOfPieces();
   vtkNew<vtkIntArray> pieceColumn, firstColumn, endColumn, countColumn, extentColumn;
   vtkNew<vtkDoubleArray> costColumn;
@@ -219,6 +212,65 @@ int vtkSlabBalancer::RequestData(
   output->AddColumn(costColumn);
   output->AddColumn(extentColumn);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkSlabBalancer::GatherCosts(vtkDataObject* input, std::vector<double>& values, int wext[6], int& width)
+{
+  vtkDataArray* costs = nullptr;
+  if (input)
+  {
+    const char* names[3] = { "SlabCountsX", "SlabCountsY", "SlabCountsZ" };
+    vtkFieldData* fd = input->GetFieldData();
+    costs = fd ? fd->GetArray(names[this->SlabAxis]) : nullptr;
+    vtkDataArray* extent = fd ? fd->GetArray("WholeExtent") : nullptr;
+    vtkDataArray* cubeSize = fd ? fd->GetArray("CubeSize") : nullptr;
+    if (!costs || !extent || extent->GetNumberOfValues() != 6 || !cubeSize ||
+      cubeSize->GetNumberOfValues() != 3)
+    {
+      vtkErrorMacro(<< "The input has no '" << names[this->SlabAxis]
+                    << "', 'WholeExtent' and 'CubeSize' field data; connect a vtkPARCCubeFilter.");
+      return false;
+    }
+    for (int i = 0; i < 6; ++i)
+    {
+      wext[i] = static_cast<int>(extent->GetComponent(i, 0));
+    }
+    width = static_cast<int>(cubeSize->GetComponent(this->SlabAxis, 0));
+  }
+  else
+  {
+    costs = this->SlabCosts;
+    if (!costs)
+    {
+      vtkErrorMacro(<< "No slab costs: connect a vtkPARCCubeFilter or call SetSlabCosts().");
+      return false;
+    }
+    width = this->SlabWidth;
+    std::copy(this->WholeExtent, this->WholeExtent + 6, wext);
+    if (wext[0] > wext[1] || wext[2] > wext[3] || wext[4] > wext[5])
+    {
+      // Derived: the slabs along the axis, one sample across it.
+      std::fill(wext, wext + 6, 0);
+      wext[2 * this->SlabAxis + 1] = static_cast<int>(costs->GetNumberOfTuples()) * std::max(width, 1);
+    }
+  }
+  if (costs->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(<< "Slab costs have " << costs->GetNumberOfComponents() << " components; 1 is needed.");
+    return false;
+  }
+  if (width < 1)
+  {
+    vtkErrorMacro(<< "SlabWidth " << width << " must be at least 1.");
+    return false;
+  }
+  values.resize(static_cast<std::size_t>(costs->GetNumberOfTuples()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    values[i] = costs->GetComponent(static_cast<vtkIdType>(i), 0);
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -286,4 +338,5 @@ void vtkSlabBalancer::PrintSelf(ostream& os, vtkIndent indent)
      << this->WholeExtent[2] << ", " << this->WholeExtent[3] << ", " << this->WholeExtent[4] << ", "
      << this->WholeExtent[5] << ")\n";
   os << indent << "SlabWidth: " << this->SlabWidth << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

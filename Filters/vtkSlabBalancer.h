@@ -24,6 +24,13 @@
  * the next and trilinear interpolation inside every cell stays local. An empty piece gets an
  * empty extent (min > max along the slab axis).
  *
+ * Distributed input: when the request is in pieces (UPDATE_NUMBER_OF_PIECES > 1, as under
+ * pvbatch with MPI) and the Controller has more than one process, each rank's input holds only
+ * the cubes it owns, so the slab costs are summed over the ranks first; every rank then
+ * computes the same partition, and only piece 0 fills the output table (the others output an
+ * empty table, so a gathered table has one row per piece). Ranks that disagree on the number
+ * of slabs all report an error instead of waiting on each other.
+ *
  * Bad input (P < 1, a negative, NaN or infinite cost, no costs at all, a bad axis) is
  * reported with vtkErrorMacro and gives an empty table.
  *
@@ -35,7 +42,10 @@
 #include "vtkPARCFiltersModule.h" // for export macro
 #include "vtkTableAlgorithm.h"
 
+#include <vector> // for std::vector in a private method
+
 class vtkDataArray;
+class vtkMultiProcessController;
 
 class VTKPARCFILTERS_EXPORT vtkSlabBalancer : public vtkTableAlgorithm
 {
@@ -105,6 +115,14 @@ public:
   double GetSquaredDeviation() const;
   ///@}
 
+  ///@{
+  /**
+   * Controller used to sum distributed slab costs. Default: the global controller.
+   */
+  void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
   vtkMTimeType GetMTime() override;
 
 protected:
@@ -120,10 +138,14 @@ protected:
   vtkDataArray* SlabCosts = nullptr;
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   int SlabWidth = 1;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   vtkSlabBalancer(const vtkSlabBalancer&) = delete;
   void operator=(const vtkSlabBalancer&) = delete;
+
+  // This rank's costs, extent and slab width, from the input or the SetSlabCosts() state.
+  bool GatherCosts(vtkDataObject* input, std::vector<double>& values, int wext[6], int& width);
 
   class vtkInternals;
   vtkInternals* Internals;
