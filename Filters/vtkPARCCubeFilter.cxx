@@ -22,6 +22,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnsignedCharArray.h"
@@ -60,6 +61,137 @@ void ComputeRanges(const T* data, const int ext[6], const int wext[6], const std
     block.Dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
   }
   vtkparc::ComputeCubeRanges(block, begin, end, ranges);
+}
+
+// The non-empty cubes as boxes: a face mask per cube, then per cube slab counts, a prefix
+// sum for write offsets, and a parallel fill into preallocated arrays (count, scan, fill as
+// vtkFlyingEdges3D does). Corner positions are base + X[i] + Y[j] + Z[k] with per-axis
+// tables, which is the index-to-physical map of the image (direction matrix included).
+void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& nonEmpty, bool boundaryOnly,
+  const double base[3], const double spacing[3], const double direction[9], bool mirrored, vtkPolyData* output)
+{
+  const int nk = L.CubeDims[2];
+  std::vector<std::uint8_t> faceMask(nonEmpty.size(), 0);
+  std::vector<vtkIdType> slabBoxes(nk + 1, 0), slabFaces(nk + 1, 0);
+  auto filled = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
+      nonEmpty[L.CubeIndex(i, j, k)] != 0;
+  };
+  vtkSMPTools::For(0, nk, [&](vtkIdType k0, vtkIdType k1) {
+    for (int k = static_cast<int>(k0); k < k1; ++k)
+    {
+      for (int j = 0; j < L.CubeDims[1]; ++j)
+      {
+        for (int i = 0; i < L.CubeDims[0]; ++i)
+        {
+          const std::int64_t c = L.CubeIndex(i, j, k);
+          if (!nonEmpty[c])
+          {
+            continue;
+          }
+          std::uint8_t mask = 0x3f;
+          if (boundaryOnly)
+          {
+            mask = static_cast<std::uint8_t>((!filled(i - 1, j, k) << 0) | (!filled(i + 1, j, k) << 1) |
+              (!filled(i, j - 1, k) << 2) | (!filled(i, j + 1, k) << 3) | (!filled(i, j, k - 1) << 4) |
+              (!filled(i, j, k + 1) << 5));
+          }
+          faceMask[c] = mask;
+          if (mask)
+          {
+            ++slabBoxes[k + 1];
+            for (int f = 0; f < 6; ++f)
+            {
+              slabFaces[k + 1] += (mask >> f) & 1;
+            }
+          }
+        }
+      }
+    }
+  });
+  for (int k = 0; k < nk; ++k)
+  {
+    slabBoxes[k + 1] += slabBoxes[k];
+    slabFaces[k + 1] += slabFaces[k];
+  }
+  const vtkIdType boxes = slabBoxes[nk], faces = slabFaces[nk];
+
+  std::vector<double> axis[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    axis[a].resize(3 * static_cast<std::size_t>(L.SampleDims[a]));
+    for (int s = 0; s < L.SampleDims[a]; ++s)
+    {
+      for (int r = 0; r < 3; ++r)
+      {
+        axis[a][3 * s + r] = direction[3 * r + a] * spacing[a] * s;
+      }
+    }
+  }
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(8 * boxes);
+  vtkNew<vtkIdTypeArray> offsets, connectivity, cubeIndex;
+  cubeIndex->SetName("CubeIndex");
+  offsets->SetNumberOfValues(faces + 1);
+  connectivity->SetNumberOfValues(4 * faces);
+  cubeIndex->SetNumberOfValues(faces);
+  double* xyz = static_cast<double*>(points->GetVoidPointer(0));
+  vtkIdType* off = offsets->GetPointer(0);
+  vtkIdType* conn = connectivity->GetPointer(0);
+  vtkIdType* ids = cubeIndex->GetPointer(0);
+  off[faces] = 4 * faces;
+  vtkSMPTools::For(0, nk, [&](vtkIdType k0, vtkIdType k1) {
+    for (int k = static_cast<int>(k0); k < k1; ++k)
+    {
+      vtkIdType box = slabBoxes[k], face = slabFaces[k];
+      const int z[2] = { L.FirstSample(2, k), L.LastSample(2, k) };
+      for (int j = 0; j < L.CubeDims[1]; ++j)
+      {
+        const int y[2] = { L.FirstSample(1, j), L.LastSample(1, j) };
+        for (int i = 0; i < L.CubeDims[0]; ++i)
+        {
+          const std::int64_t c = L.CubeIndex(i, j, k);
+          const std::uint8_t mask = faceMask[c];
+          if (!mask)
+          {
+            continue;
+          }
+          const int x[2] = { L.FirstSample(0, i), L.LastSample(0, i) };
+          for (int corner = 0; corner < 8; ++corner)
+          {
+            const double* px = &axis[0][3 * x[corner & 1]];
+            const double* py = &axis[1][3 * y[(corner >> 1) & 1]];
+            const double* pz = &axis[2][3 * z[(corner >> 2) & 1]];
+            double* out = xyz + 3 * (8 * box + corner);
+            for (int r = 0; r < 3; ++r)
+            {
+              out[r] = base[r] + px[r] + py[r] + pz[r];
+            }
+          }
+          for (int f = 0; f < 6; ++f)
+          {
+            if ((mask >> f) & 1)
+            {
+              for (int v = 0; v < 4; ++v)
+              {
+                conn[4 * face + v] = 8 * box + FaceCorners[f][mirrored ? 3 - v : v];
+              }
+              off[face] = 4 * face;
+              ids[face] = static_cast<vtkIdType>(c);
+              ++face;
+            }
+          }
+          ++box;
+        }
+      }
+    }
+  });
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  output->SetPoints(points);
+  output->SetPolys(polys);
+  output->GetCellData()->AddArray(cubeIndex);
 }
 
 // Cube slabs along z that piece `piece` of `pieces` owns.
@@ -197,6 +329,10 @@ int vtkPARCCubeFilter::RequestUpdateExtent(
     uext[5] = wext[4] + lattice.LastSample(2, kEnd - 1);
   }
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), uext, 6);
+  // The extent already is this piece: ask upstream for it as one piece, or a structured
+  // producer would split it again by the piece number the executive forwards.
+  inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+  inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
   return 1;
 }
 
@@ -367,78 +503,11 @@ int vtkPARCCubeFilter::RequestData(
   // A mirroring direction matrix turns outward quads inward: reverse them to compensate.
   const bool mirrored = direction->Determinant() < 0;
 
-  // ---- boxes: count faces per cube, then fill (points: 8 per emitted cube)
+  // ---- boxes
+  BuildBoxes(lattice, internals.NonEmpty, this->BoundaryFacesOnly, internals.FirstSampleOrigin,
+    internals.Spacing, internals.Direction, mirrored, output);
   const vtkparc::CubeLattice& L = lattice;
   const std::vector<std::uint8_t>& nonEmpty = internals.NonEmpty;
-  auto isNonEmpty = [&](int i, int j, int k) {
-    return i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
-      nonEmpty[L.CubeIndex(i, j, k)] != 0;
-  };
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  vtkNew<vtkIdTypeArray> offsets;
-  vtkNew<vtkIdTypeArray> connectivity;
-  vtkNew<vtkIdTypeArray> cubeIndex;
-  cubeIndex->SetName("CubeIndex");
-  offsets->InsertNextValue(0);
-  for (int k = 0; k < L.CubeDims[2]; ++k)
-  {
-    for (int j = 0; j < L.CubeDims[1]; ++j)
-    {
-      for (int i = 0; i < L.CubeDims[0]; ++i)
-      {
-        const std::int64_t c = L.CubeIndex(i, j, k);
-        if (!nonEmpty[c])
-        {
-          continue;
-        }
-        const int neighbour[6][3] = { { i - 1, j, k }, { i + 1, j, k }, { i, j - 1, k },
-          { i, j + 1, k }, { i, j, k - 1 }, { i, j, k + 1 } };
-        bool emit[6];
-        int faces = 0;
-        for (int f = 0; f < 6; ++f)
-        {
-          emit[f] = !this->BoundaryFacesOnly ||
-            !isNonEmpty(neighbour[f][0], neighbour[f][1], neighbour[f][2]);
-          faces += emit[f];
-        }
-        if (faces == 0)
-        {
-          continue;
-        }
-        const vtkIdType base = points->GetNumberOfPoints();
-        const int lo[3] = { wext[0] + L.FirstSample(0, i), wext[2] + L.FirstSample(1, j),
-          wext[4] + L.FirstSample(2, k) };
-        const int hi[3] = { wext[0] + L.LastSample(0, i), wext[2] + L.LastSample(1, j),
-          wext[4] + L.LastSample(2, k) };
-        for (int corner = 0; corner < 8; ++corner)
-        {
-          double xyz[3];
-          input->TransformIndexToPhysicalPoint(corner & 1 ? hi[0] : lo[0],
-            corner & 2 ? hi[1] : lo[1], corner & 4 ? hi[2] : lo[2], xyz);
-          points->InsertNextPoint(xyz);
-        }
-        for (int f = 0; f < 6; ++f)
-        {
-          if (!emit[f])
-          {
-            continue;
-          }
-          for (int v = 0; v < 4; ++v)
-          {
-            connectivity->InsertNextValue(base + FaceCorners[f][mirrored ? 3 - v : v]);
-          }
-          offsets->InsertNextValue(connectivity->GetNumberOfValues());
-          cubeIndex->InsertNextValue(static_cast<vtkIdType>(c));
-        }
-      }
-    }
-  }
-  vtkNew<vtkCellArray> polys;
-  polys->SetData(offsets, connectivity);
-  output->SetPoints(points);
-  output->SetPolys(polys);
-  output->GetCellData()->AddArray(cubeIndex);
 
   // ---- field data: slab counts and the lattice, for the balancer and for reports
   vtkFieldData* fd = output->GetFieldData();

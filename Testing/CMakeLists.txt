@@ -1,1 +1,33 @@
+# Cross-module tests: pvbatch with the plugin (serial and under MPI), the installed Python
+# package, and the main job. Run ctest under Xvfb (pvbatch renders through GLX).
+set(_pvbatch "$<TARGET_FILE:ParaView::pvbatch>")
+set(_mpi "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS})
+set(_py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
+set(_neghip "${VTKPARC_DATA_DIR}/neghip_64x64x64_uint8.raw")
+set(_env "PYTHONPATH=${VTKPARC_PYTHONPATH}")
 
+if (VTKPARC_BUILD_PLUGIN)
+  add_test(NAME PARC::PV-filters-serial
+    COMMAND ${_pvbatch} "${_py}/pv_parc_filters.py" "${VTKPARC_PLUGIN}" "${_neghip}")
+  add_test(NAME PARC::PV-filters-MPI2
+    COMMAND ${_mpi} ${_pvbatch} "${_py}/pv_parc_filters.py" "${VTKPARC_PLUGIN}" "${_neghip}")
+  set_tests_properties(PARC::PV-filters-serial PARC::PV-filters-MPI2 PROPERTIES
+    ENVIRONMENT "${_env}" PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH"
+    TIMEOUT 120 LABELS PARC)
+  set_tests_properties(PARC::PV-filters-MPI2 PROPERTIES PROCESSORS 2)
+endif ()
+
+# The package works after `cmake --install`, not only from the build tree.
+add_test(NAME PARC::Python-installed
+  COMMAND "${CMAKE_COMMAND}"
+    "-DBUILD_DIR=${CMAKE_BINARY_DIR}" "-DPREFIX=${CMAKE_BINARY_DIR}/test-install"
+    "-DPYTHON=${Python3_EXECUTABLE}" "-DPYDEST=${VTKPARC_PYTHON_DESTINATION}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/InstallAndImport.cmake")
+set_tests_properties(PARC::Python-installed PROPERTIES PASS_REGULAR_EXPRESSION "vtkparc installed OK" LABELS PARC)
+
+# The README's main job, as a smoke test of its report.
+add_test(NAME PARC::MainJob-report
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_report.py"
+    --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job")
+set_tests_properties(PARC::MainJob-report PROPERTIES ENVIRONMENT "${_env}"
+  PASS_REGULAR_EXPRESSION "max/mean: naive [0-9.]+ -> MinMax 1\\.0[0-9]+" LABELS PARC)

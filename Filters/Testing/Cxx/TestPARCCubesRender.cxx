@@ -27,6 +27,7 @@ int TestPARCCubesRender(int argc, char* argv[])
   reader->SetDataScalarTypeToUnsignedChar();
   reader->SetDataExtent(0, 63, 0, 63, 0, 63);
   reader->SetDataSpacing(1, 1, 1);
+  reader->FileLowerLeftOn(); // the raw file is x fastest, y up: no flip
 
   vtkNew<vtkPiecewiseFunction> opacity;
   opacity->AddPoint(0, 0);
