@@ -70,7 +70,8 @@ endif ()
 # ---- the modules, built once
 vtk_module_scan(
   MODULE_FILES     "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
-  REQUEST_MODULES  PARC::Filters
+                   "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
+  REQUEST_MODULES  PARC::Filters PARC::Rendering
   PROVIDES_MODULES vtkparc_modules
   ENABLE_TESTS     "${BUILD_TESTING}")
 vtk_module_build(

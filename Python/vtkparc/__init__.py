@@ -3,7 +3,12 @@
     import vtkparc
     cubes = vtkparc.vtkPARCCubeFilter()
     balancer = vtkparc.vtkSlabBalancer()
+    mapper = vtkparc.vtkParallelRayCastMapper()
 
 The classes are ordinary VTK algorithms and work with python3-paraview's `vtkmodules`.
 """
+# The mapper draws through vtkRayCastImageDisplayHelper, whose OpenGL override lives here.
+import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
+
 from .vtkPARCFilters import *  # noqa: F401,F403
+from .vtkPARCRendering import *  # noqa: F401,F403

@@ -1,0 +1,9 @@
+vtk_add_test_cxx(vtkPARCRenderingCxxTests tests
+  TestPARCRayCaster.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestParallelRayCastMapperErrors.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestParallelRayCastMapperNeghip.cxx
+  TestParallelRayCastMapperCTHead.cxx
+  TestParallelRayCastMapperInside.cxx
+  TestParallelRayCastMapperGeometry.cxx)
+vtk_test_cxx_executable(vtkPARCRenderingCxxTests tests RENDERING_FACTORY)
+target_compile_definitions(vtkPARCRenderingCxxTests PRIVATE "VTKPARC_DATA_DIR=\"${VTKPARC_DATA_DIR}\"")

@@ -1,0 +1,353 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+// The ray caster without a window: skipping never changes the picture, the image does not
+// depend on the thread count, the sample lattice is fixed in world space, scan conversion
+// never clips a ray that meets a non-empty cube, and the fast path agrees with the reference.
+#include "vtkPARCCubeGrid.h"
+#include "vtkPARCOpacitySupport.h"
+#include "vtkPARCRayCaster.h"
+
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace
+{
+int Failures = 0;
+#define CHECK(cond, ...)                                                                           \
+  do                                                                                               \
+  {                                                                                                \
+    if (!(cond))                                                                                   \
+    {                                                                                              \
+      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
+      std::printf(__VA_ARGS__);                                                                    \
+      std::printf("\n");                                                                           \
+      ++Failures;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+using namespace vtkparc;
+
+// Two blobs in a 48 x 40 x 36 volume of 16-bit samples: lots of empty space around and
+// between them, a thin shell, and a plateau.
+std::vector<unsigned short> MakeVolume(const int dims[3])
+{
+  std::vector<unsigned short> v(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  for (int z = 0; z < dims[2]; ++z)
+  {
+    for (int y = 0; y < dims[1]; ++y)
+    {
+      for (int x = 0; x < dims[0]; ++x)
+      {
+        const double r1 = std::sqrt(std::pow(x - 14.0, 2) + std::pow(y - 20.0, 2) + std::pow(z - 17.0, 2));
+        const double r2 = std::sqrt(std::pow(x - 35.0, 2) + std::pow(y - 18.0, 2) + std::pow(z - 20.0, 2));
+        double f = 1000 * std::exp(-r1 * r1 / 40) + 800 * std::exp(-r2 * r2 / 20);
+        f += (std::fabs(r1 - 11) < 0.8) ? 300 : 0; // a thin shell
+        v[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)] = static_cast<unsigned short>(f);
+      }
+    }
+  }
+  return v;
+}
+
+// An orthographic or perspective view of the index box, looking along `dir` from `eye`.
+RayGeometry MakeGeometry(bool perspective, const double eye[3], const double target[3], int size)
+{
+  RayGeometry g;
+  double f[3] = { target[0] - eye[0], target[1] - eye[1], target[2] - eye[2] };
+  const double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  for (double& c : f)
+  {
+    c /= fl;
+  }
+  double up[3] = { 0, 1, 0 };
+  if (std::fabs(f[1]) > 0.9)
+  {
+    up[0] = 1;
+    up[1] = 0;
+  }
+  double r[3] = { f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0] };
+  const double rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  for (double& c : r)
+  {
+    c /= rl;
+  }
+  const double u[3] = { r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0] };
+  // World from NDC: x, y span a window; z in [-1, 1] maps to distances [near, far] (perspective:
+  // the frustum with a 40 degree opening; orthographic: a 60 x 60 window).
+  const double nearD = 1, farD = 200;
+  Matrix4 m{};
+  if (!perspective)
+  {
+    const double half = 30;
+    for (int a = 0; a < 3; ++a)
+    {
+      m[4 * a + 0] = r[a] * half;
+      m[4 * a + 1] = u[a] * half;
+      m[4 * a + 2] = f[a] * (farD - nearD) / 2;
+      m[4 * a + 3] = eye[a] + f[a] * (farD + nearD) / 2;
+    }
+    m[15] = 1;
+  }
+  else
+  {
+    // Inverse of the standard perspective projection, written out: a point (x, y, z) in NDC
+    // lies at distance d(z) = 2 n f / (f + n - z (f - n)) along the view axis.
+    const double tanHalf = std::tan(20.0 * M_PI / 180);
+    // Homogeneous form: world = (eye * w' + (r x tanHalf + u y tanHalf + f) * d), with w' = 1/d.
+    const double A = (farD - nearD) / (2 * farD * nearD), B = (farD + nearD) / (2 * farD * nearD);
+    for (int a = 0; a < 3; ++a)
+    {
+      m[4 * a + 0] = r[a] * tanHalf;
+      m[4 * a + 1] = u[a] * tanHalf;
+      m[4 * a + 2] = -eye[a] * A;
+      m[4 * a + 3] = f[a] + eye[a] * B;
+    }
+    m[12] = 0;
+    m[13] = 0;
+    m[14] = -A;
+    m[15] = B;
+  }
+  g.WorldFromNDC = m;
+  g.IndexFromWorld = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  g.Eye = { { eye[0], eye[1], eye[2] } };
+  g.ViewDirection = { { f[0], f[1], f[2] } };
+  g.Perspective = perspective;
+  g.ViewportWidth = g.ViewportHeight = g.Width = g.Height = size;
+  g.Prepare();
+  return g;
+}
+
+struct Setup
+{
+  int Dims[3] = { 48, 40, 36 };
+  std::vector<unsigned short> Samples;
+  VolumeSamples<unsigned short> Volume;
+  ClassificationTables Tables;
+  Occupancy Occ;
+  ShadingParameters Shading;
+
+  Setup(int level, double step, bool dense = false)
+  {
+    this->Samples = MakeVolume(this->Dims);
+    this->Volume.Data = this->Samples.data();
+    this->Volume.Dims = { { this->Dims[0], this->Dims[1], this->Dims[2] } };
+    Tables.ScalarMin = 0;
+    Tables.ScalarMax = 1300;
+    Tables.Size = 1301;
+    Tables.Opacity.assign(Tables.Size, 0.0f);
+    Tables.Color.assign(3 * Tables.Size, 0.0f);
+    for (int i = 0; i < Tables.Size; ++i)
+    {
+      // Transparent below 250, a narrow band at 300 (the shell), a ramp above 600.
+      float a = 0;
+      if (i >= 280 && i <= 320)
+      {
+        a = 0.3f;
+      }
+      if (i > 600)
+      {
+        a = std::min(1.0f, (i - 600) / (dense ? 60.0f : 800.0f));
+      }
+      Tables.Opacity[i] = a;
+      Tables.Color[3 * i] = i / 1300.0f;
+      Tables.Color[3 * i + 1] = 0.5f;
+      Tables.Color[3 * i + 2] = 1 - i / 1300.0f;
+    }
+    Tables.CorrectForStep(step, 1.0);
+    CubeRanges ranges;
+    ranges.Reset(CubeLattice::FromLevel(this->Dims, level));
+    SampleBlock<unsigned short> block;
+    block.Data = this->Samples.data();
+    block.Dims = this->Volume.Dims;
+    ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+    Occ.Lattice = ranges.Lattice;
+    ClassifyCubes(ranges, OpacitySupport::FromTable(Tables.Opacity.data(), Tables.Size, 0, 1), Occ.NonEmpty);
+    Occ.BuildFaces();
+  }
+};
+
+double MaxDifference(const std::vector<float>& a, const std::vector<float>& b)
+{
+  double m = a.size() == b.size() ? 0 : INFINITY;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+  {
+    m = std::max(m, static_cast<double>(std::fabs(a[i] - b[i])));
+  }
+  return m;
+}
+
+void TestSkippingIsExact()
+{
+  const double eyes[][3] = { { 24, 20, -80 }, { 24, -70, 18 }, { -60, 70, 90 }, { 130, 20, 18 }, { 20, 21, 17 } };
+  for (int level : { 2, 3, 4 })
+  {
+    Setup s(level, 0.5);
+    for (const auto& eye : eyes)
+    {
+      for (bool perspective : { false, true })
+      {
+        const double target[3] = { 24, 20, 18 };
+        if (!perspective && eye[0] == 20)
+        {
+          continue; // the inside view only makes sense for a perspective camera
+        }
+        const RayGeometry g = MakeGeometry(perspective, eye, target, 96);
+        RayBounds bounds;
+        ScanConvert(s.Occ, g, bounds);
+        CastOptions on, off;
+        on.SampleDistance = off.SampleDistance = 0.5;
+        off.SkipEmptySpace = false;
+        on.EarlyTermination = off.EarlyTermination = false;
+        std::vector<float> a, b, da, db;
+        CastStatistics sa, sb;
+        CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
+        CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
+        const double diff = MaxDifference(a, b);
+        CHECK(diff <= 1e-6, "level %d eye (%g %g %g) %s: skipping changed the image by %g", level, eye[0], eye[1],
+          eye[2], perspective ? "perspective" : "parallel", diff);
+        CHECK(sa.VisibleSamples == sb.VisibleSamples, "visible samples %lld vs %lld", static_cast<long long>(sa.VisibleSamples),
+          static_cast<long long>(sb.VisibleSamples));
+        CHECK(sa.Samples <= sb.Samples, "skipping took more samples");
+        if (level == 3 && eye[2] == -80 && perspective)
+        {
+          std::printf("level 3 front view: %lld samples with skipping, %lld without (%.1f%%); %lld visible\n",
+            static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples), 100.0 * sa.Samples / sb.Samples,
+            static_cast<long long>(sa.VisibleSamples));
+          CHECK(sa.Samples < sb.Samples / 2, "skipping saved too little");
+        }
+      }
+    }
+  }
+}
+
+void TestThreadsAndTermination()
+{
+  Setup s(3, 0.5, true);
+  const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 80);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  CastOptions o;
+  o.SampleDistance = 0.5;
+  std::vector<float> ref, refDepth;
+  CastStatistics stats;
+  vtkSMPTools::SetBackend("Sequential");
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, ref, refDepth, stats);
+  vtkSMPTools::SetBackend("STDThread");
+  for (int threads : { 2, 3, 7 })
+  {
+    vtkSMPTools::Initialize(threads);
+    std::vector<float> img, depth;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, depth, stats);
+    CHECK(img == ref && depth == refDepth, "%d threads: image differs from sequential (max %g)", threads,
+      MaxDifference(img, ref));
+  }
+  // Early termination drops at most 1 - opacity threshold per channel.
+  CastOptions full = o;
+  full.EarlyTermination = false;
+  std::vector<float> all, d2;
+  CastStatistics fullStats;
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, full, nullptr, all, d2, fullStats);
+  CHECK(MaxDifference(all, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6, "termination error %g",
+    MaxDifference(all, ref));
+  CHECK(stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0, "termination counters %lld / %lld",
+    static_cast<long long>(stats.EarlyTerminated), static_cast<long long>(fullStats.EarlyTerminated));
+}
+
+// Samples sit at t = k * step from the ray origin whatever box the ray is clipped to: the
+// front and back halves of the volume, composited, equal the whole.
+void TestWorldFixedLattice()
+{
+  Setup s(3, 0.5);
+  const double eye[3] = { 24, 20, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 64);
+  CastOptions whole, front, back;
+  whole.SampleDistance = front.SampleDistance = back.SampleDistance = 0.5;
+  whole.EarlyTermination = front.EarlyTermination = back.EarlyTermination = false;
+  whole.SkipEmptySpace = front.SkipEmptySpace = back.SkipEmptySpace = false;
+  // Split at z = 17.3: a plane between samples along the rays, never exactly on one.
+  front.Bounds = { { 0, 47, 0, 39, 0, 17.3 } };
+  back.Bounds = { { 0, 47, 0, 39, std::nextafter(17.3, 100.0), 35 } };
+  std::vector<float> w, f, b, d;
+  CastStatistics sw, sf, sb;
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, whole, nullptr, w, d, sw);
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, front, nullptr, f, d, sf);
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, back, nullptr, b, d, sb);
+  std::vector<float> over(w.size());
+  for (std::size_t p = 0; p < w.size(); p += 4)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      over[p + c] = f[p + c] + (1 - f[p + 3]) * b[p + c];
+    }
+  }
+  CHECK(MaxDifference(over, w) <= 1e-5, "front over back differs from the whole by %g", MaxDifference(over, w));
+  CHECK(sf.Samples + sb.Samples == sw.Samples, "samples %lld + %lld vs %lld", static_cast<long long>(sf.Samples),
+    static_cast<long long>(sb.Samples), static_cast<long long>(sw.Samples));
+}
+
+// Fast path against the independent reference on the same scene.
+void TestAgainstReference()
+{
+  Setup s(3, 0.25);
+  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(false, eye, target, 48);
+  ReferenceFunctions fn;
+  // The same functions the tables sample, evaluated exactly (linear between integer nodes).
+  auto lerp = [](const std::vector<float>& t, int stride, int c, double v) {
+    v = std::min(std::max(v, 0.0), 1300.0);
+    const int i = std::min(static_cast<int>(v), 1299);
+    const double f = v - i;
+    return t[stride * i + c] * (1 - f) + t[stride * (i + 1) + c] * f;
+  };
+  fn.Opacity = [&](double v) { return lerp(s.Tables.Opacity, 1, 0, v); };
+  fn.Color = [&](double v, double c[3]) {
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] = lerp(s.Tables.Color, 3, k, v);
+    }
+  };
+  std::vector<float> ref;
+  ReferenceCast(s.Volume, fn, s.Shading, g, 1.0 / 16, nullptr, ref);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  for (double step : { 0.25, 1.0 / 16 })
+  {
+    // The tables must be corrected for the step the casting uses.
+    s.Tables.CorrectForStep(step, 1.0);
+    CastOptions o;
+    o.SampleDistance = step;
+    std::vector<float> img, d;
+    CastStatistics stats;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, stats);
+    double se = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i)
+    {
+      se += (ref[i] - img[i]) * (ref[i] - img[i]);
+    }
+    const double rmse = std::sqrt(se / ref.size());
+    std::printf("fast (step %g) vs reference (step 1/16): RMSE %.5f (%.2f/255), max %.4f\n", step, rmse, rmse * 255,
+      MaxDifference(ref, img));
+    // At the reference's own step only float precision and early termination separate them.
+    if (step < 0.1)
+    {
+      CHECK(rmse < 0.5 / 255 && MaxDifference(ref, img) < 2.0 / 255, "RMSE %g", rmse);
+    }
+  }
+}
+} // anonymous namespace
+
+int TestPARCRayCaster(int, char*[])
+{
+  vtkSMPTools::SetBackend("STDThread");
+  TestSkippingIsExact();
+  TestThreadsAndTermination();
+  TestWorldFixedLattice();
+  TestAgainstReference();
+  std::printf("%d failures\n", Failures);
+  return Failures == 0 ? 0 : 1;
+}
