@@ -1,0 +1,184 @@
+# SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""vtkParallelRayCastMapper from Python: the CT head (shaded, 16-bit) against the same baseline
+as the C++ test, skipping and early termination that never change the picture beyond their
+bounds, thread-count independence, counters and the float image.
+
+    python3 TestParallelRayCastMapperPy.py <baseline dir> <temp dir>"""
+import lzma
+import os
+import sys
+import unittest
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkIOImage import vtkImageReader2
+from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
+                                         vtkVolumeProperty)
+from vtkmodules.vtkTestingRendering import vtkTesting
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+
+import vtkparc
+
+DATA = os.environ.get("VTKPARC_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "Data"))
+BASELINES, TEMP = (os.path.abspath(p) for p in sys.argv[1:3])
+del sys.argv[1:3]  # the rest is for unittest
+
+
+def ct_head():
+    raw = lzma.open(os.path.join(DATA, "CThead_256x256x113_uint16be.raw.xz")).read()
+    values = np.frombuffer(raw, dtype=">u2").astype(np.uint16)
+    image = vtkImageData()
+    image.SetDimensions(256, 256, 113)
+    image.SetSpacing(1, 1, 2)
+    array = numpy_to_vtk(values, deep=True)
+    array.SetName("CT")
+    image.GetPointData().SetScalars(array)
+    return image
+
+
+def ct_property():
+    color = vtkColorTransferFunction()
+    for x, r, g, b in ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)):
+        color.AddRGBPoint(x, r, g, b)
+    opacity = vtkPiecewiseFunction()
+    for x, a in ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)):
+        opacity.AddPoint(x, a)
+    p = vtkVolumeProperty()
+    p.SetColor(color)
+    p.SetScalarOpacity(opacity)
+    p.SetInterpolationTypeToLinear()
+    p.ShadeOn()
+    p.SetAmbient(0.2)
+    p.SetDiffuse(0.8)
+    p.SetSpecular(0.3)
+    p.SetSpecularPower(20)
+    return p
+
+
+def neghip():
+    r = vtkImageReader2()
+    r.SetFileName(os.path.join(DATA, "neghip_64x64x64_uint8.raw"))
+    r.SetFileDimensionality(3)
+    r.SetDataScalarTypeToUnsignedChar()
+    r.SetDataExtent(0, 63, 0, 63, 0, 63)
+    r.FileLowerLeftOn()
+    r.Update()
+    return r.GetOutput()
+
+
+def neghip_property():
+    color = vtkColorTransferFunction()
+    for x, r, g, b in ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)):
+        color.AddRGBPoint(x, r, g, b)
+    opacity = vtkPiecewiseFunction()
+    for x, a in ((0, 0), (40, 0), (255, .6)):
+        opacity.AddPoint(x, a)
+    p = vtkVolumeProperty()
+    p.SetColor(color)
+    p.SetScalarOpacity(opacity)
+    p.SetInterpolationTypeToLinear()
+    return p
+
+
+def scene(data, prop, size=300):
+    mapper = vtkparc.vtkParallelRayCastMapper()
+    mapper.SetInputData(data)
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    ren = vtkRenderer()
+    ren.AddVolume(volume)
+    rw = vtkRenderWindow()
+    rw.SetSize(size, size)
+    rw.SetMultiSamples(0)
+    rw.AddRenderer(ren)
+    return mapper, ren, rw
+
+
+class TestParallelRayCastMapperPy(unittest.TestCase):
+    def test_ct_head_matches_the_cxx_baseline(self):
+        mapper, ren, rw = scene(ct_head(), ct_property())
+        ren.SetBackground(0.05, 0.05, 0.1)
+        cam = ren.GetActiveCamera()
+        cam.ParallelProjectionOn()
+        cam.SetViewUp(0, 0, -1)
+        cam.SetPosition(0, -1, 0)
+        cam.SetFocalPoint(0, 0, 0)
+        ren.ResetCamera()
+        cam.Azimuth(-35)
+        cam.Elevation(10)
+        cam.Zoom(1.3)
+        ren.ResetCameraClippingRange()
+        rw.Render()
+        t = vtkTesting()
+        for arg in ("-V", os.path.join(BASELINES, "TestParallelRayCastMapperCTHead.png"), "-T", TEMP):
+            t.AddArgument(arg)
+        t.SetRenderWindow(rw)
+        # VTK's image comparison with the C++ tests' threshold (10).
+        self.assertEqual(t.RegressionTest(10), vtkTesting.PASSED)
+        self.assertGreater(mapper.GetNumberOfEarlyTerminatedRays(), 0)
+        self.assertGreater(mapper.GetNumberOfNonEmptyCubes(), 0)
+
+    def render_rgba(self, mapper, rw):
+        rw.Render()
+        image = mapper.GetLastImage()
+        return vtk_to_numpy(image.GetPointData().GetArray("RGBA")).copy()
+
+    def test_skipping_and_termination_bounds(self):
+        mapper, ren, rw = scene(neghip(), neghip_property(), 160)
+        for azimuth, elevation, parallel in ((0, 0, False), (35, 20, True), (120, -40, False), (90, 89, True)):
+            cam = ren.GetActiveCamera()
+            cam.SetParallelProjection(parallel)
+            ren.ResetCamera()
+            cam.Azimuth(azimuth)
+            cam.Elevation(elevation)
+            cam.OrthogonalizeViewUp()
+            ren.ResetCameraClippingRange()
+            mapper.SkipEmptySpaceOn()
+            mapper.EarlyRayTerminationOff()
+            skipped = self.render_rgba(mapper, rw)
+            samples_skipped = mapper.GetNumberOfSamples()
+            mapper.SkipEmptySpaceOff()
+            full = self.render_rgba(mapper, rw)
+            samples_full = mapper.GetNumberOfSamples()
+            self.assertLessEqual(np.abs(skipped - full).max(), 1e-6, (azimuth, elevation, parallel))
+            self.assertLess(samples_skipped, samples_full)
+            mapper.SkipEmptySpaceOn()
+            mapper.EarlyRayTerminationOn()
+            terminated = self.render_rgba(mapper, rw)
+            self.assertLessEqual(np.abs(terminated - full).max(), 1e-3)
+            print(f"view {azimuth},{elevation} {'parallel' if parallel else 'perspective'}: samples "
+                  f"{samples_skipped} with skipping, {samples_full} without; "
+                  f"{mapper.GetNumberOfEarlyTerminatedRays()} rays terminated early")
+
+    def test_thread_count_does_not_change_the_image(self):
+        mapper, ren, rw = scene(neghip(), neghip_property(), 128)
+        ren.ResetCamera()
+        ren.GetActiveCamera().Azimuth(40)
+        images = []
+        for threads in (1, 2, 5):
+            vtkSMPTools.Initialize(threads)
+            images.append(self.render_rgba(mapper, rw))
+        vtkSMPTools.Initialize(0)
+        self.assertTrue(np.array_equal(images[0], images[1]) and np.array_equal(images[0], images[2]))
+
+    def test_depth_and_counters(self):
+        mapper, ren, rw = scene(neghip(), neghip_property(), 96)
+        ren.ResetCamera()
+        rw.Render()
+        image = mapper.GetLastImage()
+        self.assertEqual(image.GetDimensions()[:2], (96, 96))
+        depth = vtk_to_numpy(image.GetPointData().GetArray("Depth"))
+        alpha = vtk_to_numpy(image.GetPointData().GetArray("RGBA"))[:, 3]
+        # Depth is finite exactly where something was visible.
+        self.assertTrue(np.array_equal(np.isfinite(depth), alpha > 0))
+        self.assertGreater(mapper.GetNumberOfRays(), 0)
+        self.assertGreaterEqual(mapper.GetNumberOfSamples(), mapper.GetNumberOfVisibleSamples())
+        self.assertIn("SampleDistance", str(mapper))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
