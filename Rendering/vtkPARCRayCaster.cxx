@@ -303,10 +303,38 @@ void RayGeometry::Prepare()
   });
 }
 
+void RayGeometry::PixelToNDC(double i, double j, double& x, double& y) const
+{
+  if (this->EdgeToEdge)
+  {
+    x = this->ViewportWidth > 1 ? 2.0 * (this->X0 + i) / (this->ViewportWidth - 1) - 1.0 : 0.0;
+    y = this->ViewportHeight > 1 ? 2.0 * (this->Y0 + j) / (this->ViewportHeight - 1) - 1.0 : 0.0;
+  }
+  else
+  {
+    x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
+    y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
+  }
+}
+
+void RayGeometry::NDCToPixel(double x, double y, double& i, double& j) const
+{
+  if (this->EdgeToEdge)
+  {
+    i = (x + 1) * 0.5 * std::max(this->ViewportWidth - 1, 1) - this->X0;
+    j = (y + 1) * 0.5 * std::max(this->ViewportHeight - 1, 1) - this->Y0;
+  }
+  else
+  {
+    i = (x + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
+    j = (y + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
+  }
+}
+
 void RayGeometry::WorldRay(int i, int j, double origin[3], double direction[3]) const
 {
-  const double x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
-  const double y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
+  double x, y;
+  this->PixelToNDC(i, j, x, y);
   const double nearNDC[4] = { x, y, -1, 1 }, farNDC[4] = { x, y, 1, 1 };
   double n[4], f[4];
   Transform(this->WorldFromNDC, nearNDC, n);
@@ -360,8 +388,8 @@ void RayGeometry::IndexRay(int i, int j, double origin[3], double direction[3]) 
 
 double RayGeometry::DepthToDistance(int i, int j, double z) const
 {
-  const double x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
-  const double y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
+  double x, y;
+  this->PixelToNDC(i, j, x, y);
   const double ndc[4] = { x, y, 2 * z - 1, 1 };
   double w[4];
   Transform(this->WorldFromNDC, ndc, w);
@@ -384,8 +412,7 @@ bool RayGeometry::ProjectIndexPoint(const double p[3], double& x, double& y) con
   {
     return false;
   }
-  x = (c[0] / c[3] + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
-  y = (c[1] / c[3] + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
+  this->NDCToPixel(c[0] / c[3], c[1] / c[3], x, y);
   return true;
 }
 
@@ -546,8 +573,7 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
       double x0 = Inf, x1 = -Inf, y0 = Inf, y1 = -Inf;
       for (int k = 0; k < n; ++k)
       {
-        F.X[k] = (poly[k][0] / poly[k][3] + 1) * 0.5 * g.ViewportWidth - g.X0 - 0.5;
-        F.Y[k] = (poly[k][1] / poly[k][3] + 1) * 0.5 * g.ViewportHeight - g.Y0 - 0.5;
+        g.NDCToPixel(poly[k][0] / poly[k][3], poly[k][1] / poly[k][3], F.X[k], F.Y[k]);
         x0 = std::min(x0, F.X[k]);
         x1 = std::max(x1, F.X[k]);
         y0 = std::min(y0, F.Y[k]);

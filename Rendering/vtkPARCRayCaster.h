@@ -40,9 +40,12 @@ namespace vtkparc
 using Matrix4 = std::array<double, 16>;
 
 /**
- * How pixels become rays. Pixel (i, j) of a Width x Height image has its centre at normalized
- * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1):
- * the image may be a sub-rectangle at (X0, Y0) of a larger viewport.
+ * How pixels become rays. Pixel (i, j) of a Width x Height image is the ray through normalized
+ * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1)
+ * (pixel centres; the image may be a sub-rectangle at (X0, Y0) of a larger viewport), or, with
+ * EdgeToEdge, through (2 i / (ViewportWidth - 1) - 1, ...): the first and last pixels on the
+ * viewport's edges. The latter is where vtkRayCastImageDisplayHelper draws texel centres when it
+ * stretches an image over the viewport, so a displayed image shows each ray where it was cast.
  */
 struct VTKPARCRENDERING_EXPORT RayGeometry
 {
@@ -51,9 +54,13 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   std::array<double, 3> Eye{ { 0, 0, 0 } };
   std::array<double, 3> ViewDirection{ { 0, 0, -1 } };
   bool Perspective = true;
+  bool EdgeToEdge = false;
   int ViewportWidth = 1, ViewportHeight = 1;
   int X0 = 0, Y0 = 0, Width = 1, Height = 1;
 
+  /// Normalized device coordinates of pixel (i, j), and back (continuous pixel coordinates).
+  void PixelToNDC(double i, double j, double& x, double& y) const;
+  void NDCToPixel(double x, double y, double& i, double& j) const;
   /// World-space ray through pixel (i, j): origin and unit direction (double precision).
   void WorldRay(int i, int j, double origin[3], double direction[3]) const;
   /// The same ray in index space: position(t) = origin + t * direction, t in world units.

@@ -511,6 +511,8 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   camera->GetPosition(g.Eye.data());
   camera->GetDirectionOfProjection(g.ViewDirection.data());
   g.Perspective = !camera->GetParallelProjection();
+  // Rays where the display helper shows texel centres: edge to edge over the viewport.
+  g.EdgeToEdge = true;
   g.ViewportWidth = W;
   g.ViewportHeight = H;
   g.X0 = g.Y0 = 0;
@@ -658,33 +660,20 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &progress);
   }
 
-  // ---- display: only the rectangle that can hold colour, as premultiplied 8-bit RGBA
+  // ---- display: the whole image (the helper maps its first and last texel centres to the
+  // viewport's edges, which is where the rays were cast), as premultiplied 8-bit RGBA
   stageStart = Clock::now();
-  int x0 = 0, x1 = W, y0 = 0, y1 = H;
-  if (skip)
   {
-    x0 = in.Bounds.X0;
-    x1 = in.Bounds.X1;
-    y0 = in.Bounds.Y0;
-    y1 = in.Bounds.Y1;
-  }
-  if (x1 > x0 && y1 > y0)
-  {
-    int memory[2] = { x1 - x0, y1 - y0 };
-    in.Bytes.resize(4 * static_cast<std::size_t>(memory[0]) * memory[1]);
-    for (int j = y0; j < y1; ++j)
+    in.Bytes.resize(4 * static_cast<std::size_t>(W) * H);
+    const std::size_t n = in.Bytes.size();
+    for (std::size_t k = 0; k < n; ++k)
     {
-      const float* src = &in.RGBA[4 * (static_cast<std::size_t>(j) * W + x0)];
-      unsigned char* dst = &in.Bytes[4 * static_cast<std::size_t>(j - y0) * memory[0]];
-      for (int k = 0; k < 4 * memory[0]; ++k)
-      {
-        dst[k] = static_cast<unsigned char>(std::min(std::max(src[k], 0.0f), 1.0f) * 255.0f + 0.5f);
-      }
+      in.Bytes[k] = static_cast<unsigned char>(std::min(std::max(in.RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
     }
-    int viewport[2] = { W, H };
-    int imageOrigin[2] = { x0, y0 };
+    int memory[2] = { W, H };
+    int imageOrigin[2] = { 0, 0 };
     // Rays already end at opaque geometry: draw the image in front of it (near plane).
-    in.Display->RenderTexture(vol, ren, memory, viewport, memory, imageOrigin, 1e-6f, in.Bytes.data());
+    in.Display->RenderTexture(vol, ren, memory, memory, memory, imageOrigin, 1e-6f, in.Bytes.data());
   }
   this->DisplayTime = Milliseconds(stageStart);
   if (this->ReportProgress)
