@@ -239,41 +239,73 @@ private:
   int Step[3];
 };
 
-// Shade colour c (in place) with gradient g; v = unit direction towards the eye (data frame).
-inline void Shade(const ShadingParameters& s, const float g[3], const float v[3], float c[3])
+// The shading model of ShadingParameters in float, with what is constant along a ray (the
+// half vector) set once per ray and the specular power looked up in a table (std::pow per
+// sample costs more than the rest of the shading).
+struct Shader
 {
-  const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-  const float* L = nullptr;
-  float l[3] = { static_cast<float>(s.LightDirection[0]), static_cast<float>(s.LightDirection[1]),
-    static_cast<float>(s.LightDirection[2]) };
-  L = l;
-  if (!(len > 1e-12f))
+  float L[3], Ambient, Diffuse, Specular, LightColor[3];
+  std::vector<float> Power; // |N.H|^p sampled on [0, 1]
+  int PowerLast = 0;
+
+  explicit Shader(const ShadingParameters& s)
   {
-    const float k = static_cast<float>(s.Ambient + s.Diffuse);
-    for (int i = 0; i < 3; ++i)
+    for (int a = 0; a < 3; ++a)
     {
-      c[i] *= k;
+      this->L[a] = static_cast<float>(s.LightDirection[a]);
+      this->LightColor[a] = static_cast<float>(s.LightColor[a]);
     }
-    return;
+    this->Ambient = static_cast<float>(s.Ambient);
+    this->Diffuse = static_cast<float>(s.Diffuse);
+    this->Specular = static_cast<float>(s.Specular);
+    if (s.Enabled)
+    {
+      this->Power.resize(4097);
+      this->PowerLast = static_cast<int>(this->Power.size()) - 1;
+      for (int i = 0; i <= this->PowerLast; ++i)
+      {
+        this->Power[i] = static_cast<float>(std::pow(static_cast<double>(i) / this->PowerLast, s.SpecularPower));
+      }
+    }
   }
-  const float n[3] = { g[0] / len, g[1] / len, g[2] / len };
-  float h[3] = { L[0] + v[0], L[1] + v[1], L[2] + v[2] };
-  const float hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-  if (hl > 0)
+
+  // The half vector for v, the unit direction towards the eye (data frame).
+  void HalfVector(const float v[3], float H[3]) const
   {
-    h[0] /= hl;
-    h[1] /= hl;
-    h[2] /= hl;
+    float h[3] = { this->L[0] + v[0], this->L[1] + v[1], this->L[2] + v[2] };
+    const float hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    for (int a = 0; a < 3; ++a)
+    {
+      H[a] = hl > 0 ? h[a] / hl : 0.0f;
+    }
   }
-  const float nl = std::fabs(n[0] * L[0] + n[1] * L[1] + n[2] * L[2]);
-  const float nh = std::fabs(n[0] * h[0] + n[1] * h[1] + n[2] * h[2]);
-  const float diffuse = static_cast<float>(s.Ambient + s.Diffuse * nl);
-  const float specular = static_cast<float>(s.Specular) * std::pow(nh, static_cast<float>(s.SpecularPower));
-  for (int i = 0; i < 3; ++i)
+
+  inline void Shade(const float g[3], const float H[3], float c[3]) const
   {
-    c[i] = c[i] * diffuse + specular * static_cast<float>(s.LightColor[i]);
+    const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!(len > 1e-12f))
+    {
+      const float k = this->Ambient + this->Diffuse;
+      c[0] *= k;
+      c[1] *= k;
+      c[2] *= k;
+      return;
+    }
+    const float inv = 1.0f / len;
+    const float nl = std::fabs(g[0] * this->L[0] + g[1] * this->L[1] + g[2] * this->L[2]) * inv;
+    const float nh = std::min(1.0f, std::fabs(g[0] * H[0] + g[1] * H[1] + g[2] * H[2]) * inv);
+    const float u = nh * this->PowerLast;
+    const int i = std::min(static_cast<int>(u), this->PowerLast - 1);
+    const float f = u - static_cast<float>(i);
+    const float power = this->Power[i] + f * (this->Power[i + 1] - this->Power[i]);
+    const float diffuse = this->Ambient + this->Diffuse * nl;
+    const float specular = this->Specular * power;
+    for (int a = 0; a < 3; ++a)
+    {
+      c[a] = c[a] * diffuse + specular * this->LightColor[a];
+    }
   }
-}
+};
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -282,6 +314,14 @@ void RayGeometry::Prepare()
   const Matrix4 ndcFromWorld = Invert(this->WorldFromNDC);
   const Matrix4 worldFromIndex = Invert(this->IndexFromWorld);
   this->NDCFromIndex = Multiply(ndcFromWorld, worldFromIndex);
+  // Near and far points of a pixel's ray are linear in its NDC (x, y) in homogeneous index
+  // coordinates: the per-pixel work is two divisions and a normalisation in world length.
+  const Matrix4 indexFromNDC = Multiply(this->IndexFromWorld, this->WorldFromNDC);
+  const double eye4[4] = { this->Eye[0], this->Eye[1], this->Eye[2], 1 };
+  const double view4[4] = { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2], 0 };
+  double eyeIndex[4], viewIndex[4];
+  Transform(this->IndexFromWorld, eye4, eyeIndex);
+  Transform(this->IndexFromWorld, view4, viewIndex);
   const std::size_t n = static_cast<std::size_t>(this->Width) * this->Height;
   this->Origins.resize(3 * n);
   this->Directions.resize(3 * n);
@@ -290,13 +330,63 @@ void RayGeometry::Prepare()
     {
       for (int i = 0; i < this->Width; ++i)
       {
-        double o[3], d[3];
-        this->IndexRay(i, static_cast<int>(j), o, d);
+        double x, y;
+        this->PixelToNDC(i, static_cast<double>(j), x, y);
+        double nearI[3], farI[3], d[3];
+        double nw = 0, fw = 0;
+        {
+          double nh[4], fh[4];
+          for (int r = 0; r < 4; ++r)
+          {
+            const double* m = &indexFromNDC[4 * r];
+            const double base = m[0] * x + m[1] * y + m[3];
+            nh[r] = base - m[2];
+            fh[r] = base + m[2];
+          }
+          nw = nh[3];
+          fw = fh[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            nearI[a] = nh[a] / nw;
+            farI[a] = fh[a] / fw;
+            d[a] = farI[a] - nearI[a];
+          }
+        }
+        // Unit length in world units.
+        double len = 0;
+        for (int r = 0; r < 3; ++r)
+        {
+          const double w = worldFromIndex[4 * r] * d[0] + worldFromIndex[4 * r + 1] * d[1] + worldFromIndex[4 * r + 2] * d[2];
+          len += w * w;
+        }
+        len = std::sqrt(len);
+        double o[3];
+        if (this->Perspective)
+        {
+          o[0] = eyeIndex[0];
+          o[1] = eyeIndex[1];
+          o[2] = eyeIndex[2];
+        }
+        else
+        {
+          // Back along the view direction to the eye's plane: s = (near - eye) . view, in world.
+          double s = 0;
+          for (int r = 0; r < 3; ++r)
+          {
+            const double w = worldFromIndex[4 * r] * nearI[0] + worldFromIndex[4 * r + 1] * nearI[1] +
+              worldFromIndex[4 * r + 2] * nearI[2] + worldFromIndex[4 * r + 3];
+            s += (w - this->Eye[r]) * this->ViewDirection[r];
+          }
+          for (int a = 0; a < 3; ++a)
+          {
+            o[a] = nearI[a] - s * viewIndex[a];
+          }
+        }
         const std::size_t p = 3 * (static_cast<std::size_t>(j) * this->Width + i);
         for (int a = 0; a < 3; ++a)
         {
           this->Origins[p + a] = static_cast<float>(o[a]);
-          this->Directions[p + a] = static_cast<float>(d[a]);
+          this->Directions[p + a] = static_cast<float>(d[a] / len);
         }
       }
     }
@@ -698,6 +788,7 @@ struct RayIntegrator
   const Sampler<T>& S;
   const ClassificationTables& Tables;
   const ShadingParameters& Shading;
+  const Shader& Lighting;
   const VolumeSamples<T>& Volume;
   bool NeedGradient;
   float Scale, Shift; // table coordinate u = v * Scale + Shift
@@ -708,6 +799,7 @@ struct RayIntegrator
   float C[4];
   float Depth;
   float View[3];
+  float Half[3];
   std::int64_t Samples, Visible;
 
   void Begin(const float* d)
@@ -730,6 +822,7 @@ struct RayIntegrator
       {
         this->View[a] = len > 0 ? v[a] / len : 0;
       }
+      this->Lighting.HalfVector(this->View, this->Half);
     }
   }
 
@@ -770,7 +863,7 @@ struct RayIntegrator
         }
         if (this->Shading.Enabled)
         {
-          Shade(this->Shading, g, this->View, rgb);
+          this->Lighting.Shade(g, this->Half, rgb);
         }
       }
       ++this->Visible;
@@ -840,10 +933,11 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   const int rx0 = skip ? bounds->X0 : 0, rx1 = skip ? bounds->X1 : W;
   const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
   std::vector<std::array<std::int64_t, 4>> rowStats(static_cast<std::size_t>(H), { { 0, 0, 0, 0 } });
+  const Shader lighting(shading);
 
   vtkSMPTools::For(ry0, ry1, 1, [&](vtkIdType j0, vtkIdType j1) {
-    RayIntegrator<T> ray{ sampler, tables, shading, volume, needGradient, scale, shift, gradientScale,
-      static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, 0, 0 };
+    RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, scale, shift, gradientScale,
+      static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, {}, 0, 0 };
     for (vtkIdType j = j0; j < j1; ++j)
     {
       auto& stats = rowStats[j];
