@@ -3,6 +3,7 @@ set(classes
 
 # Ray geometry, scan conversion and the integrators in plain C++ (tested without a window).
 set(nowrap_classes
+  vtkPARCCompositor
   vtkPARCRayCaster)
 
 vtk_module_add_module(PARC::Rendering

@@ -4,20 +4,29 @@
 
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
+#include "vtkPARCCompositor.h"
 #include "vtkPARCRayCaster.h"
+#include "vtkPARCSlabPartition.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommunicator.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkIntArray.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMPICommunicator.h"
+#include "vtkMPIController.h"
+#include "vtkMultiProcessController.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -25,6 +34,8 @@
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTable.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
@@ -34,6 +45,8 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <sstream>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkParallelRayCastMapper);
@@ -92,6 +105,28 @@ public:
   bool LastImageStale = true;
   vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
   double LastCastSeconds = 0;
+  double ClassifiedRange[2] = { 0, 0 };
+
+  // This rank's piece: the slab extent it renders (whole-extent indices), the sample box it
+  // owns, and whether the plane after it is its own (the last piece only).
+  int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  double LocalBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  bool LastPiece = true;
+
+  // The slab partition over the ranks, and what it was balanced for.
+  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  std::vector<int> Cuts;
+  int CutsAxis = -1, SlabWidth = 0, CutsSlabs = 0;
+  vtkMTimeType BalancedTime = 0;
+  int BalancedMethod = -1;
+  std::vector<double> SlabCounts;
+  vtkSmartPointer<vtkTable> RankStatistics;
+
+  std::array<int, 6> WholeExtentArray() const
+  {
+    return { { this->WholeExtent[0], this->WholeExtent[1], this->WholeExtent[2], this->WholeExtent[3],
+      this->WholeExtent[4], this->WholeExtent[5] } };
+  }
 };
 
 //------------------------------------------------------------------------------
@@ -99,6 +134,7 @@ vtkParallelRayCastMapper::vtkParallelRayCastMapper()
   : Internals(new vtkInternals)
 {
   vtkparc::EnsureThreadedSMPBackend();
+  this->SetController(vtkMultiProcessController::GetGlobalController());
   this->Internals->Display = vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(vtkRayCastImageDisplayHelper::New());
   if (this->Internals->Display)
   {
@@ -110,6 +146,7 @@ vtkParallelRayCastMapper::vtkParallelRayCastMapper()
 //------------------------------------------------------------------------------
 vtkParallelRayCastMapper::~vtkParallelRayCastMapper()
 {
+  this->SetController(nullptr);
   delete this->Internals;
 }
 
@@ -131,10 +168,8 @@ void vtkParallelRayCastMapper::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 //------------------------------------------------------------------------------
-namespace
-{
 // Everything Render() needs from the scene, gathered and validated first.
-struct Scene
+struct vtkParallelRayCastMapper::Scene
 {
   vtkImageData* Input = nullptr;
   vtkDataArray* Scalars = nullptr;
@@ -146,11 +181,112 @@ struct Scene
   int Dims[3] = { 0, 0, 0 };
   double Spacing[3] = { 1, 1, 1 };
   double WorldSpacing[3] = { 1, 1, 1 };
-  vtkparc::Matrix4 WorldFromIndex{};
 };
 
+namespace
+{
+using Scene = vtkParallelRayCastMapper::Scene;
+
+// World <- continuous index of `input` (index 0 = the extent's first sample): the volume's
+// matrix times the image's index-to-physical map.
+void WorldFromIndex(vtkVolume* vol, vtkImageData* input, vtkMatrix4x4* out)
+{
+  vtkNew<vtkMatrix4x4> dataFromIndex;
+  vtkMatrix3x3* dir = input->GetDirectionMatrix();
+  const double* origin = input->GetOrigin();
+  const double* spacing = input->GetSpacing();
+  const int* ext = input->GetExtent();
+  for (int r = 0; r < 3; ++r)
+  {
+    double o = origin[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      dataFromIndex->SetElement(r, c, dir->GetElement(r, c) * spacing[c]);
+      o += dir->GetElement(r, c) * spacing[c] * ext[2 * c];
+    }
+    dataFromIndex->SetElement(r, 3, o);
+  }
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), dataFromIndex, out);
+}
+
+vtkMTimeType TransferFunctionTime(const Scene& scene)
+{
+  vtkMTimeType t = std::max(scene.Property->GetMTime(), scene.Opacity->GetMTime());
+  t = std::max(t, scene.Color ? scene.Color->GetMTime() : scene.Gray->GetMTime());
+  if (scene.GradientOpacity)
+  {
+    t = std::max(t, scene.GradientOpacity->GetMTime());
+  }
+  return t;
+}
+
+// The first switched-on light, in the data frame.
+vtkparc::ShadingParameters MakeShading(
+  vtkRenderer* ren, const Scene& scene, vtkMatrix4x4* worldFromIndex, const vtkparc::RayGeometry& g)
+{
+  vtkparc::ShadingParameters shading;
+  shading.Enabled = scene.Property->GetShade() != 0;
+  if (!shading.Enabled)
+  {
+    return shading;
+  }
+  shading.Ambient = scene.Property->GetAmbient();
+  shading.Diffuse = scene.Property->GetDiffuse();
+  shading.Specular = scene.Property->GetSpecular();
+  shading.SpecularPower = scene.Property->GetSpecularPower();
+  double toLight[3] = { -g.ViewDirection[0], -g.ViewDirection[1], -g.ViewDirection[2] };
+  double lightColor[3] = { 1, 1, 1 };
+  vtkLightCollection* lights = ren->GetLights();
+  vtkCollectionSimpleIterator it;
+  lights->InitTraversal(it);
+  while (vtkLight* light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch())
+    {
+      continue;
+    }
+    double p[3], f[3];
+    light->GetTransformedPosition(p);
+    light->GetTransformedFocalPoint(f);
+    double len = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      toLight[a] = p[a] - f[a];
+      len += toLight[a] * toLight[a];
+    }
+    len = std::sqrt(len);
+    for (double& v : toLight)
+    {
+      v = len > 0 ? v / len : 0;
+    }
+    light->GetDiffuseColor(lightColor);
+    for (double& c : lightColor)
+    {
+      c *= light->GetIntensity();
+    }
+    break;
+  }
+  // World direction -> data frame (index axes scaled by spacing): the transpose of the
+  // rotation part of the linear map.
+  double dl[3] = { 0, 0, 0 };
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      dl[c] += worldFromIndex->GetElement(r, c) / scene.WorldSpacing[c] * toLight[r];
+    }
+  }
+  const double len = std::sqrt(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2]);
+  for (int a = 0; a < 3; ++a)
+  {
+    shading.LightDirection[a] = len > 0 ? dl[a] / len : 0;
+    shading.LightColor[a] = lightColor[a];
+  }
+  return shading;
+}
+
 template <typename T>
-void CastTyped(vtkParallelRayCastMapper* self, const Scene& scene, const vtkparc::ClassificationTables& tables,
+void CastTyped(const Scene& scene, const vtkparc::ClassificationTables& tables,
   const vtkparc::ShadingParameters& shading, const vtkparc::Occupancy& occupancy, const vtkparc::RayBounds* bounds,
   const vtkparc::RayGeometry& geometry, const vtkparc::CastOptions& options, const float* maxDistance,
   const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
@@ -190,7 +326,6 @@ void CastTyped(vtkParallelRayCastMapper* self, const Scene& scene, const vtkparc
   vtkparc::ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba);
   depth.assign(rgba.size() / 4, std::numeric_limits<float>::infinity());
   stats = vtkparc::CastStatistics();
-  (void)self;
 }
 
 template <typename T>
@@ -200,6 +335,21 @@ void RangesTyped(vtkDataArray* scalars, const int dims[3], vtkparc::CubeRanges& 
   block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   block.Dims = { { dims[0], dims[1], dims[2] } };
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+}
+
+// Ranges of the whole lattice's cubes [begin, end) from a block with extent `ext` in `wext`.
+template <typename T>
+void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6], const std::array<int, 3>& begin,
+  const std::array<int, 3>& end, vtkparc::CubeRanges& ranges)
+{
+  vtkparc::SampleBlock<T> block;
+  block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
+  for (int a = 0; a < 3; ++a)
+  {
+    block.Offset[a] = ext[2 * a] - wext[2 * a];
+    block.Dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
+  }
+  vtkparc::ComputeCubeRanges(block, begin, end, ranges);
 }
 
 template <typename T>
@@ -214,6 +364,104 @@ void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spaci
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
+namespace
+{
+// vtkparc::Transport over a vtkMultiProcessController. With MPI the sends are non-blocking
+// (every exchange pattern is then deadlock-free); otherwise the lower rank of a pair sends
+// first, which suffices for the pairwise exchanges and the gathers.
+class ControllerTransport : public vtkparc::Transport
+{
+public:
+  explicit ControllerTransport(vtkMultiProcessController* c)
+    : Controller(c)
+    , MPI(vtkMPIController::SafeDownCast(c))
+  {
+  }
+  int GetRank() const override { return this->Controller->GetLocalProcessId(); }
+  int GetSize() const override { return this->Controller->GetNumberOfProcesses(); }
+  void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override
+  {
+    int length = static_cast<int>(out.size());
+    if (this->MPI)
+    {
+      vtkMPICommunicator::Request lengthRequest, dataRequest;
+      if (to >= 0)
+      {
+        this->MPI->NoBlockSend(&length, 1, to, 2 * tag, lengthRequest);
+        this->MPI->NoBlockSend(out.data(), length, to, 2 * tag + 1, dataRequest);
+      }
+      if (from >= 0)
+      {
+        this->ReceiveFrom(from, in, tag);
+      }
+      if (to >= 0)
+      {
+        lengthRequest.Wait();
+        dataRequest.Wait();
+      }
+      return;
+    }
+    const bool sendFirst = to >= 0 && (from < 0 || this->GetRank() < from);
+    if (sendFirst || from < 0)
+    {
+      this->SendTo(to, out, tag);
+    }
+    if (from >= 0)
+    {
+      this->ReceiveFrom(from, in, tag);
+    }
+    if (!sendFirst && to >= 0 && from >= 0)
+    {
+      this->SendTo(to, out, tag);
+    }
+  }
+
+private:
+  void SendTo(int to, const std::vector<float>& out, int tag)
+  {
+    if (to < 0)
+    {
+      return;
+    }
+    int length = static_cast<int>(out.size());
+    this->Controller->Send(&length, 1, to, 2 * tag);
+    this->Controller->Send(out.data(), length, to, 2 * tag + 1);
+  }
+  void ReceiveFrom(int from, std::vector<float>& in, int tag)
+  {
+    int length = 0;
+    this->Controller->Receive(&length, 1, from, 2 * tag);
+    in.resize(static_cast<std::size_t>(std::max(length, 0)));
+    this->Controller->Receive(in.data(), length, from, 2 * tag + 1);
+  }
+
+  vtkMultiProcessController* Controller;
+  vtkMPIController* MPI;
+};
+
+// All ranks agree on a flag (logical and).
+bool AllOk(vtkMultiProcessController* c, bool ok)
+{
+  int local = ok ? 1 : 0, global = 0;
+  c->AllReduce(&local, &global, 1, vtkCommunicator::MIN_OP);
+  return global == 1;
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+vtkCxxSetObjectMacro(vtkParallelRayCastMapper, Controller, vtkMultiProcessController);
+
+void vtkParallelRayCastMapper::GetPieceExtent(int extent[6]) const
+{
+  std::copy(this->Internals->PieceExtent, this->Internals->PieceExtent + 6, extent);
+}
+
+vtkTable* vtkParallelRayCastMapper::GetRankStatistics()
+{
+  return this->Internals->RankStatistics;
+}
+
+//------------------------------------------------------------------------------
 void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkInternals& in = *this->Internals;
@@ -221,267 +469,99 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfRays = this->NumberOfSamples = this->NumberOfVisibleSamples = 0;
   this->NumberOfEarlyTerminatedRays = 0;
   this->ClassificationTime = this->ScanConversionTime = this->CastingTime = this->DisplayTime = 0;
+  this->CompositeTime = 0;
+  this->BytesSent = 0;
   if (!ren || !vol)
   {
     vtkErrorMacro(<< "Render needs a renderer and a volume.");
     return;
   }
+  vtkMultiProcessController* controller = this->Controller;
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  const bool parallel = ranks > 1;
+  const int rank = parallel ? controller->GetLocalProcessId() : 0;
 
-  // ---- the scene, validated: any problem is an error and nothing is drawn
+  // ---- the property, and (parallel) the whole extent every rank must agree on
   Scene scene;
-  if (this->GetInputAlgorithm())
+  std::string problem = this->CheckProperty(vol, scene);
+  int wholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  vtkAlgorithm* producer = this->GetInputAlgorithm();
+  if (parallel)
   {
-    this->GetInputAlgorithm()->Update();
+    if (producer)
+    {
+      producer->UpdateInformation();
+      vtkInformation* info = this->GetInputInformation();
+      if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+      {
+        info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), wholeExtent);
+      }
+    }
+    if (problem.empty() && (wholeExtent[0] > wholeExtent[1] || wholeExtent[2] > wholeExtent[3] ||
+                             wholeExtent[4] > wholeExtent[5]))
+    {
+      problem = "No input, or its whole extent is empty.";
+    }
+    int lo[6], hi[6], mine[6];
+    for (int i = 0; i < 6; ++i)
+    {
+      mine[i] = i % 2 ? -wholeExtent[i] : wholeExtent[i];
+    }
+    controller->AllReduce(mine, lo, 6, vtkCommunicator::MIN_OP);
+    controller->AllReduce(mine, hi, 6, vtkCommunicator::MAX_OP);
+    if (problem.empty() && !std::equal(lo, lo + 6, hi))
+    {
+      problem = "The ranks disagree on the input's whole extent.";
+    }
+    if (!AllOk(controller, problem.empty()))
+    {
+      vtkErrorMacro(<< (problem.empty() ? "Another rank cannot render (see its error); nothing drawn." : problem));
+      return;
+    }
   }
-  scene.Input = vtkImageData::SafeDownCast(this->GetInput());
-  if (!scene.Input)
+  else if (!problem.empty())
   {
-    vtkErrorMacro(<< "No input image.");
+    vtkErrorMacro(<< problem);
     return;
   }
-  scene.Input->GetDimensions(scene.Dims);
-  const int* ext = scene.Input->GetExtent();
-  if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
+
+  // ---- (parallel) this rank's slab piece: balanced from the summed cube counts
+  const bool needGradient = scene.Property->GetShade() || scene.GradientOpacity;
+  if (parallel)
   {
-    vtkErrorMacro(<< "The input has an empty extent.");
-    return;
-  }
-  int cellFlag = 0;
-  scene.Scalars = vtkAbstractMapper::GetScalars(
-    scene.Input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-  if (!scene.Scalars)
-  {
-    vtkErrorMacro(<< "The input has no scalars to render.");
-    return;
-  }
-  if (cellFlag)
-  {
-    vtkErrorMacro(<< "Cell scalars are not supported; the ray caster interpolates point scalars.");
-    return;
-  }
-  if (scene.Scalars->GetNumberOfComponents() != 1)
-  {
-    vtkErrorMacro(<< "The scalars have " << scene.Scalars->GetNumberOfComponents()
-                  << " components; only one-component scalars are supported.");
-    return;
-  }
-  if (scene.Scalars->GetNumberOfTuples() != scene.Input->GetNumberOfPoints())
-  {
-    vtkErrorMacro(<< "The scalars have " << scene.Scalars->GetNumberOfTuples() << " tuples for "
-                  << scene.Input->GetNumberOfPoints() << " points.");
-    return;
-  }
-  scene.Input->GetSpacing(scene.Spacing);
-  if (!(scene.Spacing[0] > 0 && scene.Spacing[1] > 0 && scene.Spacing[2] > 0))
-  {
-    vtkErrorMacro(<< "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", "
-                  << scene.Spacing[2] << ") must be positive.");
-    return;
-  }
-  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
-  {
-    vtkErrorMacro(<< "Only composite blending is supported (blend mode " << this->BlendMode << ").");
-    return;
-  }
-  scene.Property = vol->GetProperty();
-  if (!scene.Property)
-  {
-    vtkErrorMacro(<< "The volume has no vtkVolumeProperty.");
-    return;
-  }
-  scene.Opacity = scene.Property->GetScalarOpacity();
-  if (scene.Property->GetColorChannels() == 3)
-  {
-    scene.Color = scene.Property->GetRGBTransferFunction();
+    const bool ok = this->UpdatePiece(wholeExtent, needGradient, scene, problem);
+    if (!AllOk(controller, ok))
+    {
+      vtkErrorMacro(<< (ok ? "Another rank cannot render (see its error); nothing drawn." : problem));
+      return;
+    }
   }
   else
   {
-    scene.Gray = scene.Property->GetGrayTransferFunction();
-  }
-  if (!scene.Opacity || scene.Opacity->GetSize() == 0)
-  {
-    vtkErrorMacro(<< "The scalar opacity transfer function is missing or has no points.");
-    return;
-  }
-  if ((scene.Color && scene.Color->GetSize() == 0) || (scene.Gray && scene.Gray->GetSize() == 0) ||
-    (!scene.Color && !scene.Gray))
-  {
-    vtkErrorMacro(<< "The colour transfer function is missing or has no points.");
-    return;
-  }
-  if (!scene.Property->GetDisableGradientOpacity() && scene.Property->HasGradientOpacity())
-  {
-    scene.GradientOpacity = scene.Property->GetGradientOpacity();
-  }
-  if (!in.Display)
-  {
-    vtkErrorMacro(<< "No vtkRayCastImageDisplayHelper override is registered; link or import "
-                     "VTK::RenderingVolumeOpenGL2.");
-    return;
-  }
-
-  // World <- index: the volume's matrix times the image's index-to-physical map.
-  vtkNew<vtkMatrix4x4> worldFromIndex;
-  {
-    vtkNew<vtkMatrix4x4> dataFromIndex;
-    vtkMatrix3x3* dir = scene.Input->GetDirectionMatrix();
-    const double* origin = scene.Input->GetOrigin();
-    for (int r = 0; r < 3; ++r)
+    if (producer)
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        dataFromIndex->SetElement(r, c, dir->GetElement(r, c) * scene.Spacing[c]);
-      }
-      // Index (0,0,0) of the array is the extent's first sample.
-      double o = origin[r];
-      for (int c = 0; c < 3; ++c)
-      {
-        o += dir->GetElement(r, c) * scene.Spacing[c] * ext[2 * c];
-      }
-      dataFromIndex->SetElement(r, 3, o);
+      producer->Update();
     }
-    vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), dataFromIndex, worldFromIndex);
-  }
-  scene.WorldFromIndex = ToMatrix4(worldFromIndex);
-  for (int c = 0; c < 3; ++c)
-  {
-    scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
-      worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
-      worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
-  }
-  if (this->ReportProgress)
-  {
-    double progress = 0;
-    this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &progress);
+    problem = this->CheckInput(scene);
+    if (!problem.empty())
+    {
+      vtkErrorMacro(<< problem);
+      return;
+    }
+    scene.Input->GetExtent(in.PieceExtent);
+    std::copy(in.PieceExtent, in.PieceExtent + 6, in.LocalBounds);
+    in.LastPiece = true;
   }
 
-  // ---- voxel-derived state: cube ranges (and gradients when shading needs them)
+  // ---- voxel-derived state and classification (tables agree across ranks)
   auto stageStart = Clock::now();
-  int level = this->PARCLevel;
-  if (level < 0)
+  if (!this->UpdateClassification(vol, scene, needGradient, parallel))
   {
-    const int cells = std::max({ scene.Dims[0], scene.Dims[1], scene.Dims[2] }) - 1;
-    level = 0;
-    while (level < 12 && std::ceil(cells / std::ldexp(1.0, level)) > 4)
-    {
-      ++level;
-    }
-  }
-  const bool inputChanged = in.Scalars != scene.Scalars || in.ScalarsMTime != scene.Scalars->GetMTime() ||
-    in.InputMTime != scene.Input->GetMTime() ||
-    in.Dims != std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
-  try
-  {
-    if (inputChanged || in.LevelInUse != level)
-    {
-      in.Ranges.Reset(vtkparc::CubeLattice::FromLevel(scene.Dims, level));
-      switch (scene.Scalars->GetDataType())
-      {
-        vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, in.Ranges));
-        default:
-          vtkErrorMacro(<< "Unsupported scalar type " << scene.Scalars->GetDataTypeAsString() << ".");
-          return;
-      }
-      in.LevelInUse = level;
-      in.ClassifiedRanges = false;
-    }
-    if (inputChanged)
-    {
-      scene.Scalars->GetRange(in.ScalarRange, 0);
-      in.HaveGradient = false;
-      in.Gradient.clear();
-      in.ClassifiedTime = 0;
-    }
-    const bool needGradient = scene.Property->GetShade() || scene.GradientOpacity;
-    if (needGradient && !in.HaveGradient)
-    {
-      switch (scene.Scalars->GetDataType())
-      {
-        vtkTemplateMacro(GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, in.Gradient, in.GradientMax));
-      }
-      in.HaveGradient = true;
-    }
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro(<< "Cannot prepare the volume: " << e.what());
     return;
-  }
-  in.Scalars = scene.Scalars;
-  in.ScalarsMTime = scene.Scalars->GetMTime();
-  in.InputMTime = scene.Input->GetMTime();
-  in.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
-
-  // ---- sample distance
-  const double minSpacing = std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
-  double step = this->SampleDistance > 0 ? this->SampleDistance : 0.5 * minSpacing;
-  if (this->LockSampleDistanceToInputSpacing)
-  {
-    const double average = (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
-    const double voxels = static_cast<double>(scene.Dims[0]) * scene.Dims[1] * scene.Dims[2];
-    step = average / 200.0 * std::cbrt(voxels / 8.0);
-  }
-  this->SampleDistanceInUse = step;
-
-  // ---- classification: tables as the casting looks them up, and the cubes they make visible
-  vtkMTimeType tfTime = std::max(scene.Property->GetMTime(), scene.Opacity->GetMTime());
-  tfTime = std::max(tfTime, scene.Color ? scene.Color->GetMTime() : scene.Gray->GetMTime());
-  if (scene.GradientOpacity)
-  {
-    tfTime = std::max(tfTime, scene.GradientOpacity->GetMTime());
-  }
-  if (tfTime != in.ClassifiedTime || step != in.ClassifiedStep || !in.ClassifiedRanges)
-  {
-    vtkparc::ClassificationTables& t = in.Tables;
-    t.ScalarMin = in.ScalarRange[0];
-    t.ScalarMax = in.ScalarRange[1];
-    // Integer data: one entry per integer value, so the entries sit exactly on the values the
-    // voxels hold and lookups of voxel values are exact; otherwise 4096 entries.
-    const int type = scene.Scalars->GetDataType();
-    const bool integral = type != VTK_FLOAT && type != VTK_DOUBLE;
-    const double range = t.ScalarMax - t.ScalarMin;
-    t.Size = integral && range >= 1 && range < 65536 ? static_cast<int>(range) + 1 : 4096;
-    if (t.ScalarMax <= t.ScalarMin)
-    {
-      t.ScalarMax = t.ScalarMin + 1; // constant volume
-      t.Size = 2;
-    }
-    t.Opacity.resize(t.Size);
-    t.Color.resize(3 * static_cast<std::size_t>(t.Size));
-    scene.Opacity->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Opacity.data());
-    if (scene.Color)
-    {
-      scene.Color->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Color.data());
-    }
-    else
-    {
-      std::vector<float> gray(t.Size);
-      scene.Gray->GetTable(t.ScalarMin, t.ScalarMax, t.Size, gray.data());
-      for (int i = 0; i < t.Size; ++i)
-      {
-        t.Color[3 * i] = t.Color[3 * i + 1] = t.Color[3 * i + 2] = gray[i];
-      }
-    }
-    t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
-    t.GradientOpacity.clear();
-    if (scene.GradientOpacity)
-    {
-      t.GradientMax = in.GradientMax > 0 ? in.GradientMax : 1;
-      t.GradientOpacity.resize(1024);
-      scene.GradientOpacity->GetTable(0, t.GradientMax, 1024, t.GradientOpacity.data());
-    }
-    const auto support = vtkparc::OpacitySupport::FromTable(
-      t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
-    in.Occupancy.Lattice = in.Ranges.Lattice;
-    this->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(in.Ranges, support, in.Occupancy.NonEmpty);
-    in.Occupancy.BuildFaces();
-    in.ClassifiedTime = tfTime;
-    in.ClassifiedStep = step;
-    in.ClassifiedRanges = true;
   }
   this->ClassificationTime = Milliseconds(stageStart);
 
-  // ---- image size and ray geometry
+  // ---- ray geometry
   const int* size = ren->GetSize();
   const int* origin = ren->GetOrigin();
   if (size[0] < 1 || size[1] < 1)
@@ -503,8 +583,9 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkparc::RayGeometry& g = in.Geometry;
   vtkCamera* camera = ren->GetActiveCamera();
   vtkMatrix4x4* projection = camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
-  vtkNew<vtkMatrix4x4> worldFromNDC, indexFromWorld;
+  vtkNew<vtkMatrix4x4> worldFromNDC, indexFromWorld, worldFromIndex;
   vtkMatrix4x4::Invert(projection, worldFromNDC);
+  WorldFromIndex(vol, scene.Input, worldFromIndex);
   vtkMatrix4x4::Invert(worldFromIndex, indexFromWorld);
   g.WorldFromNDC = ToMatrix4(worldFromNDC);
   g.IndexFromWorld = ToMatrix4(indexFromWorld);
@@ -525,13 +606,17 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro(<< "Bad camera or volume transform: " << e.what());
+    problem = std::string("Bad camera or volume transform: ") + e.what();
+  }
+  if (parallel ? !AllOk(controller, problem.empty()) : !problem.empty())
+  {
+    vtkErrorMacro(<< (problem.empty() ? "Another rank cannot render; nothing drawn." : problem));
     return;
   }
 
-  // ---- opaque geometry already drawn ends the rays at its depth
+  // ---- opaque geometry already drawn ends the rays at its depth (rank 0's window holds it)
   const float* maxDistance = nullptr;
-  if (ren->GetNumberOfPropsRendered() > 0 && ren->GetRenderWindow())
+  if (rank == 0 && ren->GetNumberOfPropsRendered() > 0 && ren->GetRenderWindow())
   {
     std::vector<float> z(static_cast<std::size_t>(size[0]) * size[1]);
     if (ren->GetRenderWindow()->GetZbufferData(
@@ -540,10 +625,10 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.MaxDistance.assign(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
       for (int j = 0; j < H; ++j)
       {
-        const int wy = std::min(size[1] - 1, static_cast<int>((j + 0.5) * this->ImageSampleDistance));
+        const int wy = std::min(size[1] - 1, static_cast<int>(std::lround(j * (size[1] - 1.0) / std::max(H - 1, 1))));
         for (int i = 0; i < W; ++i)
         {
-          const int wx = std::min(size[0] - 1, static_cast<int>((i + 0.5) * this->ImageSampleDistance));
+          const int wx = std::min(size[0] - 1, static_cast<int>(std::lround(i * (size[0] - 1.0) / std::max(W - 1, 1))));
           const float zv = z[static_cast<std::size_t>(wy) * size[0] + wx];
           if (zv < 1.0f)
           {
@@ -554,74 +639,40 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       maxDistance = in.MaxDistance.data();
     }
   }
-
-  // ---- shading: the first switched-on light, in the data frame
-  vtkparc::ShadingParameters shading;
-  shading.Enabled = scene.Property->GetShade() != 0;
-  if (shading.Enabled)
+  if (parallel)
   {
-    shading.Ambient = scene.Property->GetAmbient();
-    shading.Diffuse = scene.Property->GetDiffuse();
-    shading.Specular = scene.Property->GetSpecular();
-    shading.SpecularPower = scene.Property->GetSpecularPower();
-    double toLight[3] = { -g.ViewDirection[0], -g.ViewDirection[1], -g.ViewDirection[2] };
-    double lightColor[3] = { 1, 1, 1 };
-    vtkLightCollection* lights = ren->GetLights();
-    vtkCollectionSimpleIterator it;
-    lights->InitTraversal(it);
-    while (vtkLight* light = lights->GetNextLight(it))
+    // Every rank ends its rays at the same depths.
+    int have = maxDistance ? 1 : 0;
+    controller->Broadcast(&have, 1, 0);
+    if (have)
     {
-      if (!light->GetSwitch())
-      {
-        continue;
-      }
-      double p[3], f[3];
-      light->GetTransformedPosition(p);
-      light->GetTransformedFocalPoint(f);
-      double len = 0;
-      for (int a = 0; a < 3; ++a)
-      {
-        toLight[a] = p[a] - f[a];
-        len += toLight[a] * toLight[a];
-      }
-      len = std::sqrt(len);
-      for (double& v : toLight)
-      {
-        v = len > 0 ? v / len : 0;
-      }
-      light->GetDiffuseColor(lightColor);
-      for (double& c : lightColor)
-      {
-        c *= light->GetIntensity();
-      }
-      break;
-    }
-    // World direction -> data frame (index axes scaled by spacing): rotate by the inverse of
-    // the linear part's rotation; with a pure rotation this is the transpose.
-    double dl[3] = { 0, 0, 0 };
-    for (int c = 0; c < 3; ++c)
-    {
-      for (int r = 0; r < 3; ++r)
-      {
-        dl[c] += worldFromIndex->GetElement(r, c) / scene.WorldSpacing[c] * toLight[r];
-      }
-    }
-    const double len = std::sqrt(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2]);
-    for (int a = 0; a < 3; ++a)
-    {
-      shading.LightDirection[a] = len > 0 ? dl[a] / len : 0;
-      shading.LightColor[a] = lightColor[a];
+      in.MaxDistance.resize(static_cast<std::size_t>(W) * H);
+      controller->Broadcast(in.MaxDistance.data(), static_cast<vtkIdType>(in.MaxDistance.size()), 0);
+      maxDistance = in.MaxDistance.data();
     }
   }
 
-  // ---- PARC bounds and casting
+  // ---- shading, PARC bounds and casting of this rank's piece
+  const vtkparc::ShadingParameters shading = MakeShading(ren, scene, worldFromIndex, g);
   vtkparc::CastOptions options;
-  options.SampleDistance = step;
+  options.SampleDistance = this->SampleDistanceInUse;
   options.SkipEmptySpace = this->SkipEmptySpace;
   options.EarlyTermination = this->EarlyRayTermination;
   options.EarlyTerminationOpacity = this->EarlyTerminationOpacity;
+  for (int a = 0; a < 6; ++a)
+  {
+    options.Bounds[a] = in.LocalBounds[a] - scene.Input->GetExtent()[2 * (a / 2)];
+  }
+  if (!in.LastPiece)
+  {
+    // The plane shared with the next piece belongs to the next piece: every sample is
+    // taken by exactly one rank.
+    double& upper = options.Bounds[2 * this->SlabAxis + 1];
+    upper = std::nextafter(upper, -std::numeric_limits<double>::infinity());
+  }
+  const bool emptyPiece = in.PieceExtent[2 * this->SlabAxis] > in.PieceExtent[2 * this->SlabAxis + 1];
   const bool skip = this->SkipEmptySpace && !this->UseReferenceIntegrator;
-  if (skip)
+  if (skip && !emptyPiece)
   {
     vtkparc::ScanConvert(in.Occupancy, g, in.Bounds);
   }
@@ -633,18 +684,31 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   stageStart = Clock::now();
   vtkparc::CastStatistics stats;
-  try
+  problem.clear();
+  if (emptyPiece)
   {
-    const float* gradient = in.HaveGradient ? in.Gradient.data() : nullptr;
-    switch (scene.Scalars->GetDataType())
+    in.RGBA.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
+    in.Depth.assign(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
+  }
+  else
+  {
+    try
     {
-      vtkTemplateMacro(CastTyped<VTK_TT>(this, scene, in.Tables, shading, in.Occupancy, skip ? &in.Bounds : nullptr, g,
-        options, maxDistance, gradient, this->UseReferenceIntegrator, this->ReferenceStep, in.RGBA, in.Depth, stats));
+      const float* gradient = in.HaveGradient ? in.Gradient.data() : nullptr;
+      switch (scene.Scalars->GetDataType())
+      {
+        vtkTemplateMacro(CastTyped<VTK_TT>(scene, in.Tables, shading, in.Occupancy, skip ? &in.Bounds : nullptr, g,
+          options, maxDistance, gradient, this->UseReferenceIntegrator, this->ReferenceStep, in.RGBA, in.Depth, stats));
+      }
+    }
+    catch (const std::exception& e)
+    {
+      problem = std::string("Ray casting failed: ") + e.what();
     }
   }
-  catch (const std::exception& e)
+  if (parallel ? !AllOk(controller, problem.empty()) : !problem.empty())
   {
-    vtkErrorMacro(<< "Ray casting failed: " << e.what());
+    vtkErrorMacro(<< (problem.empty() ? "Another rank failed to cast; nothing drawn." : problem));
     return;
   }
   this->CastingTime = Milliseconds(stageStart);
@@ -658,6 +722,44 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     double progress = 0.9;
     this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &progress);
+  }
+
+  // ---- (parallel) composite onto rank 0 in visibility order
+  if (parallel)
+  {
+    stageStart = Clock::now();
+    std::vector<int> front(ranks - 1, 0);
+    if (rank == 0)
+    {
+      // Is the lower piece in front at the plane between pieces p and p + 1? Decided on rank 0
+      // (in whole-extent index space) and broadcast, so every rank uses the same order.
+      const int a = this->SlabAxis;
+      const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
+      const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
+      double eyeIndex[4], viewIndex[4];
+      indexFromWorld->MultiplyPoint(eye4, eyeIndex);
+      indexFromWorld->MultiplyPoint(view4, viewIndex);
+      const double localOrigin = scene.Input->GetExtent()[2 * a];
+      for (int p = 0; p + 1 < ranks; ++p)
+      {
+        const double plane = in.WholeExtent[2 * a] + in.Cuts[p + 1] * static_cast<double>(in.SlabWidth) - localOrigin;
+        front[p] = g.Perspective ? (eyeIndex[a] < plane) : (viewIndex[a] > 0);
+      }
+    }
+    controller->Broadcast(front.data(), ranks - 1, 0);
+    std::vector<bool> lowerInFront(front.begin(), front.end());
+    ControllerTransport transport(controller);
+    vtkparc::CompositeStatistics cstats;
+    vtkparc::Composite(transport,
+      this->CompositeMethod == DIRECT_SEND ? vtkparc::CompositeMethod::DirectSend : vtkparc::CompositeMethod::BinarySwap,
+      lowerInFront, W, H, in.RGBA, 0, cstats);
+    this->CompositeTime = Milliseconds(stageStart);
+    this->BytesSent = cstats.BytesSent;
+    this->GatherRankStatistics();
+    if (rank != 0)
+    {
+      return; // only rank 0 draws
+    }
   }
 
   // ---- display: the whole image (the helper maps its first and last texel centres to the
@@ -683,6 +785,460 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 }
 
+//------------------------------------------------------------------------------
+std::string vtkParallelRayCastMapper::CheckProperty(vtkVolume* vol, Scene& scene)
+{
+  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return "Only composite blending is supported (blend mode " + std::to_string(this->BlendMode) + ").";
+  }
+  scene.Property = vol->GetProperty();
+  if (!scene.Property)
+  {
+    return "The volume has no vtkVolumeProperty.";
+  }
+  scene.Opacity = scene.Property->GetScalarOpacity();
+  if (scene.Property->GetColorChannels() == 3)
+  {
+    scene.Color = scene.Property->GetRGBTransferFunction();
+  }
+  else
+  {
+    scene.Gray = scene.Property->GetGrayTransferFunction();
+  }
+  if (!scene.Opacity || scene.Opacity->GetSize() == 0)
+  {
+    return "The scalar opacity transfer function is missing or has no points.";
+  }
+  if ((scene.Color && scene.Color->GetSize() == 0) || (scene.Gray && scene.Gray->GetSize() == 0) ||
+    (!scene.Color && !scene.Gray))
+  {
+    return "The colour transfer function is missing or has no points.";
+  }
+  if (!scene.Property->GetDisableGradientOpacity() && scene.Property->HasGradientOpacity())
+  {
+    scene.GradientOpacity = scene.Property->GetGradientOpacity();
+  }
+  if (!this->Internals->Display)
+  {
+    return "No vtkRayCastImageDisplayHelper override is registered; link or import VTK::RenderingVolumeOpenGL2.";
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+std::string vtkParallelRayCastMapper::CheckInput(Scene& scene)
+{
+  scene.Input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!scene.Input)
+  {
+    return "No input image.";
+  }
+  scene.Input->GetDimensions(scene.Dims);
+  const int* ext = scene.Input->GetExtent();
+  if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
+  {
+    return "The input has an empty extent.";
+  }
+  int cellFlag = 0;
+  scene.Scalars = vtkAbstractMapper::GetScalars(
+    scene.Input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scene.Scalars)
+  {
+    return "The input has no scalars to render.";
+  }
+  if (cellFlag)
+  {
+    return "Cell scalars are not supported; the ray caster interpolates point scalars.";
+  }
+  if (scene.Scalars->GetNumberOfComponents() != 1)
+  {
+    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfComponents()) +
+      " components; only one-component scalars are supported.";
+  }
+  if (scene.Scalars->GetNumberOfTuples() != scene.Input->GetNumberOfPoints())
+  {
+    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfTuples()) + " tuples for " +
+      std::to_string(scene.Input->GetNumberOfPoints()) + " points.";
+  }
+  scene.Input->GetSpacing(scene.Spacing);
+  if (!(scene.Spacing[0] > 0 && scene.Spacing[1] > 0 && scene.Spacing[2] > 0))
+  {
+    std::ostringstream os;
+    os << "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", " << scene.Spacing[2]
+       << ") must be positive.";
+    return os.str();
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+bool vtkParallelRayCastMapper::UpdatePiece(
+  const int wholeExtent[6], bool ghost, Scene& scene, std::string& problem)
+{
+  vtkInternals& in = *this->Internals;
+  vtkMultiProcessController* controller = this->Controller;
+  const int ranks = controller->GetNumberOfProcesses();
+  const int rank = controller->GetLocalProcessId();
+  const int axis = this->SlabAxis;
+  const int dims[3] = { wholeExtent[1] - wholeExtent[0] + 1, wholeExtent[3] - wholeExtent[2] + 1,
+    wholeExtent[5] - wholeExtent[4] + 1 };
+  const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromLevel(dims, this->LevelFor(dims));
+  const int slabs = lattice.CubeDims[axis];
+  const vtkMTimeType tfTime = TransferFunctionTime(scene);
+  const std::array<int, 6> whole{ { wholeExtent[0], wholeExtent[1], wholeExtent[2], wholeExtent[3], wholeExtent[4],
+    wholeExtent[5] } };
+  if (whole != in.WholeExtentArray() || in.Cuts.size() != static_cast<std::size_t>(ranks + 1) ||
+    in.CutsAxis != axis || in.SlabWidth != lattice.CubeSize[axis] || in.CutsSlabs != slabs)
+  {
+    in.Cuts = vtkparc::PartitionSlabs(std::vector<double>(slabs, 0.0), ranks, vtkparc::PartitionMethod::Naive).Cuts;
+    std::copy(whole.begin(), whole.end(), in.WholeExtent);
+    in.CutsAxis = axis;
+    in.SlabWidth = lattice.CubeSize[axis];
+    in.CutsSlabs = slabs;
+    in.BalancedTime = 0;
+  }
+  const bool balance = in.BalancedTime != tfTime || in.BalancedMethod != this->PartitionMethod;
+
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    // This rank's slabs as samples [a c, b c], plus the ghost layer, clamped to the whole extent.
+    const int a = in.Cuts[rank], b = in.Cuts[rank + 1];
+    std::copy(wholeExtent, wholeExtent + 6, in.PieceExtent);
+    int request[6];
+    std::copy(wholeExtent, wholeExtent + 6, request);
+    in.LastPiece = b == slabs;
+    if (a < b)
+    {
+      in.PieceExtent[2 * axis] = wholeExtent[2 * axis] + lattice.FirstSample(axis, a);
+      in.PieceExtent[2 * axis + 1] = wholeExtent[2 * axis] + lattice.LastSample(axis, b - 1);
+      request[2 * axis] = std::max(wholeExtent[2 * axis], in.PieceExtent[2 * axis] - (ghost ? 1 : 0));
+      request[2 * axis + 1] = std::min(wholeExtent[2 * axis + 1], in.PieceExtent[2 * axis + 1] + (ghost ? 1 : 0));
+    }
+    else
+    {
+      // No slabs: nothing to read or cast; still in every collective below.
+      in.PieceExtent[2 * axis] = wholeExtent[2 * axis];
+      in.PieceExtent[2 * axis + 1] = wholeExtent[2 * axis] - 1;
+      request[2 * axis + 1] = request[2 * axis];
+    }
+    std::copy(in.PieceExtent, in.PieceExtent + 6, in.LocalBounds);
+    problem.clear();
+    if (vtkAlgorithm* producer = this->GetInputAlgorithm())
+    {
+      producer->UpdateExtent(request);
+    }
+    problem = this->CheckInput(scene);
+    const bool ok = problem.empty();
+    if (!AllOk(controller, ok))
+    {
+      return false;
+    }
+    if (!balance || pass == 1)
+    {
+      break;
+    }
+
+    // Sum every rank's non-empty cubes per slab (each counts only its own slabs), then balance.
+    const std::vector<double> range = this->GlobalScalarRange(scene, true);
+    this->BuildTables(scene, range[0], range[1]);
+    const auto support = vtkparc::OpacitySupport::FromTable(in.Tables.Opacity.data(), in.Tables.Size,
+      in.Tables.ScalarMin, (in.Tables.ScalarMax - in.Tables.ScalarMin) / (in.Tables.Size - 1));
+    std::vector<double> local(slabs, 0.0), summed(slabs, 0.0);
+    if (a < b)
+    {
+      vtkparc::CubeRanges ranges;
+      ranges.Reset(lattice);
+      std::array<int, 3> begin{ { 0, 0, 0 } }, end = lattice.CubeDims;
+      begin[axis] = a;
+      end[axis] = b;
+      const int* ext = scene.Input->GetExtent();
+      try
+      {
+        switch (scene.Scalars->GetDataType())
+        {
+          vtkTemplateMacro(BlockRangesTyped<VTK_TT>(scene.Scalars, ext, wholeExtent, begin, end, ranges));
+        }
+      }
+      catch (const std::exception& e)
+      {
+        problem = std::string("The input does not hold this rank's slabs: ") + e.what();
+      }
+      std::vector<std::uint8_t> flags;
+      vtkparc::ClassifyCubes(ranges, support, flags);
+      const std::vector<std::int64_t> counts = vtkparc::CountSlabs(lattice, flags, axis);
+      for (int s = 0; s < slabs; ++s)
+      {
+        local[s] = static_cast<double>(counts[s]);
+      }
+    }
+    controller->AllReduce(local.data(), summed.data(), slabs, vtkCommunicator::SUM_OP);
+    if (!AllOk(controller, problem.empty()))
+    {
+      return false;
+    }
+    const std::vector<int> cuts =
+      vtkparc::PartitionSlabs(summed, ranks, static_cast<vtkparc::PartitionMethod>(this->PartitionMethod)).Cuts;
+    in.SlabCounts = summed;
+    in.BalancedTime = tfTime;
+    in.BalancedMethod = this->PartitionMethod;
+    const bool moved = cuts[rank] != in.Cuts[rank] || cuts[rank + 1] != in.Cuts[rank + 1];
+    in.Cuts = cuts;
+    int anyMoved = 0, mine = moved ? 1 : 0;
+    controller->AllReduce(&mine, &anyMoved, 1, vtkCommunicator::MAX_OP);
+    if (!anyMoved)
+    {
+      break;
+    }
+  }
+  return true;
+}
+//------------------------------------------------------------------------------
+int vtkParallelRayCastMapper::LevelFor(const int dims[3]) const
+{
+  if (this->PARCLevel >= 0)
+  {
+    return this->PARCLevel;
+  }
+  // Cubes of about 4 cells along the longest axis.
+  const int cells = std::max({ dims[0], dims[1], dims[2] }) - 1;
+  int level = 0;
+  while (level < 12 && std::ceil(cells / std::ldexp(1.0, level)) > 4)
+  {
+    ++level;
+  }
+  return level;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> vtkParallelRayCastMapper::GlobalScalarRange(Scene& scene, bool parallel)
+{
+  double range[2] = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  if (scene.Scalars && scene.Scalars->GetNumberOfTuples() > 0)
+  {
+    scene.Scalars->GetRange(range, 0);
+  }
+  if (parallel)
+  {
+    double mine[2] = { range[0], -range[1] }, all[2];
+    this->Controller->AllReduce(mine, all, 2, vtkCommunicator::MIN_OP);
+    range[0] = all[0];
+    range[1] = -all[1];
+  }
+  return { range[0], range[1] };
+}
+
+//------------------------------------------------------------------------------
+void vtkParallelRayCastMapper::BuildTables(Scene& scene, double scalarMin, double scalarMax)
+{
+  vtkparc::ClassificationTables& t = this->Internals->Tables;
+  t.ScalarMin = scalarMin;
+  t.ScalarMax = scalarMax;
+  // Integer data: one entry per integer value, so the entries sit exactly on the values the
+  // voxels hold and lookups of voxel values are exact; otherwise 4096 entries.
+  const int type = scene.Scalars ? scene.Scalars->GetDataType() : VTK_FLOAT;
+  const bool integral = type != VTK_FLOAT && type != VTK_DOUBLE;
+  const double range = t.ScalarMax - t.ScalarMin;
+  t.Size = integral && range >= 1 && range < 65536 ? static_cast<int>(range) + 1 : 4096;
+  if (!(t.ScalarMax > t.ScalarMin))
+  {
+    t.ScalarMax = t.ScalarMin + 1; // constant volume (or no data)
+    t.Size = 2;
+  }
+  if (!std::isfinite(t.ScalarMin))
+  {
+    t.ScalarMin = 0;
+    t.ScalarMax = 1;
+  }
+  t.Opacity.resize(t.Size);
+  t.Color.resize(3 * static_cast<std::size_t>(t.Size));
+  scene.Opacity->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Opacity.data());
+  if (scene.Color)
+  {
+    scene.Color->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Color.data());
+  }
+  else
+  {
+    std::vector<float> gray(t.Size);
+    scene.Gray->GetTable(t.ScalarMin, t.ScalarMax, t.Size, gray.data());
+    for (int i = 0; i < t.Size; ++i)
+    {
+      t.Color[3 * i] = t.Color[3 * i + 1] = t.Color[3 * i + 2] = gray[i];
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkParallelRayCastMapper::UpdateClassification(vtkVolume* vol, Scene& scene, bool needGradient, bool parallel)
+{
+  vtkInternals& in = *this->Internals;
+  const bool emptyPiece = in.PieceExtent[2 * this->SlabAxis] > in.PieceExtent[2 * this->SlabAxis + 1];
+  std::string problem;
+  bool inputChanged = false;
+  if (!emptyPiece)
+  {
+    scene.Input->GetSpacing(scene.Spacing);
+    vtkNew<vtkMatrix4x4> worldFromIndex;
+    // The volume is the one Render() was given; its matrix scales world spacing.
+    WorldFromIndex(vol, scene.Input, worldFromIndex);
+    for (int c = 0; c < 3; ++c)
+    {
+      scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
+        worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
+        worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
+    }
+    inputChanged = in.Scalars != scene.Scalars || in.ScalarsMTime != scene.Scalars->GetMTime() ||
+      in.InputMTime != scene.Input->GetMTime() ||
+      in.Dims != std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+    try
+    {
+      // Serial: the level's lattice. Parallel: the whole volume's cube size on this piece.
+      vtkparc::CubeLattice lattice;
+      if (parallel)
+      {
+        const int whole[3] = { in.WholeExtent[1] - in.WholeExtent[0] + 1, in.WholeExtent[3] - in.WholeExtent[2] + 1,
+          in.WholeExtent[5] - in.WholeExtent[4] + 1 };
+        const auto wholeLattice = vtkparc::CubeLattice::FromLevel(whole, this->LevelFor(whole));
+        lattice = vtkparc::CubeLattice::FromCubeSize(scene.Dims, wholeLattice.CubeSize.data());
+      }
+      else
+      {
+        lattice = vtkparc::CubeLattice::FromLevel(scene.Dims, this->LevelFor(scene.Dims));
+      }
+      if (inputChanged || in.Ranges.Lattice != lattice)
+      {
+        in.Ranges.Reset(lattice);
+        switch (scene.Scalars->GetDataType())
+        {
+          vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, in.Ranges));
+        }
+        in.ClassifiedRanges = false;
+      }
+      if (inputChanged)
+      {
+        in.HaveGradient = false;
+        in.Gradient.clear();
+        in.ClassifiedTime = 0;
+      }
+      if (needGradient && !in.HaveGradient)
+      {
+        switch (scene.Scalars->GetDataType())
+        {
+          vtkTemplateMacro(GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, in.Gradient, in.GradientMax));
+        }
+        in.HaveGradient = true;
+      }
+    }
+    catch (const std::exception& e)
+    {
+      problem = std::string("Cannot prepare the volume: ") + e.what();
+    }
+    in.Scalars = scene.Scalars;
+    in.ScalarsMTime = scene.Scalars->GetMTime();
+    in.InputMTime = scene.Input->GetMTime();
+    in.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+  }
+  if (parallel ? !AllOk(this->Controller, problem.empty()) : !problem.empty())
+  {
+    vtkErrorMacro(<< (problem.empty() ? "Another rank cannot prepare its piece; nothing drawn." : problem));
+    return false;
+  }
+
+  // The sample distance, scalar range and gradient range every rank uses.
+  const double minSpacing = emptyPiece ? std::numeric_limits<double>::infinity()
+                                       : std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
+  double step = this->SampleDistance > 0 ? this->SampleDistance : 0.5 * minSpacing;
+  if (this->LockSampleDistanceToInputSpacing && !emptyPiece)
+  {
+    const double average = (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
+    const int* e = parallel ? in.WholeExtent : scene.Input->GetExtent();
+    const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
+    step = average / 200.0 * std::cbrt(voxels / 8.0);
+  }
+  const std::vector<double> range = this->GlobalScalarRange(scene, parallel);
+  double gradientMax = emptyPiece ? 0.0 : in.GradientMax;
+  if (parallel)
+  {
+    double mine[2] = { step, -gradientMax }, all[2];
+    this->Controller->AllReduce(mine, all, 2, vtkCommunicator::MIN_OP);
+    step = all[0];
+    gradientMax = -all[1];
+  }
+  this->SampleDistanceInUse = step;
+
+  // Tables as the casting looks them up, and the cubes they make visible.
+  const vtkMTimeType tfTime = TransferFunctionTime(scene);
+  if (tfTime != in.ClassifiedTime || step != in.ClassifiedStep || !in.ClassifiedRanges ||
+    range[0] != in.ClassifiedRange[0] || range[1] != in.ClassifiedRange[1])
+  {
+    this->BuildTables(scene, range[0], range[1]);
+    vtkparc::ClassificationTables& t = in.Tables;
+    t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
+    t.GradientOpacity.clear();
+    if (scene.GradientOpacity)
+    {
+      t.GradientMax = gradientMax > 0 ? gradientMax : 1;
+      t.GradientOpacity.resize(1024);
+      scene.GradientOpacity->GetTable(0, t.GradientMax, 1024, t.GradientOpacity.data());
+    }
+    if (!emptyPiece)
+    {
+      const auto support = vtkparc::OpacitySupport::FromTable(
+        t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
+      in.Occupancy.Lattice = in.Ranges.Lattice;
+      this->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(in.Ranges, support, in.Occupancy.NonEmpty);
+      in.Occupancy.BuildFaces();
+    }
+    else
+    {
+      this->NumberOfNonEmptyCubes = 0;
+    }
+    in.ClassifiedTime = tfTime;
+    in.ClassifiedStep = step;
+    in.ClassifiedRanges = true;
+    in.ClassifiedRange[0] = range[0];
+    in.ClassifiedRange[1] = range[1];
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkParallelRayCastMapper::GatherRankStatistics()
+{
+  vtkInternals& in = *this->Internals;
+  vtkMultiProcessController* c = this->Controller;
+  const int ranks = c->GetNumberOfProcesses();
+  const double mine[8] = { static_cast<double>(in.Cuts[c->GetLocalProcessId()]),
+    static_cast<double>(in.Cuts[c->GetLocalProcessId() + 1]), static_cast<double>(this->NumberOfNonEmptyCubes),
+    static_cast<double>(this->NumberOfRays), static_cast<double>(this->NumberOfSamples),
+    this->ScanConversionTime + this->CastingTime, this->CompositeTime, static_cast<double>(this->BytesSent) };
+  std::vector<double> all(8 * static_cast<std::size_t>(ranks));
+  c->Gather(mine, all.data(), 8, 0);
+  in.RankStatistics = vtkSmartPointer<vtkTable>::New();
+  if (c->GetLocalProcessId() != 0)
+  {
+    return;
+  }
+  const char* names[8] = { "FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs",
+    "BytesSent" };
+  vtkNew<vtkIntArray> rankColumn;
+  rankColumn->SetName("Rank");
+  for (int r = 0; r < ranks; ++r)
+  {
+    rankColumn->InsertNextValue(r);
+  }
+  in.RankStatistics->AddColumn(rankColumn);
+  for (int k = 0; k < 8; ++k)
+  {
+    vtkNew<vtkDoubleArray> column;
+    column->SetName(names[k]);
+    for (int r = 0; r < ranks; ++r)
+    {
+      column->InsertNextValue(all[8 * r + k]);
+    }
+    in.RankStatistics->AddColumn(column);
+  }
+}
 //------------------------------------------------------------------------------
 vtkImageData* vtkParallelRayCastMapper::GetLastImage()
 {

@@ -27,7 +27,18 @@
  * plane for parallel projection): a lattice fixed in world space. See vtkPARCRayCaster.h for
  * the shading model.
  *
- * @sa vtkPARCCubeFilter vtkFixedPointVolumeRayCastMapper
+ * Parallel: with a vtkMultiProcessController of N > 1 processes (the global controller by
+ * default, e.g. vtkMPIController under mpirun), every rank calls Render() on the same scene and
+ * renders only its slab: the volume is cut into cube slabs along SlabAxis, the per-slab
+ * non-empty cube counts are summed over the ranks and balanced with vtkSlabBalancer's
+ * PartitionMethod, and each rank asks its input pipeline only for its slab's extent (plus one
+ * sample of ghost overlap when gradients are needed), so a reader upstream reads only those
+ * slices. The partial images are composited in visibility order (BinarySwap for any N, or
+ * DirectSend) onto rank 0, which draws the result; the other ranks draw nothing. All ranks
+ * must agree on the input's whole extent; if any rank fails (bad input), all report an error
+ * and none waits for the others.
+ *
+ * @sa vtkPARCCubeFilter vtkSlabBalancer vtkFixedPointVolumeRayCastMapper
  */
 #ifndef vtkParallelRayCastMapper_h
 #define vtkParallelRayCastMapper_h
@@ -35,8 +46,13 @@
 #include "vtkPARCRenderingModule.h" // for export macro
 #include "vtkVolumeMapper.h"
 
+#include <string> // for the private stage methods
+#include <vector> // for the private stage methods
+
 class vtkImageData;
+class vtkMultiProcessController;
 class vtkRenderer;
+class vtkTable;
 class vtkVolume;
 
 class VTKPARCRENDERING_EXPORT vtkParallelRayCastMapper : public vtkVolumeMapper
@@ -136,6 +152,53 @@ public:
   vtkGetMacro(ReferenceStep, double);
   ///@}
 
+  ///@{
+  /// Controller of the ranks; default: the global controller. Serial with one process or none.
+  void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
+  enum CompositeMethods
+  {
+    BINARY_SWAP = 0,
+    DIRECT_SEND = 1
+  };
+
+  ///@{
+  /// How partial images are composited across ranks. Default BINARY_SWAP.
+  vtkSetClampMacro(CompositeMethod, int, BINARY_SWAP, DIRECT_SEND);
+  vtkGetMacro(CompositeMethod, int);
+  void SetCompositeMethodToBinarySwap() { this->SetCompositeMethod(BINARY_SWAP); }
+  void SetCompositeMethodToDirectSend() { this->SetCompositeMethod(DIRECT_SEND); }
+  ///@}
+
+  ///@{
+  /**
+   * How slabs are assigned to ranks: vtkSlabBalancer::NAIVE, MIN_MAX (default) or
+   * MIN_SQUARED_DEVIATION.
+   */
+  vtkSetClampMacro(PartitionMethod, int, 0, 2);
+  vtkGetMacro(PartitionMethod, int);
+  void SetPartitionMethodToNaive() { this->SetPartitionMethod(0); }
+  void SetPartitionMethodToMinMax() { this->SetPartitionMethod(1); }
+  void SetPartitionMethodToMinSquaredDeviation() { this->SetPartitionMethod(2); }
+  ///@}
+
+  ///@{
+  /// Axis the volume is cut into slabs along (0, 1, 2). Default 2 (z).
+  vtkSetClampMacro(SlabAxis, int, 0, 2);
+  vtkGetMacro(SlabAxis, int);
+  ///@}
+
+  /// This rank's slab piece (samples, whole-extent indices) in the last parallel render.
+  void GetPieceExtent(int extent[6]) const;
+
+  /**
+   * On rank 0 after a parallel render: one row per rank with "Rank", "FirstSlab", "EndSlab",
+   * "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent". Empty elsewhere.
+   */
+  vtkTable* GetRankStatistics();
+
   /**
    * The float image of the last render: point arrays "RGBA" (premultiplied, 4 components) and
    * "Depth" (world distance to the first visible sample along each ray; +inf where none), at
@@ -155,12 +218,16 @@ public:
   vtkGetMacro(ScanConversionTime, double);
   vtkGetMacro(CastingTime, double);
   vtkGetMacro(DisplayTime, double);
+  vtkGetMacro(CompositeTime, double);
+  vtkGetMacro(BytesSent, vtkIdType);
   /// The sample distance the last render used (world units).
   vtkGetMacro(SampleDistanceInUse, double);
   ///@}
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
+
+  struct Scene; // what a render needs from the volume and its input (defined in the .cxx)
 
 protected:
   vtkParallelRayCastMapper();
@@ -181,6 +248,10 @@ protected:
   double EarlyTerminationOpacity = 0.999;
   bool UseReferenceIntegrator = false;
   double ReferenceStep = 1.0 / 16;
+  vtkMultiProcessController* Controller = nullptr;
+  int CompositeMethod = BINARY_SWAP;
+  int PartitionMethod = 1;
+  int SlabAxis = 2;
 
   vtkIdType NumberOfRays = 0;
   vtkIdType NumberOfSamples = 0;
@@ -191,11 +262,24 @@ protected:
   double ScanConversionTime = 0;
   double CastingTime = 0;
   double DisplayTime = 0;
+  double CompositeTime = 0;
+  vtkIdType BytesSent = 0;
   double SampleDistanceInUse = 0;
 
 private:
   vtkParallelRayCastMapper(const vtkParallelRayCastMapper&) = delete;
   void operator=(const vtkParallelRayCastMapper&) = delete;
+
+  // Render's stages. Every one that talks to other ranks is reached by all of them, whatever
+  // happened locally, so that no rank waits forever on another.
+  std::string CheckProperty(vtkVolume* vol, Scene& scene);
+  std::string CheckInput(Scene& scene);
+  bool UpdatePiece(const int wholeExtent[6], bool ghost, Scene& scene, std::string& problem);
+  bool UpdateClassification(vtkVolume* vol, Scene& scene, bool needGradient, bool parallel);
+  std::vector<double> GlobalScalarRange(Scene& scene, bool parallel);
+  void BuildTables(Scene& scene, double scalarMin, double scalarMax);
+  int LevelFor(const int dims[3]) const;
+  void GatherRankStatistics();
 
   class vtkInternals;
   vtkInternals* Internals;

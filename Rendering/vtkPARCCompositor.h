@@ -1,0 +1,91 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCCompositor.h
+ * @brief  Sort-last compositing of slab images in visibility order, in plain C++.
+ *
+ * Rank r holds the premultiplied RGBA image of slab piece r (pieces are contiguous runs of
+ * slabs along one axis, in rank order). Two neighbouring groups of pieces meet at a plane; the
+ * group on the eye's side of it (for a parallel camera: the side the view comes from) is in
+ * front for every pixel, so "over" in that order is correct for parallel and perspective
+ * cameras alike (a perspective ray never crosses the plane of a slab group it started behind).
+ * `LowerInFront[b]` says, for the plane between pieces b and b + 1, whether the lower pieces are
+ * in front.
+ *
+ * Schedules, one entry point (Composite):
+ * - BinarySwap: for any N, the N - 2^k extra ranks are folded into their neighbour first, then
+ *   log2(2^k) rounds of swapping image halves with partners; then the pieces are gathered to
+ *   the root.
+ * - DirectSend: each rank owns a band of rows, receives every other rank's part of it and
+ *   composites them front to back; then the bands are gathered. The simple baseline.
+ * Messages carry only the bounding rectangle of non-zero pixels (a header and nothing else when
+ * that rectangle is empty), so empty slabs cost a few bytes.
+ *
+ * The transport is abstract so that schedules are tested with simulated ranks (threads) and run
+ * over vtkMultiProcessController in the mapper.
+ */
+#ifndef vtkPARCCompositor_h
+#define vtkPARCCompositor_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include <cstdint>
+#include <vector>
+
+namespace vtkparc
+{
+/// Point-to-point messages of floats between ranks.
+class VTKPARCRENDERING_EXPORT Transport
+{
+public:
+  virtual ~Transport() = default;
+  virtual int GetRank() const = 0;
+  virtual int GetSize() const = 0;
+  /**
+   * Send `out` to rank `to` and receive a message from rank `from` into `in` (resized), in
+   * an order that cannot deadlock when two ranks exchange with each other. Either peer may be
+   * -1 (no send, or no receive).
+   */
+  virtual void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) = 0;
+};
+
+enum class CompositeMethod
+{
+  BinarySwap = 0,
+  DirectSend = 1
+};
+
+/// Pixel rectangle [X0, X1) x [Y0, Y1).
+struct VTKPARCRENDERING_EXPORT PixelRect
+{
+  int X0 = 0, X1 = 0, Y0 = 0, Y1 = 0;
+  bool IsEmpty() const { return this->X0 >= this->X1 || this->Y0 >= this->Y1; }
+  PixelRect Intersect(const PixelRect& o) const;
+  PixelRect Union(const PixelRect& o) const;
+};
+
+struct VTKPARCRENDERING_EXPORT CompositeStatistics
+{
+  std::int64_t BytesSent = 0;
+  int Messages = 0;
+};
+
+/// Bounding rectangle of the pixels with non-zero alpha (or colour) in a W x H RGBA image.
+VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, int width, int height);
+
+/**
+ * Composite the ranks' images. On entry `rgba` is this rank's W x H premultiplied image; on
+ * return the root's `rgba` is the composited image (the other ranks' contents are unspecified).
+ * All ranks must call it with the same arguments except `rgba`. Throws std::invalid_argument
+ * when `lowerInFront` does not have size - 1 entries.
+ */
+VTKPARCRENDERING_EXPORT void Composite(Transport& transport, CompositeMethod method,
+  const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba, int root,
+  CompositeStatistics& statistics);
+
+/// Front-to-back order of the pieces implied by `lowerInFront` (any order consistent with it).
+VTKPARCRENDERING_EXPORT std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront);
+
+} // namespace vtkparc
+
+#endif
