@@ -970,13 +970,23 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
         {
           continue;
         }
+        // The sample indices this ray may take: the clipped interval, within the window.
+        std::int64_t kLo = FirstSampleAt(t0, step), kHi = static_cast<std::int64_t>(std::floor(t1 / step)) + 1;
+        if (options.SampleWindow)
+        {
+          kLo = std::max(kLo, options.SampleWindow[2 * p]);
+          kHi = std::min(kHi, options.SampleWindow[2 * p + 1]);
+          if (kLo >= kHi)
+          {
+            continue;
+          }
+        }
         ++stats[0];
         ray.Begin(d);
         bool done = false;
         if (!walk)
         {
-          ray.Run(o, d, step, FirstSampleAt(t0, step), static_cast<std::int64_t>(std::floor(t1 / step)) + 1,
-            options.EarlyTermination);
+          ray.Run(o, d, step, kLo, kHi, options.EarlyTermination);
           done = ray.C[3] >= ray.Terminate && options.EarlyTermination;
         }
         else
@@ -1012,8 +1022,8 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
           }
           double t = t0;
           double runStart = -1;
-          std::int64_t nextK = FirstSampleAt(t0, step); // never sample an index twice
-          const std::int64_t lastK = static_cast<std::int64_t>(std::floor(t1 / step));
+          std::int64_t nextK = kLo; // never sample an index twice
+          const std::int64_t lastK = kHi - 1;
           while (t <= t1 && !done)
           {
             const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2) : (tNext[1] < tNext[2] ? 1 : 2);

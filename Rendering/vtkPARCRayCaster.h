@@ -130,6 +130,12 @@ struct VTKPARCRENDERING_EXPORT CastOptions
   bool EarlyTermination = true;
   /// Index-space box to sample in (inclusive); defaults to the whole volume when empty.
   std::array<double, 6> Bounds{ { 0, -1, 0, -1, 0, -1 } };
+  /**
+   * Optional, 2 per pixel: the sample indices [first, end) this caster owns along each ray.
+   * Pieces of a volume that share a plane compute these from the same world rays and plane,
+   * so every sample on the plane is taken by exactly one of them.
+   */
+  const std::int64_t* SampleWindow = nullptr;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics

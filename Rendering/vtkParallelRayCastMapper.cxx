@@ -33,6 +33,7 @@
 #include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTable.h"
@@ -100,6 +101,7 @@ public:
   vtkparc::RayGeometry Geometry;
   vtkparc::RayBounds Bounds;
   std::vector<float> RGBA, Depth, MaxDistance;
+  std::vector<std::int64_t> SampleWindow;
   std::vector<unsigned char> Bytes;
   vtkSmartPointer<vtkImageData> LastImage;
   bool LastImageStale = true;
@@ -663,12 +665,81 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     options.Bounds[a] = in.LocalBounds[a] - scene.Input->GetExtent()[2 * (a / 2)];
   }
-  if (!in.LastPiece)
+  if (parallel)
   {
-    // The plane shared with the next piece belongs to the next piece: every sample is
-    // taken by exactly one rank.
-    double& upper = options.Bounds[2 * this->SlabAxis + 1];
-    upper = std::nextafter(upper, -std::numeric_limits<double>::infinity());
+    // Which samples along each ray are this rank's: those between its two planes, the lower
+    // plane included, decided from the world rays and the planes in whole-extent index space,
+    // which every rank computes alike, so each sample on a shared plane is taken exactly once.
+    // The sampling box keeps the ghost layers, so samples next to a plane see their neighbours.
+    const int a = this->SlabAxis;
+    const int* ext = scene.Input->GetExtent();
+    options.Bounds[2 * a] = 0;
+    options.Bounds[2 * a + 1] = ext[2 * a + 1] - ext[2 * a];
+    vtkNew<vtkMatrix4x4> wholeFromWorld;
+    {
+      vtkNew<vtkImageData> wholeGeometry;
+      wholeGeometry->SetOrigin(scene.Input->GetOrigin());
+      wholeGeometry->SetSpacing(scene.Input->GetSpacing());
+      wholeGeometry->SetDirectionMatrix(scene.Input->GetDirectionMatrix());
+      wholeGeometry->SetExtent(in.WholeExtent);
+      vtkNew<vtkMatrix4x4> worldFromWhole;
+      WorldFromIndex(vol, wholeGeometry, worldFromWhole);
+      vtkMatrix4x4::Invert(worldFromWhole, wholeFromWorld);
+    }
+    const double lowerPlane = static_cast<double>(in.PieceExtent[2 * a] - in.WholeExtent[2 * a]);
+    const double upperPlane = in.LastPiece ? std::numeric_limits<double>::infinity()
+                                           : static_cast<double>(in.PieceExtent[2 * a + 1] - in.WholeExtent[2 * a]);
+    const double firstPlane = in.PieceExtent[2 * a] == in.WholeExtent[2 * a] ? -std::numeric_limits<double>::infinity()
+                                                                             : lowerPlane;
+    in.SampleWindow.resize(2 * static_cast<std::size_t>(W) * H);
+    const double step = this->SampleDistanceInUse;
+    const double* row = wholeFromWorld->GetData() + 4 * a;
+    vtkSMPTools::For(0, H, [&](vtkIdType j0, vtkIdType j1) {
+      for (vtkIdType j = j0; j < j1; ++j)
+      {
+        for (int i = 0; i < W; ++i)
+        {
+          double o[3], d[3];
+          g.WorldRay(i, static_cast<int>(j), o, d);
+          const double oz = row[0] * o[0] + row[1] * o[1] + row[2] * o[2] + row[3];
+          const double dz = row[0] * d[0] + row[1] * d[1] + row[2] * d[2];
+          std::int64_t first = std::numeric_limits<std::int64_t>::min() / 2;
+          std::int64_t end = std::numeric_limits<std::int64_t>::max() / 2;
+          // Owned: firstPlane <= z(t) < upperPlane, with z(t) = oz + t dz.
+          auto at = [&](double plane) { return (plane - oz) / dz; };
+          if (dz > 0)
+          {
+            if (std::isfinite(firstPlane))
+            {
+              first = static_cast<std::int64_t>(std::ceil(at(firstPlane) / step));
+            }
+            if (std::isfinite(upperPlane))
+            {
+              end = static_cast<std::int64_t>(std::ceil(at(upperPlane) / step));
+            }
+          }
+          else if (dz < 0)
+          {
+            if (std::isfinite(upperPlane))
+            {
+              first = static_cast<std::int64_t>(std::floor(at(upperPlane) / step)) + 1;
+            }
+            if (std::isfinite(firstPlane))
+            {
+              end = static_cast<std::int64_t>(std::floor(at(firstPlane) / step)) + 1;
+            }
+          }
+          else if (!(oz >= firstPlane && oz < upperPlane))
+          {
+            end = first; // the ray runs inside another piece's slab
+          }
+          const std::size_t p = static_cast<std::size_t>(j) * W + i;
+          in.SampleWindow[2 * p] = first;
+          in.SampleWindow[2 * p + 1] = end;
+        }
+      }
+    });
+    options.SampleWindow = in.SampleWindow.data();
   }
   const bool emptyPiece = in.PieceExtent[2 * this->SlabAxis] > in.PieceExtent[2 * this->SlabAxis + 1];
   const bool skip = this->SkipEmptySpace && !this->UseReferenceIntegrator;

@@ -31,3 +31,19 @@ add_test(NAME PARC::MainJob-report
     --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job")
 set_tests_properties(PARC::MainJob-report PROPERTIES ENVIRONMENT "${_env}"
   PASS_REGULAR_EXPRESSION "max/mean: naive [0-9.]+ -> MinMax 1\\.0[0-9]+" LABELS PARC)
+
+# Distributed rendering: N ranks (oversubscribed on small machines) against a serial render
+# in the same run, to 1e-5 per channel, for several cameras; binary swap for N = 2..8 and
+# direct send. A timeout guards against a hang.
+foreach (n IN ITEMS 2 3 4 5 8)
+  add_test(NAME PARC::MPI-render-N${n}
+    COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} ${n} ${MPIEXEC_PREFLAGS}
+      "${Python3_EXECUTABLE}" "${_py}/mpi_render_check.py" "${_neghip}")
+  set_tests_properties(PARC::MPI-render-N${n} PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+    PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+endforeach ()
+add_test(NAME PARC::MPI-render-N3-direct-send
+  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
+    "${Python3_EXECUTABLE}" "${_py}/mpi_render_check.py" "${_neghip}" --method direct-send)
+set_tests_properties(PARC::MPI-render-N3-direct-send PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+  PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
