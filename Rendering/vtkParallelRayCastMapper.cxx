@@ -9,15 +9,18 @@
 #include "vtkPARCSlabPartition.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkAlgorithmOutput.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommunicator.h"
+#include "vtkDataObject.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkIntArray.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
@@ -114,6 +117,8 @@ public:
   int PieceExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double LocalBounds[6] = { 0, -1, 0, -1, 0, -1 };
   bool LastPiece = true;
+  int RequestExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  bool HaveRequest = false;
 
   // The slab partition over the ranks, and what it was balanced for.
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
@@ -158,6 +163,58 @@ int vtkParallelRayCastMapper::FillInputPortInformation(int port, vtkInformation*
   this->Superclass::FillInputPortInformation(port, info);
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
   return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
+  vtkInformation* request, vtkInformationVector** inInfo, vtkInformationVector* outInfo)
+{
+  vtkInternals& in = *this->Internals;
+  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) && this->Controller &&
+    this->Controller->GetNumberOfProcesses() > 1 && inInfo[0]->GetNumberOfInformationObjects() > 0)
+  {
+    vtkInformation* info = inInfo[0]->GetInformationObject(0);
+    if (!in.HaveRequest && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      // vtkVolume updates its mapper before Render(): ask already then for this rank's naive
+      // piece (with a ghost layer), not the whole volume.
+      int whole[6];
+      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+      const int axis = this->SlabAxis;
+      const int dims[3] = { whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1 };
+      if (dims[0] > 0 && dims[1] > 0 && dims[2] > 0)
+      {
+        const auto lattice = vtkparc::CubeLattice::FromLevel(dims, this->LevelFor(dims));
+        const int ranks = this->Controller->GetNumberOfProcesses(), rank = this->Controller->GetLocalProcessId();
+        const auto cuts = vtkparc::PartitionSlabs(
+          std::vector<double>(lattice.CubeDims[axis], 0.0), ranks, vtkparc::PartitionMethod::Naive).Cuts;
+        std::copy(whole, whole + 6, in.RequestExtent);
+        if (cuts[rank] < cuts[rank + 1])
+        {
+          in.RequestExtent[2 * axis] = std::max(whole[2 * axis], whole[2 * axis] + lattice.FirstSample(axis, cuts[rank]) - 1);
+          in.RequestExtent[2 * axis + 1] =
+            std::min(whole[2 * axis + 1], whole[2 * axis] + lattice.LastSample(axis, cuts[rank + 1] - 1) + 1);
+        }
+        else
+        {
+          in.RequestExtent[2 * axis + 1] = in.RequestExtent[2 * axis];
+        }
+        in.HaveRequest = true;
+      }
+    }
+  }
+  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) && in.HaveRequest &&
+    inInfo[0]->GetNumberOfInformationObjects() > 0)
+  {
+    // Exactly the piece: no split by piece number, and no larger cached extent kept.
+    vtkInformation* info = inInfo[0]->GetInformationObject(0);
+    info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), in.RequestExtent, 6);
+    info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+    info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+    info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
+    return 1;
+  }
+  return this->Superclass::ProcessRequest(request, inInfo, outInfo);
 }
 
 //------------------------------------------------------------------------------
@@ -452,6 +509,40 @@ bool AllOk(vtkMultiProcessController* c, bool ok)
 
 //------------------------------------------------------------------------------
 vtkCxxSetObjectMacro(vtkParallelRayCastMapper, Controller, vtkMultiProcessController);
+
+//------------------------------------------------------------------------------
+double* vtkParallelRayCastMapper::GetBounds()
+{
+  vtkAlgorithm* producer = this->GetInputAlgorithm();
+  if (!this->Controller || this->Controller->GetNumberOfProcesses() < 2 || !producer)
+  {
+    return this->Superclass::GetBounds();
+  }
+  producer->UpdateInformation();
+  vtkInformation* info = this->GetInputInformation();
+  int whole[6];
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return this->Superclass::GetBounds();
+  }
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  vtkNew<vtkImageData> geometry;
+  geometry->SetExtent(whole);
+  if (info->Has(vtkDataObject::ORIGIN()))
+  {
+    geometry->SetOrigin(info->Get(vtkDataObject::ORIGIN()));
+  }
+  if (info->Has(vtkDataObject::SPACING()))
+  {
+    geometry->SetSpacing(info->Get(vtkDataObject::SPACING()));
+  }
+  if (info->Has(vtkDataObject::DIRECTION()))
+  {
+    geometry->SetDirectionMatrix(info->Get(vtkDataObject::DIRECTION()));
+  }
+  geometry->GetBounds(this->Bounds);
+  return this->Bounds;
+}
 
 void vtkParallelRayCastMapper::GetPieceExtent(int extent[6]) const
 {
@@ -995,8 +1086,17 @@ bool vtkParallelRayCastMapper::UpdatePiece(
     }
     std::copy(in.PieceExtent, in.PieceExtent + 6, in.LocalBounds);
     problem.clear();
+    std::copy(request, request + 6, in.RequestExtent);
+    in.HaveRequest = true;
     if (vtkAlgorithm* producer = this->GetInputAlgorithm())
     {
+      // A producer whose data already holds the new piece would not re-execute, and this rank
+      // would keep more slices than it needs: only when the piece moved, read again.
+      vtkImageData* current = vtkImageData::SafeDownCast(this->GetInput());
+      if (current && !std::equal(request, request + 6, current->GetExtent()))
+      {
+        producer->Modified();
+      }
       producer->UpdateExtent(request);
     }
     problem = this->CheckInput(scene);

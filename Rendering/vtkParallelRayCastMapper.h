@@ -227,6 +227,16 @@ public:
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
 
+  ///@{
+  /**
+   * With several ranks, the bounds of the whole volume (from the pipeline's whole extent), not
+   * of this rank's piece: every rank then culls, resets cameras and clipping ranges alike, and
+   * reaches Render() together.
+   */
+  double* GetBounds() VTK_SIZEHINT(6) override;
+  void GetBounds(double bounds[6]) override { this->vtkAbstractMapper3D::GetBounds(bounds); }
+  ///@}
+
   struct Scene; // what a render needs from the volume and its input (defined in the .cxx)
 
 protected:
@@ -234,6 +244,9 @@ protected:
   ~vtkParallelRayCastMapper() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  /// In parallel, asks the input for this rank's piece (plus ghosts) as one exact extent.
+  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inInfo,
+    vtkInformationVector* outInfo) override;
 
   double SampleDistance = -1;
   double ImageSampleDistance = 1;

@@ -43,8 +43,12 @@ pythonpath="$build/lib/python3.11/site-packages"
 xvfb=(xvfb-run -a -s "-noreset -screen 0 1280x1024x24")
 # ---- 3. the job
 if [ "$mode" = main ]; then
+  # A balanced parallel render of neghip on 4 ranks (binary swap), then the cube-balance report.
   out=${VTKPARC_OUTPUT_DIR:-$root/parc-output}
-  PYTHONPATH="$pythonpath" /usr/bin/python3 "$root/Scripts/parc_report.py" --out "$out" "$@"
+  mpi=(mpirun --oversubscribe -np "${VTKPARC_RANKS:-4}")
+  [ "$(id -u)" -eq 0 ] && mpi=(mpirun --allow-run-as-root --oversubscribe -np "${VTKPARC_RANKS:-4}")
+  "${xvfb[@]}" "${mpi[@]}" env PYTHONPATH="$pythonpath" /usr/bin/python3 "$root/Scripts/parc_render.py" --out "$out" "$@"
+  PYTHONPATH="$pythonpath" /usr/bin/python3 "$root/Scripts/parc_report.py" --out "$out"
 else
   cd "$build"
   "${xvfb[@]}" ctest --output-on-failure -j2 "$@"

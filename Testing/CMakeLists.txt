@@ -47,3 +47,11 @@ add_test(NAME PARC::MPI-render-N3-direct-send
     "${Python3_EXECUTABLE}" "${_py}/mpi_render_check.py" "${_neghip}" --method direct-send)
 set_tests_properties(PARC::MPI-render-N3-direct-send PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+
+# The README's main job, small: 2 ranks, 2 frames.
+add_test(NAME PARC::MainJob-render-MPI2
+  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+    "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_render.py" --frames 2 --size 128
+    --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-render")
+set_tests_properties(PARC::MainJob-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+  PASS_REGULAR_EXPRESSION "wrote .*parc_render_report.csv" LABELS PARC)

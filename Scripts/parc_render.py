@@ -1,0 +1,211 @@
+#!/usr/bin/env python3
+# SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""The main job: a balanced parallel PARC render of a real volume, with a load report.
+
+    mpirun -np 4 python3 Scripts/parc_render.py [--dataset neghip|hydrogen|cthead|engine]
+        [--method minmax|minsqdev|naive] [--compositor binary-swap|direct-send]
+        [--size 512] [--frames 8] [--out parc-output]
+
+Every rank reads only its slab of the volume (a vtkImageReader2 over the raw file, which reads
+just the requested slices), renders it with vtkParallelRayCastMapper and the images are
+composited onto rank 0. An orbit of --frames views is rendered twice: with the naive split
+(equal slab counts) and with the chosen balanced method, and rank 0 writes
+  <out>/parc_render.png           the first frame, balanced
+  <out>/parc_render_report.txt    per-rank cubes, rays, samples, times and bytes; max/mean
+  <out>/parc_render_report.csv    the same, one row per method, frame and rank
+and prints where they are."""
+import argparse
+import csv
+import lzma
+import os
+import statistics
+import sys
+import time
+
+from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+from vtkmodules.vtkIOImage import vtkImageReader2, vtkPNGWriter
+from vtkmodules.vtkParallelMPI import vtkMPIController
+from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
+                                         vtkVolumeProperty, vtkWindowToImageFilter)
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+
+import vtkparc
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.join(HERE, "..", "Data")
+# name: (file, dims, spacing, scalar type, big endian, opacity nodes, colour nodes, shade)
+DATASETS = {
+    "neghip": ("neghip_64x64x64_uint8.raw", (64, 64, 64), (1, 1, 1), "uchar", False,
+               ((0, 0), (40, 0), (255, .6)), ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)), False),
+    "hydrogen": ("hydrogen_atom_128x128x128_uint8.raw.xz", (128, 128, 128), (1, 1, 1), "uchar", False,
+                 ((0, 0), (8, 0), (40, .08), (255, .4)), ((0, 0, 0, 0), (10, .2, .4, 1), (60, .4, 1, .6), (255, 1, 1, .3)),
+                 False),
+    "engine": ("engine_256x256x128_uint8.raw.xz", (256, 256, 128), (1, 1, 1), "uchar", False,
+               ((0, 0), (70, 0), (100, .03), (170, .05), (200, .6), (255, .8)),
+               ((0, 0, 0, 0), (80, .6, .6, .7), (180, .9, .7, .4), (255, 1, 1, 1)), False),
+    "cthead": ("CThead_256x256x113_uint16be.raw.xz", (256, 256, 113), (1, 1, 2), "ushort", True,
+               ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)),
+               ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)), True),
+}
+METHODS = {"naive": 0, "minmax": 1, "minsqdev": 2}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--dataset", choices=sorted(DATASETS), default="neghip")
+    p.add_argument("--method", choices=["minmax", "minsqdev", "naive"], default="minmax")
+    p.add_argument("--compositor", choices=["binary-swap", "direct-send"], default="binary-swap")
+    p.add_argument("--size", type=int, default=512)
+    p.add_argument("--frames", type=int, default=8)
+    p.add_argument("--level", type=int, default=5, help="PARC level: 2^L cube slabs to balance (-1: the mapper's choice)")
+    p.add_argument("--out", default="parc-output")
+    args = p.parse_args()
+
+    controller = vtkMPIController()
+    controller.Initialize()
+    rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
+    name, dims, spacing, kind, big, onodes, cnodes, shade = DATASETS[args.dataset]
+    path = os.path.join(DATA, name)
+    if path.endswith(".xz"):
+        # Decompress once (rank 0) so the reader can read single slices from a raw file.
+        os.makedirs(args.out, exist_ok=True)
+        raw = os.path.join(args.out, os.path.basename(path)[:-3])
+        if rank == 0 and not os.path.exists(raw):
+            with lzma.open(path) as src, open(raw + ".part", "wb") as dst:
+                dst.write(src.read())
+            os.replace(raw + ".part", raw)
+        controller.Barrier()
+        path = raw
+
+    reader = vtkImageReader2()
+    reader.SetFileName(path)
+    reader.SetFileDimensionality(3)
+    reader.SetDataScalarTypeToUnsignedShort() if kind == "ushort" else reader.SetDataScalarTypeToUnsignedChar()
+    reader.SetDataByteOrderToBigEndian() if big else reader.SetDataByteOrderToLittleEndian()
+    reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
+    reader.SetDataSpacing(*spacing)
+    reader.FileLowerLeftOn()
+
+    color = vtkColorTransferFunction()
+    for x, r, g, b in cnodes:
+        color.AddRGBPoint(x, r, g, b)
+    opacity = vtkPiecewiseFunction()
+    for x, a in onodes:
+        opacity.AddPoint(x, a)
+    prop = vtkVolumeProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+    prop.SetInterpolationTypeToLinear()
+    if shade:
+        prop.ShadeOn()
+        prop.SetAmbient(0.2)
+        prop.SetDiffuse(0.8)
+        prop.SetSpecular(0.3)
+        prop.SetSpecularPower(20)
+
+    mapper = vtkparc.vtkParallelRayCastMapper()
+    mapper.SetController(controller)
+    mapper.SetInputConnection(reader.GetOutputPort())
+    mapper.SetCompositeMethod(1 if args.compositor == "direct-send" else 0)
+    mapper.SetPARCLevel(args.level)
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    ren = vtkRenderer()
+    ren.AddVolume(volume)
+    ren.SetBackground(0.1, 0.1, 0.15)
+    rw = vtkRenderWindow()
+    rw.SetSize(args.size, args.size)
+    rw.SetOffScreenRendering(1)
+    rw.SetMultiSamples(0)
+    rw.AddRenderer(ren)
+    centre = [0.5 * (d - 1) * s for d, s in zip(dims, spacing)]
+    radius = 1.2 * max((d - 1) * s for d, s in zip(dims, spacing))
+
+    def camera(k):
+        cam = ren.GetActiveCamera()
+        cam.SetFocalPoint(*centre)
+        cam.SetViewUp(0, 0, -1 if args.dataset == "cthead" else 1)
+        cam.SetPosition(centre[0], centre[1] - 2.5 * radius, centre[2])
+        cam.Azimuth(360.0 * k / args.frames + 20)
+        cam.Elevation(20)
+        cam.OrthogonalizeViewUp()
+        cam.SetViewAngle(30)
+        ren.ResetCameraClippingRange()
+
+    rows = []
+    summary = {}
+    for method in ("naive", args.method):
+        mapper.SetPartitionMethod(METHODS[method])
+        camera(0)
+        rw.Render()  # warm-up: reads the piece, balances, classifies
+        frame_ms = []
+        for k in range(args.frames):
+            camera(k)
+            controller.Barrier()
+            t = time.perf_counter()
+            rw.Render()
+            controller.Barrier()
+            frame_ms.append(1e3 * (time.perf_counter() - t))
+            if rank == 0:
+                stats = mapper.GetRankStatistics()
+                cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent"]
+                for r in range(ranks):
+                    rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols])
+            if k == 0 and method == args.method and rank == 0:
+                grab = vtkWindowToImageFilter()
+                grab.SetInput(rw)
+                # A re-render here would be rank 0's alone, and the others would never join it.
+                grab.ShouldRerenderOff()
+                grab.Update()
+                writer = vtkPNGWriter()
+                os.makedirs(args.out, exist_ok=True)
+                writer.SetFileName(os.path.join(args.out, "parc_render.png"))
+                writer.SetInputConnection(grab.GetOutputPort())
+                writer.Write()
+        summary[method] = frame_ms
+
+    if rank == 0:
+        lines = [f"vtkPARC parallel render: {args.dataset} {dims[0]}x{dims[1]}x{dims[2]}, {ranks} ranks, "
+                 f"{args.compositor}, {args.size}x{args.size}, orbit of {args.frames} frames", ""]
+        for method in ("naive", args.method):
+            mine = [r for r in rows if r[0] == method]
+            first = [r for r in mine if r[1] == 0]
+            lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms")
+            lines.append(f"  {'rank':>4} {'slabs':>9} {'cubes':>7} {'rays':>8} {'samples':>10} {'render ms':>9} "
+                         f"{'compos. ms':>10} {'bytes':>9}   (frame 0)")
+            for r in first:
+                lines.append(f"  {r[2]:>4} {f'[{int(r[3])},{int(r[4])})':>9} {int(r[5]):>7} {int(r[6]):>8} "
+                             f"{int(r[7]):>10} {r[8]:>9.1f} {r[9]:>10.1f} {int(r[10]):>9}")
+            per_frame_samples, per_frame_time, composite_share = [], [], []
+            for k in range(args.frames):
+                fr = [r for r in mine if r[1] == k]
+                samples = [r[7] for r in fr]
+                times = [r[8] for r in fr]
+                per_frame_samples.append(max(samples) / max(1e-9, statistics.mean(samples)))
+                per_frame_time.append(max(times) / max(1e-9, statistics.mean(times)))
+                composite_share.append(max(r[9] for r in fr) / max(1e-9, summary[method][k]))
+            lines.append(f"  load balance over the orbit: max/mean samples per rank median "
+                         f"{statistics.median(per_frame_samples):.3f} (worst {max(per_frame_samples):.3f}), "
+                         f"max/mean render time median {statistics.median(per_frame_time):.3f}; "
+                         f"compositing {100 * statistics.median(composite_share):.1f}% of the frame")
+            lines.append("")
+        report = "\n".join(lines)
+        print(report)
+        with open(os.path.join(args.out, "parc_render_report.txt"), "w") as fh:
+            fh.write(report + "\n")
+        with open(os.path.join(args.out, "parc_render_report.csv"), "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
+                        "composite_ms", "bytes_sent"])
+            w.writerows(rows)
+        for f in ("parc_render.png", "parc_render_report.txt", "parc_render_report.csv"):
+            print("wrote", os.path.abspath(os.path.join(args.out, f)))
+    controller.Finalize(1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
