@@ -41,6 +41,8 @@ def parse():
     p.add_argument("--views", type=int, default=4)
     p.add_argument("--datasets", default="neghip,cthead,hydrogen,engine")
     p.add_argument("--no-gpu", action="store_true", help="skip vtkGPUVolumeRayCastMapper")
+    p.add_argument("--first", default="",
+                   help="per dataset, render only the first K views of the orbit, e.g. cthead:2,engine:1")
     return p.parse_args()
 
 
@@ -190,7 +192,8 @@ def main():
         if not args.no_gpu:
             for step in (0.25, 0.5, 1.0):
                 configs.append(("gpu-llvmpipe", f"step {step}", step, None))
-        for k in range(args.views):
+        first = dict((kv.split(":")[0], int(kv.split(":")[1])) for kv in args.first.split(",") if kv)
+        for k in range(min(args.views, first.get(name, args.views))):
             bench.view(k, args.views)
             ref_path = os.path.join(cache, f"{name}-{args.size}-view{k}of{args.views}.npz")
             if os.path.exists(ref_path):

@@ -33,22 +33,11 @@ import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "Data")
-# name: (file, dims, spacing, scalar type, big endian, opacity nodes, colour nodes, shade)
-DATASETS = {
-    "neghip": ("neghip_64x64x64_uint8.raw", (64, 64, 64), (1, 1, 1), "uchar", False,
-               ((0, 0), (40, 0), (255, .6)), ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)), False),
-    "hydrogen": ("hydrogen_atom_128x128x128_uint8.raw.xz", (128, 128, 128), (1, 1, 1), "uchar", False,
-                 ((0, 0), (8, 0), (40, .08), (255, .4)), ((0, 0, 0, 0), (10, .2, .4, 1), (60, .4, 1, .6), (255, 1, 1, .3)),
-                 False),
-    "engine": ("engine_256x256x128_uint8.raw.xz", (256, 256, 128), (1, 1, 1), "uchar", False,
-               ((0, 0), (70, 0), (100, .03), (170, .05), (200, .6), (255, .8)),
-               ((0, 0, 0, 0), (80, .6, .6, .7), (180, .9, .7, .4), (255, 1, 1, 1)), False),
-    "cthead": ("CThead_256x256x113_uint16be.raw.xz", (256, 256, 113), (1, 1, 2), "ushort", True,
-               ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)),
-               ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)), True),
-}
+from parc_datasets import DATASETS  # noqa: E402  (next to this script)
+
 METHODS = {"naive": 0, "minmax": 1, "minsqdev": 2}
 
 
@@ -60,8 +49,10 @@ def main():
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--level", type=int, default=5, help="PARC level: 2^L cube slabs to balance (-1: the mapper's choice)")
+    p.add_argument("--methods", default="", help="comma list of partitions to run (default: naive and --method)")
     p.add_argument("--out", default="parc-output")
     args = p.parse_args()
+    methods = [m for m in args.methods.split(",") if m] or ["naive", args.method]
 
     controller = vtkMPIController()
     controller.Initialize()
@@ -137,7 +128,7 @@ def main():
 
     rows = []
     summary = {}
-    for method in ("naive", args.method):
+    for method in methods:
         mapper.SetPartitionMethod(METHODS[method])
         camera(0)
         rw.Render()  # warm-up: reads the piece, balances, classifies
@@ -150,11 +141,17 @@ def main():
             controller.Barrier()
             frame_ms.append(1e3 * (time.perf_counter() - t))
             if rank == 0:
-                stats = mapper.GetRankStatistics()
-                cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent"]
-                for r in range(ranks):
-                    rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols])
-            if k == 0 and method == args.method and rank == 0:
+                if ranks > 1:
+                    stats = mapper.GetRankStatistics()
+                    cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent"]
+                    for r in range(ranks):
+                        rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols] +
+                                    [frame_ms[-1]])
+                else:
+                    rows.append([method, k, 0, 0, 2 ** max(args.level, 0), mapper.GetNumberOfNonEmptyCubes(),
+                                 mapper.GetNumberOfRays(), mapper.GetNumberOfSamples(),
+                                 mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, frame_ms[-1]])
+            if k == 0 and method == methods[-1] and rank == 0:
                 grab = vtkWindowToImageFilter()
                 grab.SetInput(rw)
                 # A re-render here would be rank 0's alone, and the others would never join it.
@@ -170,7 +167,7 @@ def main():
     if rank == 0:
         lines = [f"vtkPARC parallel render: {args.dataset} {dims[0]}x{dims[1]}x{dims[2]}, {ranks} ranks, "
                  f"{args.compositor}, {args.size}x{args.size}, orbit of {args.frames} frames", ""]
-        for method in ("naive", args.method):
+        for method in methods:
             mine = [r for r in rows if r[0] == method]
             first = [r for r in mine if r[1] == 0]
             lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms")
@@ -199,7 +196,7 @@ def main():
         with open(os.path.join(args.out, "parc_render_report.csv"), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
-                        "composite_ms", "bytes_sent"])
+                        "composite_ms", "bytes_sent", "frame_ms"])
             w.writerows(rows)
         for f in ("parc_render.png", "parc_render_report.txt", "parc_render_report.csv"):
             print("wrote", os.path.abspath(os.path.join(args.out, f)))

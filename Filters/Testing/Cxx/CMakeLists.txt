@@ -6,3 +6,4 @@ vtk_add_test_cxx(vtkPARCFiltersCxxTests tests
   TestPARCCubesRender.cxx)
 vtk_test_cxx_executable(vtkPARCFiltersCxxTests tests RENDERING_FACTORY)
 target_compile_definitions(vtkPARCFiltersCxxTests PRIVATE "VTKPARC_DATA_DIR=\"${VTKPARC_DATA_DIR}\"")
+target_include_directories(vtkPARCFiltersCxxTests PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Include")

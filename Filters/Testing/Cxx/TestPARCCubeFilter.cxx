@@ -3,6 +3,7 @@
 // vtkPARCCubeFilter as a VTK algorithm: counts against a brute-force scan for every scalar
 // type, re-classification without re-reading voxels, pieces, output geometry and field
 // data, and bad input.
+#include "PARCTestCheck.h"
 #include "vtkPARCCubeFilter.h"
 
 #include "vtkCellData.h"
@@ -29,18 +30,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
-      std::printf(__VA_ARGS__);                                                                    \
-      std::printf("\n");                                                                           \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 // Sphere distance field: value = distance from the centre, so the cubes inside a shell are
 // easy to reason about; stored as `type`.
@@ -138,15 +127,15 @@ void TestAllTypes()
       f->Update();
       std::vector<vtkIdType> z;
       const vtkIdType expected = BruteCount(image, level, 6, 8, &z);
-      CHECK(f->GetNumberOfNonEmptyCubes() == expected, "type %d level %d: %lld cubes, brute force %lld", type,
+      PARC_CHECK(f->GetNumberOfNonEmptyCubes() == expected, "type %d level %d: %lld cubes, brute force %lld", type,
         level, static_cast<long long>(f->GetNumberOfNonEmptyCubes()), static_cast<long long>(expected));
       vtkIdTypeArray* counts = f->GetSlabCounts(2);
-      CHECK(counts && counts->GetNumberOfValues() == static_cast<vtkIdType>(z.size()), "slab count length");
+      PARC_CHECK(counts && counts->GetNumberOfValues() == static_cast<vtkIdType>(z.size()), "slab count length");
       for (vtkIdType k = 0; counts && k < counts->GetNumberOfValues() && k < static_cast<vtkIdType>(z.size()); ++k)
       {
-        CHECK(counts->GetValue(k) == z[k], "type %d level %d slab %lld", type, level, static_cast<long long>(k));
+        PARC_CHECK(counts->GetValue(k) == z[k], "type %d level %d slab %lld", type, level, static_cast<long long>(k));
       }
-      CHECK(f->GetOutput()->GetNumberOfCells() == 6 * expected, "6 quads per cube");
+      PARC_CHECK(f->GetOutput()->GetNumberOfCells() == 6 * expected, "6 quads per cube");
     }
   }
 }
@@ -165,13 +154,13 @@ void TestReclassifyWithoutRereading()
   f->SetLowThreshold(200);
   f->SetHighThreshold(255);
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 0, "no value reaches 200 yet");
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 0, "no value reaches 200 yet");
 
   vtkDataArray* s = image->GetPointData()->GetScalars();
   s->SetComponent(0, 0, 250); // silently, as the cache must assume nobody does
   f->SetLowThreshold(199);
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 0, "threshold change re-read the voxels");
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 0, "threshold change re-read the voxels");
 
   vtkNew<vtkPiecewiseFunction> otf;
   otf->AddPoint(0, 0);
@@ -184,18 +173,18 @@ void TestReclassifyWithoutRereading()
   // Support (10, inf): a cube is visible iff its max exceeds 10 (the corner cube holding the
   // silent 250 is visible either way, so the brute force over current voxels agrees).
   const vtkIdType expectedOtf = BruteCount(image, 3, std::nextafter(10.0, 11.0), 1e9, nullptr);
-  CHECK(withOtf == expectedOtf, "opacity classification %lld, expected %lld", static_cast<long long>(withOtf),
+  PARC_CHECK(withOtf == expectedOtf, "opacity classification %lld, expected %lld", static_cast<long long>(withOtf),
     static_cast<long long>(expectedOtf));
   otf->AddPoint(11, 0.0); // edit the function alone: the filter must notice (MTime)
   otf->AddPoint(200, 0.0);
   otf->AddPoint(240, 1.0);
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 0, "function edit not seen, or voxels re-read: %lld",
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 0, "function edit not seen, or voxels re-read: %lld",
     static_cast<long long>(f->GetNumberOfNonEmptyCubes()));
 
   s->Modified();
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 1, "modified voxels not re-read: %lld",
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 1, "modified voxels not re-read: %lld",
     static_cast<long long>(f->GetNumberOfNonEmptyCubes()));
 }
 
@@ -214,7 +203,7 @@ void TestPieces()
   whole->SetHighThreshold(14);
   whole->Update();
   const vtkIdType total = whole->GetNumberOfNonEmptyCubes();
-  CHECK(total > 0, "shell cubes");
+  PARC_CHECK(total > 0, "shell cubes");
   for (int pieces : { 2, 3, 7, 40 })
   {
     vtkIdType sum = 0;
@@ -233,11 +222,11 @@ void TestPieces()
         slabSum[i] += f->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i));
       }
     }
-    CHECK(sum == total, "%d pieces: %lld cubes, whole %lld", pieces, static_cast<long long>(sum),
+    PARC_CHECK(sum == total, "%d pieces: %lld cubes, whole %lld", pieces, static_cast<long long>(sum),
       static_cast<long long>(total));
     for (std::size_t i = 0; i < slabSum.size(); ++i)
     {
-      CHECK(slabSum[i] == whole->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i)), "x slab %zu", i);
+      PARC_CHECK(slabSum[i] == whole->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i)), "x slab %zu", i);
     }
   }
 
@@ -245,18 +234,18 @@ void TestPieces()
   double b[6], ib[6];
   whole->GetOutput()->GetBounds(b);
   image->GetBounds(ib);
-  CHECK(b[0] >= ib[0] && b[1] <= ib[1] && b[2] >= ib[2] && b[3] <= ib[3] && b[4] >= ib[4] && b[5] <= ib[5],
+  PARC_CHECK(b[0] >= ib[0] && b[1] <= ib[1] && b[2] >= ib[2] && b[3] <= ib[3] && b[4] >= ib[4] && b[5] <= ib[5],
     "cube bounds [%g %g %g %g %g %g] outside image", b[0], b[1], b[2], b[3], b[4], b[5]);
   // Field data the balancer reads.
   vtkFieldData* fd = whole->GetOutput()->GetFieldData();
-  CHECK(fd->GetArray("WholeExtent") && fd->GetArray("CubeSize") && fd->GetArray("CubeDimensions") &&
+  PARC_CHECK(fd->GetArray("WholeExtent") && fd->GetArray("CubeSize") && fd->GetArray("CubeDimensions") &&
       fd->GetArray("SlabCountsX") && fd->GetArray("SlabCountsY") && fd->GetArray("SlabCountsZ"),
     "field data");
-  CHECK(whole->GetOutput()->GetCellData()->GetArray("CubeIndex") != nullptr, "CubeIndex");
+  PARC_CHECK(whole->GetOutput()->GetCellData()->GetArray("CubeIndex") != nullptr, "CubeIndex");
   vtkImageData* ranges = whole->GetCubeRangeImage();
   int cd[3];
   whole->GetCubeDimensions(cd);
-  CHECK(ranges && ranges->GetNumberOfPoints() == cd[0] * cd[1] * cd[2] &&
+  PARC_CHECK(ranges && ranges->GetNumberOfPoints() == cd[0] * cd[1] * cd[2] &&
       ranges->GetPointData()->GetArray("CubeMinimum") && ranges->GetPointData()->GetArray("CubeMaximum"),
     "cube range image");
 }
@@ -277,10 +266,10 @@ void TestGeometry()
   image->GetPointData()->GetScalars()->SetComponent(0, 0, 9); // corner sample of cube 0 only
   image->Modified();
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 1 && f->GetOutput()->GetNumberOfCells() == 6, "one box");
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 1 && f->GetOutput()->GetNumberOfCells() == 6, "one box");
   double b[6];
   f->GetOutput()->GetBounds(b);
-  CHECK(b[0] == 0 && b[1] == 4 && b[2] == 0 && b[3] == 2 && b[4] == 0 && b[5] == 2, "box bounds");
+  PARC_CHECK(b[0] == 0 && b[1] == 4 && b[2] == 0 && b[3] == 2 && b[4] == 0 && b[5] == 2, "box bounds");
   // Outward normals: each quad's normal points away from the box centre.
   vtkPolyData* out = f->GetOutput();
   for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
@@ -296,14 +285,14 @@ void TestGeometry()
     double v[3] = { p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2] };
     double n[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
     double d[3] = { p0[0] - 2, p0[1] - 1, p0[2] - 1 };
-    CHECK(n[0] * d[0] + n[1] * d[1] + n[2] * d[2] > 0, "quad %lld faces inward", static_cast<long long>(c));
+    PARC_CHECK(n[0] * d[0] + n[1] * d[1] + n[2] * d[2] > 0, "quad %lld faces inward", static_cast<long long>(c));
   }
   // The shared sample x = 2 puts a value in both cubes; boundary faces drop the shared pair.
   image->GetPointData()->GetScalars()->SetComponent(2, 0, 9);
   image->Modified();
   f->BoundaryFacesOnlyOn();
   f->Update();
-  CHECK(f->GetNumberOfNonEmptyCubes() == 2 && f->GetOutput()->GetNumberOfCells() == 10,
+  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 2 && f->GetOutput()->GetNumberOfCells() == 10,
     "two boxes: %lld cubes, %lld boundary faces", static_cast<long long>(f->GetNumberOfNonEmptyCubes()),
     static_cast<long long>(f->GetOutput()->GetNumberOfCells()));
 }
@@ -316,8 +305,8 @@ void TestBadInput()
     f->AddObserver(vtkCommand::ErrorEvent, errors);
     f->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
     f->Update();
-    CHECK(errors->GetError(), "no error for %s", what);
-    CHECK(f->GetOutput()->GetNumberOfCells() == 0, "output for %s", what);
+    PARC_CHECK(errors->GetError(), "no error for %s", what);
+    PARC_CHECK(f->GetOutput()->GetNumberOfCells() == 0, "output for %s", what);
     if (errors->GetError())
     {
       // Print the message line only: ctest treats a line starting "ERROR: " as a failure.
@@ -375,7 +364,7 @@ void TestBadInput()
     f->AddObserver(vtkCommand::ErrorEvent, errors);
     f->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
     f->Update();
-    CHECK(errors->GetError(), "no error without input");
+    PARC_CHECK(errors->GetError(), "no error without input");
   }
 }
 } // anonymous namespace
@@ -387,6 +376,6 @@ int TestPARCCubeFilter(int, char*[])
   TestPieces();
   TestGeometry();
   TestBadInput();
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
 }

@@ -3,6 +3,7 @@
 // The plain-C++ PARC core: lattice geometry, the one-pass cube ranges against a brute-force
 // scan (all scalar types, NaN, +-inf, sub-blocks, any thread count), and the visible-value
 // set against vtkPiecewiseFunction itself.
+#include "PARCTestCheck.h"
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
 
@@ -19,21 +20,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
-      std::printf(__VA_ARGS__);                                                                    \
-      std::printf("\n");                                                                           \
-      if (++Failures > 20)                                                                         \
-      {                                                                                            \
-        return;                                                                                    \
-      }                                                                                            \
-    }                                                                                              \
-  } while (0)
 
 using vtkparc::CubeLattice;
 
@@ -43,19 +29,19 @@ void TestLattice()
   const CubeLattice L = CubeLattice::FromLevel(dims, 3);
   // 63 cells / 8 -> 8 cells per cube, 8 cubes; 10 cells / 8 -> 2 cells, 5 cubes (not 8);
   // a flat axis holds one cube spanning its sample.
-  CHECK(L.CubeSize[0] == 8 && L.CubeDims[0] == 8, "x: %d cells, %d cubes", L.CubeSize[0], L.CubeDims[0]);
-  CHECK(L.CubeSize[1] == 2 && L.CubeDims[1] == 5, "y: %d cells, %d cubes", L.CubeSize[1], L.CubeDims[1]);
-  CHECK(L.CubeDims[2] == 1 && L.FirstSample(2, 0) == 0 && L.LastSample(2, 0) == 0, "flat z");
-  CHECK(L.FirstSample(0, 7) == 56 && L.LastSample(0, 7) == 63, "last x cube [%d, %d]", L.FirstSample(0, 7),
+  PARC_CHECK(L.CubeSize[0] == 8 && L.CubeDims[0] == 8, "x: %d cells, %d cubes", L.CubeSize[0], L.CubeDims[0]);
+  PARC_CHECK(L.CubeSize[1] == 2 && L.CubeDims[1] == 5, "y: %d cells, %d cubes", L.CubeSize[1], L.CubeDims[1]);
+  PARC_CHECK(L.CubeDims[2] == 1 && L.FirstSample(2, 0) == 0 && L.LastSample(2, 0) == 0, "flat z");
+  PARC_CHECK(L.FirstSample(0, 7) == 56 && L.LastSample(0, 7) == 63, "last x cube [%d, %d]", L.FirstSample(0, 7),
     L.LastSample(0, 7));
-  CHECK(L.LastSample(0, 2) == L.FirstSample(0, 3), "neighbours share their boundary sample");
+  PARC_CHECK(L.LastSample(0, 2) == L.FirstSample(0, 3), "neighbours share their boundary sample");
   const CubeLattice L0 = CubeLattice::FromLevel(dims, 0);
-  CHECK(L0.CubeDims[0] == 1 && L0.CubeSize[0] == 63, "level 0");
+  PARC_CHECK(L0.CubeDims[0] == 1 && L0.CubeSize[0] == 63, "level 0");
   const CubeLattice L9 = CubeLattice::FromLevel(dims, 9); // more cubes asked than cells
-  CHECK(L9.CubeDims[0] == 63 && L9.CubeSize[0] == 1, "level 9: %d cubes", L9.CubeDims[0]);
+  PARC_CHECK(L9.CubeDims[0] == 63 && L9.CubeSize[0] == 1, "level 9: %d cubes", L9.CubeDims[0]);
   const int size[3] = { 5, 5, 5 };
   const CubeLattice Ls = CubeLattice::FromCubeSize(dims, size);
-  CHECK(Ls.CubeDims[0] == 13 && Ls.LastSample(0, 12) == 63, "cube size 5: %d cubes", Ls.CubeDims[0]);
+  PARC_CHECK(Ls.CubeDims[0] == 13 && Ls.LastSample(0, 12) == 63, "cube size 5: %d cubes", Ls.CubeDims[0]);
   bool threw = false;
   try
   {
@@ -65,7 +51,7 @@ void TestLattice()
   {
     threw = true;
   }
-  CHECK(threw, "negative level accepted");
+  PARC_CHECK(threw, "negative level accepted");
   threw = false;
   try
   {
@@ -76,7 +62,7 @@ void TestLattice()
   {
     threw = true;
   }
-  CHECK(threw, "zero dimension accepted");
+  PARC_CHECK(threw, "zero dimension accepted");
 }
 
 template <typename T>
@@ -161,7 +147,7 @@ void TestRangesOfType(const char* name, std::mt19937& rng)
             double mn, mx;
             BruteRange(v, dims, L, i, j, k, mn, mx);
             const auto c = L.CubeIndex(i, j, k);
-            CHECK(ranges.Minimum[c] == mn && ranges.Maximum[c] == mx,
+            PARC_CHECK(ranges.Minimum[c] == mn && ranges.Maximum[c] == mx,
               "%s dims %dx%dx%d level %d cube (%d,%d,%d): [%g, %g] vs brute [%g, %g]", name, dims[0],
               dims[1], dims[2], level, i, j, k, ranges.Minimum[c], ranges.Maximum[c], mn, mx);
           }
@@ -198,17 +184,17 @@ void TestRanges()
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, L.CubeDims, ranges);
   std::vector<std::uint8_t> flags;
   const auto all = vtkparc::OpacitySupport::FromThresholds(-INFINITY, INFINITY);
-  CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 0, "all-NaN cubes must be empty");
+  PARC_CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 0, "all-NaN cubes must be empty");
   nan[0] = 5.0f;
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, L.CubeDims, ranges);
-  CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 1 && ranges.Minimum[0] == 5 && ranges.Maximum[0] == 5,
+  PARC_CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 1 && ranges.Minimum[0] == 5 && ranges.Maximum[0] == 5,
     "one value among NaN");
   // +inf is a value: thresholds reaching it keep the cube.
   nan[0] = INFINITY;
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, L.CubeDims, ranges);
-  CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, INFINITY), flags) == 1,
+  PARC_CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, INFINITY), flags) == 1,
     "+inf sample against [10, inf]");
-  CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, 1e30), flags) == 0,
+  PARC_CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, 1e30), flags) == 0,
     "+inf sample against [10, 1e30]");
 }
 
@@ -233,7 +219,7 @@ void TestBlocksAndThreads()
   vtkparc::CubeRanges threaded;
   threaded.Reset(L);
   vtkparc::ComputeCubeRanges(whole, { { 0, 0, 0 } }, L.CubeDims, threaded);
-  CHECK(serial.Minimum == threaded.Minimum && serial.Maximum == threaded.Maximum,
+  PARC_CHECK(serial.Minimum == threaded.Minimum && serial.Maximum == threaded.Maximum,
     "threaded ranges differ from sequential");
 
   // Cube slabs 2..5 along z from a block holding exactly their samples.
@@ -250,11 +236,11 @@ void TestBlocksAndThreads()
     const auto c = L.CubeIndex(1, 1, k);
     if (k >= 2 && k < 5)
     {
-      CHECK(partial.Minimum[c] == serial.Minimum[c] && partial.Maximum[c] == serial.Maximum[c], "slab %d", k);
+      PARC_CHECK(partial.Minimum[c] == serial.Minimum[c] && partial.Maximum[c] == serial.Maximum[c], "slab %d", k);
     }
     else
     {
-      CHECK(partial.Minimum[c] == INFINITY && partial.Maximum[c] == -INFINITY, "uncomputed slab %d", k);
+      PARC_CHECK(partial.Minimum[c] == INFINITY && partial.Maximum[c] == -INFINITY, "uncomputed slab %d", k);
     }
   }
   // Asking for cubes the block does not hold is an error, not a read out of bounds.
@@ -267,16 +253,16 @@ void TestBlocksAndThreads()
   {
     threw = true;
   }
-  CHECK(threw, "cubes outside the block accepted");
+  PARC_CHECK(threw, "cubes outside the block accepted");
 }
 
 void TestSupport()
 {
   using vtkparc::OpacitySupport;
   const auto t = OpacitySupport::FromThresholds(10, 20);
-  CHECK(t.Overlaps(20, 30) && t.Overlaps(0, 10) && !t.Overlaps(20.5, 30) && !t.Overlaps(0, 9.99),
+  PARC_CHECK(t.Overlaps(20, 30) && t.Overlaps(0, 10) && !t.Overlaps(20.5, 30) && !t.Overlaps(0, 9.99),
     "thresholds are inclusive");
-  CHECK(!t.Overlaps(NAN, 15) && !OpacitySupport::FromThresholds(5, 1).Overlaps(-1e9, 1e9), "NaN / empty");
+  PARC_CHECK(!t.Overlaps(NAN, 15) && !OpacitySupport::FromThresholds(5, 1).Overlaps(-1e9, 1e9), "NaN / empty");
 
   // The exact rules, case by case, with the function itself as the witness.
   vtkNew<vtkPiecewiseFunction> f;
@@ -293,7 +279,7 @@ void TestSupport()
   f->AddPoint(0, 0);
   f->AddPoint(100, 1);
   auto s = supportOf(f);
-  CHECK(!s.Overlaps(0, 0) && s.Overlaps(0, 1e-9) && s.Overlaps(150, 200) && !s.Overlaps(-5, -1),
+  PARC_CHECK(!s.Overlaps(0, 0) && s.Overlaps(0, 1e-9) && s.Overlaps(150, 200) && !s.Overlaps(-5, -1),
     "ramp from zero: background at 0 stays empty");
   f->RemoveAllPoints();
   f->AddPoint(50, 0);
@@ -301,18 +287,18 @@ void TestSupport()
   f->AddPoint(70, 0);
   f->AddPoint(80, 0.5);
   s = supportOf(f);
-  CHECK(s.Contains(60) && !s.Contains(70) && s.Overlaps(69.9, 70) &&
+  PARC_CHECK(s.Contains(60) && !s.Contains(70) && s.Overlaps(69.9, 70) &&
       !s.Contains(50) && s.Contains(80) && s.Overlaps(80, 1000),
     "tent functions (clamped right end at 80 stays visible)");
   f->ClampingOff();
   s = supportOf(f);
-  CHECK(!s.Overlaps(80.5, 1000) && s.Contains(80), "no clamping: nothing past the last node");
+  PARC_CHECK(!s.Overlaps(80.5, 1000) && s.Contains(80), "no clamping: nothing past the last node");
   f->ClampingOn();
   f->RemoveAllPoints();
   f->AddPoint(0, 0, 0.5, 1.0); // piecewise constant: 0 below the midpoint (5), 1 from it
   f->AddPoint(10, 1);
   s = supportOf(f);
-  CHECK(!s.Overlaps(1, 4.9) && s.Overlaps(4.9, 5.0) && f->GetValue(4.9) == 0 && f->GetValue(5.0) > 0,
+  PARC_CHECK(!s.Overlaps(1, 4.9) && s.Overlaps(4.9, 5.0) && f->GetValue(4.9) == 0 && f->GetValue(5.0) > 0,
     "step at the midpoint");
 
   // Randomised: the set must contain every x where GetValue(x) > 0 (never miss a visible
@@ -335,7 +321,7 @@ void TestSupport()
       const double x = ux(rng);
       const bool visible = f->GetValue(x) > 0;
       const bool contained = s.Contains(x);
-      CHECK(!visible || contained, "trial %d: GetValue(%.17g) = %g but not in the set", trial, x, f->GetValue(x));
+      PARC_CHECK(!visible || contained, "trial %d: GetValue(%.17g) = %g but not in the set", trial, x, f->GetValue(x));
       if (contained && !visible)
       {
         // Allowed only where GetValue's own rounding flushes a positive curve to zero (the
@@ -362,7 +348,7 @@ void TestSupport()
         {
           segmentVisible = f->GetValue(lo + (hi - lo) * q2 / 2000.0) > 0;
         }
-        CHECK(segmentVisible, "trial %d: %.17g in the set but its segment [%g, %g] is invisible", trial, x, lo, hi);
+        PARC_CHECK(segmentVisible, "trial %d: %.17g in the set but its segment [%g, %g] is invisible", trial, x, lo, hi);
       }
     }
   }
@@ -370,7 +356,7 @@ void TestSupport()
   // The table form a ray caster looks up: linear between entries, clamped at the ends.
   const float table[5] = { 0, 0, 0.5f, 0, 0 };
   const auto tab = OpacitySupport::FromTable(table, 5, 0.0, 10.0);
-  CHECK(!tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
+  PARC_CHECK(!tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
     "table support");
 }
 } // anonymous namespace
@@ -381,6 +367,6 @@ int TestPARCCubeGrid(int, char*[])
   TestRanges();
   TestBlocksAndThreads();
   TestSupport();
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
 }

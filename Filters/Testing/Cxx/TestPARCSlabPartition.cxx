@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The slab partitions against brute-force enumeration of every cut vector (n <= 14, P <= 6),
 // including their documented tie rules, plus the edge cases and bad input.
+#include "PARCTestCheck.h"
 #include "vtkPARCSlabPartition.h"
 
 #include <algorithm>
@@ -18,21 +19,6 @@ namespace
 using vtkparc::PartitionMethod;
 using vtkparc::PartitionSlabs;
 
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
-      std::printf(__VA_ARGS__);                                                                    \
-      std::printf("\n");                                                                           \
-      if (++Failures > 20)                                                                         \
-      {                                                                                            \
-        return;                                                                                    \
-      }                                                                                            \
-    }                                                                                              \
-  } while (0)
 
 // Every non-decreasing cut vector 0 = c0 <= c1 <= ... <= c(P-1) <= cP = n.
 void ForEachCuts(int n, int pieces, const std::function<void(const std::vector<int>&)>& visit)
@@ -158,15 +144,15 @@ void CheckAgainstBruteForce(const std::vector<double>& costs, int pieces, bool e
   }
   const auto mm = PartitionSlabs(costs, pieces, PartitionMethod::MinMax);
   const auto sq = PartitionSlabs(costs, pieces, PartitionMethod::MinSquaredDeviation);
-  CHECK(mm.Cuts.size() == static_cast<std::size_t>(pieces + 1) && mm.Cuts.front() == 0 && mm.Cuts.back() == n,
+  PARC_CHECK(mm.Cuts.size() == static_cast<std::size_t>(pieces + 1) && mm.Cuts.front() == 0 && mm.Cuts.back() == n,
     "n=%d P=%d", n, pieces);
-  CHECK(std::is_sorted(mm.Cuts.begin(), mm.Cuts.end()), "MinMax cuts not sorted n=%d P=%d", n, pieces);
-  CHECK(std::is_sorted(sq.Cuts.begin(), sq.Cuts.end()), "MinSq cuts not sorted n=%d P=%d", n, pieces);
-  CHECK(MaxCost(S, mm.Cuts) == bestMax, "MinMax max %.17g, brute force %.17g (n=%d P=%d)",
+  PARC_CHECK(std::is_sorted(mm.Cuts.begin(), mm.Cuts.end()), "MinMax cuts not sorted n=%d P=%d", n, pieces);
+  PARC_CHECK(std::is_sorted(sq.Cuts.begin(), sq.Cuts.end()), "MinSq cuts not sorted n=%d P=%d", n, pieces);
+  PARC_CHECK(MaxCost(S, mm.Cuts) == bestMax, "MinMax max %.17g, brute force %.17g (n=%d P=%d)",
     MaxCost(S, mm.Cuts), bestMax, n, pieces);
-  CHECK(mm.GetMaximumCost() == bestMax, "reported max %.17g vs %.17g", mm.GetMaximumCost(), bestMax);
+  PARC_CHECK(mm.GetMaximumCost() == bestMax, "reported max %.17g vs %.17g", mm.GetMaximumCost(), bestMax);
   const double sqValue = SquaredDeviation(S, sq.Cuts);
-  CHECK(std::fabs(sqValue - bestSq) <= 1e-9 * std::max(1.0, bestSq),
+  PARC_CHECK(std::fabs(sqValue - bestSq) <= 1e-9 * std::max(1.0, bestSq),
     "MinSq value %.17g, brute force %.17g (n=%d P=%d)", sqValue, bestSq, n, pieces);
   if (exactTies)
   {
@@ -183,9 +169,9 @@ void CheckAgainstBruteForce(const std::vector<double>& costs, int pieces, bool e
     {
       list += std::to_string(c) + " ";
     }
-    CHECK(mm.Cuts == tieMax, "MinMax tie rule: cuts %s, brute force %s (costs %s P=%d)", show(mm.Cuts).c_str(),
+    PARC_CHECK(mm.Cuts == tieMax, "MinMax tie rule: cuts %s, brute force %s (costs %s P=%d)", show(mm.Cuts).c_str(),
       show(tieMax).c_str(), list.c_str(), pieces);
-    CHECK(sq.Cuts == tieSq, "MinSq tie rule: cuts %s, brute force %s (costs %s P=%d)", show(sq.Cuts).c_str(),
+    PARC_CHECK(sq.Cuts == tieSq, "MinSq tie rule: cuts %s, brute force %s (costs %s P=%d)", show(sq.Cuts).c_str(),
       show(tieSq).c_str(), list.c_str(), pieces);
   }
   // Lists where the objectives disagree: each method must be strictly better at its own.
@@ -231,7 +217,7 @@ void TestBruteForce()
         }
         CheckAgainstBruteForce(costs, pieces, false, differing);
         cases += 2;
-        if (Failures)
+        if (parctest::Failures())
         {
           return;
         }
@@ -239,14 +225,14 @@ void TestBruteForce()
     }
   }
   std::printf("brute force: %d cases, %d where MinMax and MinSquaredDeviation differ\n", cases, differing);
-  CHECK(differing > 10, "expected lists where the objectives give different answers, got %d", differing);
+  PARC_CHECK(differing > 10, "expected lists where the objectives give different answers, got %d", differing);
 
   // A hand-made one: MinMax = 7 ({3,4}{5}{2,5}) forces a piece of 7; MinSq prefers 6,5,7 or so.
   const std::vector<double> costs = { 3, 4, 5, 2, 5 };
   const auto mm = PartitionSlabs(costs, 3, PartitionMethod::MinMax);
   const auto sq = PartitionSlabs(costs, 3, PartitionMethod::MinSquaredDeviation);
-  CHECK(mm.GetMaximumCost() == 7, "max %g", mm.GetMaximumCost());
-  CHECK(sq.GetSquaredDeviation() <= mm.GetSquaredDeviation(), "%g vs %g", sq.GetSquaredDeviation(),
+  PARC_CHECK(mm.GetMaximumCost() == 7, "max %g", mm.GetMaximumCost());
+  PARC_CHECK(sq.GetSquaredDeviation() <= mm.GetSquaredDeviation(), "%g vs %g", sq.GetSquaredDeviation(),
     mm.GetSquaredDeviation());
 }
 
@@ -254,33 +240,33 @@ void TestNaiveAndEdges()
 {
   const std::vector<double> ten(10, 1.0);
   auto naive = PartitionSlabs(ten, 4, PartitionMethod::Naive);
-  CHECK((naive.Cuts == std::vector<int>{ 0, 2, 5, 7, 10 }), "naive cuts");
-  CHECK(naive.GetMaximumCost() == 3 && std::fabs(naive.GetImbalance() - 3 / 2.5) < 1e-12, "naive costs");
+  PARC_CHECK((naive.Cuts == std::vector<int>{ 0, 2, 5, 7, 10 }), "naive cuts");
+  PARC_CHECK(naive.GetMaximumCost() == 3 && std::fabs(naive.GetImbalance() - 3 / 2.5) < 1e-12, "naive costs");
 
   // More pieces than slabs: valid, some pieces empty, max is the largest slab.
   const std::vector<double> three = { 5, 1, 2 };
   for (auto m : { PartitionMethod::Naive, PartitionMethod::MinMax, PartitionMethod::MinSquaredDeviation })
   {
     const auto p = PartitionSlabs(three, 7, m);
-    CHECK(p.GetNumberOfPieces() == 7 && p.Cuts.back() == 3 && p.GetTotalCost() == 8, "P > n method %d",
+    PARC_CHECK(p.GetNumberOfPieces() == 7 && p.Cuts.back() == 3 && p.GetTotalCost() == 8, "P > n method %d",
       static_cast<int>(m));
     if (m != PartitionMethod::Naive)
     {
-      CHECK(p.GetMaximumCost() == 5, "P > n max %g", p.GetMaximumCost());
+      PARC_CHECK(p.GetMaximumCost() == 5, "P > n max %g", p.GetMaximumCost());
     }
   }
   // All zero: every partition is optimal; the naive one is returned, imbalance 1.
   const auto zeros = PartitionSlabs(std::vector<double>(6, 0.0), 3, PartitionMethod::MinMax);
-  CHECK((zeros.Cuts == std::vector<int>{ 0, 2, 4, 6 }) && zeros.GetImbalance() == 1.0, "all zero");
+  PARC_CHECK((zeros.Cuts == std::vector<int>{ 0, 2, 4, 6 }) && zeros.GetImbalance() == 1.0, "all zero");
   // One slab.
   const auto one = PartitionSlabs({ 4.0 }, 3, PartitionMethod::MinSquaredDeviation);
-  CHECK(one.GetMaximumCost() == 4 && one.Cuts.back() == 1, "one slab");
+  PARC_CHECK(one.GetMaximumCost() == 4 && one.Cuts.back() == 1, "one slab");
   // No slabs.
   const auto none = PartitionSlabs({}, 2, PartitionMethod::MinMax);
-  CHECK(none.GetNumberOfPieces() == 2 && none.GetMaximumCost() == 0, "no slabs");
+  PARC_CHECK(none.GetNumberOfPieces() == 2 && none.GetMaximumCost() == 0, "no slabs");
   // A spike: MinMax isolates it.
   const auto spike = PartitionSlabs({ 1, 1, 1, 100, 1, 1, 1 }, 3, PartitionMethod::MinMax);
-  CHECK(spike.GetMaximumCost() == 100, "spike %g", spike.GetMaximumCost());
+  PARC_CHECK(spike.GetMaximumCost() == 100, "spike %g", spike.GetMaximumCost());
 
   // Bad input throws, naming the problem.
   auto throws = [](const std::vector<double>& c, int pieces) {
@@ -294,10 +280,10 @@ void TestNaiveAndEdges()
     }
     return false;
   };
-  CHECK(throws({ 1, 2 }, 0), "P = 0 accepted");
-  CHECK(throws({ 1, -2 }, 2), "negative cost accepted");
-  CHECK(throws({ 1, NAN }, 2), "NaN cost accepted");
-  CHECK(throws({ 1, INFINITY }, 2), "infinite cost accepted");
+  PARC_CHECK(throws({ 1, 2 }, 0), "P = 0 accepted");
+  PARC_CHECK(throws({ 1, -2 }, 2), "negative cost accepted");
+  PARC_CHECK(throws({ 1, NAN }, 2), "NaN cost accepted");
+  PARC_CHECK(throws({ 1, INFINITY }, 2), "infinite cost accepted");
 }
 } // anonymous namespace
 
@@ -305,6 +291,6 @@ int TestPARCSlabPartition(int, char*[])
 {
   TestBruteForce();
   TestNaiveAndEdges();
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
 }

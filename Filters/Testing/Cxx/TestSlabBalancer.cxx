@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkSlabBalancer as a VTK algorithm: costs from an array or from vtkPARCCubeFilter, the
 // output table, extents with the interpolation overlap, edge cases and bad input.
+#include "PARCTestCheck.h"
 #include "vtkPARCCubeFilter.h"
 #include "vtkSlabBalancer.h"
 
@@ -23,18 +24,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
-      std::printf(__VA_ARGS__);                                                                    \
-      std::printf("\n");                                                                           \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 void TestArrayCosts()
 {
@@ -55,24 +44,24 @@ void TestArrayCosts()
   const double naiveMax = b->GetMaximumPieceCost();
   int r[2];
   b->GetPieceSlabRange(0, r);
-  CHECK(r[0] == 0 && r[1] == 3, "naive piece 0 [%d, %d)", r[0], r[1]);
+  PARC_CHECK(r[0] == 0 && r[1] == 3, "naive piece 0 [%d, %d)", r[0], r[1]);
 
   b->SetMethodToMinMax();
   b->Update();
-  CHECK(b->GetMaximumPieceCost() == 15 && naiveMax == 30, "MinMax max %g naive %g", b->GetMaximumPieceCost(), naiveMax);
-  CHECK(std::fabs(b->GetImbalance() - 15 / (41.0 / 3)) < 1e-12, "imbalance %g", b->GetImbalance());
+  PARC_CHECK(b->GetMaximumPieceCost() == 15 && naiveMax == 30, "MinMax max %g naive %g", b->GetMaximumPieceCost(), naiveMax);
+  PARC_CHECK(std::fabs(b->GetImbalance() - 15 / (41.0 / 3)) < 1e-12, "imbalance %g", b->GetImbalance());
   // Extent along x: slabs [a, b) of width 4 -> samples [4a, 4b], shared with the next piece.
   int e0[6], e1[6];
   b->GetPieceExtent(0, e0);
   b->GetPieceExtent(1, e1);
-  CHECK(e0[1] == e1[0] && e0[0] == 0 && e0[2] == 0 && e0[3] == 19 && e0[4] == -5 && e0[5] == 30,
+  PARC_CHECK(e0[1] == e1[0] && e0[0] == 0 && e0[2] == 0 && e0[3] == 19 && e0[4] == -5 && e0[5] == 30,
     "extent overlap: [%d %d] then [%d %d]", e0[0], e0[1], e1[0], e1[1]);
   int e2[6];
   b->GetPieceExtent(2, e2);
-  CHECK(e2[1] == 39, "last piece ends at the whole extent: %d", e2[1]);
+  PARC_CHECK(e2[1] == 39, "last piece ends at the whole extent: %d", e2[1]);
 
   vtkTable* t = b->GetOutput();
-  CHECK(t->GetNumberOfRows() == 3 && t->GetColumnByName("Cost") && t->GetColumnByName("Extent") &&
+  PARC_CHECK(t->GetNumberOfRows() == 3 && t->GetColumnByName("Cost") && t->GetColumnByName("Extent") &&
       t->GetColumnByName("FirstSlab") && t->GetColumnByName("EndSlab"),
     "table");
   double sum = 0;
@@ -80,12 +69,12 @@ void TestArrayCosts()
   {
     sum += t->GetValueByName(p, "Cost").ToDouble();
   }
-  CHECK(sum == 41, "table costs add up: %g", sum);
+  PARC_CHECK(sum == 41, "table costs add up: %g", sum);
 
   const double minMaxSquares = b->GetSquaredDeviation();
   b->SetMethodToMinSquaredDeviation();
   b->Update();
-  CHECK(b->GetSquaredDeviation() <= minMaxSquares, "MinSq %g worse than MinMax %g on squares",
+  PARC_CHECK(b->GetSquaredDeviation() <= minMaxSquares, "MinSq %g worse than MinMax %g on squares",
     b->GetSquaredDeviation(), minMaxSquares);
 
   // More pieces than slabs: every piece valid, extra ones empty (empty extent along x).
@@ -99,7 +88,7 @@ void TestArrayCosts()
     b->GetPieceExtent(p, e);
     empties += e[0] > e[1];
   }
-  CHECK(b->GetMaximumPieceCost() == 12 && empties >= 3, "P > n: max %g, %d empty", b->GetMaximumPieceCost(), empties);
+  PARC_CHECK(b->GetMaximumPieceCost() == 12 && empties >= 3, "P > n: max %g, %d empty", b->GetMaximumPieceCost(), empties);
 
   // Any numeric array type.
   vtkNew<vtkFloatArray> fc;
@@ -108,7 +97,7 @@ void TestArrayCosts()
   b->SetSlabCosts(fc);
   b->SetNumberOfPieces(2);
   b->Update();
-  CHECK(b->GetMaximumPieceCost() == 2.5, "float costs");
+  PARC_CHECK(b->GetMaximumPieceCost() == 2.5, "float costs");
 }
 
 void TestFromCubeFilter()
@@ -130,18 +119,18 @@ void TestFromCubeFilter()
   b->Update();
   const double balanced = b->GetImbalance();
   std::printf("RTAnalytic level 4, 4 pieces: naive imbalance %.3f, MinMax %.3f\n", naive, balanced);
-  CHECK(balanced <= naive && balanced < 1.2, "balanced %g naive %g", balanced, naive);
-  CHECK(b->GetTotalCost() == cubes->GetNumberOfNonEmptyCubes(), "costs are the cube counts");
+  PARC_CHECK(balanced <= naive && balanced < 1.2, "balanced %g naive %g", balanced, naive);
+  PARC_CHECK(b->GetTotalCost() == cubes->GetNumberOfNonEmptyCubes(), "costs are the cube counts");
   // Extents cover the whole extent, in order, each sharing its last sample with the next.
   int prev[6];
   for (int p = 0; p < 4; ++p)
   {
     int e[6];
     b->GetPieceExtent(p, e);
-    CHECK(e[0] == -32 && e[1] == 31 && e[2] == -32 && e[3] == 31, "piece %d across", p);
-    CHECK(p > 0 || e[4] == -32, "first piece starts at the whole extent");
-    CHECK(p < 3 || e[5] == 31, "last piece ends at the whole extent");
-    CHECK(p == 0 || e[4] == prev[5], "piece %d starts at %d, previous ended at %d", p, e[4], prev[5]);
+    PARC_CHECK(e[0] == -32 && e[1] == 31 && e[2] == -32 && e[3] == 31, "piece %d across", p);
+    PARC_CHECK(p > 0 || e[4] == -32, "first piece starts at the whole extent");
+    PARC_CHECK(p < 3 || e[5] == 31, "last piece ends at the whole extent");
+    PARC_CHECK(p == 0 || e[4] == prev[5], "piece %d starts at %d, previous ended at %d", p, e[4], prev[5]);
     std::copy(e, e + 6, prev);
   }
 }
@@ -154,8 +143,8 @@ void TestBadInput()
     b->AddObserver(vtkCommand::ErrorEvent, errors);
     b->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
     b->Update();
-    CHECK(errors->GetError(), "no error for %s", what);
-    CHECK(b->GetOutput()->GetNumberOfRows() == 0 && b->GetMaximumPieceCost() == 0, "output for %s", what);
+    PARC_CHECK(errors->GetError(), "no error for %s", what);
+    PARC_CHECK(b->GetOutput()->GetNumberOfRows() == 0 && b->GetMaximumPieceCost() == 0, "output for %s", what);
     if (errors->GetError())
     {
       // Print the message line only: ctest treats a line starting "ERROR: " as a failure.
@@ -197,6 +186,6 @@ int TestSlabBalancer(int, char*[])
   TestArrayCosts();
   TestFromCubeFilter();
   TestBadInput();
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
 }

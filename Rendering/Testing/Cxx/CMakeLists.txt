@@ -8,3 +8,4 @@ vtk_add_test_cxx(vtkPARCRenderingCxxTests tests
   TestParallelRayCastMapperGeometry.cxx)
 vtk_test_cxx_executable(vtkPARCRenderingCxxTests tests RENDERING_FACTORY)
 target_compile_definitions(vtkPARCRenderingCxxTests PRIVATE "VTKPARC_DATA_DIR=\"${VTKPARC_DATA_DIR}\"")
+target_include_directories(vtkPARCRenderingCxxTests PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Include")

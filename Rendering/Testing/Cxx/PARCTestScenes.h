@@ -5,6 +5,12 @@
 #define PARCTestScenes_h
 
 #include "vtkColorTransferFunction.h"
+#include "vtkParallelRayCastMapper.h"
+#include "vtkRegressionTestImage.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderWindowInteractor.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
 #include "vtkImageData.h"
 #include "vtkImageReader2.h"
 #include "vtkLZMADataCompressor.h"
@@ -16,6 +22,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <cstdint>
+#include <iostream>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -103,6 +110,36 @@ inline vtkSmartPointer<vtkVolumeProperty> CTHeadProperty()
   property->SetSpecular(0.3);
   property->SetSpecularPower(20);
   return property;
+}
+// A 300 x 300 window with one renderer holding `volume` (mapper and property set).
+struct Window
+{
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkRenderWindow> RenderWindow;
+  vtkNew<vtkRenderWindowInteractor> Interactor;
+
+  Window(vtkVolume* volume, double r, double g, double b)
+  {
+    this->Renderer->AddVolume(volume);
+    this->Renderer->SetBackground(r, g, b);
+    this->RenderWindow->SetSize(300, 300);
+    this->RenderWindow->SetMultiSamples(0);
+    this->RenderWindow->AddRenderer(this->Renderer);
+    this->Interactor->SetRenderWindow(this->RenderWindow);
+  }
+};
+
+// Render, print the mapper's counters, compare with the baseline: the test's return value.
+inline int RenderAndCompare(Window& w, vtkParallelRayCastMapper* mapper, int argc, char* argv[])
+{
+  w.RenderWindow->Render();
+  mapper->Print(std::cout);
+  const int retVal = vtkRegressionTestImage(w.RenderWindow);
+  if (retVal == vtkRegressionTester::DO_INTERACTOR)
+  {
+    w.Interactor->Start();
+  }
+  return !retVal;
 }
 } // namespace parctest
 

@@ -3,6 +3,7 @@
 // The ray caster without a window: skipping never changes the picture, the image does not
 // depend on the thread count, the sample lattice is fixed in world space, scan conversion
 // never clips a ray that meets a non-empty cube, and the fast path agrees with the reference.
+#include "PARCTestCheck.h"
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCRayCaster.h"
@@ -16,18 +17,6 @@
 
 namespace
 {
-int Failures = 0;
-#define CHECK(cond, ...)                                                                           \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                  \
-      std::printf(__VA_ARGS__);                                                                    \
-      std::printf("\n");                                                                           \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
 
 using namespace vtkparc;
 
@@ -207,17 +196,17 @@ void TestSkippingIsExact()
         CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
         CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
         const double diff = MaxDifference(a, b);
-        CHECK(diff <= 1e-6, "level %d eye (%g %g %g) %s: skipping changed the image by %g", level, eye[0], eye[1],
+        PARC_CHECK(diff <= 1e-6, "level %d eye (%g %g %g) %s: skipping changed the image by %g", level, eye[0], eye[1],
           eye[2], perspective ? "perspective" : "parallel", diff);
-        CHECK(sa.VisibleSamples == sb.VisibleSamples, "visible samples %lld vs %lld", static_cast<long long>(sa.VisibleSamples),
+        PARC_CHECK(sa.VisibleSamples == sb.VisibleSamples, "visible samples %lld vs %lld", static_cast<long long>(sa.VisibleSamples),
           static_cast<long long>(sb.VisibleSamples));
-        CHECK(sa.Samples <= sb.Samples, "skipping took more samples");
+        PARC_CHECK(sa.Samples <= sb.Samples, "skipping took more samples");
         if (level == 3 && eye[2] == -80 && perspective)
         {
           std::printf("level 3 front view: %lld samples with skipping, %lld without (%.1f%%); %lld visible\n",
             static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples), 100.0 * sa.Samples / sb.Samples,
             static_cast<long long>(sa.VisibleSamples));
-          CHECK(sa.Samples < sb.Samples / 2, "skipping saved too little");
+          PARC_CHECK(sa.Samples < sb.Samples / 2, "skipping saved too little");
         }
       }
     }
@@ -243,7 +232,7 @@ void TestThreadsAndTermination()
     vtkSMPTools::Initialize(threads);
     std::vector<float> img, depth;
     CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, depth, stats);
-    CHECK(img == ref && depth == refDepth, "%d threads: image differs from sequential (max %g)", threads,
+    PARC_CHECK(img == ref && depth == refDepth, "%d threads: image differs from sequential (max %g)", threads,
       MaxDifference(img, ref));
   }
   // Early termination drops at most 1 - opacity threshold per channel.
@@ -252,9 +241,9 @@ void TestThreadsAndTermination()
   std::vector<float> all, d2;
   CastStatistics fullStats;
   CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, full, nullptr, all, d2, fullStats);
-  CHECK(MaxDifference(all, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6, "termination error %g",
+  PARC_CHECK(MaxDifference(all, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6, "termination error %g",
     MaxDifference(all, ref));
-  CHECK(stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0, "termination counters %lld / %lld",
+  PARC_CHECK(stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0, "termination counters %lld / %lld",
     static_cast<long long>(stats.EarlyTerminated), static_cast<long long>(fullStats.EarlyTerminated));
 }
 
@@ -285,8 +274,8 @@ void TestWorldFixedLattice()
       over[p + c] = f[p + c] + (1 - f[p + 3]) * b[p + c];
     }
   }
-  CHECK(MaxDifference(over, w) <= 1e-5, "front over back differs from the whole by %g", MaxDifference(over, w));
-  CHECK(sf.Samples + sb.Samples == sw.Samples, "samples %lld + %lld vs %lld", static_cast<long long>(sf.Samples),
+  PARC_CHECK(MaxDifference(over, w) <= 1e-5, "front over back differs from the whole by %g", MaxDifference(over, w));
+  PARC_CHECK(sf.Samples + sb.Samples == sw.Samples, "samples %lld + %lld vs %lld", static_cast<long long>(sf.Samples),
     static_cast<long long>(sb.Samples), static_cast<long long>(sw.Samples));
 }
 
@@ -335,7 +324,7 @@ void TestAgainstReference()
     // At the reference's own step only float precision and early termination separate them.
     if (step < 0.1)
     {
-      CHECK(rmse < 0.5 / 255 && MaxDifference(ref, img) < 2.0 / 255, "RMSE %g", rmse);
+      PARC_CHECK(rmse < 0.5 / 255 && MaxDifference(ref, img) < 2.0 / 255, "RMSE %g", rmse);
     }
   }
 }
@@ -348,6 +337,6 @@ int TestPARCRayCaster(int, char*[])
   TestThreadsAndTermination();
   TestWorldFixedLattice();
   TestAgainstReference();
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
 }

@@ -3,19 +3,13 @@
 // Regression image: the volume next to, and through, opaque geometry: a sphere crossing the
 // volume and a plane behind it. Rays end at the depth buffer the geometry left.
 #include "PARCTestScenes.h"
-#include "vtkParallelRayCastMapper.h"
 
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkPlaneSource.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
-#include "vtkRegressionTestImage.h"
-#include "vtkRenderWindow.h"
-#include "vtkRenderWindowInteractor.h"
-#include "vtkRenderer.h"
 #include "vtkSphereSource.h"
-#include "vtkVolume.h"
 
 int TestParallelRayCastMapperGeometry(int argc, char* argv[])
 {
@@ -46,28 +40,14 @@ int TestParallelRayCastMapperGeometry(int argc, char* argv[])
   planeActor->SetMapper(planeMapper);
   planeActor->GetProperty()->SetColor(0.35, 0.35, 0.35);
 
-  vtkNew<vtkRenderer> ren;
-  ren->AddVolume(volume);
+  parctest::Window window(volume, 0.1, 0.1, 0.15);
+  vtkRenderer* ren = window.Renderer;
   ren->AddActor(sphereActor);
   ren->AddActor(planeActor);
-  ren->SetBackground(0.1, 0.1, 0.15);
-  vtkNew<vtkRenderWindow> rw;
-  rw->SetSize(300, 300);
-  rw->SetMultiSamples(0);
-  rw->AddRenderer(ren);
-  vtkNew<vtkRenderWindowInteractor> iren;
-  iren->SetRenderWindow(rw);
   ren->ResetCamera();
   ren->GetActiveCamera()->Azimuth(20);
   ren->GetActiveCamera()->Elevation(30);
   ren->GetActiveCamera()->Zoom(1.2);
   ren->ResetCameraClippingRange();
-  rw->Render();
-  mapper->Print(std::cout);
-  const int retVal = vtkRegressionTestImage(rw);
-  if (retVal == vtkRegressionTester::DO_INTERACTOR)
-  {
-    iren->Start();
-  }
-  return !retVal;
+  return parctest::RenderAndCompare(window, mapper, argc, argv);
 }

@@ -3,14 +3,8 @@
 // Regression image: a perspective camera inside neghip (the boundary faces reach behind the
 // eye, so the PARC bounds start at the eye), with non-unit spacing and origin.
 #include "PARCTestScenes.h"
-#include "vtkParallelRayCastMapper.h"
 
 #include "vtkCamera.h"
-#include "vtkRegressionTestImage.h"
-#include "vtkRenderWindow.h"
-#include "vtkRenderWindowInteractor.h"
-#include "vtkRenderer.h"
-#include "vtkVolume.h"
 
 int TestParallelRayCastMapperInside(int argc, char* argv[])
 {
@@ -22,15 +16,8 @@ int TestParallelRayCastMapperInside(int argc, char* argv[])
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(parctest::NeghipProperty());
-  vtkNew<vtkRenderer> ren;
-  ren->AddVolume(volume);
-  ren->SetBackground(0.1, 0.1, 0.15);
-  vtkNew<vtkRenderWindow> rw;
-  rw->SetSize(300, 300);
-  rw->SetMultiSamples(0);
-  rw->AddRenderer(ren);
-  vtkNew<vtkRenderWindowInteractor> iren;
-  iren->SetRenderWindow(rw);
+  parctest::Window window(volume, 0.1, 0.1, 0.15);
+  vtkRenderer* ren = window.Renderer;
   // Eye inside the volume's box, looking through the lobes.
   vtkCamera* camera = ren->GetActiveCamera();
   camera->SetPosition(-10 + 0.5 * 32, 5 + 0.5 * 12, 2 + 0.75 * 32);
@@ -38,12 +25,5 @@ int TestParallelRayCastMapperInside(int argc, char* argv[])
   camera->SetViewUp(0, 0, 1);
   camera->SetViewAngle(70);
   camera->SetClippingRange(0.01, 200);
-  rw->Render();
-  mapper->Print(std::cout);
-  const int retVal = vtkRegressionTestImage(rw);
-  if (retVal == vtkRegressionTester::DO_INTERACTOR)
-  {
-    iren->Start();
-  }
-  return !retVal;
+  return parctest::RenderAndCompare(window, mapper, argc, argv);
 }
