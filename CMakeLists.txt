@@ -67,11 +67,15 @@ if (BUILD_TESTING)
   set(VTK_MPI_NUMPROCS 2)
 endif ()
 
+# OpenEXR 3 (IO/): found here too so its imported target is visible to the IO tests.
+find_package(OpenEXR 3 REQUIRED CONFIG)
+
 # ---- the modules, built once
 vtk_module_scan(
   MODULE_FILES     "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
                    "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
-  REQUEST_MODULES  PARC::Filters PARC::Rendering
+                   "${CMAKE_CURRENT_SOURCE_DIR}/IO/vtk.module"
+  REQUEST_MODULES  PARC::Filters PARC::Rendering PARC::IO
   PROVIDES_MODULES vtkparc_modules
   ENABLE_TESTS     "${BUILD_TESTING}")
 vtk_module_build(

@@ -915,6 +915,14 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkparc::Composite(transport,
       this->CompositeMethod == DIRECT_SEND ? vtkparc::CompositeMethod::DirectSend : vtkparc::CompositeMethod::BinarySwap,
       lowerInFront, W, H, in.RGBA, 0, cstats);
+    // The depth of the composited image: the nearest visible sample over all pieces.
+    std::vector<float> nearest(in.Depth.size());
+    controller->Reduce(in.Depth.data(), nearest.data(), static_cast<vtkIdType>(in.Depth.size()),
+      vtkCommunicator::MIN_OP, 0);
+    if (rank == 0)
+    {
+      in.Depth.swap(nearest);
+    }
     this->CompositeTime = Milliseconds(stageStart);
     this->BytesSent = cstats.BytesSent;
     this->GatherRankStatistics();

@@ -202,7 +202,8 @@ public:
   /**
    * The float image of the last render: point arrays "RGBA" (premultiplied, 4 components) and
    * "Depth" (world distance to the first visible sample along each ray; +inf where none), at
-   * ray-cast resolution. Owned by the mapper; nullptr before the first render.
+   * ray-cast resolution. Owned by the mapper; nullptr before the first render. In parallel,
+   * rank 0's is the composited image (depth: the nearest over all pieces).
    */
   vtkImageData* GetLastImage();
 

@@ -12,6 +12,7 @@ just the requested slices), renders it with vtkParallelRayCastMapper and the ima
 composited onto rank 0. An orbit of --frames views is rendered twice: with the naive split
 (equal slab counts) and with the chosen balanced method, and rank 0 writes
   <out>/parc_render.png           the first frame, balanced
+  <out>/parc_render.exr           the same as float premultiplied RGBA + depth (OpenEXR)
   <out>/parc_render_report.txt    per-rank cubes, rays, samples, times and bytes; max/mean
   <out>/parc_render_report.csv    the same, one row per method, frame and rank
 and prints where they are."""
@@ -162,6 +163,10 @@ def main():
                 writer.SetFileName(os.path.join(args.out, "parc_render.png"))
                 writer.SetInputConnection(grab.GetOutputPort())
                 writer.Write()
+                exr = vtkparc.vtkPARCEXRWriter()  # float premultiplied RGBA + depth (Z)
+                exr.SetInputData(mapper.GetLastImage())
+                exr.SetFileName(os.path.join(args.out, "parc_render.exr"))
+                exr.Write()
         summary[method] = frame_ms
 
     if rank == 0:
@@ -198,7 +203,7 @@ def main():
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
                         "composite_ms", "bytes_sent", "frame_ms"])
             w.writerows(rows)
-        for f in ("parc_render.png", "parc_render_report.txt", "parc_render_report.csv"):
+        for f in ("parc_render.png", "parc_render.exr", "parc_render_report.txt", "parc_render_report.csv"):
             print("wrote", os.path.abspath(os.path.join(args.out, f)))
     controller.Finalize(1)
     return 0

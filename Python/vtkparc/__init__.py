@@ -12,3 +12,4 @@ import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
 
 from .vtkPARCFilters import *  # noqa: F401,F403
 from .vtkPARCRendering import *  # noqa: F401,F403
+from .vtkPARCIO import *  # noqa: F401,F403

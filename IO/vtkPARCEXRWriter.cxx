@@ -1,0 +1,145 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkPARCEXRWriter.h"
+
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkPARCEXRWriter);
+
+//------------------------------------------------------------------------------
+vtkPARCEXRWriter::vtkPARCEXRWriter()
+{
+  this->SetColorArrayName("RGBA");
+  this->SetDepthArrayName("Depth");
+}
+
+vtkPARCEXRWriter::~vtkPARCEXRWriter()
+{
+  this->SetFileName(nullptr);
+  this->SetColorArrayName(nullptr);
+  this->SetDepthArrayName(nullptr);
+}
+
+int vtkPARCEXRWriter::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkPARCEXRWriter::WriteData()
+{
+  vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
+  if (!image)
+  {
+    vtkErrorMacro(<< "No input image.");
+    return;
+  }
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro(<< "No FileName.");
+    return;
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] != 1)
+  {
+    vtkErrorMacro(<< "The input must be a non-empty 2D image; its dimensions are " << dims[0] << " x " << dims[1]
+                  << " x " << dims[2] << ".");
+    return;
+  }
+  vtkDataArray* color = this->ColorArrayName ? image->GetPointData()->GetArray(this->ColorArrayName) : nullptr;
+  if (!color || color->GetNumberOfComponents() != 4)
+  {
+    vtkErrorMacro(<< "The input has no 4-component array '" << (this->ColorArrayName ? this->ColorArrayName : "")
+                  << "'.");
+    return;
+  }
+  vtkDataArray* depth = this->DepthArrayName ? image->GetPointData()->GetArray(this->DepthArrayName) : nullptr;
+  if (depth && depth->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro(<< "Array '" << this->DepthArrayName << "' must have one component.");
+    return;
+  }
+  const int w = dims[0], h = dims[1];
+  // Float copies (any input type), rows flipped: EXR stores the top row first.
+  std::vector<float> rgba(4 * static_cast<std::size_t>(w) * h), z;
+  if (depth)
+  {
+    z.resize(static_cast<std::size_t>(w) * h);
+  }
+  for (int y = 0; y < h; ++y)
+  {
+    for (int x = 0; x < w; ++x)
+    {
+      const vtkIdType src = x + static_cast<vtkIdType>(w) * y;
+      const std::size_t dst = x + static_cast<std::size_t>(w) * (h - 1 - y);
+      for (int c = 0; c < 4; ++c)
+      {
+        rgba[4 * dst + c] = static_cast<float>(color->GetComponent(src, c));
+      }
+      if (depth)
+      {
+        z[dst] = static_cast<float>(depth->GetComponent(src, 0));
+      }
+    }
+  }
+  const std::string target = this->FileName;
+  const std::string temporary = target + ".part";
+  try
+  {
+    Imf::Header header(w, h);
+    const char* names[4] = { "R", "G", "B", "A" };
+    Imf::FrameBuffer frame;
+    for (int c = 0; c < 4; ++c)
+    {
+      header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+      frame.insert(names[c],
+        Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(float), 4 * sizeof(float) * w));
+    }
+    if (depth)
+    {
+      header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+      frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
+    }
+    {
+      Imf::OutputFile file(temporary.c_str(), header);
+      file.setFrameBuffer(frame);
+      file.writePixels(h);
+    }
+    if (std::rename(temporary.c_str(), target.c_str()) != 0)
+    {
+      std::remove(temporary.c_str());
+      vtkErrorMacro(<< "Cannot move the written file to " << target << ".");
+    }
+  }
+  catch (const std::exception& e)
+  {
+    std::remove(temporary.c_str());
+    vtkErrorMacro(<< "Cannot write " << target << ": " << e.what());
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkPARCEXRWriter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "ColorArrayName: " << (this->ColorArrayName ? this->ColorArrayName : "(none)") << "\n";
+  os << indent << "DepthArrayName: " << (this->DepthArrayName ? this->DepthArrayName : "(none)") << "\n";
+}
