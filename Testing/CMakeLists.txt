@@ -15,6 +15,11 @@ if (VTKPARC_BUILD_PLUGIN)
     ENVIRONMENT "${_env}" PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH"
     TIMEOUT 120 LABELS PARC)
   set_tests_properties(PARC::PV-filters-MPI2 PROPERTIES PROCESSORS 2)
+  # The mapper in pvbatch --symmetric under MPI: it takes pvbatch's controller by itself.
+  add_test(NAME PARC::PV-render-MPI2
+    COMMAND ${_mpi} ${_pvbatch} --symmetric "${_py}/pv_parc_render.py" "${_neghip}")
+  set_tests_properties(PARC::PV-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 180
+    PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
 endif ()
 
 # The package works after `cmake --install`, not only from the build tree.
