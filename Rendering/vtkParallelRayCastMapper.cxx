@@ -1068,7 +1068,11 @@ bool vtkParallelRayCastMapper::UpdatePiece(
     in.CutsSlabs = slabs;
     in.BalancedTime = 0;
   }
-  const bool balance = in.BalancedTime != tfTime || in.BalancedMethod != this->PartitionMethod;
+  // Whether to re-balance must be the same decision everywhere: it opens collectives.
+  int localBalance = in.BalancedTime != tfTime || in.BalancedMethod != this->PartitionMethod ? 1 : 0;
+  int anyBalance = 0;
+  controller->AllReduce(&localBalance, &anyBalance, 1, vtkCommunicator::MAX_OP);
+  const bool balance = anyBalance != 0;
 
   for (int pass = 0; pass < 2; ++pass)
   {
