@@ -11,5 +11,6 @@ set(nowrap_classes
 
 vtk_module_add_module(PARC::Filters
   CLASSES ${classes}
-  NOWRAP_CLASSES ${nowrap_classes})
+  NOWRAP_CLASSES ${nowrap_classes}
+  NOWRAP_HEADERS vtkPARCScalarTypes.h)
 vtk_module_compile_features(PARC::Filters PUBLIC cxx_std_14)

@@ -5,6 +5,7 @@
 #include "vtkPARCOpacitySupport.h"
 
 #include "vtkSMPThreadLocal.h"
+#include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -293,19 +294,7 @@ void ComputeCubeRanges(const SampleBlock<T>& block, const std::array<int, 3>& cu
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCFILTERS_EXPORT void ComputeCubeRanges<T>(const SampleBlock<T>&,                  \
     const std::array<int, 3>&, const std::array<int, 3>&, CubeRanges&)
-VTKPARC_INSTANTIATE(char);
-VTKPARC_INSTANTIATE(signed char);
-VTKPARC_INSTANTIATE(unsigned char);
-VTKPARC_INSTANTIATE(short);
-VTKPARC_INSTANTIATE(unsigned short);
-VTKPARC_INSTANTIATE(int);
-VTKPARC_INSTANTIATE(unsigned int);
-VTKPARC_INSTANTIATE(long);
-VTKPARC_INSTANTIATE(unsigned long);
-VTKPARC_INSTANTIATE(long long);
-VTKPARC_INSTANTIATE(unsigned long long);
-VTKPARC_INSTANTIATE(float);
-VTKPARC_INSTANTIATE(double);
+VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 
 //------------------------------------------------------------------------------

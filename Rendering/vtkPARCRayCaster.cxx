@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCRayCaster.h"
 
+#include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -1276,19 +1277,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
   template VTKPARCRENDERING_EXPORT void ReferenceCast<T>(const VolumeSamples<T>&, const ReferenceFunctions&,   \
     const ShadingParameters&, const RayGeometry&, double, const float*, std::vector<float>&);                  \
   template VTKPARCRENDERING_EXPORT void ComputeGradients<T>(const VolumeSamples<T>&, std::vector<float>&, double&)
-VTKPARC_INSTANTIATE(char);
-VTKPARC_INSTANTIATE(signed char);
-VTKPARC_INSTANTIATE(unsigned char);
-VTKPARC_INSTANTIATE(short);
-VTKPARC_INSTANTIATE(unsigned short);
-VTKPARC_INSTANTIATE(int);
-VTKPARC_INSTANTIATE(unsigned int);
-VTKPARC_INSTANTIATE(long);
-VTKPARC_INSTANTIATE(unsigned long);
-VTKPARC_INSTANTIATE(long long);
-VTKPARC_INSTANTIATE(unsigned long long);
-VTKPARC_INSTANTIATE(float);
-VTKPARC_INSTANTIATE(double);
+VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 
 } // namespace vtkparc
