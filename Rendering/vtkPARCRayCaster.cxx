@@ -830,17 +830,28 @@ struct RayIntegrator
   // Returns true when the ray is opaque enough to stop.
   bool Run(const float* o, const float* d, double step, std::int64_t kBegin, std::int64_t kEnd, bool terminate)
   {
+    // Everything the loop touches in locals: stores to the accumulators could otherwise alias
+    // the float tables and members, and the compiler would reload them on every sample.
     const float* opacity = this->Tables.CorrectedOpacity.data();
     const float* color = this->Tables.Color.data();
+    const float* gradientOpacity = this->Tables.GradientOpacity.data();
+    const int gradientSize = static_cast<int>(this->Tables.GradientOpacity.size());
     const int size = this->Tables.Size;
-    for (std::int64_t k = kBegin; k < kEnd; ++k)
+    const float scale = this->Scale, shift = this->Shift, gradientScale = this->GradientScale;
+    const float stop = terminate ? this->Terminate : 2.0f;
+    const bool needGradient = this->NeedGradient, shade = this->Shading.Enabled;
+    const float o0 = o[0], o1 = o[1], o2 = o[2], d0 = d[0], d1 = d[1], d2 = d[2];
+    float c0 = this->C[0], c1 = this->C[1], c2 = this->C[2], c3 = this->C[3];
+    float depth = this->Depth;
+    std::int64_t visible = 0;
+    bool done = false;
+    std::int64_t k = kBegin;
+    for (; k < kEnd; ++k)
     {
       const float t = static_cast<float>(static_cast<double>(k) * step);
-      const float p[3] = { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] };
+      const float p[3] = { o0 + t * d0, o1 + t * d1, o2 + t * d2 };
       const Cell cell = this->S.Locate(p);
-      const float v = this->S.Value(cell);
-      ++this->Samples;
-      const float u = v * this->Scale + this->Shift;
+      const float u = this->S.Value(cell) * scale + shift;
       float a = Lookup(opacity, size, u);
       if (!(a > 0))
       {
@@ -848,41 +859,46 @@ struct RayIntegrator
       }
       float rgb[3];
       LookupColor(color, size, u, rgb);
-      if (this->NeedGradient)
+      if (needGradient)
       {
         float g[3];
         this->S.Gradient(cell, g);
-        if (!this->Tables.GradientOpacity.empty())
+        if (gradientSize > 1)
         {
           const float m = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-          a *= Lookup(this->Tables.GradientOpacity.data(), static_cast<int>(this->Tables.GradientOpacity.size()),
-            m * this->GradientScale);
+          a *= Lookup(gradientOpacity, gradientSize, m * gradientScale);
           if (!(a > 0))
           {
             continue;
           }
         }
-        if (this->Shading.Enabled)
+        if (shade)
         {
           this->Lighting.Shade(g, this->Half, rgb);
         }
       }
-      ++this->Visible;
-      if (this->Depth == InfF)
+      ++visible;
+      depth = depth == InfF ? t : depth;
+      const float w = (1.0f - c3) * a;
+      c0 += w * rgb[0];
+      c1 += w * rgb[1];
+      c2 += w * rgb[2];
+      c3 += w;
+      if (c3 >= stop)
       {
-        this->Depth = t;
-      }
-      const float w = (1.0f - this->C[3]) * a;
-      this->C[0] += w * rgb[0];
-      this->C[1] += w * rgb[1];
-      this->C[2] += w * rgb[2];
-      this->C[3] += w;
-      if (terminate && this->C[3] >= this->Terminate)
-      {
-        return true;
+        done = true;
+        ++k;
+        break;
       }
     }
-    return false;
+    this->C[0] = c0;
+    this->C[1] = c1;
+    this->C[2] = c2;
+    this->C[3] = c3;
+    this->Depth = depth;
+    this->Samples += k - kBegin;
+    this->Visible += visible;
+    return done;
   }
 };
 
