@@ -1,0 +1,100 @@
+# SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""mpirun -np 3 python3 mpi_bad_cases.py
+
+The distributed mapper's bad cases, each ending in a clear error or a correct image and never
+in a hang (ctest's timeout would catch one):
+- more ranks than slabs: a volume of 2 cube slabs on 3 ranks renders, equal to serial;
+- ranks that disagree on the input's whole extent: every rank reports an error, none waits;
+- a rank whose input has no scalars: every rank reports an error;
+- a controller that is not MPI (vtkDummyController): renders serially.
+Prints OK on rank 0."""
+from mpi4py import MPI
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkParallelCore import vtkDummyController
+from vtkmodules.vtkParallelMPI import vtkMPIController
+from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
+                                         vtkVolumeProperty)
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+
+import vtkparc
+
+controller = vtkMPIController()
+controller.Initialize()
+rank = controller.GetLocalProcessId()
+
+
+def blob(n, scalars=True):
+    image = vtkImageData()
+    image.SetDimensions(n, n, n)
+    if scalars:
+        x, y, z = np.meshgrid(*[np.arange(n)] * 3, indexing="ij")
+        v = (200 * np.exp(-((x - n / 2) ** 2 + (y - n / 3) ** 2 + (z - n / 2) ** 2) / n)).astype(np.uint8)
+        a = numpy_to_vtk(np.ascontiguousarray(v.transpose(2, 1, 0).reshape(-1)), deep=True)
+        a.SetName("v")
+        image.GetPointData().SetScalars(a)
+    return image
+
+
+def render(data, ctrl, level=-1):
+    color = vtkColorTransferFunction()
+    color.AddRGBPoint(0, 1, 1, 1)
+    opacity = vtkPiecewiseFunction()
+    opacity.AddPoint(10, 0)
+    opacity.AddPoint(200, 0.8)
+    prop = vtkVolumeProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+    mapper = vtkparc.vtkParallelRayCastMapper()
+    mapper.SetController(ctrl)
+    mapper.SetPARCLevel(level)
+    mapper.EarlyRayTerminationOff()
+    mapper.SetInputData(data)
+    errors = []
+    mapper.AddObserver(vtkCommand.ErrorEvent, lambda o, e: errors.append(e))
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    ren = vtkRenderer()
+    ren.AddVolume(volume)
+    rw = vtkRenderWindow()
+    rw.SetSize(48, 48)
+    rw.SetOffScreenRendering(1)
+    rw.AddRenderer(ren)
+    cam = ren.GetActiveCamera()
+    n = data.GetDimensions()[0]
+    cam.SetFocalPoint(n / 2, n / 2, n / 2)
+    cam.SetPosition(3 * n, 2 * n, 4 * n)
+    cam.SetClippingRange(0.1, 100 * n)
+    rw.Render()
+    image = mapper.GetLastImage()
+    rgba = vtk_to_numpy(image.GetPointData().GetArray("RGBA")).copy() if image else None
+    return rgba, errors
+
+
+ok = True
+# More ranks (3) than slabs (level 1: 2 cube slabs): one rank has nothing and still composites.
+parallel, errors = render(blob(9), controller, level=1)
+if rank == 0:
+    serial, _ = render(blob(9), vtkDummyController(), level=1)
+    err = float(np.abs(parallel - serial).max())
+    print(f"more ranks than slabs: max |parallel - serial| = {err:.2e}, errors {len(errors)}", flush=True)
+    ok &= err <= 1e-5 and not errors and serial[:, 3].max() > 0
+# Disagreeing whole extents: rank 1 has a bigger volume.
+_, errors = render(blob(12 if rank == 1 else 9), controller)
+print(f"rank {rank} disagreeing extents: {len(errors)} error(s)", flush=True)
+ok &= len(errors) == 1
+# A rank without scalars.
+_, errors = render(blob(9, scalars=rank != 2), controller)
+print(f"rank {rank} missing scalars: {len(errors)} error(s)", flush=True)
+ok &= len(errors) == 1
+# A controller that is not MPI: serial.
+image, errors = render(blob(9), vtkDummyController())
+ok &= image is not None and not errors and image[:, 3].max() > 0
+allok = MPI.COMM_WORLD.allreduce(bool(ok), op=MPI.LAND)
+if rank == 0:
+    print("OK" if allok else "MISMATCH", flush=True)
+controller.Finalize(1)
