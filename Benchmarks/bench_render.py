@@ -183,7 +183,7 @@ def main():
         bench = Bench(data, prop, args.size)
         spacing = min(data.GetSpacing())
         configs = []
-        for step in (0.25, 0.5, 1.0):
+        for step in (0.25, 0.5, 1.0, 1.5):
             configs.append(("parc", f"step {step}", step, -1))
         for level_shift in (-1, 1):
             configs.append(("parc", f"step 0.5 level{level_shift:+d}", 0.5, level_shift))
