@@ -16,11 +16,10 @@ from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkParallelCore import vtkDummyController
 from vtkmodules.vtkParallelMPI import vtkMPIController
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                                         vtkVolumeProperty)
-import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
 
 import vtkparc
+from parc_test_scene import offscreen_scene
 
 controller = vtkMPIController()
 controller.Initialize()
@@ -55,15 +54,7 @@ def render(data, ctrl, level=-1):
     mapper.SetInputData(data)
     errors = []
     mapper.AddObserver(vtkCommand.ErrorEvent, lambda o, e: errors.append(e))
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.AddVolume(volume)
-    rw = vtkRenderWindow()
-    rw.SetSize(48, 48)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
+    ren, rw = offscreen_scene(mapper, prop, 48, 48)
     cam = ren.GetActiveCamera()
     n = data.GetDimensions()[0]
     cam.SetFocalPoint(n / 2, n / 2, n / 2)

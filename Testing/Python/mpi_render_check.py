@@ -12,14 +12,10 @@ import sys
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-from vtkmodules.vtkIOImage import vtkImageReader2
 from vtkmodules.vtkParallelMPI import vtkMPIController
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                                         vtkVolumeProperty)
-import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
+from parc_test_scene import neghip_reader, offscreen_scene, volume_property
 
 raw = sys.argv[1]
 method = sys.argv[3] if len(sys.argv) > 3 and sys.argv[2] == "--method" else "binary-swap"
@@ -28,54 +24,26 @@ controller.Initialize()
 rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
 
 
-def reader():
-    r = vtkImageReader2()
-    r.SetFileName(raw)
-    r.SetFileDimensionality(3)
-    r.SetDataScalarTypeToUnsignedChar()
-    r.SetDataExtent(0, 63, 0, 63, 0, 63)
-    r.FileLowerLeftOn()
-    return r
-
-
-color = vtkColorTransferFunction()
-for x, rr, g, b in ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)):
-    color.AddRGBPoint(x, rr, g, b)
-opacity = vtkPiecewiseFunction()
-for x, a in ((0, 0), (40, 0), (255, .6)):
-    opacity.AddPoint(x, a)
-prop = vtkVolumeProperty()
-prop.SetColor(color)
-prop.SetScalarOpacity(opacity)
-prop.SetInterpolationTypeToLinear()
+prop = volume_property("neghip")
 
 
 def setup(mapper):
     # Early termination ends each piece's rays on its own (within 1/1000 of the serial image);
     # off, the parallel image must match the serial one to rounding.
     mapper.EarlyRayTerminationOff()
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.AddVolume(volume)
-    rw = vtkRenderWindow()
-    rw.SetSize(120, 100)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
-    return ren, rw
+    return offscreen_scene(mapper, prop, 120, 100)
 
 
 parallel_mapper = vtkparc.vtkParallelRayCastMapper()
 parallel_mapper.SetController(controller)
-parallel_reader = reader()  # keep the producers alive: an output port does not
+parallel_reader = neghip_reader(raw)  # keep the producers alive: an output port does not
 parallel_mapper.SetInputConnection(parallel_reader.GetOutputPort())
 parallel_mapper.SetCompositeMethod(1 if method == "direct-send" else 0)
 pren, prw = setup(parallel_mapper)
 if rank == 0:
     serial_mapper = vtkparc.vtkParallelRayCastMapper()
     serial_mapper.SetController(None)
-    serial_reader = reader()
+    serial_reader = neghip_reader(raw)
     serial_mapper.SetInputConnection(serial_reader.GetOutputPort())
     sren, srw = setup(serial_mapper)
 

@@ -9,14 +9,10 @@ import sys
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-from vtkmodules.vtkIOImage import vtkImageReader2
 from vtkmodules.vtkParallelCore import vtkMultiProcessController
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                                         vtkVolumeProperty)
-import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
+from parc_test_scene import neghip_reader, offscreen_scene, volume_property
 
 raw = sys.argv[1]
 controller = vtkMultiProcessController.GetGlobalController()
@@ -25,36 +21,13 @@ readers = []
 
 
 def scene(ctrl):
-    r = vtkImageReader2()
-    r.SetFileName(raw)
-    r.SetFileDimensionality(3)
-    r.SetDataScalarTypeToUnsignedChar()
-    r.SetDataExtent(0, 63, 0, 63, 0, 63)
-    r.FileLowerLeftOn()
-    readers.append(r)
-    color = vtkColorTransferFunction()
-    color.AddRGBPoint(0, 0, 0, 0)
-    color.AddRGBPoint(255, 1, 0.8, 0.4)
-    opacity = vtkPiecewiseFunction()
-    opacity.AddPoint(40, 0)
-    opacity.AddPoint(255, 0.6)
-    prop = vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetInterpolationTypeToLinear()
+    r = neghip_reader(raw)
+    readers.append(r)  # keep the producer alive: an output port does not
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetController(ctrl)
     mapper.SetInputConnection(r.GetOutputPort())
     mapper.EarlyRayTerminationOff()
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.AddVolume(volume)
-    rw = vtkRenderWindow()
-    rw.SetSize(96, 96)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
+    ren, rw = offscreen_scene(mapper, volume_property("neghip"), 96, 96)
     cam = ren.GetActiveCamera()
     cam.SetFocalPoint(31.5, 31.5, 31.5)
     cam.SetPosition(100, 80, 140)
