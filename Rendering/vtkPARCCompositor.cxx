@@ -3,6 +3,7 @@
 #include "vtkPARCCompositor.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace vtkparc
@@ -278,7 +279,181 @@ void DirectSend(Transport& t, const std::vector<bool>& lowerInFront, int width, 
   }
   Gather(t, owners, regions, root, NonEmptyRect(rgba, width, height), width, height, rgba, stats);
 }
+
+// Pipeline messages: the rectangle, then per pixel RGBA (and the depth when it travels too).
+std::vector<float> PackPixels(
+  const std::vector<float>& rgba, const std::vector<float>* depth, int width, const PixelRect& r)
+{
+  std::vector<float> m(HeaderSize, 0.0f);
+  if (r.IsEmpty())
+  {
+    return m;
+  }
+  m[0] = static_cast<float>(r.X0);
+  m[1] = static_cast<float>(r.X1);
+  m[2] = static_cast<float>(r.Y0);
+  m[3] = static_cast<float>(r.Y1);
+  const std::size_t channels = depth ? 5 : 4;
+  m.resize(HeaderSize + channels * static_cast<std::size_t>(r.X1 - r.X0) * (r.Y1 - r.Y0));
+  float* out = m.data() + HeaderSize;
+  for (int y = r.Y0; y < r.Y1; ++y)
+  {
+    for (int x = r.X0; x < r.X1; ++x)
+    {
+      const std::size_t p = static_cast<std::size_t>(y) * width + x;
+      std::copy(&rgba[4 * p], &rgba[4 * p] + 4, out);
+      if (depth)
+      {
+        out[4] = (*depth)[p];
+      }
+      out += channels;
+    }
+  }
+  return m;
+}
+
+// This rank's pixels over the message's (which lie behind them); depth: the nearer one.
+void UnderPixels(std::vector<float>& rgba, std::vector<float>* depth, int width, const std::vector<float>& m)
+{
+  const PixelRect r = RectOf(m);
+  if (r.IsEmpty())
+  {
+    return;
+  }
+  const std::size_t channels = depth ? 5 : 4;
+  if (m.size() != HeaderSize + channels * static_cast<std::size_t>(r.X1 - r.X0) * (r.Y1 - r.Y0))
+  {
+    throw std::invalid_argument("vtkparc: pipeline message has the wrong size");
+  }
+  const float* src = m.data() + HeaderSize;
+  for (int y = r.Y0; y < r.Y1; ++y)
+  {
+    for (int x = r.X0; x < r.X1; ++x, src += channels)
+    {
+      const std::size_t p = static_cast<std::size_t>(y) * width + x;
+      float* dst = &rgba[4 * p];
+      const float t = 1.0f - dst[3];
+      for (int c = 0; c < 4; ++c)
+      {
+        dst[c] += t * src[c];
+      }
+      if (depth)
+      {
+        (*depth)[p] = std::min((*depth)[p], src[4]);
+      }
+    }
+  }
+}
+
+void Pipeline(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces, int width,
+  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats)
+{
+  const PipelineSchedule schedule = MakePipelineSchedule(lowerInFront, emptyPieces, root);
+  PipelineStep(t, schedule, width, height, rgba, nullptr, 600, stats);
+  PipelineFinish(t, schedule, width, height, rgba, nullptr, 600);
+}
 } // anonymous namespace
+
+//------------------------------------------------------------------------------
+int PipelineSchedule::Previous(int rank) const
+{
+  const auto it = std::find(this->BackToFront.begin(), this->BackToFront.end(), rank);
+  return it == this->BackToFront.end() || it == this->BackToFront.begin() ? -1 : *(it - 1);
+}
+
+int PipelineSchedule::Next(int rank) const
+{
+  const auto it = std::find(this->BackToFront.begin(), this->BackToFront.end(), rank);
+  if (it == this->BackToFront.end())
+  {
+    return -1;
+  }
+  if (it + 1 != this->BackToFront.end())
+  {
+    return *(it + 1);
+  }
+  return rank == this->Root ? -1 : this->Root;
+}
+
+int PipelineSchedule::FinalSender() const
+{
+  return this->BackToFront.empty() || this->BackToFront.back() == this->Root ? -1 : this->BackToFront.back();
+}
+
+PipelineSchedule MakePipelineSchedule(
+  const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces, int root)
+{
+  PipelineSchedule schedule;
+  schedule.Root = root;
+  const std::vector<int> order = VisibilityOrder(lowerInFront);
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+  {
+    if (static_cast<std::size_t>(*it) >= emptyPieces.size() || !emptyPieces[*it])
+    {
+      schedule.BackToFront.push_back(*it);
+    }
+  }
+  return schedule;
+}
+
+void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
+  std::vector<float>* depth, int tag, CompositeStatistics& stats)
+{
+  const int rank = t.GetRank();
+  const int next = schedule.Next(rank);
+  if (next < 0 && std::find(schedule.BackToFront.begin(), schedule.BackToFront.end(), rank) == schedule.BackToFront.end())
+  {
+    return;
+  }
+  if (rgba.size() != 4 * static_cast<std::size_t>(width) * height ||
+    (depth && depth->size() != static_cast<std::size_t>(width) * height))
+  {
+    throw std::invalid_argument("vtkparc: bad image size for the pipeline");
+  }
+  PixelRect box = NonEmptyRect(rgba, width, height);
+  const int previous = schedule.Previous(rank);
+  if (previous >= 0)
+  {
+    std::vector<float> in;
+    t.SendReceive(-1, {}, previous, in, tag);
+    UnderPixels(rgba, depth, width, in);
+    box = box.Union(RectOf(in));
+  }
+  if (next >= 0)
+  {
+    std::vector<float> out = PackPixels(rgba, depth, width, box);
+    stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
+    ++stats.Messages;
+    // The result goes to the root under its own tag: the root may also be a link of the chain.
+    const bool final = !schedule.BackToFront.empty() && schedule.BackToFront.back() == rank;
+    t.Post(next, std::move(out), final ? tag + 1 : tag);
+  }
+}
+
+void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
+  std::vector<float>* depth, int tag)
+{
+  if (t.GetRank() != schedule.Root)
+  {
+    return;
+  }
+  const int from = schedule.FinalSender();
+  if (from < 0 && !schedule.BackToFront.empty())
+  {
+    return; // the root is the front piece and holds the result
+  }
+  std::fill(rgba.begin(), rgba.end(), 0.0f);
+  if (depth)
+  {
+    std::fill(depth->begin(), depth->end(), std::numeric_limits<float>::infinity());
+  }
+  if (from >= 0)
+  {
+    std::vector<float> in;
+    t.SendReceive(-1, {}, from, in, tag + 1);
+    UnderPixels(rgba, depth, width, in);
+  }
+}
 
 //------------------------------------------------------------------------------
 PixelRect PixelRect::Intersect(const PixelRect& o) const
@@ -358,7 +533,8 @@ std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront)
 
 //------------------------------------------------------------------------------
 void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics)
+  int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
+  const std::vector<bool>& emptyPieces)
 {
   const int n = transport.GetSize();
   statistics = CompositeStatistics();
@@ -377,6 +553,10 @@ void Composite(Transport& transport, CompositeMethod method, const std::vector<b
   if (method == CompositeMethod::BinarySwap)
   {
     BinarySwap(transport, lowerInFront, width, height, rgba, root, statistics);
+  }
+  else if (method == CompositeMethod::Pipeline)
+  {
+    Pipeline(transport, lowerInFront, emptyPieces, width, height, rgba, root, statistics);
   }
   else
   {

@@ -18,6 +18,13 @@
  *   the root.
  * - DirectSend: each rank owns a band of rows, receives every other rank's part of it and
  *   composites them front to back; then the bands are gathered. The simple baseline.
+ * - Pipeline: the pieces with something to draw form a chain from the back to the front; each
+ *   receives the composite of the pieces behind it, puts its own image over it and passes it
+ *   on, and the front one hands the result to the root. Every rank sends one message and waits
+ *   only for the rank behind it, so a rank near the back is free as soon as its image has
+ *   left: over a sequence of frames the mapper lets it render frame k + 1 while frame k is
+ *   still travelling forward (PipelineStep / PipelineFinish are those two halves). Pieces
+ *   known to be empty are left out of the chain and send nothing.
  * Messages carry only the bounding rectangle of non-zero pixels (a header and nothing else when
  * that rectangle is empty), so empty slabs cost a few bytes.
  *
@@ -47,12 +54,23 @@ public:
    * -1 (no send, or no receive).
    */
   virtual void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) = 0;
+
+  /**
+   * Send `out` to `to` without waiting for it to be received, where the transport can (the
+   * transport then owns the buffer until the message has left). Default: a blocking send.
+   */
+  virtual void Post(int to, std::vector<float>&& out, int tag)
+  {
+    std::vector<float> none;
+    this->SendReceive(to, out, -1, none, tag);
+  }
 };
 
 enum class CompositeMethod
 {
   BinarySwap = 0,
-  DirectSend = 1
+  DirectSend = 1,
+  Pipeline = 2
 };
 
 /// Pixel rectangle [X0, X1) x [Y0, Y1).
@@ -76,12 +94,49 @@ VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, i
 /**
  * Composite the ranks' images. On entry `rgba` is this rank's W x H premultiplied image; on
  * return the root's `rgba` is the composited image (the other ranks' contents are unspecified).
- * All ranks must call it with the same arguments except `rgba`. Throws std::invalid_argument
- * when `lowerInFront` does not have size - 1 entries.
+ * All ranks must call it with the same arguments except `rgba`. `emptyPieces` (optional, one
+ * flag per rank) names pieces whose images are known to be empty everywhere; the pipeline
+ * leaves them out. Throws std::invalid_argument when `lowerInFront` does not have size - 1
+ * entries.
  */
 VTKPARCRENDERING_EXPORT void Composite(Transport& transport, CompositeMethod method,
   const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba, int root,
-  CompositeStatistics& statistics);
+  CompositeStatistics& statistics, const std::vector<bool>& emptyPieces = std::vector<bool>());
+
+/// One frame's pipeline: the ranks in the chain, back to front, and the rank that gets the image.
+struct VTKPARCRENDERING_EXPORT PipelineSchedule
+{
+  std::vector<int> BackToFront;
+  int Root = 0;
+
+  /// The rank this one receives from; -1 for the back one and ranks not in the chain.
+  int Previous(int rank) const;
+  /// The rank this one passes its composite to (the root after the front one); -1: none.
+  int Next(int rank) const;
+  /// The rank the root receives the result from; -1 when the root needs no message.
+  int FinalSender() const;
+};
+
+/// The chain for `lowerInFront` (see VisibilityOrder), without the pieces flagged empty.
+VTKPARCRENDERING_EXPORT PipelineSchedule MakePipelineSchedule(
+  const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces, int root);
+
+/**
+ * This rank's part of a pipelined frame: receive the composite of the pieces behind it, put
+ * `rgba` (and the nearest of the two `depth`s, if given: then W x H distances travel with the
+ * pixels) over it, and Post() the result to the next rank (under `tag`; the front piece's
+ * result to the root under `tag` + 1). Ranks not in the chain do nothing.
+ * On return `rgba`/`depth` hold the composite up to and including this piece.
+ */
+VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
+  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics);
+
+/**
+ * On the root, after its own PipelineStep: receive the finished image into `rgba`/`depth`
+ * (unchanged when the root is the front piece; all empty when the chain is). Others: no-op.
+ */
+VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
+  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag);
 
 /// Front-to-back order of the pieces implied by `lowerInFront` (any order consistent with it).
 VTKPARCRENDERING_EXPORT std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront);

@@ -1,15 +1,17 @@
 // SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
 // SPDX-License-Identifier: BSD-3-Clause
 // The compositing schedules with simulated ranks (one thread each, messages through
-// mailboxes): binary swap for every N from 1 to 9 (powers of two and not) and direct send,
-// against a serial "over" in visibility order, for parallel and perspective orders, with
-// empty slabs and any root.
+// mailboxes): binary swap for every N from 1 to 9 (powers of two and not), direct send and
+// the pipeline, against a serial "over" in visibility order, for parallel and perspective
+// orders, with empty slabs (the pipeline also with them left out of the chain) and any root;
+// the pipeline's depth channel against the nearest depth; the pipeline's schedule.
 #include "vtkPARCCompositor.h"
 
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <random>
@@ -117,9 +119,13 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   const int eyePiece = eye < 0 ? (parallelUp ? 0 : n - 1) : eye;
   std::vector<std::vector<float>> images(n);
   std::uniform_int_distribution<int> coin(0, 3);
+  std::vector<bool> empty(n);
+  const bool flagEmpty = coin(rng) < 2;
   for (int q = 0; q < n; ++q)
   {
-    images[q] = PieceImage(q, eye < 0 ? -1 : eyePiece, w, h, coin(rng) == 0, rng);
+    const bool e = coin(rng) == 0;
+    images[q] = PieceImage(q, eye < 0 ? -1 : eyePiece, w, h, e, rng);
+    empty[q] = e && flagEmpty;
   }
   // Serial reference: front to back in visibility order.
   std::vector<float> expected(images[0].size(), 0.0f);
@@ -142,7 +148,7 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
     ranks.emplace_back([&, r] {
       ThreadTransport t(boxes, r, n);
       vtkparc::CompositeStatistics stats;
-      vtkparc::Composite(t, method, lowerInFront, w, h, results[r], root, stats);
+      vtkparc::Composite(t, method, lowerInFront, w, h, results[r], root, stats, empty);
     });
   }
   for (auto& t : ranks)
@@ -157,7 +163,9 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   if (err > 1e-5)
   {
     std::printf("FAIL %s n=%d eye=%d up=%d root=%d: max error %g\n",
-      method == vtkparc::CompositeMethod::BinarySwap ? "binary swap" : "direct send", n, eye, parallelUp, root, err);
+      method == vtkparc::CompositeMethod::BinarySwap ? "binary swap"
+        : method == vtkparc::CompositeMethod::DirectSend ? "direct send" : "pipeline",
+      n, eye, parallelUp, root, err);
     ++Failures;
   }
 }
@@ -166,7 +174,8 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
 int TestPARCCompositor(int, char*[])
 {
   std::mt19937 rng(5);
-  for (auto method : { vtkparc::CompositeMethod::BinarySwap, vtkparc::CompositeMethod::DirectSend })
+  for (auto method : { vtkparc::CompositeMethod::BinarySwap, vtkparc::CompositeMethod::DirectSend,
+         vtkparc::CompositeMethod::Pipeline })
   {
     for (int n = 1; n <= 9; ++n)
     {
@@ -204,6 +213,79 @@ int TestPARCCompositor(int, char*[])
   {
     std::printf("FAIL empty images sent %lld bytes\n", bytes);
     ++Failures;
+  }
+
+  // The pipeline's schedule: back to front, empty pieces left out, the result to the root.
+  {
+    // Perspective eye in piece 2 of 5: front to back 2 1 0 3 4; piece 3 empty.
+    const auto s = vtkparc::MakePipelineSchedule({ false, false, true, true }, { false, false, false, true, false }, 1);
+    const std::vector<int> expected = { 4, 0, 1, 2 };
+    if (s.BackToFront != expected || s.Previous(4) != -1 || s.Next(4) != 0 || s.Previous(0) != 4 ||
+      s.Next(2) != 1 || s.FinalSender() != 2 || s.Next(3) != -1 || s.Previous(3) != -1 || s.Next(1) != 2)
+    {
+      std::printf("FAIL pipeline schedule\n");
+      ++Failures;
+    }
+    const auto front = vtkparc::MakePipelineSchedule({ true, true }, {}, 0); // front to back 0 1 2
+    if (front.FinalSender() != -1 || front.Next(0) != -1 || front.Previous(0) != 1)
+    {
+      std::printf("FAIL pipeline schedule with the root in front\n");
+      ++Failures;
+    }
+  }
+
+  // The pipeline carries the depth: the nearest over the pieces, +inf where none drew; the
+  // rank behind everything sends one message and returns before anyone receives it.
+  for (int n = 2; n <= 6; ++n)
+  {
+    const int w = 23, h = 17;
+    std::vector<bool> lowerInFront(n - 1, true);
+    std::vector<std::vector<float>> rgba(n), depth(n);
+    std::vector<float> nearest(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+    for (int q = 0; q < n; ++q)
+    {
+      rgba[q] = PieceImage(q, -1, w, h, q == 1, rng);
+      depth[q].assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+      for (std::size_t p = 0; p < depth[q].size(); ++p)
+      {
+        if (rgba[q][4 * p + 3] > 0)
+        {
+          depth[q][p] = static_cast<float>(10 + q) + 0.01f * static_cast<float>(p % 7);
+          nearest[p] = std::min(nearest[p], depth[q][p]);
+        }
+      }
+    }
+    Mailboxes boxes;
+    std::vector<std::thread> ranks;
+    const int root = n / 2;
+    for (int r = 0; r < n; ++r)
+    {
+      ranks.emplace_back([&, r] {
+        ThreadTransport t(boxes, r, n);
+        vtkparc::CompositeStatistics stats;
+        const auto s = vtkparc::MakePipelineSchedule(lowerInFront, {}, root);
+        vtkparc::PipelineStep(t, s, w, h, rgba[r], &depth[r], 700, stats);
+        vtkparc::PipelineFinish(t, s, w, h, rgba[r], &depth[r], 700);
+        if (r == n - 1 && stats.Messages != 1)
+        {
+          std::printf("FAIL the back rank sent %d messages\n", stats.Messages);
+          ++Failures;
+        }
+      });
+    }
+    for (auto& t : ranks)
+    {
+      t.join();
+    }
+    for (std::size_t p = 0; p < nearest.size(); ++p)
+    {
+      if (depth[root][p] != nearest[p])
+      {
+        std::printf("FAIL pipeline depth n=%d pixel %zu: %g, expected %g\n", n, p, depth[root][p], nearest[p]);
+        ++Failures;
+        break;
+      }
+    }
   }
   std::printf("%d failures\n", Failures);
   return Failures == 0 ? 0 : 1;
