@@ -28,6 +28,7 @@
 #include "vtkMatrix4x4.h"
 #include "vtkMPICommunicator.h"
 #include "vtkMPIController.h"
+#include "vtk_mpi.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -49,6 +50,8 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <list>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -74,6 +77,157 @@ vtkparc::Matrix4 ToMatrix4(vtkMatrix4x4* m)
     }
   }
   return r;
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+namespace
+{
+// vtkparc::Transport over a vtkMultiProcessController. With MPI the sends are non-blocking
+// (every exchange pattern is then deadlock-free); otherwise the lower rank of a pair sends
+// first, which suffices for the pairwise exchanges and the gathers.
+class ControllerTransport : public vtkparc::Transport
+{
+public:
+  explicit ControllerTransport(vtkMultiProcessController* c)
+    : Controller(c)
+    , MPI(vtkMPIController::SafeDownCast(c))
+  {
+  }
+  ~ControllerTransport() override
+  {
+    int finalized = 1;
+    if (this->MPI)
+    {
+      MPI_Finalized(&finalized);
+    }
+    if (!finalized)
+    {
+      this->CompleteSends();
+    }
+  }
+  vtkMultiProcessController* GetController() const { return this->Controller; }
+  int GetRank() const override { return this->Controller->GetLocalProcessId(); }
+  int GetSize() const override { return this->Controller->GetNumberOfProcesses(); }
+  void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override
+  {
+    int length = static_cast<int>(out.size());
+    if (this->MPI)
+    {
+      vtkMPICommunicator::Request lengthRequest, dataRequest;
+      if (to >= 0)
+      {
+        this->MPI->NoBlockSend(&length, 1, to, 2 * tag, lengthRequest);
+        this->MPI->NoBlockSend(out.data(), length, to, 2 * tag + 1, dataRequest);
+      }
+      if (from >= 0)
+      {
+        this->ReceiveFrom(from, in, tag);
+      }
+      if (to >= 0)
+      {
+        lengthRequest.Wait();
+        dataRequest.Wait();
+      }
+      return;
+    }
+    const bool sendFirst = to >= 0 && (from < 0 || this->GetRank() < from);
+    if (sendFirst || from < 0)
+    {
+      this->SendTo(to, out, tag);
+    }
+    if (from >= 0)
+    {
+      this->ReceiveFrom(from, in, tag);
+    }
+    if (!sendFirst && to >= 0 && from >= 0)
+    {
+      this->SendTo(to, out, tag);
+    }
+  }
+
+  // With MPI: returns at once; the buffer is kept until CompleteSends().
+  void Post(int to, std::vector<float>&& out, int tag) override
+  {
+    if (!this->MPI)
+    {
+      this->SendTo(to, out, tag);
+      return;
+    }
+    this->Pending.emplace_back();
+    PendingSend& p = this->Pending.back();
+    p.Floats = std::move(out);
+    p.Length = static_cast<int>(p.Floats.size());
+    this->MPI->NoBlockSend(&p.Length, 1, to, 2 * tag, p.LengthRequest);
+    this->MPI->NoBlockSend(p.Floats.data(), p.Length, to, 2 * tag + 1, p.DataRequest);
+    p.Requests = 2;
+  }
+  // A fixed-length message of doubles under `tag` itself (MPI only).
+  void PostDoubles(int to, std::vector<double>&& out, int tag)
+  {
+    this->Pending.emplace_back();
+    PendingSend& p = this->Pending.back();
+    p.Doubles = std::move(out);
+    this->MPI->NoBlockSend(p.Doubles.data(), static_cast<int>(p.Doubles.size()), to, tag, p.DataRequest);
+    p.Requests = 1;
+  }
+  void CompleteSends()
+  {
+    for (PendingSend& p : this->Pending)
+    {
+      if (p.Requests == 2)
+      {
+        p.LengthRequest.Wait();
+      }
+      p.DataRequest.Wait();
+    }
+    this->Pending.clear();
+  }
+
+private:
+  struct PendingSend
+  {
+    int Length = 0;
+    std::vector<float> Floats;
+    std::vector<double> Doubles;
+    vtkMPICommunicator::Request LengthRequest, DataRequest;
+    int Requests = 0;
+  };
+
+  void SendTo(int to, const std::vector<float>& out, int tag)
+  {
+    if (to < 0)
+    {
+      return;
+    }
+    int length = static_cast<int>(out.size());
+    this->Controller->Send(&length, 1, to, 2 * tag);
+    this->Controller->Send(out.data(), length, to, 2 * tag + 1);
+  }
+  void ReceiveFrom(int from, std::vector<float>& in, int tag)
+  {
+    int length = 0;
+    this->Controller->Receive(&length, 1, from, 2 * tag);
+    in.resize(static_cast<std::size_t>(std::max(length, 0)));
+    this->Controller->Receive(in.data(), length, from, 2 * tag + 1);
+  }
+
+  vtkMultiProcessController* Controller;
+  vtkMPIController* MPI;
+  std::list<PendingSend> Pending; // stable addresses for MPI
+};
+
+// Message tags of the mapper's own exchanges (the compositor's tags stay below 1000).
+constexpr int PipelineTag = 800;
+constexpr int FrameKeyTag = 2500;
+constexpr int PipelineStatisticsTag = 2600;
+
+// All ranks agree on a flag (logical and).
+bool AllOk(vtkMultiProcessController* c, bool ok)
+{
+  int local = ok ? 1 : 0, global = 0;
+  c->AllReduce(&local, &global, 1, vtkCommunicator::MIN_OP);
+  return global == 1;
 }
 } // anonymous namespace
 
@@ -128,6 +282,21 @@ public:
   int BalancedMethod = -1;
   std::vector<double> SlabCounts;
   vtkSmartPointer<vtkTable> RankStatistics;
+
+  // The pipeline: whether the last frame left a synchronized set-up the next frames may reuse,
+  // and what it was built from; the transport whose sends outlive a frame.
+  bool PipelineSynced = false;
+  std::vector<double> SyncedStamp;
+  vtkNew<vtkMatrix4x4> WorldFromIndex;
+  std::unique_ptr<ControllerTransport> Transport;
+  ControllerTransport& TransportFor(vtkMultiProcessController* controller)
+  {
+    if (!this->Transport || this->Transport->GetController() != controller)
+    {
+      this->Transport.reset(new ControllerTransport(controller));
+    }
+    return *this->Transport;
+  }
 
   std::array<int, 6> WholeExtentArray() const
   {
@@ -266,6 +435,20 @@ void WorldFromIndex(vtkVolume* vol, vtkImageData* input, vtkMatrix4x4* out)
     dataFromIndex->SetElement(r, 3, o);
   }
   vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), dataFromIndex, out);
+}
+
+// Lengths of the index axes in world units: the volume's matrix scales the spacing.
+void SetWorldSpacing(vtkVolume* vol, Scene& scene)
+{
+  scene.Input->GetSpacing(scene.Spacing);
+  vtkNew<vtkMatrix4x4> worldFromIndex;
+  WorldFromIndex(vol, scene.Input, worldFromIndex);
+  for (int c = 0; c < 3; ++c)
+  {
+    scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
+      worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
+      worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
+  }
 }
 
 vtkMTimeType TransferFunctionTime(const Scene& scene)
@@ -422,90 +605,6 @@ void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spaci
 }
 } // anonymous namespace
 
-//------------------------------------------------------------------------------
-namespace
-{
-// vtkparc::Transport over a vtkMultiProcessController. With MPI the sends are non-blocking
-// (every exchange pattern is then deadlock-free); otherwise the lower rank of a pair sends
-// first, which suffices for the pairwise exchanges and the gathers.
-class ControllerTransport : public vtkparc::Transport
-{
-public:
-  explicit ControllerTransport(vtkMultiProcessController* c)
-    : Controller(c)
-    , MPI(vtkMPIController::SafeDownCast(c))
-  {
-  }
-  int GetRank() const override { return this->Controller->GetLocalProcessId(); }
-  int GetSize() const override { return this->Controller->GetNumberOfProcesses(); }
-  void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override
-  {
-    int length = static_cast<int>(out.size());
-    if (this->MPI)
-    {
-      vtkMPICommunicator::Request lengthRequest, dataRequest;
-      if (to >= 0)
-      {
-        this->MPI->NoBlockSend(&length, 1, to, 2 * tag, lengthRequest);
-        this->MPI->NoBlockSend(out.data(), length, to, 2 * tag + 1, dataRequest);
-      }
-      if (from >= 0)
-      {
-        this->ReceiveFrom(from, in, tag);
-      }
-      if (to >= 0)
-      {
-        lengthRequest.Wait();
-        dataRequest.Wait();
-      }
-      return;
-    }
-    const bool sendFirst = to >= 0 && (from < 0 || this->GetRank() < from);
-    if (sendFirst || from < 0)
-    {
-      this->SendTo(to, out, tag);
-    }
-    if (from >= 0)
-    {
-      this->ReceiveFrom(from, in, tag);
-    }
-    if (!sendFirst && to >= 0 && from >= 0)
-    {
-      this->SendTo(to, out, tag);
-    }
-  }
-
-private:
-  void SendTo(int to, const std::vector<float>& out, int tag)
-  {
-    if (to < 0)
-    {
-      return;
-    }
-    int length = static_cast<int>(out.size());
-    this->Controller->Send(&length, 1, to, 2 * tag);
-    this->Controller->Send(out.data(), length, to, 2 * tag + 1);
-  }
-  void ReceiveFrom(int from, std::vector<float>& in, int tag)
-  {
-    int length = 0;
-    this->Controller->Receive(&length, 1, from, 2 * tag);
-    in.resize(static_cast<std::size_t>(std::max(length, 0)));
-    this->Controller->Receive(in.data(), length, from, 2 * tag + 1);
-  }
-
-  vtkMultiProcessController* Controller;
-  vtkMPIController* MPI;
-};
-
-// All ranks agree on a flag (logical and).
-bool AllOk(vtkMultiProcessController* c, bool ok)
-{
-  int local = ok ? 1 : 0, global = 0;
-  c->AllReduce(&local, &global, 1, vtkCommunicator::MIN_OP);
-  return global == 1;
-}
-} // anonymous namespace
 
 //------------------------------------------------------------------------------
 vtkCxxSetObjectMacro(vtkParallelRayCastMapper, Controller, vtkMultiProcessController);
@@ -555,6 +654,31 @@ vtkTable* vtkParallelRayCastMapper::GetRankStatistics()
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// FNV-1a over the bytes of what every rank must agree on for a frame.
+class FrameKey
+{
+public:
+  template <typename T>
+  void Add(const T* values, std::size_t count)
+  {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+    for (std::size_t k = 0; k < count * sizeof(T); ++k)
+    {
+      this->Hash = (this->Hash ^ bytes[k]) * 1099511628211ULL;
+    }
+  }
+  template <typename T>
+  void Add(T value)
+  {
+    this->Add(&value, 1);
+  }
+  std::uint64_t Hash = 14695981039346656037ULL;
+};
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
 void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkInternals& in = *this->Internals;
@@ -564,6 +688,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->ClassificationTime = this->ScanConversionTime = this->CastingTime = this->DisplayTime = 0;
   this->CompositeTime = 0;
   this->BytesSent = 0;
+  this->LastFramePipelined = false;
   if (!ren || !vol)
   {
     vtkErrorMacro(<< "Render needs a renderer and a volume.");
@@ -573,9 +698,94 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
   const bool parallel = ranks > 1;
   const int rank = parallel ? controller->GetLocalProcessId() : 0;
+  vtkMPIController* mpi = parallel ? vtkMPIController::SafeDownCast(controller) : nullptr;
+
+  // ---- image size (ray-cast resolution)
+  const int* size = ren->GetSize();
+  if (this->AutoAdjustSampleDistances && !parallel)
+  {
+    // Serial only: ranks adjusting on their own times would disagree on the image size.
+    const double allocated = vol->GetAllocatedRenderTime();
+    if (in.LastCastSeconds > 0 && allocated > 0 && allocated < 1e6)
+    {
+      const double scale = std::sqrt(in.LastCastSeconds / allocated);
+      this->ImageSampleDistance = std::min(std::max(this->ImageSampleDistance * scale,
+        this->MinimumImageSampleDistance), this->MaximumImageSampleDistance);
+    }
+  }
+  const int W = std::max(1, static_cast<int>(std::ceil(std::max(size[0], 1) / this->ImageSampleDistance)));
+  const int H = std::max(1, static_cast<int>(std::ceil(std::max(size[1], 1) / this->ImageSampleDistance)));
+  Scene scene;
+
+  // ---- (MPI) agree on the frame before anything else; the pipeline's steady state
+  if (mpi)
+  {
+    FrameKey key;
+    key.Add(W);
+    key.Add(H);
+    key.Add(this->CompositeMethod);
+    key.Add(this->PartitionMethod);
+    key.Add(this->SlabAxis);
+    key.Add(this->PARCLevel);
+    vtkMatrix4x4* projection =
+      ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+    key.Add(projection->GetData(), 16);
+    key.Add(vol->GetMatrix()->GetData(), 16);
+    // A rank whose scene has not changed since the last synchronized frame renders at once,
+    // while the frame before may still be travelling through the pipeline.
+    const bool ready = this->CompositeMethod == PIPELINE && this->PipelineReady(ren, vol, scene, W, H);
+    int mine[4] = { ready ? 1 : 0, static_cast<int>(key.Hash & 0xffffffffu), static_cast<int>(key.Hash >> 32), 0 };
+    std::vector<int> all(4 * static_cast<std::size_t>(ranks));
+    {
+      std::vector<vtkMPICommunicator::Request> sends(ranks), receives(ranks);
+      for (int r = 0; r < ranks; ++r)
+      {
+        if (r != rank)
+        {
+          mpi->NoBlockSend(mine, 4, r, FrameKeyTag, sends[r]);
+          mpi->NoBlockReceive(&all[4 * r], 4, r, FrameKeyTag, receives[r]);
+        }
+      }
+      std::copy(mine, mine + 4, &all[4 * rank]);
+      std::string castProblem;
+      if (ready)
+      {
+        castProblem = this->CastPiece(ren, vol, scene, nullptr);
+      }
+      for (int r = 0; r < ranks; ++r)
+      {
+        if (r != rank)
+        {
+          receives[r].Wait();
+          sends[r].Wait();
+        }
+      }
+      bool allReady = true, agree = true;
+      for (int r = 0; r < ranks; ++r)
+      {
+        allReady = allReady && all[4 * r] == 1;
+        agree = agree && all[4 * r + 1] == mine[1] && all[4 * r + 2] == mine[2];
+      }
+      if (!agree)
+      {
+        in.PipelineSynced = false;
+        vtkErrorMacro(<< "The ranks disagree on the camera, image size, volume matrix or mapper settings "
+                         "(every rank must render the same view); nothing drawn.");
+        return;
+      }
+      if (allReady)
+      {
+        in.LastCastSeconds = Milliseconds(frameStart) / 1000.0;
+        this->FinishPipelinedFrame(ren, vol, W, H, castProblem);
+        return;
+      }
+    }
+  }
+  // A frame that is not pipelined is the pipeline's next synchronized frame if it succeeds.
+  in.PipelineSynced = false;
+  scene = Scene();
 
   // ---- the property, and (parallel) the whole extent every rank must agree on
-  Scene scene;
   std::string problem = this->CheckProperty(vol, scene);
   int wholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   vtkAlgorithm* producer = this->GetInputAlgorithm();
@@ -655,62 +865,19 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->ClassificationTime = Milliseconds(stageStart);
 
   // ---- ray geometry
-  const int* size = ren->GetSize();
-  const int* origin = ren->GetOrigin();
-  if (size[0] < 1 || size[1] < 1)
-  {
-    return;
-  }
-  if (this->AutoAdjustSampleDistances)
-  {
-    const double allocated = vol->GetAllocatedRenderTime();
-    if (in.LastCastSeconds > 0 && allocated > 0 && allocated < 1e6)
-    {
-      const double scale = std::sqrt(in.LastCastSeconds / allocated);
-      this->ImageSampleDistance = std::min(std::max(this->ImageSampleDistance * scale,
-        this->MinimumImageSampleDistance), this->MaximumImageSampleDistance);
-    }
-  }
-  const int W = std::max(1, static_cast<int>(std::ceil(size[0] / this->ImageSampleDistance)));
-  const int H = std::max(1, static_cast<int>(std::ceil(size[1] / this->ImageSampleDistance)));
-  vtkparc::RayGeometry& g = in.Geometry;
-  vtkCamera* camera = ren->GetActiveCamera();
-  vtkMatrix4x4* projection = camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
-  vtkNew<vtkMatrix4x4> worldFromNDC, indexFromWorld, worldFromIndex;
-  vtkMatrix4x4::Invert(projection, worldFromNDC);
-  WorldFromIndex(vol, scene.Input, worldFromIndex);
-  vtkMatrix4x4::Invert(worldFromIndex, indexFromWorld);
-  g.WorldFromNDC = ToMatrix4(worldFromNDC);
-  g.IndexFromWorld = ToMatrix4(indexFromWorld);
-  camera->GetPosition(g.Eye.data());
-  camera->GetDirectionOfProjection(g.ViewDirection.data());
-  g.Perspective = !camera->GetParallelProjection();
-  // Rays where the display helper shows texel centres: edge to edge over the viewport.
-  g.EdgeToEdge = true;
-  g.ViewportWidth = W;
-  g.ViewportHeight = H;
-  g.X0 = g.Y0 = 0;
-  g.Width = W;
-  g.Height = H;
-  stageStart = Clock::now();
-  try
-  {
-    g.Prepare();
-  }
-  catch (const std::exception& e)
-  {
-    problem = std::string("Bad camera or volume transform: ") + e.what();
-  }
+  problem = this->PrepareView(ren, vol, scene, W, H);
   if (parallel ? !AllOk(controller, problem.empty()) : !problem.empty())
   {
     vtkErrorMacro(<< (problem.empty() ? "Another rank cannot render; nothing drawn." : problem));
     return;
   }
+  vtkparc::RayGeometry& g = in.Geometry;
 
   // ---- opaque geometry already drawn ends the rays at its depth (rank 0's window holds it)
   const float* maxDistance = nullptr;
   if (rank == 0 && ren->GetNumberOfPropsRendered() > 0 && ren->GetRenderWindow())
   {
+    const int* origin = ren->GetOrigin();
     std::vector<float> z(static_cast<std::size_t>(size[0]) * size[1]);
     if (ren->GetRenderWindow()->GetZbufferData(
           origin[0], origin[1], origin[0] + size[0] - 1, origin[1] + size[1] - 1, z.data()))
@@ -745,8 +912,103 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   }
 
-  // ---- shading, PARC bounds and casting of this rank's piece
-  const vtkparc::ShadingParameters shading = MakeShading(ren, scene, worldFromIndex, g);
+  // ---- PARC bounds and casting of this rank's piece
+  problem = this->CastPiece(ren, vol, scene, maxDistance);
+  if (parallel ? !AllOk(controller, problem.empty()) : !problem.empty())
+  {
+    vtkErrorMacro(<< (problem.empty() ? "Another rank failed to cast; nothing drawn." : problem));
+    return;
+  }
+  in.LastCastSeconds = Milliseconds(frameStart) / 1000.0;
+
+  // ---- (parallel) composite onto rank 0 in visibility order
+  if (parallel)
+  {
+    stageStart = Clock::now();
+    // Decided on rank 0 and broadcast, so every rank uses the same order.
+    std::vector<int> front(ranks - 1, 0);
+    if (rank == 0)
+    {
+      const std::vector<bool> lower = this->LowerInFront(scene);
+      std::copy(lower.begin(), lower.end(), front.begin());
+    }
+    controller->Broadcast(front.data(), ranks - 1, 0);
+    const std::vector<bool> lowerInFront(front.begin(), front.end());
+    ControllerTransport& transport = in.TransportFor(controller);
+    vtkparc::CompositeStatistics cstats;
+    const vtkparc::CompositeMethod method = this->CompositeMethod == DIRECT_SEND ? vtkparc::CompositeMethod::DirectSend
+      : this->CompositeMethod == PIPELINE                                        ? vtkparc::CompositeMethod::Pipeline
+                                                                                 : vtkparc::CompositeMethod::BinarySwap;
+    vtkparc::Composite(transport, method, lowerInFront, W, H, in.RGBA, 0, cstats, this->EmptyPieces());
+    // The depth of the composited image: the nearest visible sample over all pieces.
+    std::vector<float> nearest(in.Depth.size());
+    controller->Reduce(in.Depth.data(), nearest.data(), static_cast<vtkIdType>(in.Depth.size()),
+      vtkCommunicator::MIN_OP, 0);
+    if (rank == 0)
+    {
+      in.Depth.swap(nearest);
+    }
+    this->CompositeTime = Milliseconds(stageStart);
+    this->BytesSent = cstats.BytesSent;
+    this->GatherRankStatistics();
+    if (mpi && this->CompositeMethod == PIPELINE)
+    {
+      // The next frames may skip everything above while this state holds.
+      in.PipelineSynced = true;
+      in.SyncedStamp = this->PipelineStamp(vol, scene);
+    }
+    if (rank != 0)
+    {
+      return; // only rank 0 draws
+    }
+  }
+  this->DisplayImage(ren, vol, W, H);
+}
+
+//------------------------------------------------------------------------------
+std::string vtkParallelRayCastMapper::PrepareView(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H)
+{
+  vtkInternals& in = *this->Internals;
+  vtkparc::RayGeometry& g = in.Geometry;
+  vtkCamera* camera = ren->GetActiveCamera();
+  vtkMatrix4x4* projection = camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  vtkNew<vtkMatrix4x4> worldFromNDC, indexFromWorld;
+  vtkMatrix4x4::Invert(projection, worldFromNDC);
+  WorldFromIndex(vol, scene.Input, in.WorldFromIndex);
+  vtkMatrix4x4::Invert(in.WorldFromIndex, indexFromWorld);
+  g.WorldFromNDC = ToMatrix4(worldFromNDC);
+  g.IndexFromWorld = ToMatrix4(indexFromWorld);
+  camera->GetPosition(g.Eye.data());
+  camera->GetDirectionOfProjection(g.ViewDirection.data());
+  g.Perspective = !camera->GetParallelProjection();
+  // Rays where the display helper shows texel centres: edge to edge over the viewport.
+  g.EdgeToEdge = true;
+  g.ViewportWidth = W;
+  g.ViewportHeight = H;
+  g.X0 = g.Y0 = 0;
+  g.Width = W;
+  g.Height = H;
+  try
+  {
+    g.Prepare();
+  }
+  catch (const std::exception& e)
+  {
+    return std::string("Bad camera or volume transform: ") + e.what();
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+std::string vtkParallelRayCastMapper::CastPiece(
+  vtkRenderer* ren, vtkVolume* vol, Scene& scene, const float* maxDistance)
+{
+  vtkInternals& in = *this->Internals;
+  const vtkparc::RayGeometry& g = in.Geometry;
+  const int W = g.Width, H = g.Height;
+  const bool parallel = this->Controller && this->Controller->GetNumberOfProcesses() > 1;
+  auto stageStart = Clock::now();
+  const vtkparc::ShadingParameters shading = MakeShading(ren, scene, in.WorldFromIndex, g);
   vtkparc::CastOptions options;
   options.SampleDistance = this->SampleDistanceInUse;
   options.SkipEmptySpace = this->SkipEmptySpace;
@@ -846,7 +1108,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   stageStart = Clock::now();
   vtkparc::CastStatistics stats;
-  problem.clear();
+  std::string problem;
   if (emptyPiece)
   {
     in.RGBA.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
@@ -866,15 +1128,11 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     catch (const std::exception& e)
     {
       problem = std::string("Ray casting failed: ") + e.what();
+      in.RGBA.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
+      in.Depth.assign(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
     }
   }
-  if (parallel ? !AllOk(controller, problem.empty()) : !problem.empty())
-  {
-    vtkErrorMacro(<< (problem.empty() ? "Another rank failed to cast; nothing drawn." : problem));
-    return;
-  }
   this->CastingTime = Milliseconds(stageStart);
-  in.LastCastSeconds = Milliseconds(frameStart) / 1000.0;
   this->NumberOfRays = stats.Rays;
   this->NumberOfSamples = stats.Samples;
   this->NumberOfVisibleSamples = stats.VisibleSamples;
@@ -885,68 +1143,195 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     double progress = 0.9;
     this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &progress);
   }
+  return problem;
+}
 
-  // ---- (parallel) composite onto rank 0 in visibility order
-  if (parallel)
+//------------------------------------------------------------------------------
+std::vector<bool> vtkParallelRayCastMapper::LowerInFront(Scene& scene)
+{
+  // Is the lower piece in front at the plane between pieces p and p + 1? In whole-extent
+  // index space, from the eye (perspective) or the view direction (parallel).
+  vtkInternals& in = *this->Internals;
+  const vtkparc::RayGeometry& g = in.Geometry;
+  const int ranks = static_cast<int>(in.Cuts.size()) - 1;
+  const int a = this->SlabAxis;
+  const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
+  const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
+  double eyeIndex[4] = { 0, 0, 0, 0 }, viewIndex[4] = { 0, 0, 0, 0 };
+  for (int r = 0; r < 4; ++r)
   {
-    stageStart = Clock::now();
-    std::vector<int> front(ranks - 1, 0);
-    if (rank == 0)
+    for (int c = 0; c < 4; ++c)
     {
-      // Is the lower piece in front at the plane between pieces p and p + 1? Decided on rank 0
-      // (in whole-extent index space) and broadcast, so every rank uses the same order.
-      const int a = this->SlabAxis;
-      const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
-      const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
-      double eyeIndex[4], viewIndex[4];
-      indexFromWorld->MultiplyPoint(eye4, eyeIndex);
-      indexFromWorld->MultiplyPoint(view4, viewIndex);
-      const double localOrigin = scene.Input->GetExtent()[2 * a];
-      for (int p = 0; p + 1 < ranks; ++p)
-      {
-        const double plane = in.WholeExtent[2 * a] + in.Cuts[p + 1] * static_cast<double>(in.SlabWidth) - localOrigin;
-        front[p] = g.Perspective ? (eyeIndex[a] < plane) : (viewIndex[a] > 0);
-      }
-    }
-    controller->Broadcast(front.data(), ranks - 1, 0);
-    std::vector<bool> lowerInFront(front.begin(), front.end());
-    ControllerTransport transport(controller);
-    vtkparc::CompositeStatistics cstats;
-    vtkparc::Composite(transport,
-      this->CompositeMethod == DIRECT_SEND ? vtkparc::CompositeMethod::DirectSend : vtkparc::CompositeMethod::BinarySwap,
-      lowerInFront, W, H, in.RGBA, 0, cstats);
-    // The depth of the composited image: the nearest visible sample over all pieces.
-    std::vector<float> nearest(in.Depth.size());
-    controller->Reduce(in.Depth.data(), nearest.data(), static_cast<vtkIdType>(in.Depth.size()),
-      vtkCommunicator::MIN_OP, 0);
-    if (rank == 0)
-    {
-      in.Depth.swap(nearest);
-    }
-    this->CompositeTime = Milliseconds(stageStart);
-    this->BytesSent = cstats.BytesSent;
-    this->GatherRankStatistics();
-    if (rank != 0)
-    {
-      return; // only rank 0 draws
+      eyeIndex[r] += g.IndexFromWorld[4 * r + c] * eye4[c];
+      viewIndex[r] += g.IndexFromWorld[4 * r + c] * view4[c];
     }
   }
-
-  // ---- display: the whole image (the helper maps its first and last texel centres to the
-  // viewport's edges, which is where the rays were cast), as premultiplied 8-bit RGBA
-  stageStart = Clock::now();
+  const double localOrigin = scene.Input->GetExtent()[2 * a];
+  std::vector<bool> lowerInFront(std::max(ranks - 1, 0));
+  for (int p = 0; p + 1 < ranks; ++p)
   {
-    in.Bytes.resize(4 * static_cast<std::size_t>(W) * H);
-    const std::size_t n = in.Bytes.size();
-    for (std::size_t k = 0; k < n; ++k)
-    {
-      in.Bytes[k] = static_cast<unsigned char>(std::min(std::max(in.RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
-    }
-    int memory[2] = { W, H };
-    int imageOrigin[2] = { 0, 0 };
-    // Rays already end at opaque geometry: draw the image in front of it (near plane).
-    in.Display->RenderTexture(vol, ren, memory, memory, memory, imageOrigin, 1e-6f, in.Bytes.data());
+    const double plane = in.WholeExtent[2 * a] + in.Cuts[p + 1] * static_cast<double>(in.SlabWidth) - localOrigin;
+    lowerInFront[p] = g.Perspective ? (eyeIndex[a] < plane) : (viewIndex[a] > 0);
   }
+  return lowerInFront;
+}
+
+//------------------------------------------------------------------------------
+std::vector<bool> vtkParallelRayCastMapper::EmptyPieces() const
+{
+  // Pieces without slabs, or whose slabs hold no visible cube (the summed counts every rank
+  // balanced with), draw nothing in any view.
+  const vtkInternals& in = *this->Internals;
+  const int ranks = static_cast<int>(in.Cuts.size()) - 1;
+  std::vector<bool> empty(std::max(ranks, 0), false);
+  for (int r = 0; r < ranks; ++r)
+  {
+    double cubes = 0;
+    const bool known = in.SlabCounts.size() == static_cast<std::size_t>(in.CutsSlabs);
+    for (int s = in.Cuts[r]; known && s < in.Cuts[r + 1]; ++s)
+    {
+      cubes += in.SlabCounts[s];
+    }
+    empty[r] = in.Cuts[r] >= in.Cuts[r + 1] || (known && cubes == 0);
+  }
+  return empty;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> vtkParallelRayCastMapper::PipelineStamp(vtkVolume* vol, Scene& scene)
+{
+  // Everything a synchronized frame set up from: while it is unchanged (and the whole extent
+  // too), the slabs, tables and classification stay valid.
+  const vtkInternals& in = *this->Internals;
+  std::vector<double> stamp = { static_cast<double>(this->GetMTime()), static_cast<double>(vol->GetMTime()),
+    static_cast<double>(TransferFunctionTime(scene)), static_cast<double>(scene.Input ? scene.Input->GetMTime() : 0),
+    static_cast<double>(scene.Scalars ? scene.Scalars->GetMTime() : 0),
+    static_cast<double>(reinterpret_cast<std::uintptr_t>(scene.Scalars)) };
+  stamp.insert(stamp.end(), in.WholeExtent, in.WholeExtent + 6);
+  return stamp;
+}
+
+//------------------------------------------------------------------------------
+bool vtkParallelRayCastMapper::PipelineReady(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.PipelineSynced || !this->CheckProperty(vol, scene).empty())
+  {
+    return false;
+  }
+  // Opaque geometry (rank 0 reads it) goes the synchronous way, which shares its depths.
+  if (this->Controller->GetLocalProcessId() == 0 && ren->GetNumberOfPropsRendered() > 0)
+  {
+    return false;
+  }
+  vtkAlgorithm* producer = this->GetInputAlgorithm();
+  if (!producer)
+  {
+    return false;
+  }
+  // An upstream change re-executes here, and then the stamp differs.
+  producer->UpdateExtent(in.RequestExtent);
+  int whole[6] = { 0, -1, 0, -1, 0, -1 };
+  vtkInformation* info = this->GetInputInformation();
+  if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  }
+  if (!std::equal(whole, whole + 6, in.WholeExtent) || !this->CheckInput(scene).empty() ||
+    this->PipelineStamp(vol, scene) != in.SyncedStamp)
+  {
+    return false;
+  }
+  SetWorldSpacing(vol, scene);
+  return this->PrepareView(ren, vol, scene, W, H).empty();
+}
+
+//------------------------------------------------------------------------------
+void vtkParallelRayCastMapper::FinishPipelinedFrame(
+  vtkRenderer* ren, vtkVolume* vol, int W, int H, const std::string& castProblem)
+{
+  vtkInternals& in = *this->Internals;
+  vtkMultiProcessController* controller = this->Controller;
+  const int ranks = controller->GetNumberOfProcesses(), rank = controller->GetLocalProcessId();
+  ControllerTransport& transport = in.TransportFor(controller);
+  this->LastFramePipelined = true;
+  const auto stageStart = Clock::now();
+  // Every rank is past the previous frame (they all sent this frame's key): its messages have
+  // been received, and their buffers can go.
+  transport.CompleteSends();
+  Scene scene;
+  scene.Input = vtkImageData::SafeDownCast(this->GetInput());
+  const vtkparc::PipelineSchedule schedule = vtkparc::MakePipelineSchedule(this->LowerInFront(scene), this->EmptyPieces(), 0);
+  vtkparc::CompositeStatistics cstats;
+  std::string problem = castProblem;
+  try
+  {
+    vtkparc::PipelineStep(transport, schedule, W, H, in.RGBA, &in.Depth, PipelineTag, cstats);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Pipeline compositing failed: ") + e.what();
+  }
+  this->CompositeTime = Milliseconds(stageStart);
+  this->BytesSent = cstats.BytesSent;
+  std::vector<double> row = this->StatisticsRow();
+  row.push_back(problem.empty() ? 0.0 : 1.0);
+  if (!problem.empty())
+  {
+    vtkErrorMacro(<< problem);
+  }
+  if (rank != 0)
+  {
+    transport.PostDoubles(0, std::move(row), PipelineStatisticsTag);
+    return; // on to the next frame; the image travels on without this rank
+  }
+  const auto finishStart = Clock::now();
+  try
+  {
+    vtkparc::PipelineFinish(transport, schedule, W, H, in.RGBA, &in.Depth, PipelineTag);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Pipeline compositing failed: ") + e.what();
+  }
+  this->CompositeTime += Milliseconds(finishStart);
+  row[6] = this->CompositeTime;
+  std::vector<double> all(row.begin(), row.end());
+  all.resize(row.size() * ranks);
+  bool failed = !problem.empty();
+  for (int r = 1; r < ranks; ++r)
+  {
+    controller->Receive(&all[row.size() * r], static_cast<vtkIdType>(row.size()), r, PipelineStatisticsTag);
+    failed = failed || all[row.size() * r + row.size() - 1] != 0;
+  }
+  this->SetRankStatistics(all, static_cast<int>(row.size()));
+  in.LastImageStale = true;
+  if (failed)
+  {
+    in.PipelineSynced = false;
+    vtkErrorMacro(<< "A rank failed in the pipelined frame (see its error); nothing drawn.");
+    return;
+  }
+  this->DisplayImage(ren, vol, W, H);
+}
+
+//------------------------------------------------------------------------------
+void vtkParallelRayCastMapper::DisplayImage(vtkRenderer* ren, vtkVolume* vol, int W, int H)
+{
+  // The whole image (the helper maps its first and last texel centres to the viewport's
+  // edges, which is where the rays were cast), as premultiplied 8-bit RGBA.
+  vtkInternals& in = *this->Internals;
+  const auto stageStart = Clock::now();
+  in.Bytes.resize(4 * static_cast<std::size_t>(W) * H);
+  const std::size_t n = in.Bytes.size();
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    in.Bytes[k] = static_cast<unsigned char>(std::min(std::max(in.RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
+  }
+  int memory[2] = { W, H };
+  int imageOrigin[2] = { 0, 0 };
+  // Rays already end at opaque geometry: draw the image in front of it (near plane).
+  in.Display->RenderTexture(vol, ren, memory, memory, memory, imageOrigin, 1e-6f, in.Bytes.data());
   this->DisplayTime = Milliseconds(stageStart);
   if (this->ReportProgress)
   {
@@ -1260,16 +1645,7 @@ bool vtkParallelRayCastMapper::UpdateClassification(vtkVolume* vol, Scene& scene
   bool inputChanged = false;
   if (!emptyPiece)
   {
-    scene.Input->GetSpacing(scene.Spacing);
-    vtkNew<vtkMatrix4x4> worldFromIndex;
-    // The volume is the one Render() was given; its matrix scales world spacing.
-    WorldFromIndex(vol, scene.Input, worldFromIndex);
-    for (int c = 0; c < 3; ++c)
-    {
-      scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
-        worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
-        worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
-    }
+    SetWorldSpacing(vol, scene);
     inputChanged = in.Scalars != scene.Scalars || in.ScalarsMTime != scene.Scalars->GetMTime() ||
       in.InputMTime != scene.Input->GetMTime() ||
       in.Dims != std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
@@ -1386,17 +1762,30 @@ bool vtkParallelRayCastMapper::UpdateClassification(vtkVolume* vol, Scene& scene
 }
 
 //------------------------------------------------------------------------------
+std::vector<double> vtkParallelRayCastMapper::StatisticsRow() const
+{
+  const vtkInternals& in = *this->Internals;
+  const int rank = this->Controller->GetLocalProcessId();
+  return { static_cast<double>(in.Cuts[rank]), static_cast<double>(in.Cuts[rank + 1]),
+    static_cast<double>(this->NumberOfNonEmptyCubes), static_cast<double>(this->NumberOfRays),
+    static_cast<double>(this->NumberOfSamples), this->ScanConversionTime + this->CastingTime, this->CompositeTime,
+    static_cast<double>(this->BytesSent) };
+}
+
 void vtkParallelRayCastMapper::GatherRankStatistics()
+{
+  vtkMultiProcessController* c = this->Controller;
+  const std::vector<double> mine = this->StatisticsRow();
+  std::vector<double> all(mine.size() * static_cast<std::size_t>(c->GetNumberOfProcesses()));
+  c->Gather(mine.data(), all.data(), static_cast<vtkIdType>(mine.size()), 0);
+  this->SetRankStatistics(all, static_cast<int>(mine.size()));
+}
+
+void vtkParallelRayCastMapper::SetRankStatistics(const std::vector<double>& rows, int stride)
 {
   vtkInternals& in = *this->Internals;
   vtkMultiProcessController* c = this->Controller;
   const int ranks = c->GetNumberOfProcesses();
-  const double mine[8] = { static_cast<double>(in.Cuts[c->GetLocalProcessId()]),
-    static_cast<double>(in.Cuts[c->GetLocalProcessId() + 1]), static_cast<double>(this->NumberOfNonEmptyCubes),
-    static_cast<double>(this->NumberOfRays), static_cast<double>(this->NumberOfSamples),
-    this->ScanConversionTime + this->CastingTime, this->CompositeTime, static_cast<double>(this->BytesSent) };
-  std::vector<double> all(8 * static_cast<std::size_t>(ranks));
-  c->Gather(mine, all.data(), 8, 0);
   in.RankStatistics = vtkSmartPointer<vtkTable>::New();
   if (c->GetLocalProcessId() != 0)
   {
@@ -1417,11 +1806,12 @@ void vtkParallelRayCastMapper::GatherRankStatistics()
     column->SetName(names[k]);
     for (int r = 0; r < ranks; ++r)
     {
-      column->InsertNextValue(all[8 * r + k]);
+      column->InsertNextValue(rows[static_cast<std::size_t>(stride) * r + k]);
     }
     in.RankStatistics->AddColumn(column);
   }
 }
+
 //------------------------------------------------------------------------------
 vtkImageData* vtkParallelRayCastMapper::GetLastImage()
 {

@@ -33,8 +33,9 @@
  * non-empty cube counts are summed over the ranks and balanced with vtkSlabBalancer's
  * PartitionMethod, and each rank asks its input pipeline only for its slab's extent (plus one
  * sample of ghost overlap when gradients are needed), so a reader upstream reads only those
- * slices. The partial images are composited in visibility order (BinarySwap for any N, or
- * DirectSend) onto rank 0, which draws the result; the other ranks draw nothing. All ranks
+ * slices. The partial images are composited in visibility order (BinarySwap for any N,
+ * DirectSend, or Pipeline, which overlaps frames of an orbit) onto rank 0, which draws the
+ * result; the other ranks draw nothing. All ranks must render the same view (checked). All ranks
  * must agree on the input's whole extent; if any rank fails (bad input), all report an error
  * and none waits for the others.
  *
@@ -161,16 +162,32 @@ public:
   enum CompositeMethods
   {
     BINARY_SWAP = 0,
-    DIRECT_SEND = 1
+    DIRECT_SEND = 1,
+    PIPELINE = 2
   };
 
   ///@{
-  /// How partial images are composited across ranks. Default BINARY_SWAP.
-  vtkSetClampMacro(CompositeMethod, int, BINARY_SWAP, DIRECT_SEND);
+  /**
+   * How partial images are composited across ranks. Default BINARY_SWAP.
+   *
+   * PIPELINE passes the image from the back piece to the front one and on to rank 0. Over a
+   * sequence of frames in which only the camera moves (an orbit), the ranks then skip every
+   * collective: each frame starts with an exchange of a small key (camera, image size,
+   * settings) posted before the rank casts and checked after, so a rank near the back of the
+   * chain goes on to cast frame k + 1 while frame k is still being composited in front of it.
+   * Any change to the data, transfer functions or mapper, opaque geometry in the scene, or a
+   * controller that is not a vtkMPIController makes that frame synchronous again (the same
+   * chain, after the usual checks). Rank 0 always shows the frame it was asked for.
+   */
+  vtkSetClampMacro(CompositeMethod, int, BINARY_SWAP, PIPELINE);
   vtkGetMacro(CompositeMethod, int);
   void SetCompositeMethodToBinarySwap() { this->SetCompositeMethod(BINARY_SWAP); }
   void SetCompositeMethodToDirectSend() { this->SetCompositeMethod(DIRECT_SEND); }
+  void SetCompositeMethodToPipeline() { this->SetCompositeMethod(PIPELINE); }
   ///@}
+
+  /// Whether the last frame went through the pipeline without any collective (see PIPELINE).
+  vtkGetMacro(LastFramePipelined, bool);
 
   ///@{
   /**
@@ -279,6 +296,7 @@ protected:
   double CompositeTime = 0;
   vtkIdType BytesSent = 0;
   double SampleDistanceInUse = 0;
+  bool LastFramePipelined = false;
 
 private:
   vtkParallelRayCastMapper(const vtkParallelRayCastMapper&) = delete;
@@ -293,7 +311,17 @@ private:
   std::vector<double> GlobalScalarRange(Scene& scene, bool parallel);
   void BuildTables(Scene& scene, double scalarMin, double scalarMax);
   int LevelFor(const int dims[3]) const;
+  std::string PrepareView(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
+  std::string CastPiece(vtkRenderer* ren, vtkVolume* vol, Scene& scene, const float* maxDistance);
+  void DisplayImage(vtkRenderer* ren, vtkVolume* vol, int W, int H);
+  std::vector<bool> LowerInFront(Scene& scene);
+  std::vector<bool> EmptyPieces() const;
+  std::vector<double> PipelineStamp(vtkVolume* vol, Scene& scene);
+  bool PipelineReady(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
+  void FinishPipelinedFrame(vtkRenderer* ren, vtkVolume* vol, int W, int H, const std::string& castProblem);
+  std::vector<double> StatisticsRow() const;
   void GatherRankStatistics();
+  void SetRankStatistics(const std::vector<double>& rows, int stride);
 
   class vtkInternals;
   vtkInternals* Internals;

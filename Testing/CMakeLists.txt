@@ -52,6 +52,13 @@ add_test(NAME PARC::MPI-bad-cases-N3
     "${Python3_EXECUTABLE}" "${_py}/mpi_bad_cases.py")
 set_tests_properties(PARC::MPI-bad-cases-N3 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 120
   PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+foreach (n 2 5)
+  add_test(NAME PARC::MPI-render-N${n}-pipeline
+    COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} ${n} ${MPIEXEC_PREFLAGS}
+      "${Python3_EXECUTABLE}" "${_py}/mpi_render_check.py" "${_neghip}" --method pipeline)
+  set_tests_properties(PARC::MPI-render-N${n}-pipeline PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+    PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+endforeach ()
 add_test(NAME PARC::MPI-render-N3-direct-send
   COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
     "${Python3_EXECUTABLE}" "${_py}/mpi_render_check.py" "${_neghip}" --method direct-send)

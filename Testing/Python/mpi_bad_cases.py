@@ -7,6 +7,10 @@ in a hang (ctest's timeout would catch one):
 - more ranks than slabs: a volume of 2 cube slabs on 3 ranks renders, equal to serial;
 - ranks that disagree on the input's whole extent: every rank reports an error, none waits;
 - a rank whose input has no scalars: every rank reports an error;
+- ranks that disagree on the camera, or on the compositing method: every rank reports an
+  error (the frame key every rank posts first), for binary swap and the pipeline;
+- the pipeline with more ranks than slabs over two frames: the empty rank is left out of the
+  chain, and the second frame runs without collectives;
 - a controller that is not MPI (vtkDummyController): renders serially.
 Prints OK on rank 0."""
 from mpi4py import MPI
@@ -38,7 +42,7 @@ def blob(n, scalars=True):
     return image
 
 
-def render(data, ctrl, level=-1):
+def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1):
     color = vtkColorTransferFunction()
     color.AddRGBPoint(0, 1, 1, 1)
     opacity = vtkPiecewiseFunction()
@@ -50,6 +54,7 @@ def render(data, ctrl, level=-1):
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetController(ctrl)
     mapper.SetPARCLevel(level)
+    mapper.SetCompositeMethod(method)
     mapper.EarlyRayTerminationOff()
     mapper.SetInputData(data)
     errors = []
@@ -58,9 +63,11 @@ def render(data, ctrl, level=-1):
     cam = ren.GetActiveCamera()
     n = data.GetDimensions()[0]
     cam.SetFocalPoint(n / 2, n / 2, n / 2)
-    cam.SetPosition(3 * n, 2 * n, 4 * n)
     cam.SetClippingRange(0.1, 100 * n)
-    rw.Render()
+    for f in range(frames):
+        cam.SetPosition((eye[0] + f) * n, eye[1] * n, eye[2] * n)
+        rw.Render()
+    render.pipelined = mapper.GetLastFramePipelined()
     image = mapper.GetLastImage()
     rgba = vtk_to_numpy(image.GetPointData().GetArray("RGBA")).copy() if image else None
     return rgba, errors
@@ -82,6 +89,24 @@ ok &= len(errors) == 1
 _, errors = render(blob(9, scalars=rank != 2), controller)
 print(f"rank {rank} missing scalars: {len(errors)} error(s)", flush=True)
 ok &= len(errors) == 1
+# Disagreeing cameras, then disagreeing compositing methods.
+for method in (0, 2):
+    _, errors = render(blob(9), controller, method=method, eye=(3, 2, 5) if rank == 1 else (3, 2, 4))
+    print(f"rank {rank} disagreeing cameras, method {method}: {len(errors)} error(s)", flush=True)
+    ok &= len(errors) == 1
+_, errors = render(blob(9), controller, method=2 if rank == 2 else 0)
+print(f"rank {rank} disagreeing methods: {len(errors)} error(s)", flush=True)
+ok &= len(errors) == 1
+# The pipeline with an empty rank, two frames (the second without collectives).
+parallel, errors = render(blob(9), controller, level=1, method=2, frames=2)
+pipelined = render.pipelined
+if rank == 0:
+    serial, _ = render(blob(9), vtkDummyController(), level=1, frames=2)
+    err = float(np.abs(parallel - serial).max())
+    print(f"pipeline, more ranks than slabs: max |parallel - serial| = {err:.2e}, errors {len(errors)}, "
+          f"second frame pipelined {pipelined}", flush=True)
+    ok &= err <= 1e-5 and not errors and serial[:, 3].max() > 0
+ok &= bool(pipelined) and not errors
 # A controller that is not MPI: serial.
 image, errors = render(blob(9), vtkDummyController())
 ok &= image is not None and not errors and image[:, 3].max() > 0

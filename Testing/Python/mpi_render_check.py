@@ -1,12 +1,14 @@
 # SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
 # SPDX-License-Identifier: BSD-3-Clause
-"""mpirun -np N python3 mpi_render_check.py neghip.raw [--method binary-swap|direct-send]
+"""mpirun -np N python3 mpi_render_check.py neghip.raw [--method binary-swap|direct-send|pipeline]
 
 Every rank renders its balanced slab of neghip (read by a vtkImageReader2 that reads only the
 requested slices) and the pieces are composited onto rank 0, which also renders the whole
 volume serially in the same process and compares the float images: they must agree to 1e-5
 per channel for parallel and perspective cameras, views along the slab axis (both ways),
-across it, oblique, and with shading (ghost layers). Prints OK on rank 0."""
+across it, oblique, and with shading (ghost layers); then over an orbit in which only the
+camera moves, where the pipeline must run every frame after the first without collectives,
+and the depth must match too. Prints OK on rank 0."""
 import sys
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
@@ -38,7 +40,7 @@ parallel_mapper = vtkparc.vtkParallelRayCastMapper()
 parallel_mapper.SetController(controller)
 parallel_reader = neghip_reader(raw)  # keep the producers alive: an output port does not
 parallel_mapper.SetInputConnection(parallel_reader.GetOutputPort())
-parallel_mapper.SetCompositeMethod(1 if method == "direct-send" else 0)
+parallel_mapper.SetCompositeMethod({"binary-swap": 0, "direct-send": 1, "pipeline": 2}[method])
 pren, prw = setup(parallel_mapper)
 if rank == 0:
     serial_mapper = vtkparc.vtkParallelRayCastMapper()
@@ -54,9 +56,10 @@ views = [((0, 0, 150), (0, 1, 0), False, False),    # along the slab axis, looki
          ((90, 70, 110), (0, 0, 1), False, True),   # oblique, shaded
          ((-60, 80, -90), (0, 0, 1), True, True),   # oblique, parallel, shaded
          ((0, 4, 6), (0, 1, 0), False, False)]      # perspective eye inside the volume
-worst = 0.0
-for k, (offset, up, parallel, shade) in enumerate(views):
-    prop.SetShade(shade)
+
+
+def render_both(offset, up, parallel, angle):
+    """Render the view in parallel (all ranks) and serially (rank 0): rank 0's RGBA and depth."""
     images = []
     for ren, rw, mapper in ((pren, prw, parallel_mapper),) + (((sren, srw, serial_mapper),) if rank == 0 else ()):
         cam = ren.GetActiveCamera()
@@ -65,19 +68,48 @@ for k, (offset, up, parallel, shade) in enumerate(views):
         cam.SetViewUp(*up)
         cam.SetParallelProjection(parallel)
         cam.SetParallelScale(40)
-        cam.SetViewAngle(60 if k == 5 else 30)
+        cam.SetViewAngle(angle)
         cam.SetClippingRange(0.01, 1000)
         rw.Render()
         if rank == 0:
-            images.append(vtk_to_numpy(mapper.GetLastImage().GetPointData().GetArray("RGBA")).copy())
+            pd = mapper.GetLastImage().GetPointData()
+            images.append((vtk_to_numpy(pd.GetArray("RGBA")).copy(), vtk_to_numpy(pd.GetArray("Depth")).copy()))
+    return images
+
+
+worst = 0.0
+for k, (offset, up, parallel, shade) in enumerate(views):
+    prop.SetShade(shade)
+    images = []
+    images = render_both(offset, up, parallel, 60 if k == 5 else 30)
     if rank == 0:
-        err = float(np.abs(images[0] - images[1]).max())
+        err = float(np.abs(images[0][0] - images[1][0]).max())
         worst = max(worst, err)
         ext = [0] * 6
         stats = parallel_mapper.GetRankStatistics()
         samples = [stats.GetValueByName(r, "Samples").ToDouble() for r in range(size)]
         print(f"N={size} {method} view {k}: max |parallel - serial| = {err:.2e}; per-rank samples "
               f"{[int(s) for s in samples]}, bytes {parallel_mapper.GetBytesSent()}", flush=True)
+
+# An orbit: only the camera moves (one frame to set up, then the steady state).
+prop.SetShade(False)
+pipelined = []
+for k in range(7):
+    a = 2 * np.pi * k / 7
+    offset = (150 * np.cos(a), 150 * np.sin(a), 60 * np.sin(3 * a))
+    images = render_both(offset, (0, 0, 1), k % 3 == 2, 30)
+    pipelined.append(parallel_mapper.GetLastFramePipelined())
+    if rank == 0:
+        err = float(np.abs(images[0][0] - images[1][0]).max())
+        d0, d1 = images[0][1], images[1][1]
+        finite = np.isfinite(d1)
+        depth_ok = bool(np.array_equal(np.isfinite(d0), finite)) and \
+            float(np.abs(d0[finite] - d1[finite]).max(initial=0)) <= 1e-3
+        worst = max(worst, err if depth_ok else 1.0)
+        print(f"N={size} {method} orbit {k}: max |parallel - serial| = {err:.2e}, depth "
+              f"{'ok' if depth_ok else 'MISMATCH'}, pipelined {pipelined[-1]}", flush=True)
+if method == "pipeline" and not all(pipelined[1:]):
+    print(f"MISMATCH rank {rank}: orbit frames pipelined {pipelined} (expected all but the first)", flush=True)
 
 if rank == 0:
     print("OK" if worst <= 1e-5 else f"MISMATCH {worst}", flush=True)
