@@ -4,14 +4,16 @@
 """Distributed rendering: ranks, partitions and compositing.
 
     python3 Benchmarks/bench_parallel.py [--build build] [--out Benchmarks/results]
-        [--datasets neghip,cthead] [--ranks 1,2,4,8] [--size 512] [--frames 8]
+        [--datasets neghip,cthead] [--ranks 1,2,4,8] [--size 512] [--frames 8] [--repeats 3]
 
 Runs Scripts/parc_render.py under mpirun (oversubscribed: on a 2-core machine N > 2 ranks
 share the cores, so their times are not speed-ups; the per-rank sample counts are the work
 measure) for every dataset, rank count and partition (naive, MinMax, MinSquaredDeviation),
-with binary swap, and direct send at the largest N. Writes parallel.csv (medians over the
-orbit per configuration) and plots: per-rank samples for naive vs balanced, and max/mean load
-over the number of ranks.
+with binary swap; the pipeline (MinMax) at every N > 1, and direct send at the largest N.
+Frames follow each other with no barrier, so the orbit's wall time per frame (median of
+--repeats orbits) is the throughput each compositor reaches. Writes parallel.csv (medians
+over the orbit per configuration) and plots: per-rank samples for naive vs balanced, max/mean
+load over the number of ranks, and throughput per compositor over the number of ranks.
 """
 import argparse
 import csv
@@ -32,6 +34,7 @@ def main():
     p.add_argument("--ranks", default="1,2,4,8")
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--frames", type=int, default=8)
+    p.add_argument("--repeats", type=int, default=3)
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     env = dict(os.environ, PYTHONPATH=os.path.join(args.build, "lib", "python3.11", "site-packages"))
@@ -43,13 +46,16 @@ def main():
     for dataset in args.datasets.split(","):
         for n in ranks_list:
             runs = [("binary-swap", "naive,minmax,minsqdev")]
+            if n > 1:
+                runs.append(("pipeline", "minmax"))
             if n == max(ranks_list) and n > 1:
                 runs.append(("direct-send", "minmax"))
             for compositor, methods in runs:
                 work = os.path.join(args.out, "work", f"{dataset}-{n}-{compositor}")
                 cmd = xvfb + mpi + ["-np", str(n), sys.executable, os.path.join(ROOT, "Scripts", "parc_render.py"),
                                     "--dataset", dataset, "--methods", methods, "--compositor", compositor,
-                                    "--size", str(args.size), "--frames", str(args.frames), "--out", work]
+                                    "--size", str(args.size), "--frames", str(args.frames),
+                                    "--repeats", str(args.repeats), "--out", work]
                 print(" ".join(cmd[4:]), flush=True)
                 subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL)
                 rows = list(csv.DictReader(open(os.path.join(work, "parc_render_report.csv"))))
@@ -81,7 +87,9 @@ def main():
                         frame_ms.append(float(fr[0]["frame_ms"]))
                         bytes_.append(sum(float(r["bytes_sent"]) for r in fr))
                     row = dict(dataset=dataset, ranks=n, compositor=compositor, method=method,
-                               frame_ms=statistics.median(frame_ms), composite_ms=statistics.median(comp),
+                               frame_ms=statistics.median(frame_ms),
+                               orbit_ms_per_frame=float(mine[0]["orbit_ms_per_frame"]),
+                               composite_ms=statistics.median(comp),
                                composite_share=statistics.median([c / f for c, f in zip(comp, frame_ms)]),
                                bytes=statistics.median(bytes_), samples_max_over_mean=statistics.median(load),
                                samples_max_over_mean_worst=max(load), time_max_over_mean=statistics.median(timing),
@@ -90,6 +98,7 @@ def main():
                     per_rank[(dataset, n, compositor, method)] = [
                         statistics.median(float(r["samples"]) for r in mine if int(r["rank"]) == q) for q in range(n)]
                     print(f"  {dataset} N={n} {compositor:11s} {method:9s} frame {row['frame_ms']:7.1f} ms, "
+                          f"throughput {row['orbit_ms_per_frame']:7.1f} ms/frame, "
                           f"composite {row['composite_ms']:5.1f} ms ({100 * row['composite_share']:.1f}%), "
                           f"{row['bytes'] / 1e6:.2f} MB, samples max/mean {row['samples_max_over_mean']:.3f}", flush=True)
 
@@ -128,6 +137,25 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(args.out, f"parallel_{dataset}.png"), dpi=110)
         plt.close(fig)
+    # Throughput per compositor (MinMax slabs): orbit wall time per frame over the ranks.
+    fig, axes = plt.subplots(1, len(args.datasets.split(",")), figsize=(6 * len(args.datasets.split(",")), 4.5))
+    axes = axes if hasattr(axes, "__len__") else [axes]
+    for ax, dataset in zip(axes, args.datasets.split(",")):
+        for compositor, style in (("binary-swap", "o-"), ("pipeline", "s-"), ("direct-send", "^")):
+            pts = [(r["ranks"], r["orbit_ms_per_frame"]) for r in summary
+                   if r["dataset"] == dataset and r["method"] == "minmax" and
+                   (r["compositor"] == compositor or (r["ranks"] == 1 and compositor == "binary-swap"))]
+            if pts:
+                ax.plot(*zip(*sorted(pts)), style, label=compositor if compositor != "binary-swap" else
+                        "binary swap (N = 1: serial)")
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("ranks (2 cores: N > 2 oversubscribed)")
+        ax.set_ylabel("orbit wall time per frame (ms)")
+        ax.set_title(f"{dataset}: throughput, MinMax slabs, {args.size}²")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "parallel_throughput.png"), dpi=110)
+    plt.close(fig)
     print("wrote", os.path.join(args.out, "parallel.csv"))
     return 0
 

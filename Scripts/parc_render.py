@@ -4,13 +4,15 @@
 """The main job: a balanced parallel PARC render of a real volume, with a load report.
 
     mpirun -np 4 python3 Scripts/parc_render.py [--dataset neghip|hydrogen|cthead|engine]
-        [--method minmax|minsqdev|naive] [--compositor binary-swap|direct-send]
-        [--size 512] [--frames 8] [--out parc-output]
+        [--method minmax|minsqdev|naive] [--compositor binary-swap|direct-send|pipeline]
+        [--size 512] [--frames 8] [--repeats 1] [--out parc-output]
 
 Every rank reads only its slab of the volume (a vtkImageReader2 over the raw file, which reads
 just the requested slices), renders it with vtkParallelRayCastMapper and the images are
 composited onto rank 0. An orbit of --frames views is rendered twice: with the naive split
-(equal slab counts) and with the chosen balanced method, and rank 0 writes
+(equal slab counts) and with the chosen balanced method (each --repeats times, back to back
+with no barrier between frames, so that the pipeline compositor can overlap them; the orbit's
+wall time over its frames is the throughput), and rank 0 writes
   <out>/parc_render.png           the first frame, balanced
   <out>/parc_render.exr           the same as float premultiplied RGBA + depth (OpenEXR)
   <out>/parc_render_report.txt    per-rank cubes, rays, samples, times and bytes; max/mean
@@ -46,7 +48,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dataset", choices=sorted(DATASETS), default="neghip")
     p.add_argument("--method", choices=["minmax", "minsqdev", "naive"], default="minmax")
-    p.add_argument("--compositor", choices=["binary-swap", "direct-send"], default="binary-swap")
+    p.add_argument("--compositor", choices=["binary-swap", "direct-send", "pipeline"], default="binary-swap")
+    p.add_argument("--repeats", type=int, default=1, help="orbits per method (the throughput is their median)")
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--level", type=int, default=5, help="PARC level: 2^L cube slabs to balance (-1: the mapper's choice)")
@@ -100,7 +103,7 @@ def main():
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetController(controller)
     mapper.SetInputConnection(reader.GetOutputPort())
-    mapper.SetCompositeMethod(1 if args.compositor == "direct-send" else 0)
+    mapper.SetCompositeMethod({"binary-swap": 0, "direct-send": 1, "pipeline": 2}[args.compositor])
     mapper.SetPARCLevel(args.level)
     volume = vtkVolume()
     volume.SetMapper(mapper)
@@ -129,44 +132,51 @@ def main():
 
     rows = []
     summary = {}
+    throughput = {}
     for method in methods:
         mapper.SetPartitionMethod(METHODS[method])
         camera(0)
         rw.Render()  # warm-up: reads the piece, balances, classifies
-        frame_ms = []
-        for k in range(args.frames):
-            camera(k)
+        frame_ms, orbit_ms = [], []
+        for repeat in range(args.repeats):
             controller.Barrier()
-            t = time.perf_counter()
-            rw.Render()
+            start = time.perf_counter()
+            for k in range(args.frames):
+                camera(k)
+                t = time.perf_counter()
+                rw.Render()
+                # Rank 0's frame: it waits for the composited image, whatever the schedule.
+                frame_ms.append(1e3 * (time.perf_counter() - t))
+                if rank == 0 and repeat == 0:
+                    if ranks > 1:
+                        stats = mapper.GetRankStatistics()
+                        cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs",
+                                "BytesSent"]
+                        for r in range(ranks):
+                            rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols] +
+                                        [frame_ms[-1]])
+                    else:
+                        rows.append([method, k, 0, 0, 2 ** max(args.level, 0), mapper.GetNumberOfNonEmptyCubes(),
+                                     mapper.GetNumberOfRays(), mapper.GetNumberOfSamples(),
+                                     mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, frame_ms[-1]])
+                if k == 0 and repeat == 0 and method == methods[-1] and rank == 0:
+                    grab = vtkWindowToImageFilter()
+                    grab.SetInput(rw)
+                    # A re-render here would be rank 0's alone, and the others would never join it.
+                    grab.ShouldRerenderOff()
+                    grab.Update()
+                    writer = vtkPNGWriter()
+                    os.makedirs(args.out, exist_ok=True)
+                    writer.SetFileName(os.path.join(args.out, "parc_render.png"))
+                    writer.SetInputConnection(grab.GetOutputPort())
+                    writer.Write()
+                    exr = vtkparc.vtkPARCEXRWriter()  # float premultiplied RGBA + depth (Z)
+                    exr.SetInputData(mapper.GetLastImage())
+                    exr.SetFileName(os.path.join(args.out, "parc_render.exr"))
+                    exr.Write()
             controller.Barrier()
-            frame_ms.append(1e3 * (time.perf_counter() - t))
-            if rank == 0:
-                if ranks > 1:
-                    stats = mapper.GetRankStatistics()
-                    cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent"]
-                    for r in range(ranks):
-                        rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols] +
-                                    [frame_ms[-1]])
-                else:
-                    rows.append([method, k, 0, 0, 2 ** max(args.level, 0), mapper.GetNumberOfNonEmptyCubes(),
-                                 mapper.GetNumberOfRays(), mapper.GetNumberOfSamples(),
-                                 mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, frame_ms[-1]])
-            if k == 0 and method == methods[-1] and rank == 0:
-                grab = vtkWindowToImageFilter()
-                grab.SetInput(rw)
-                # A re-render here would be rank 0's alone, and the others would never join it.
-                grab.ShouldRerenderOff()
-                grab.Update()
-                writer = vtkPNGWriter()
-                os.makedirs(args.out, exist_ok=True)
-                writer.SetFileName(os.path.join(args.out, "parc_render.png"))
-                writer.SetInputConnection(grab.GetOutputPort())
-                writer.Write()
-                exr = vtkparc.vtkPARCEXRWriter()  # float premultiplied RGBA + depth (Z)
-                exr.SetInputData(mapper.GetLastImage())
-                exr.SetFileName(os.path.join(args.out, "parc_render.exr"))
-                exr.Write()
+            orbit_ms.append(1e3 * (time.perf_counter() - start) / args.frames)
+        throughput[method] = statistics.median(orbit_ms)
         summary[method] = frame_ms
 
     if rank == 0:
@@ -175,7 +185,8 @@ def main():
         for method in methods:
             mine = [r for r in rows if r[0] == method]
             first = [r for r in mine if r[1] == 0]
-            lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms")
+            lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms on rank 0; orbit "
+                         f"throughput {throughput[method]:.1f} ms per frame (median of {args.repeats})")
             lines.append(f"  {'rank':>4} {'slabs':>9} {'cubes':>7} {'rays':>8} {'samples':>10} {'render ms':>9} "
                          f"{'compos. ms':>10} {'bytes':>9}   (frame 0)")
             for r in first:
@@ -188,7 +199,7 @@ def main():
                 times = [r[8] for r in fr]
                 per_frame_samples.append(max(samples) / max(1e-9, statistics.mean(samples)))
                 per_frame_time.append(max(times) / max(1e-9, statistics.mean(times)))
-                composite_share.append(max(r[9] for r in fr) / max(1e-9, summary[method][k]))
+                composite_share.append(max(r[9] for r in fr) / max(1e-9, fr[0][11]))
             lines.append(f"  load balance over the orbit: max/mean samples per rank median "
                          f"{statistics.median(per_frame_samples):.3f} (worst {max(per_frame_samples):.3f}), "
                          f"max/mean render time median {statistics.median(per_frame_time):.3f}; "
@@ -201,8 +212,8 @@ def main():
         with open(os.path.join(args.out, "parc_render_report.csv"), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
-                        "composite_ms", "bytes_sent", "frame_ms"])
-            w.writerows(rows)
+                        "composite_ms", "bytes_sent", "frame_ms", "orbit_ms_per_frame"])
+            w.writerows([r + [throughput[r[0]]] for r in rows])
         for f in ("parc_render.png", "parc_render.exr", "parc_render_report.txt", "parc_render_report.csv"):
             print("wrote", os.path.abspath(os.path.join(args.out, f)))
     controller.Finalize(1)

@@ -72,3 +72,9 @@ add_test(NAME PARC::MainJob-render-MPI2
     --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-render")
 set_tests_properties(PARC::MainJob-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "wrote .*parc_render_report.csv" LABELS PARC)
+add_test(NAME PARC::MainJob-render-MPI3-pipeline
+  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
+    "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_render.py" --frames 3 --size 128
+    --compositor pipeline --repeats 2 --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-pipeline")
+set_tests_properties(PARC::MainJob-render-MPI3-pipeline PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+  PASS_REGULAR_EXPRESSION "wrote .*parc_render_report.csv" LABELS PARC)
