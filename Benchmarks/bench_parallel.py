@@ -76,7 +76,7 @@ def main():
                 for method in methods.split(","):
                     mine = [r for r in rows if r["method"] == method]
                     frames = sorted({int(r["frame"]) for r in mine})
-                    load, timing, comp, frame_ms, bytes_ = [], [], [], [], []
+                    load, timing, comp, blend, frame_ms, bytes_ = [], [], [], [], [], []
                     for k in frames:
                         fr = [r for r in mine if int(r["frame"]) == k]
                         s = [float(r["samples"]) for r in fr]
@@ -84,6 +84,7 @@ def main():
                         load.append(max(s) / max(1e-9, statistics.mean(s)))
                         timing.append(max(t) / max(1e-9, statistics.mean(t)))
                         comp.append(max(float(r["composite_ms"]) for r in fr))
+                        blend.append(max(float(r["composite_ms"]) - float(r["composite_wait_ms"]) for r in fr))
                         frame_ms.append(float(fr[0]["frame_ms"]))
                         bytes_.append(sum(float(r["bytes_sent"]) for r in fr))
                     row = dict(dataset=dataset, ranks=n, compositor=compositor, method=method,
@@ -91,6 +92,7 @@ def main():
                                orbit_ms_per_frame=float(mine[0]["orbit_ms_per_frame"]),
                                composite_ms=statistics.median(comp),
                                composite_share=statistics.median([c / f for c, f in zip(comp, frame_ms)]),
+                               composite_without_wait_ms=statistics.median(blend),
                                bytes=statistics.median(bytes_), samples_max_over_mean=statistics.median(load),
                                samples_max_over_mean_worst=max(load), time_max_over_mean=statistics.median(timing),
                                paraview_frame_ms=paraview_ms)

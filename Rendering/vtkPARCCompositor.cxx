@@ -3,6 +3,7 @@
 #include "vtkPARCCompositor.h"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <stdexcept>
 
@@ -11,6 +12,16 @@ namespace vtkparc
 namespace
 {
 constexpr int HeaderSize = 4;
+
+// Every message goes through here: the time spent in the transport (waiting for the peer,
+// and the copy) is counted apart from the blending.
+void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vector<float>& out, int from,
+  std::vector<float>& in, int tag)
+{
+  const auto start = std::chrono::steady_clock::now();
+  t.SendReceive(to, out, from, in, tag);
+  stats.TransportSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // A message: the rectangle, then its pixels row by row.
 std::vector<float> Pack(const std::vector<float>& rgba, int width, const PixelRect& r)
@@ -121,7 +132,7 @@ void Gather(Transport& t, const std::vector<int>& owners, const std::vector<Pixe
         Copy(image, width, Pack(rgba, width, box.Intersect(regions[k])));
         continue;
       }
-      t.SendReceive(-1, {}, owners[k], in, 301);
+      Exchange(t, stats, -1, {}, owners[k], in, 301);
       Copy(image, width, in);
     }
     rgba.swap(image);
@@ -134,7 +145,7 @@ void Gather(Transport& t, const std::vector<int>& owners, const std::vector<Pixe
       const std::vector<float> out = Pack(rgba, width, box.Intersect(regions[k]));
       stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
       ++stats.Messages;
-      t.SendReceive(gatherer, out, -1, in, 301);
+      Exchange(t, stats, gatherer, out, -1, in, 301);
     }
   }
 }
@@ -170,11 +181,11 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
       const std::vector<float> out = Pack(rgba, width, box);
       stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
       ++stats.Messages;
-      t.SendReceive(rank - 1, out, -1, in, 101);
+      Exchange(t, stats, rank - 1, out, -1, in, 101);
     }
     else
     {
-      t.SendReceive(-1, {}, rank + 1, in, 101);
+      Exchange(t, stats, -1, {}, rank + 1, in, 101);
       // The plane between pieces rank and rank + 1: is this (lower) rank in front?
       Blend(rgba, width, in, !lowerInFront[rank]);
       box = box.Union(RectOf(in));
@@ -196,7 +207,7 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
       const std::vector<float> out = Pack(rgba, width, box.Intersect(give));
       stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
       ++stats.Messages;
-      t.SendReceive(partner, out, partner, in, 200 + bit);
+      Exchange(t, stats, partner, out, partner, in, 200 + bit);
       // The two halves of this block of 2 * bit active ranks meet after the lower half's last piece.
       const int lowerEnd = (me & ~(2 * bit - 1)) + bit - 1;
       const bool lowerFront = lowerInFront[pieceHi[lowerEnd]];
@@ -233,11 +244,11 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
       const std::vector<float> out = Pack(rgba, width, Rows(width, 0, height));
       stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
       ++stats.Messages;
-      t.SendReceive(root, out, -1, in, 401);
+      Exchange(t, stats, root, out, -1, in, 401);
     }
     else if (rank == root)
     {
-      t.SendReceive(-1, {}, gatherer, in, 401);
+      Exchange(t, stats, -1, {}, gatherer, in, 401);
       std::fill(rgba.begin(), rgba.end(), 0.0f);
       Copy(rgba, width, in);
     }
@@ -260,7 +271,7 @@ void DirectSend(Transport& t, const std::vector<bool>& lowerInFront, int width, 
     const std::vector<float> out = Pack(rgba, width, box.Intersect(band(to)));
     stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
     ++stats.Messages;
-    t.SendReceive(to, out, from, received[from], 500 + d);
+    Exchange(t, stats, to, out, from, received[from], 500 + d);
   }
   received[rank] = Pack(rgba, width, box.Intersect(band(rank)));
   // Front to back over this band.
@@ -350,7 +361,7 @@ void Pipeline(Transport& t, const std::vector<bool>& lowerInFront, const std::ve
 {
   const PipelineSchedule schedule = MakePipelineSchedule(lowerInFront, emptyPieces, root);
   PipelineStep(t, schedule, width, height, rgba, nullptr, 600, stats);
-  PipelineFinish(t, schedule, width, height, rgba, nullptr, 600);
+  PipelineFinish(t, schedule, width, height, rgba, nullptr, 600, &stats);
 }
 } // anonymous namespace
 
@@ -415,7 +426,7 @@ void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int
   if (previous >= 0)
   {
     std::vector<float> in;
-    t.SendReceive(-1, {}, previous, in, tag);
+    Exchange(t, stats, -1, {}, previous, in, tag);
     UnderPixels(rgba, depth, width, in);
     box = box.Union(RectOf(in));
   }
@@ -431,8 +442,10 @@ void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int
 }
 
 void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
-  std::vector<float>* depth, int tag)
+  std::vector<float>* depth, int tag, CompositeStatistics* statistics)
 {
+  CompositeStatistics unused;
+  CompositeStatistics& stats = statistics ? *statistics : unused;
   if (t.GetRank() != schedule.Root)
   {
     return;
@@ -450,7 +463,7 @@ void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, i
   if (from >= 0)
   {
     std::vector<float> in;
-    t.SendReceive(-1, {}, from, in, tag + 1);
+    Exchange(t, stats, -1, {}, from, in, tag + 1);
     UnderPixels(rgba, depth, width, in);
   }
 }

@@ -86,6 +86,8 @@ struct VTKPARCRENDERING_EXPORT CompositeStatistics
 {
   std::int64_t BytesSent = 0;
   int Messages = 0;
+  /// Seconds inside the transport: waiting for peers and copying, apart from the blending.
+  double TransportSeconds = 0;
 };
 
 /// Bounding rectangle of the pixels with non-zero alpha (or colour) in a W x H RGBA image.
@@ -136,7 +138,8 @@ VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSc
  * (unchanged when the root is the front piece; all empty when the chain is). Others: no-op.
  */
 VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag);
+  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
+  CompositeStatistics* statistics = nullptr);
 
 /// Front-to-back order of the pieces implied by `lowerInFront` (any order consistent with it).
 VTKPARCRENDERING_EXPORT std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront);

@@ -686,7 +686,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfRays = this->NumberOfSamples = this->NumberOfVisibleSamples = 0;
   this->NumberOfEarlyTerminatedRays = 0;
   this->ClassificationTime = this->ScanConversionTime = this->CastingTime = this->DisplayTime = 0;
-  this->CompositeTime = 0;
+  this->CompositeTime = this->CompositeWaitTime = 0;
   this->BytesSent = 0;
   this->LastFramePipelined = false;
   if (!ren || !vol)
@@ -727,6 +727,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     key.Add(this->PartitionMethod);
     key.Add(this->SlabAxis);
     key.Add(this->PARCLevel);
+    key.Add(this->DisplayOnAllRanks);
     vtkMatrix4x4* projection =
       ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
     key.Add(projection->GetData(), 16);
@@ -949,6 +950,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.Depth.swap(nearest);
     }
     this->CompositeTime = Milliseconds(stageStart);
+    this->CompositeWaitTime = 1e3 * cstats.TransportSeconds;
     this->BytesSent = cstats.BytesSent;
     this->GatherRankStatistics();
     if (mpi && this->CompositeMethod == PIPELINE)
@@ -957,7 +959,12 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       in.PipelineSynced = true;
       in.SyncedStamp = this->PipelineStamp(vol, scene);
     }
-    if (rank != 0)
+    if (this->DisplayOnAllRanks)
+    {
+      controller->Broadcast(in.RGBA.data(), static_cast<vtkIdType>(in.RGBA.size()), 0);
+      controller->Broadcast(in.Depth.data(), static_cast<vtkIdType>(in.Depth.size()), 0);
+    }
+    else if (rank != 0)
     {
       return; // only rank 0 draws
     }
@@ -1215,7 +1222,7 @@ std::vector<double> vtkParallelRayCastMapper::PipelineStamp(vtkVolume* vol, Scen
 bool vtkParallelRayCastMapper::PipelineReady(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H)
 {
   vtkInternals& in = *this->Internals;
-  if (!in.PipelineSynced || !this->CheckProperty(vol, scene).empty())
+  if (!in.PipelineSynced || this->DisplayOnAllRanks || !this->CheckProperty(vol, scene).empty())
   {
     return false;
   }
@@ -1273,6 +1280,7 @@ void vtkParallelRayCastMapper::FinishPipelinedFrame(
     problem = std::string("Pipeline compositing failed: ") + e.what();
   }
   this->CompositeTime = Milliseconds(stageStart);
+  this->CompositeWaitTime = 1e3 * cstats.TransportSeconds;
   this->BytesSent = cstats.BytesSent;
   std::vector<double> row = this->StatisticsRow();
   row.push_back(problem.empty() ? 0.0 : 1.0);
@@ -1288,14 +1296,16 @@ void vtkParallelRayCastMapper::FinishPipelinedFrame(
   const auto finishStart = Clock::now();
   try
   {
-    vtkparc::PipelineFinish(transport, schedule, W, H, in.RGBA, &in.Depth, PipelineTag);
+    vtkparc::PipelineFinish(transport, schedule, W, H, in.RGBA, &in.Depth, PipelineTag, &cstats);
   }
   catch (const std::exception& e)
   {
     problem = std::string("Pipeline compositing failed: ") + e.what();
   }
   this->CompositeTime += Milliseconds(finishStart);
+  this->CompositeWaitTime = 1e3 * cstats.TransportSeconds;
   row[6] = this->CompositeTime;
+  row[8] = this->CompositeWaitTime;
   std::vector<double> all(row.begin(), row.end());
   all.resize(row.size() * ranks);
   bool failed = !problem.empty();
@@ -1769,7 +1779,7 @@ std::vector<double> vtkParallelRayCastMapper::StatisticsRow() const
   return { static_cast<double>(in.Cuts[rank]), static_cast<double>(in.Cuts[rank + 1]),
     static_cast<double>(this->NumberOfNonEmptyCubes), static_cast<double>(this->NumberOfRays),
     static_cast<double>(this->NumberOfSamples), this->ScanConversionTime + this->CastingTime, this->CompositeTime,
-    static_cast<double>(this->BytesSent) };
+    static_cast<double>(this->BytesSent), this->CompositeWaitTime };
 }
 
 void vtkParallelRayCastMapper::GatherRankStatistics()
@@ -1791,8 +1801,8 @@ void vtkParallelRayCastMapper::SetRankStatistics(const std::vector<double>& rows
   {
     return;
   }
-  const char* names[8] = { "FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs",
-    "BytesSent" };
+  const char* names[9] = { "FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs",
+    "BytesSent", "CompositeWaitMs" };
   vtkNew<vtkIntArray> rankColumn;
   rankColumn->SetName("Rank");
   for (int r = 0; r < ranks; ++r)
@@ -1800,7 +1810,7 @@ void vtkParallelRayCastMapper::SetRankStatistics(const std::vector<double>& rows
     rankColumn->InsertNextValue(r);
   }
   in.RankStatistics->AddColumn(rankColumn);
-  for (int k = 0; k < 8; ++k)
+  for (int k = 0; k < 9; ++k)
   {
     vtkNew<vtkDoubleArray> column;
     column->SetName(names[k]);
@@ -1857,9 +1867,18 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
   os << indent << "UseReferenceIntegrator: " << this->UseReferenceIntegrator << "\n";
   os << indent << "ReferenceStep: " << this->ReferenceStep << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
+  static const char* composite[] = { "BinarySwap", "DirectSend", "Pipeline" };
+  os << indent << "CompositeMethod: " << composite[this->CompositeMethod] << "\n";
+  static const char* partition[] = { "Naive", "MinMax", "MinSquaredDeviation" };
+  os << indent << "PartitionMethod: " << partition[this->PartitionMethod] << "\n";
+  os << indent << "SlabAxis: " << this->SlabAxis << "\n";
+  os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";
+  os << indent << "LastFramePipelined: " << this->LastFramePipelined << "\n";
   os << indent << "Last render: " << this->NumberOfRays << " rays, " << this->NumberOfSamples << " samples ("
      << this->NumberOfVisibleSamples << " visible), " << this->NumberOfEarlyTerminatedRays
      << " terminated early, " << this->NumberOfNonEmptyCubes << " non-empty cubes; ms: classify "
      << this->ClassificationTime << ", scan " << this->ScanConversionTime << ", cast " << this->CastingTime
-     << ", display " << this->DisplayTime << "\n";
+     << ", display " << this->DisplayTime << ", composite " << this->CompositeTime << " (" << this->BytesSent
+     << " bytes sent)\n";
 }

@@ -87,7 +87,8 @@ public:
   ///@{
   /**
    * Vary ImageSampleDistance within [Minimum, Maximum] to meet the volume's allocated render
-   * time (as VTK's ray-cast mappers do). Default off.
+   * time (as VTK's ray-cast mappers do). Default off. Serial only: ranks adjusting from their
+   * own times would disagree on the image size, so with several ranks it is ignored.
    */
   vtkSetMacro(AutoAdjustSampleDistances, bool);
   vtkGetMacro(AutoAdjustSampleDistances, bool);
@@ -191,6 +192,17 @@ public:
 
   ///@{
   /**
+   * With several ranks, send the composited image (and depth) from rank 0 to every rank, and
+   * draw it in every rank's window. Default off: only rank 0 draws. A collective: pipelined
+   * frames are synchronous while it is on.
+   */
+  vtkSetMacro(DisplayOnAllRanks, bool);
+  vtkGetMacro(DisplayOnAllRanks, bool);
+  vtkBooleanMacro(DisplayOnAllRanks, bool);
+  ///@}
+
+  ///@{
+  /**
    * How slabs are assigned to ranks: vtkSlabBalancer::NAIVE, MIN_MAX (default) or
    * MIN_SQUARED_DEVIATION.
    */
@@ -212,7 +224,8 @@ public:
 
   /**
    * On rank 0 after a parallel render: one row per rank with "Rank", "FirstSlab", "EndSlab",
-   * "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent". Empty elsewhere.
+   * "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent", "CompositeWaitMs"
+   * (the part of CompositeMs spent waiting for other ranks' messages). Empty elsewhere.
    */
   vtkTable* GetRankStatistics();
 
@@ -237,6 +250,8 @@ public:
   vtkGetMacro(CastingTime, double);
   vtkGetMacro(DisplayTime, double);
   vtkGetMacro(CompositeTime, double);
+  /// The part of CompositeTime spent in message exchanges (waiting for other ranks, copying).
+  vtkGetMacro(CompositeWaitTime, double);
   vtkGetMacro(BytesSent, vtkIdType);
   /// The sample distance the last render used (world units).
   vtkGetMacro(SampleDistanceInUse, double);
@@ -294,9 +309,11 @@ protected:
   double CastingTime = 0;
   double DisplayTime = 0;
   double CompositeTime = 0;
+  double CompositeWaitTime = 0;
   vtkIdType BytesSent = 0;
   double SampleDistanceInUse = 0;
   bool LastFramePipelined = false;
+  bool DisplayOnAllRanks = false;
 
 private:
   vtkParallelRayCastMapper(const vtkParallelRayCastMapper&) = delete;

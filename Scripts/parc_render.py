@@ -151,14 +151,15 @@ def main():
                     if ranks > 1:
                         stats = mapper.GetRankStatistics()
                         cols = ["FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs",
-                                "BytesSent"]
+                                "BytesSent", "CompositeWaitMs"]
                         for r in range(ranks):
                             rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols] +
                                         [frame_ms[-1]])
                     else:
                         rows.append([method, k, 0, 0, 2 ** max(args.level, 0), mapper.GetNumberOfNonEmptyCubes(),
                                      mapper.GetNumberOfRays(), mapper.GetNumberOfSamples(),
-                                     mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, frame_ms[-1]])
+                                     mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, 0.0,
+                                     frame_ms[-1]])
                 if k == 0 and repeat == 0 and method == methods[-1] and rank == 0:
                     grab = vtkWindowToImageFilter()
                     grab.SetInput(rw)
@@ -188,22 +189,24 @@ def main():
             lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms on rank 0; orbit "
                          f"throughput {throughput[method]:.1f} ms per frame (median of {args.repeats})")
             lines.append(f"  {'rank':>4} {'slabs':>9} {'cubes':>7} {'rays':>8} {'samples':>10} {'render ms':>9} "
-                         f"{'compos. ms':>10} {'bytes':>9}   (frame 0)")
+                         f"{'compos. ms':>10} {'(waiting)':>9} {'bytes':>9}   (frame 0)")
             for r in first:
                 lines.append(f"  {r[2]:>4} {f'[{int(r[3])},{int(r[4])})':>9} {int(r[5]):>7} {int(r[6]):>8} "
-                             f"{int(r[7]):>10} {r[8]:>9.1f} {r[9]:>10.1f} {int(r[10]):>9}")
-            per_frame_samples, per_frame_time, composite_share = [], [], []
+                             f"{int(r[7]):>10} {r[8]:>9.1f} {r[9]:>10.1f} {r[11]:>9.1f} {int(r[10]):>9}")
+            per_frame_samples, per_frame_time, composite_share, blend_share = [], [], [], []
             for k in range(args.frames):
                 fr = [r for r in mine if r[1] == k]
                 samples = [r[7] for r in fr]
                 times = [r[8] for r in fr]
                 per_frame_samples.append(max(samples) / max(1e-9, statistics.mean(samples)))
                 per_frame_time.append(max(times) / max(1e-9, statistics.mean(times)))
-                composite_share.append(max(r[9] for r in fr) / max(1e-9, fr[0][11]))
+                composite_share.append(max(r[9] for r in fr) / max(1e-9, fr[0][12]))
+                blend_share.append(max(r[9] - r[11] for r in fr) / max(1e-9, fr[0][12]))
             lines.append(f"  load balance over the orbit: max/mean samples per rank median "
                          f"{statistics.median(per_frame_samples):.3f} (worst {max(per_frame_samples):.3f}), "
                          f"max/mean render time median {statistics.median(per_frame_time):.3f}; "
-                         f"compositing {100 * statistics.median(composite_share):.1f}% of the frame")
+                         f"compositing {100 * statistics.median(composite_share):.1f}% of the frame "
+                         f"({100 * statistics.median(blend_share):.1f}% without waiting for messages)")
             lines.append("")
         report = "\n".join(lines)
         print(report)
@@ -212,7 +215,7 @@ def main():
         with open(os.path.join(args.out, "parc_render_report.csv"), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
-                        "composite_ms", "bytes_sent", "frame_ms", "orbit_ms_per_frame"])
+                        "composite_ms", "bytes_sent", "composite_wait_ms", "frame_ms", "orbit_ms_per_frame"])
             w.writerows([r + [throughput[r[0]]] for r in rows])
         for f in ("parc_render.png", "parc_render.exr", "parc_render_report.txt", "parc_render_report.csv"):
             print("wrote", os.path.abspath(os.path.join(args.out, f)))

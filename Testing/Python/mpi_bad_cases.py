@@ -11,6 +11,7 @@ in a hang (ctest's timeout would catch one):
   error (the frame key every rank posts first), for binary swap and the pipeline;
 - the pipeline with more ranks than slabs over two frames: the empty rank is left out of the
   chain, and the second frame runs without collectives;
+- the composited image shown on every rank (DisplayOnAllRanks);
 - a controller that is not MPI (vtkDummyController): renders serially.
 Prints OK on rank 0."""
 from mpi4py import MPI
@@ -42,7 +43,7 @@ def blob(n, scalars=True):
     return image
 
 
-def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1):
+def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=False):
     color = vtkColorTransferFunction()
     color.AddRGBPoint(0, 1, 1, 1)
     opacity = vtkPiecewiseFunction()
@@ -55,6 +56,7 @@ def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1):
     mapper.SetController(ctrl)
     mapper.SetPARCLevel(level)
     mapper.SetCompositeMethod(method)
+    mapper.SetDisplayOnAllRanks(everywhere)
     mapper.EarlyRayTerminationOff()
     mapper.SetInputData(data)
     errors = []
@@ -107,6 +109,12 @@ if rank == 0:
           f"second frame pipelined {pipelined}", flush=True)
     ok &= err <= 1e-5 and not errors and serial[:, 3].max() > 0
 ok &= bool(pipelined) and not errors
+# The composited image on every rank.
+image, errors = render(blob(9), controller, method=2, frames=2, everywhere=True)
+reference = MPI.COMM_WORLD.bcast(image if rank == 0 else None, root=0)
+same = image is not None and bool(np.array_equal(image, reference)) and image[:, 3].max() > 0
+print(f"rank {rank} display on all ranks: same image as rank 0 {same}, errors {len(errors)}", flush=True)
+ok &= same and not errors
 # A controller that is not MPI: serial.
 image, errors = render(blob(9), vtkDummyController())
 ok &= image is not None and not errors and image[:, 3].max() > 0
