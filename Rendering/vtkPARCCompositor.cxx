@@ -23,25 +23,14 @@ void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vecto
   stats.TransportSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// A message: the rectangle, then its pixels row by row.
+// Declared here, defined with the pipeline below.
+std::vector<float> PackPixels(
+  const std::vector<float>& rgba, const std::vector<float>* depth, int width, const PixelRect& r);
+
+// A message: the rectangle, then its RGBA pixels row by row.
 std::vector<float> Pack(const std::vector<float>& rgba, int width, const PixelRect& r)
 {
-  std::vector<float> m(HeaderSize, 0.0f);
-  if (r.IsEmpty())
-  {
-    return m;
-  }
-  m[0] = static_cast<float>(r.X0);
-  m[1] = static_cast<float>(r.X1);
-  m[2] = static_cast<float>(r.Y0);
-  m[3] = static_cast<float>(r.Y1);
-  m.reserve(HeaderSize + 4 * static_cast<std::size_t>(r.X1 - r.X0) * (r.Y1 - r.Y0));
-  for (int y = r.Y0; y < r.Y1; ++y)
-  {
-    const float* row = &rgba[4 * (static_cast<std::size_t>(y) * width + r.X0)];
-    m.insert(m.end(), row, row + 4 * (r.X1 - r.X0));
-  }
-  return m;
+  return PackPixels(rgba, nullptr, width, r);
 }
 
 PixelRect RectOf(const std::vector<float>& m)
