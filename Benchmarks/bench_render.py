@@ -20,7 +20,6 @@ after a warm-up render.
 """
 import argparse
 import csv
-import lzma
 import math
 import os
 import statistics
@@ -49,78 +48,25 @@ def parse():
 args = parse()
 sys.path.insert(0, os.path.join(args.build, "lib", "python3.11", "site-packages"))
 
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction  # noqa: E402
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow,  # noqa: E402
-                                         vtkVolume, vtkVolumeProperty, vtkWindowToImageFilter)
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume, vtkWindowToImageFilter  # noqa: E402
 from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper, vtkGPUVolumeRayCastMapper  # noqa: E402
 import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: E402,F401
 
 import vtkparc  # noqa: E402
 
-
-def image_from(values, dims, spacing):
-    image = vtkImageData()
-    image.SetDimensions(*dims)
-    image.SetSpacing(*spacing)
-    array = numpy_to_vtk(np.ascontiguousarray(values.reshape(-1)), deep=True)
-    array.SetName("values")
-    image.GetPointData().SetScalars(array)
-    return image
+sys.path.insert(0, os.path.join(ROOT, "Scripts"))
+from parc_datasets import load_image, volume_property  # noqa: E402
 
 
 def load(name):
-    d = os.path.join(ROOT, "Data")
-    if name == "neghip":
-        v = np.fromfile(os.path.join(d, "neghip_64x64x64_uint8.raw"), dtype=np.uint8)
-        return image_from(v, (64, 64, 64), (1, 1, 1))
-    if name == "hydrogen":
-        v = np.frombuffer(lzma.open(os.path.join(d, "hydrogen_atom_128x128x128_uint8.raw.xz")).read(), np.uint8)
-        return image_from(v, (128, 128, 128), (1, 1, 1))
-    if name == "engine":
-        v = np.frombuffer(lzma.open(os.path.join(d, "engine_256x256x128_uint8.raw.xz")).read(), np.uint8)
-        return image_from(v, (256, 256, 128), (1, 1, 1))
-    if name == "cthead":
-        v = np.frombuffer(lzma.open(os.path.join(d, "CThead_256x256x113_uint16be.raw.xz")).read(), ">u2")
-        return image_from(v.astype(np.uint16), (256, 256, 113), (1, 1, 2))
-    raise ValueError(name)
+    return load_image(name, os.path.join(ROOT, "Data"))
 
 
 def make_property(name):
     """One transfer function per dataset, used by every mapper."""
-    c = vtkColorTransferFunction()
-    o = vtkPiecewiseFunction()
-    p = vtkVolumeProperty()
-    if name == "neghip":
-        for x, r, g, b in ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)):
-            c.AddRGBPoint(x, r, g, b)
-        for x, a in ((0, 0), (40, 0), (255, .6)):
-            o.AddPoint(x, a)
-    elif name == "hydrogen":
-        for x, r, g, b in ((0, 0, 0, 0), (10, .2, .4, 1), (60, .4, 1, .6), (255, 1, 1, .3)):
-            c.AddRGBPoint(x, r, g, b)
-        for x, a in ((0, 0), (8, 0), (40, .08), (255, .4)):
-            o.AddPoint(x, a)
-    elif name == "engine":
-        for x, r, g, b in ((0, 0, 0, 0), (80, .6, .6, .7), (180, .9, .7, .4), (255, 1, 1, 1)):
-            c.AddRGBPoint(x, r, g, b)
-        for x, a in ((0, 0), (70, 0), (100, .03), (170, .05), (200, .6), (255, .8)):
-            o.AddPoint(x, a)
-    elif name == "cthead":
-        for x, r, g, b in ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)):
-            c.AddRGBPoint(x, r, g, b)
-        for x, a in ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)):
-            o.AddPoint(x, a)
-        p.ShadeOn()
-        p.SetAmbient(0.2)
-        p.SetDiffuse(0.8)
-        p.SetSpecular(0.3)
-        p.SetSpecularPower(20)
-    p.SetColor(c)
-    p.SetScalarOpacity(o)
-    p.SetInterpolationTypeToLinear()
-    return p
+    return volume_property(name)
 
 
 class Bench:

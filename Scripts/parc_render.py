@@ -27,11 +27,9 @@ import sys
 import time
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-from vtkmodules.vtkIOImage import vtkImageReader2, vtkPNGWriter
+from vtkmodules.vtkIOImage import vtkPNGWriter
 from vtkmodules.vtkParallelMPI import vtkMPIController
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                                         vtkVolumeProperty, vtkWindowToImageFilter)
+from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume, vtkWindowToImageFilter
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
@@ -39,7 +37,7 @@ import vtkparc
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "Data")
-from parc_datasets import DATASETS  # noqa: E402  (next to this script)
+from parc_datasets import DATASETS, raw_reader, volume_property  # noqa: E402  (next to this script)
 
 METHODS = {"naive": 0, "minmax": 1, "minsqdev": 2}
 
@@ -61,7 +59,7 @@ def main():
     controller = vtkMPIController()
     controller.Initialize()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
-    name, dims, spacing, kind, big, onodes, cnodes, shade = DATASETS[args.dataset]
+    name, dims, spacing = DATASETS[args.dataset][:3]
     path = os.path.join(DATA, name)
     if path.endswith(".xz"):
         # Decompress once (rank 0) so the reader can read single slices from a raw file.
@@ -74,31 +72,8 @@ def main():
         controller.Barrier()
         path = raw
 
-    reader = vtkImageReader2()
-    reader.SetFileName(path)
-    reader.SetFileDimensionality(3)
-    reader.SetDataScalarTypeToUnsignedShort() if kind == "ushort" else reader.SetDataScalarTypeToUnsignedChar()
-    reader.SetDataByteOrderToBigEndian() if big else reader.SetDataByteOrderToLittleEndian()
-    reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
-    reader.SetDataSpacing(*spacing)
-    reader.FileLowerLeftOn()
-
-    color = vtkColorTransferFunction()
-    for x, r, g, b in cnodes:
-        color.AddRGBPoint(x, r, g, b)
-    opacity = vtkPiecewiseFunction()
-    for x, a in onodes:
-        opacity.AddPoint(x, a)
-    prop = vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetInterpolationTypeToLinear()
-    if shade:
-        prop.ShadeOn()
-        prop.SetAmbient(0.2)
-        prop.SetDiffuse(0.8)
-        prop.SetSpecular(0.3)
-        prop.SetSpecularPower(20)
+    reader = raw_reader(args.dataset, path)
+    prop = volume_property(args.dataset)
 
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetController(controller)

@@ -5,82 +5,44 @@ as the C++ test, skipping and early termination that never change the picture be
 bounds, thread-count independence, counters and the float image.
 
     python3 TestParallelRayCastMapperPy.py <baseline dir> <temp dir>"""
-import lzma
 import os
 import sys
 import unittest
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
-from vtkmodules.vtkIOImage import vtkImageReader2
-from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume,
-                                         vtkVolumeProperty)
+from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 from vtkmodules.vtkTestingRendering import vtkTesting
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
 
-DATA = os.environ.get("VTKPARC_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "Data"))
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
+DATA = os.environ.get("VTKPARC_DATA_DIR", os.path.join(ROOT, "Data"))
+sys.path.insert(0, os.path.join(ROOT, "Scripts"))
+from parc_datasets import load_image, raw_reader, volume_property  # noqa: E402
 BASELINES, TEMP = (os.path.abspath(p) for p in sys.argv[1:3])
 del sys.argv[1:3]  # the rest is for unittest
 
 
 def ct_head():
-    raw = lzma.open(os.path.join(DATA, "CThead_256x256x113_uint16be.raw.xz")).read()
-    values = np.frombuffer(raw, dtype=">u2").astype(np.uint16)
-    image = vtkImageData()
-    image.SetDimensions(256, 256, 113)
-    image.SetSpacing(1, 1, 2)
-    array = numpy_to_vtk(values, deep=True)
-    array.SetName("CT")
-    image.GetPointData().SetScalars(array)
-    return image
+    return load_image("cthead", DATA)
 
 
 def ct_property():
-    color = vtkColorTransferFunction()
-    for x, r, g, b in ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)):
-        color.AddRGBPoint(x, r, g, b)
-    opacity = vtkPiecewiseFunction()
-    for x, a in ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)):
-        opacity.AddPoint(x, a)
-    p = vtkVolumeProperty()
-    p.SetColor(color)
-    p.SetScalarOpacity(opacity)
-    p.SetInterpolationTypeToLinear()
-    p.ShadeOn()
-    p.SetAmbient(0.2)
-    p.SetDiffuse(0.8)
-    p.SetSpecular(0.3)
-    p.SetSpecularPower(20)
-    return p
+    # The C++ test's transfer function and shading: both are checked against one baseline.
+    return volume_property("cthead")
 
 
 def neghip():
-    r = vtkImageReader2()
-    r.SetFileName(os.path.join(DATA, "neghip_64x64x64_uint8.raw"))
-    r.SetFileDimensionality(3)
-    r.SetDataScalarTypeToUnsignedChar()
-    r.SetDataExtent(0, 63, 0, 63, 0, 63)
-    r.FileLowerLeftOn()
+    r = raw_reader("neghip", os.path.join(DATA, "neghip_64x64x64_uint8.raw"))
     r.Update()
     return r.GetOutput()
 
 
 def neghip_property():
-    color = vtkColorTransferFunction()
-    for x, r, g, b in ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)):
-        color.AddRGBPoint(x, r, g, b)
-    opacity = vtkPiecewiseFunction()
-    for x, a in ((0, 0), (40, 0), (255, .6)):
-        opacity.AddPoint(x, a)
-    p = vtkVolumeProperty()
-    p.SetColor(color)
-    p.SetScalarOpacity(opacity)
-    p.SetInterpolationTypeToLinear()
-    return p
+    return volume_property("neghip")
 
 
 def scene(data, prop, size=300):
