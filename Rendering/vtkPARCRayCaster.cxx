@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCRayCaster.h"
 
+#include "vtkMatrix4x4.h"
 #include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
 
@@ -20,73 +21,19 @@ constexpr float InfF = std::numeric_limits<float>::infinity();
 Matrix4 Multiply(const Matrix4& a, const Matrix4& b)
 {
   Matrix4 r{};
-  for (int i = 0; i < 4; ++i)
-  {
-    for (int j = 0; j < 4; ++j)
-    {
-      double s = 0;
-      for (int k = 0; k < 4; ++k)
-      {
-        s += a[4 * i + k] * b[4 * k + j];
-      }
-      r[4 * i + j] = s;
-    }
-  }
+  vtkMatrix4x4::Multiply4x4(a.data(), b.data(), r.data());
   return r;
 }
 
-// Gauss-Jordan with partial pivoting; throws on a singular matrix.
+// vtkMatrix4x4's inverse (both are row major), which leaves a singular matrix alone: throw.
 Matrix4 Invert(const Matrix4& m)
 {
-  double a[4][8];
-  for (int i = 0; i < 4; ++i)
+  if (vtkMatrix4x4::Determinant(m.data()) == 0)
   {
-    for (int j = 0; j < 4; ++j)
-    {
-      a[i][j] = m[4 * i + j];
-      a[i][j + 4] = i == j ? 1 : 0;
-    }
-  }
-  for (int c = 0; c < 4; ++c)
-  {
-    int pivot = c;
-    for (int r = c + 1; r < 4; ++r)
-    {
-      if (std::fabs(a[r][c]) > std::fabs(a[pivot][c]))
-      {
-        pivot = r;
-      }
-    }
-    if (a[pivot][c] == 0)
-    {
-      throw std::invalid_argument("vtkparc: singular matrix in the ray geometry");
-    }
-    std::swap(a[c], a[pivot]);
-    const double inv = 1.0 / a[c][c];
-    for (double& v : a[c])
-    {
-      v *= inv;
-    }
-    for (int r = 0; r < 4; ++r)
-    {
-      if (r != c)
-      {
-        const double f = a[r][c];
-        for (int j = 0; j < 8; ++j)
-        {
-          a[r][j] -= f * a[c][j];
-        }
-      }
-    }
+    throw std::invalid_argument("vtkparc: singular matrix in the ray geometry");
   }
   Matrix4 r{};
-  for (int i = 0; i < 4; ++i)
-  {
-    for (int j = 0; j < 4; ++j)
-    {
-      r[4 * i + j] = a[i][j + 4];
-    }
-  }
+  vtkMatrix4x4::Invert(m.data(), r.data());
   return r;
 }
 

@@ -286,7 +286,7 @@ public:
   // The pipeline: whether the last frame left a synchronized set-up the next frames may reuse,
   // and what it was built from; the transport whose sends outlive a frame.
   bool PipelineSynced = false;
-  std::vector<double> SyncedStamp;
+  std::vector<vtkMTimeType> SyncedStamp;
   vtkNew<vtkMatrix4x4> WorldFromIndex;
   std::unique_ptr<ControllerTransport> Transport;
   ControllerTransport& TransportFor(vtkMultiProcessController* controller)
@@ -702,6 +702,10 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // ---- image size (ray-cast resolution)
   const int* size = ren->GetSize();
+  if (!parallel && (size[0] < 1 || size[1] < 1))
+  {
+    return; // nothing to draw; with several ranks every rank still takes part (a 1 x 1 image)
+  }
   if (this->AutoAdjustSampleDistances && !parallel)
   {
     // Serial only: ranks adjusting on their own times would disagree on the image size.
@@ -876,7 +880,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // ---- opaque geometry already drawn ends the rays at its depth (rank 0's window holds it)
   const float* maxDistance = nullptr;
-  if (rank == 0 && ren->GetNumberOfPropsRendered() > 0 && ren->GetRenderWindow())
+  if (rank == 0 && ren->GetNumberOfPropsRendered() > 0 && ren->GetRenderWindow() && size[0] > 0 && size[1] > 0)
   {
     const int* origin = ren->GetOrigin();
     std::vector<float> z(static_cast<std::size_t>(size[0]) * size[1]);
@@ -930,7 +934,7 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     std::vector<int> front(ranks - 1, 0);
     if (rank == 0)
     {
-      const std::vector<bool> lower = this->LowerInFront(scene);
+      const std::vector<bool> lower = this->LowerInFront(scene.Input);
       std::copy(lower.begin(), lower.end(), front.begin());
     }
     controller->Broadcast(front.data(), ranks - 1, 0);
@@ -1154,7 +1158,7 @@ std::string vtkParallelRayCastMapper::CastPiece(
 }
 
 //------------------------------------------------------------------------------
-std::vector<bool> vtkParallelRayCastMapper::LowerInFront(Scene& scene)
+std::vector<bool> vtkParallelRayCastMapper::LowerInFront(vtkImageData* input)
 {
   // Is the lower piece in front at the plane between pieces p and p + 1? In whole-extent
   // index space, from the eye (perspective) or the view direction (parallel).
@@ -1173,7 +1177,7 @@ std::vector<bool> vtkParallelRayCastMapper::LowerInFront(Scene& scene)
       viewIndex[r] += g.IndexFromWorld[4 * r + c] * view4[c];
     }
   }
-  const double localOrigin = scene.Input->GetExtent()[2 * a];
+  const double localOrigin = input->GetExtent()[2 * a]; // index 0 of the geometry's index space
   std::vector<bool> lowerInFront(std::max(ranks - 1, 0));
   for (int p = 0; p + 1 < ranks; ++p)
   {
@@ -1205,17 +1209,13 @@ std::vector<bool> vtkParallelRayCastMapper::EmptyPieces() const
 }
 
 //------------------------------------------------------------------------------
-std::vector<double> vtkParallelRayCastMapper::PipelineStamp(vtkVolume* vol, Scene& scene)
+std::vector<vtkMTimeType> vtkParallelRayCastMapper::PipelineStamp(vtkVolume* vol, Scene& scene)
 {
-  // Everything a synchronized frame set up from: while it is unchanged (and the whole extent
-  // too), the slabs, tables and classification stay valid.
-  const vtkInternals& in = *this->Internals;
-  std::vector<double> stamp = { static_cast<double>(this->GetMTime()), static_cast<double>(vol->GetMTime()),
-    static_cast<double>(TransferFunctionTime(scene)), static_cast<double>(scene.Input ? scene.Input->GetMTime() : 0),
-    static_cast<double>(scene.Scalars ? scene.Scalars->GetMTime() : 0),
-    static_cast<double>(reinterpret_cast<std::uintptr_t>(scene.Scalars)) };
-  stamp.insert(stamp.end(), in.WholeExtent, in.WholeExtent + 6);
-  return stamp;
+  // Everything a synchronized frame set up from: while it is unchanged (and the pipeline's
+  // whole extent, which PipelineReady checks), the slabs, tables and classification stay valid.
+  return { this->GetMTime(), vol->GetMTime(), TransferFunctionTime(scene), scene.Input ? scene.Input->GetMTime() : 0,
+    scene.Scalars ? scene.Scalars->GetMTime() : 0,
+    static_cast<vtkMTimeType>(reinterpret_cast<std::uintptr_t>(scene.Scalars)) };
 }
 
 //------------------------------------------------------------------------------
@@ -1266,9 +1266,8 @@ void vtkParallelRayCastMapper::FinishPipelinedFrame(
   // Every rank is past the previous frame (they all sent this frame's key): its messages have
   // been received, and their buffers can go.
   transport.CompleteSends();
-  Scene scene;
-  scene.Input = vtkImageData::SafeDownCast(this->GetInput());
-  const vtkparc::PipelineSchedule schedule = vtkparc::MakePipelineSchedule(this->LowerInFront(scene), this->EmptyPieces(), 0);
+  const vtkparc::PipelineSchedule schedule = vtkparc::MakePipelineSchedule(
+    this->LowerInFront(vtkImageData::SafeDownCast(this->GetInput())), this->EmptyPieces(), 0);
   vtkparc::CompositeStatistics cstats;
   std::string problem = castProblem;
   try

@@ -331,9 +331,9 @@ private:
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
   std::string CastPiece(vtkRenderer* ren, vtkVolume* vol, Scene& scene, const float* maxDistance);
   void DisplayImage(vtkRenderer* ren, vtkVolume* vol, int W, int H);
-  std::vector<bool> LowerInFront(Scene& scene);
+  std::vector<bool> LowerInFront(vtkImageData* input);
   std::vector<bool> EmptyPieces() const;
-  std::vector<double> PipelineStamp(vtkVolume* vol, Scene& scene);
+  std::vector<vtkMTimeType> PipelineStamp(vtkVolume* vol, Scene& scene);
   bool PipelineReady(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
   void FinishPipelinedFrame(vtkRenderer* ren, vtkVolume* vol, int W, int H, const std::string& castProblem);
   std::vector<double> StatisticsRow() const;
