@@ -78,3 +78,15 @@ add_test(NAME PARC::MainJob-render-MPI3-pipeline
     --compositor pipeline --repeats 2 --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-pipeline")
 set_tests_properties(PARC::MainJob-render-MPI3-pipeline PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "wrote .*parc_render_report.csv" LABELS PARC)
+
+# Bitwise fingerprints of an 8-view orbit (neghip, CT head) serially and over N = 2, 3, 4 ranks
+# with every compositing method, against Testing/Data/orbit_fingerprints.json: a change that
+# only moves code must leave every pixel of GetLastImage() (RGBA and depth) as it was.
+foreach (n IN ITEMS 1 2 3 4)
+  add_test(NAME PARC::Orbit-fingerprints-N${n}
+    COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} ${n} ${MPIEXEC_PREFLAGS}
+      "${Python3_EXECUTABLE}" "${_py}/orbit_fingerprints.py" "${VTKPARC_DATA_DIR}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/Data/orbit_fingerprints.json")
+  set_tests_properties(PARC::Orbit-fingerprints-N${n} PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2
+    TIMEOUT 300 PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+endforeach ()
