@@ -1,12 +1,19 @@
 set(classes
   vtkParallelRayCastMapper)
 
-# Ray geometry, scan conversion and the integrators in plain C++ (tested without a window).
-set(nowrap_classes
-  vtkPARCCompositor
+# The ray caster in plain C++ (tested without a window): ray geometry, scan conversion,
+# sampling, the fast and the reference integrators.
+set(raycaster_classes
   vtkPARCRayCaster)
+
+# Sort-last compositing in plain C++: one dispatch, one file per schedule.
+set(compositing_classes
+  vtkPARCCompositor)
+
+# The mapper's own concerns, each in one file.
+set(mapper_classes)
 
 vtk_module_add_module(PARC::Rendering
   CLASSES ${classes}
-  NOWRAP_CLASSES ${nowrap_classes})
+  NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)
