@@ -34,9 +34,10 @@ fi
 # ---- 2. configure and build (Release; /usr/bin/python3, not a pyenv shim on PATH)
 mpi_flags="--oversubscribe"
 [ "$(id -u)" -eq 0 ] && mpi_flags="--allow-run-as-root;--oversubscribe"
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DPython3_EXECUTABLE=/usr/bin/python3 "-DMPIEXEC_PREFLAGS=$mpi_flags" >"$build.configure.log" 2>&1 \
-  || { cat "$build.configure.log"; exit 1; }
+  -DPython3_EXECUTABLE=/usr/bin/python3 "-DMPIEXEC_PREFLAGS=$mpi_flags" >"$build/configure.log" 2>&1 \
+  || { cat "$build/configure.log"; exit 1; }
 ninja -C "$build"
 
 pythonpath="$build/lib/python3.11/site-packages"
