@@ -3,10 +3,12 @@ set(classes
   vtkSlabBalancer)
 
 # The algorithms in plain C++ (no VTK object model): the cube lattice and its min/max pass,
-# the visible-value set, and the slab partitions. Not wrapped; tested directly in C++.
+# the visible-value set, the slab layout and the slab partitions (local and over ranks). Not wrapped; tested directly in C++.
 set(nowrap_classes
   vtkPARCCubeGrid
+  vtkPARCDistributedPartition
   vtkPARCOpacitySupport
+  vtkPARCSlabLayout
   vtkPARCSlabPartition)
 
 vtk_module_add_module(PARC::Filters

@@ -4,6 +4,7 @@
 
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
+#include "vtkPARCSlabLayout.h"
 
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
@@ -193,19 +194,6 @@ void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& 
   output->SetPolys(polys);
   output->GetCellData()->AddArray(cubeIndex);
 }
-
-// Cube slabs along z that piece `piece` of `pieces` owns.
-void OwnedSlabs(const vtkparc::CubeLattice& lattice, int piece, int pieces, int& begin, int& end)
-{
-  const long long m = lattice.CubeDims[2];
-  if (pieces < 1 || piece < 0 || piece >= pieces)
-  {
-    begin = end = 0;
-    return;
-  }
-  begin = static_cast<int>(m * piece / pieces);
-  end = static_cast<int>(m * (piece + 1) / pieces);
-}
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -231,6 +219,16 @@ public:
   double FirstSampleOrigin[3] = { 0, 0, 0 };
   double Spacing[3] = { 1, 1, 1 };
   double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+
+  // Pieces own slabs of the lattice along z.
+  static vtkparc::SlabLayout Layout(const int wholeExtent[6], const vtkparc::CubeLattice& lattice)
+  {
+    vtkparc::SlabLayout layout;
+    layout.Lattice = lattice;
+    std::copy(wholeExtent, wholeExtent + 6, layout.WholeExtent.begin());
+    layout.Axis = 2;
+    return layout;
+  }
 
   // The lattice for a whole extent, from Level or CubeSize.
   static bool MakeLattice(vtkPARCCubeFilter* self, const int wholeExtent[6], vtkparc::CubeLattice& lattice)
@@ -320,14 +318,11 @@ int vtkPARCCubeFilter::RequestUpdateExtent(
   }
   const int piece = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
   const int pieces = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  const vtkparc::SlabLayout layout = vtkInternals::Layout(wext, lattice);
   int kBegin, kEnd;
-  OwnedSlabs(lattice, piece, pieces, kBegin, kEnd);
-  int uext[6] = { wext[0], wext[1], wext[2], wext[3], wext[4], wext[4] - 1 };
-  if (kBegin < kEnd)
-  {
-    uext[4] = wext[4] + lattice.FirstSample(2, kBegin);
-    uext[5] = wext[4] + lattice.LastSample(2, kEnd - 1);
-  }
+  layout.EvenSlabs(piece, pieces, kBegin, kEnd);
+  int uext[6];
+  layout.SampleExtent(kBegin, kEnd, 0, uext);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), uext, 6);
   // The extent already is this piece: ask upstream for it as one piece, or a structured
   // producer would split it again by the piece number the executive forwards.
@@ -389,7 +384,8 @@ int vtkPARCCubeFilter::RequestData(
   const int pieces = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
   std::array<int, 3> ownedBegin{ { 0, 0, 0 } };
   std::array<int, 3> ownedEnd{ { lattice.CubeDims[0], lattice.CubeDims[1], 0 } };
-  OwnedSlabs(lattice, pieces > 0 ? piece : 0, pieces > 0 ? pieces : 1, ownedBegin[2], ownedEnd[2]);
+  vtkInternals::Layout(wext, lattice)
+    .EvenSlabs(pieces > 0 ? piece : 0, pieces > 0 ? pieces : 1, ownedBegin[2], ownedEnd[2]);
   const bool ownsCubes = ownedBegin[2] < ownedEnd[2];
 
   vtkDataArray* scalars = nullptr;

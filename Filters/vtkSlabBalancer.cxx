@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkSlabBalancer.h"
 
+#include "vtkPARCDistributedPartition.h"
+#include "vtkPARCSlabLayout.h"
 #include "vtkPARCSlabPartition.h"
 
 #include "vtkCommunicator.h"
@@ -20,6 +22,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkSlabBalancer);
@@ -40,15 +43,21 @@ public:
 
   void Extent(int piece, int ext[6]) const
   {
-    std::copy(this->WholeExtent, this->WholeExtent + 6, ext);
-    const int a = this->Axis;
-    const int lo = this->WholeExtent[2 * a];
-    const int hi = this->WholeExtent[2 * a + 1];
-    const int first = this->Partition.Cuts[piece];
-    const int end = this->Partition.Cuts[piece + 1];
-    ext[2 * a] = std::min(lo + first * this->SlabWidth, hi);
-    // [a w, b w]: the shared last sample is the overlap interpolation needs.
-    ext[2 * a + 1] = first < end ? std::min(lo + end * this->SlabWidth, hi) : ext[2 * a] - 1;
+    // The lattice the costs came from, as far as the extent needs it: slabs of SlabWidth
+    // samples along the axis. [a w, b w]: the shared last sample is the overlap
+    // interpolation needs.
+    int cubeSize[3] = { 1, 1, 1 };
+    cubeSize[this->Axis] = this->SlabWidth;
+    try
+    {
+      vtkparc::SlabLayout::FromCubeSize(this->WholeExtent, cubeSize, this->Axis)
+        .SampleExtent(this->Partition.Cuts[piece], this->Partition.Cuts[piece + 1], 0, ext);
+    }
+    catch (const std::exception&)
+    {
+      const int empty[6] = { 0, -1, 0, -1, 0, -1 }; // no extent: the whole extent is empty
+      std::copy(empty, empty + 6, ext);
+    }
   }
 };
 
@@ -132,40 +141,17 @@ int vtkSlabBalancer::RequestData(
   int wext[6] = { 0, -1, 0, -1, 0, -1 };
   int width = 1;
   ok = ok && this->GatherCosts(input, values, wext, width);
-  if (distributed)
+  // Distributed: every rank takes part in the collectives, also after a local error, so none
+  // waits forever; the costs are summed over the ranks first.
+  std::string problem;
+  if (!vtkparc::PartitionSlabsOverRanks(distributed ? this->Controller : nullptr, ok, values,
+        this->NumberOfPieces, static_cast<vtkparc::PartitionMethod>(this->Method), internals.Partition,
+        problem))
   {
-    // Every rank takes part in every collective, also after a local error, so none waits
-    // forever: agree on the slab count first (-1 marks an error), then sum the costs.
-    long long local[2] = { ok ? static_cast<long long>(values.size()) : -1,
-      ok ? -static_cast<long long>(values.size()) : 1 };
-    long long global[2];
-    this->Controller->AllReduce(local, global, 2, vtkCommunicator::MIN_OP);
-    if (global[0] < 0 || global[0] != -global[1])
+    if (!problem.empty())
     {
-      if (ok)
-      {
-        vtkErrorMacro(<< "The ranks disagree on the number of slabs (or one has bad input); "
-                         "no partition computed.");
-      }
-      return 0;
+      vtkErrorMacro(<< problem << (distributed ? " No partition computed." : ""));
     }
-    std::vector<double> summed(values.size());
-    this->Controller->AllReduce(values.data(), summed.data(), static_cast<vtkIdType>(values.size()),
-      vtkCommunicator::SUM_OP);
-    values.swap(summed);
-  }
-  else if (!ok)
-  {
-    return 0;
-  }
-  try
-  {
-    internals.Partition = vtkparc::PartitionSlabs(
-      values, this->NumberOfPieces, static_cast<vtkparc::PartitionMethod>(this->Method));
-  }
-  catch (const std::exception& e)
-  {
-    vtkErrorMacro(<< e.what());
     internals.Clear();
     return 0;
   }

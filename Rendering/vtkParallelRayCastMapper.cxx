@@ -6,6 +6,8 @@
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCCompositor.h"
 #include "vtkPARCRayCaster.h"
+#include "vtkPARCDistributedPartition.h"
+#include "vtkPARCSlabLayout.h"
 #include "vtkPARCSlabPartition.h"
 
 #include "vtkAlgorithm.h"
@@ -222,6 +224,18 @@ constexpr int PipelineTag = 800;
 constexpr int FrameKeyTag = 2500;
 constexpr int PipelineStatisticsTag = 2600;
 
+// The samples a rank asks its input for: its slabs with `ghost` samples on each side; a rank
+// without slabs still asks for one slice (an empty request is not one every reader honours).
+void RequestExtentOf(const vtkparc::SlabLayout& layout, int first, int end, int ghost, int request[6])
+{
+  layout.SampleExtent(first, end, ghost, request);
+  if (first >= end)
+  {
+    const int a = layout.Axis;
+    request[2 * a] = request[2 * a + 1] = layout.WholeExtent[2 * a];
+  }
+}
+
 // All ranks agree on a flag (logical and).
 bool AllOk(vtkMultiProcessController* c, bool ok)
 {
@@ -349,26 +363,18 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
       // piece (with a ghost layer), not the whole volume.
       int whole[6];
       info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-      const int axis = this->SlabAxis;
-      const int dims[3] = { whole[1] - whole[0] + 1, whole[3] - whole[2] + 1, whole[5] - whole[4] + 1 };
-      if (dims[0] > 0 && dims[1] > 0 && dims[2] > 0)
+      try
       {
-        const auto lattice = vtkparc::CubeLattice::FromLevel(dims, this->LevelFor(dims));
+        const auto layout = vtkparc::SlabLayout::FromLevel(whole, this->PARCLevel, this->SlabAxis);
         const int ranks = this->Controller->GetNumberOfProcesses(), rank = this->Controller->GetLocalProcessId();
-        const auto cuts = vtkparc::PartitionSlabs(
-          std::vector<double>(lattice.CubeDims[axis], 0.0), ranks, vtkparc::PartitionMethod::Naive).Cuts;
-        std::copy(whole, whole + 6, in.RequestExtent);
-        if (cuts[rank] < cuts[rank + 1])
-        {
-          in.RequestExtent[2 * axis] = std::max(whole[2 * axis], whole[2 * axis] + lattice.FirstSample(axis, cuts[rank]) - 1);
-          in.RequestExtent[2 * axis + 1] =
-            std::min(whole[2 * axis + 1], whole[2 * axis] + lattice.LastSample(axis, cuts[rank + 1] - 1) + 1);
-        }
-        else
-        {
-          in.RequestExtent[2 * axis + 1] = in.RequestExtent[2 * axis];
-        }
+        int first, end;
+        layout.EvenSlabs(rank, ranks, first, end);
+        RequestExtentOf(layout, first, end, 1, in.RequestExtent);
         in.HaveRequest = true;
+      }
+      catch (const std::exception&)
+      {
+        // An empty whole extent: Render() reports it.
       }
     }
   }
@@ -1445,10 +1451,9 @@ bool vtkParallelRayCastMapper::UpdatePiece(
   const int ranks = controller->GetNumberOfProcesses();
   const int rank = controller->GetLocalProcessId();
   const int axis = this->SlabAxis;
-  const int dims[3] = { wholeExtent[1] - wholeExtent[0] + 1, wholeExtent[3] - wholeExtent[2] + 1,
-    wholeExtent[5] - wholeExtent[4] + 1 };
-  const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromLevel(dims, this->LevelFor(dims));
-  const int slabs = lattice.CubeDims[axis];
+  const vtkparc::SlabLayout layout = vtkparc::SlabLayout::FromLevel(wholeExtent, this->PARCLevel, axis);
+  const vtkparc::CubeLattice& lattice = layout.Lattice;
+  const int slabs = layout.GetNumberOfSlabs();
   const vtkMTimeType tfTime = TransferFunctionTime(scene);
   const std::array<int, 6> whole{ { wholeExtent[0], wholeExtent[1], wholeExtent[2], wholeExtent[3], wholeExtent[4],
     wholeExtent[5] } };
@@ -1472,24 +1477,11 @@ bool vtkParallelRayCastMapper::UpdatePiece(
   {
     // This rank's slabs as samples [a c, b c], plus the ghost layer, clamped to the whole extent.
     const int a = in.Cuts[rank], b = in.Cuts[rank + 1];
-    std::copy(wholeExtent, wholeExtent + 6, in.PieceExtent);
+    // No slabs (a >= b): nothing to cast; still in every collective below.
+    layout.SampleExtent(a, b, 0, in.PieceExtent);
     int request[6];
-    std::copy(wholeExtent, wholeExtent + 6, request);
+    RequestExtentOf(layout, a, b, ghost ? 1 : 0, request);
     in.LastPiece = b == slabs;
-    if (a < b)
-    {
-      in.PieceExtent[2 * axis] = wholeExtent[2 * axis] + lattice.FirstSample(axis, a);
-      in.PieceExtent[2 * axis + 1] = wholeExtent[2 * axis] + lattice.LastSample(axis, b - 1);
-      request[2 * axis] = std::max(wholeExtent[2 * axis], in.PieceExtent[2 * axis] - (ghost ? 1 : 0));
-      request[2 * axis + 1] = std::min(wholeExtent[2 * axis + 1], in.PieceExtent[2 * axis + 1] + (ghost ? 1 : 0));
-    }
-    else
-    {
-      // No slabs: nothing to read or cast; still in every collective below.
-      in.PieceExtent[2 * axis] = wholeExtent[2 * axis];
-      in.PieceExtent[2 * axis + 1] = wholeExtent[2 * axis] - 1;
-      request[2 * axis + 1] = request[2 * axis];
-    }
     std::copy(in.PieceExtent, in.PieceExtent + 6, in.LocalBounds);
     problem.clear();
     std::copy(request, request + 6, in.RequestExtent);
@@ -1521,7 +1513,7 @@ bool vtkParallelRayCastMapper::UpdatePiece(
     this->BuildTables(scene, range[0], range[1]);
     const auto support = vtkparc::OpacitySupport::FromTable(in.Tables.Opacity.data(), in.Tables.Size,
       in.Tables.ScalarMin, (in.Tables.ScalarMax - in.Tables.ScalarMin) / (in.Tables.Size - 1));
-    std::vector<double> local(slabs, 0.0), summed(slabs, 0.0);
+    std::vector<double> local(slabs, 0.0);
     if (a < b)
     {
       vtkparc::CubeRanges ranges;
@@ -1549,14 +1541,19 @@ bool vtkParallelRayCastMapper::UpdatePiece(
         local[s] = static_cast<double>(counts[s]);
       }
     }
-    controller->AllReduce(local.data(), summed.data(), slabs, vtkCommunicator::SUM_OP);
-    if (!AllOk(controller, problem.empty()))
+    vtkparc::SlabPartition partition;
+    std::string balanceProblem;
+    if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(), local, ranks,
+          static_cast<vtkparc::PartitionMethod>(this->PartitionMethod), partition, balanceProblem))
     {
+      if (problem.empty())
+      {
+        problem = balanceProblem;
+      }
       return false;
     }
-    const std::vector<int> cuts =
-      vtkparc::PartitionSlabs(summed, ranks, static_cast<vtkparc::PartitionMethod>(this->PartitionMethod)).Cuts;
-    in.SlabCounts = summed;
+    const std::vector<int>& cuts = partition.Cuts;
+    in.SlabCounts = local;
     in.BalancedTime = tfTime;
     in.BalancedMethod = this->PartitionMethod;
     const bool moved = cuts[rank] != in.Cuts[rank] || cuts[rank + 1] != in.Cuts[rank + 1];
@@ -1569,22 +1566,6 @@ bool vtkParallelRayCastMapper::UpdatePiece(
     }
   }
   return true;
-}
-//------------------------------------------------------------------------------
-int vtkParallelRayCastMapper::LevelFor(const int dims[3]) const
-{
-  if (this->PARCLevel >= 0)
-  {
-    return this->PARCLevel;
-  }
-  // Cubes of about 4 cells along the longest axis.
-  const int cells = std::max({ dims[0], dims[1], dims[2] }) - 1;
-  int level = 0;
-  while (level < 12 && std::ceil(cells / std::ldexp(1.0, level)) > 4)
-  {
-    ++level;
-  }
-  return level;
 }
 
 //------------------------------------------------------------------------------
@@ -1664,14 +1645,13 @@ bool vtkParallelRayCastMapper::UpdateClassification(vtkVolume* vol, Scene& scene
       vtkparc::CubeLattice lattice;
       if (parallel)
       {
-        const int whole[3] = { in.WholeExtent[1] - in.WholeExtent[0] + 1, in.WholeExtent[3] - in.WholeExtent[2] + 1,
-          in.WholeExtent[5] - in.WholeExtent[4] + 1 };
-        const auto wholeLattice = vtkparc::CubeLattice::FromLevel(whole, this->LevelFor(whole));
-        lattice = vtkparc::CubeLattice::FromCubeSize(scene.Dims, wholeLattice.CubeSize.data());
+        const auto whole = vtkparc::SlabLayout::FromLevel(in.WholeExtent, this->PARCLevel, this->SlabAxis);
+        lattice = vtkparc::CubeLattice::FromCubeSize(scene.Dims, whole.Lattice.CubeSize.data());
       }
       else
       {
-        lattice = vtkparc::CubeLattice::FromLevel(scene.Dims, this->LevelFor(scene.Dims));
+        const int* e = scene.Input->GetExtent();
+        lattice = vtkparc::SlabLayout::FromLevel(e, this->PARCLevel, this->SlabAxis).Lattice;
       }
       if (inputChanged || in.Ranges.Lattice != lattice)
       {

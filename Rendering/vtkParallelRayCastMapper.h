@@ -327,7 +327,6 @@ private:
   bool UpdateClassification(vtkVolume* vol, Scene& scene, bool needGradient, bool parallel);
   std::vector<double> GlobalScalarRange(Scene& scene, bool parallel);
   void BuildTables(Scene& scene, double scalarMin, double scalarMax);
-  int LevelFor(const int dims[3]) const;
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
   std::string CastPiece(vtkRenderer* ren, vtkVolume* vol, Scene& scene, const float* maxDistance);
   void DisplayImage(vtkRenderer* ren, vtkVolume* vol, int W, int H);

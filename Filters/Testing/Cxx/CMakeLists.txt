@@ -1,6 +1,7 @@
 vtk_add_test_cxx(vtkPARCFiltersCxxTests tests
   TestPARCCubeGrid.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCSlabPartition.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestPARCSlabLayout.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCCubeFilter.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestSlabBalancer.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCCubesRender.cxx)
