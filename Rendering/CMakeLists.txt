@@ -8,7 +8,11 @@ set(raycaster_classes
 
 # Sort-last compositing in plain C++: one dispatch, one file per schedule.
 set(compositing_classes
-  vtkPARCCompositor)
+  vtkPARCCompositor
+  vtkPARCCompositeImage
+  vtkPARCBinarySwap
+  vtkPARCDirectSend
+  vtkPARCPipelineCompositing)
 
 # The mapper's own concerns, each in one file.
 set(mapper_classes)

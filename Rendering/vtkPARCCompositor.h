@@ -39,6 +39,9 @@
 #include <cstdint>
 #include <vector>
 
+// The pipeline's schedule, PipelineStep and PipelineFinish (declared there, used with these types).
+#include "vtkPARCPipelineCompositing.h"
+
 namespace vtkparc
 {
 /// Point-to-point messages of floats between ranks.
@@ -104,42 +107,6 @@ VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, i
 VTKPARCRENDERING_EXPORT void Composite(Transport& transport, CompositeMethod method,
   const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba, int root,
   CompositeStatistics& statistics, const std::vector<bool>& emptyPieces = std::vector<bool>());
-
-/// One frame's pipeline: the ranks in the chain, back to front, and the rank that gets the image.
-struct VTKPARCRENDERING_EXPORT PipelineSchedule
-{
-  std::vector<int> BackToFront;
-  int Root = 0;
-
-  /// The rank this one receives from; -1 for the back one and ranks not in the chain.
-  int Previous(int rank) const;
-  /// The rank this one passes its composite to (the root after the front one); -1: none.
-  int Next(int rank) const;
-  /// The rank the root receives the result from; -1 when the root needs no message.
-  int FinalSender() const;
-};
-
-/// The chain for `lowerInFront` (see VisibilityOrder), without the pieces flagged empty.
-VTKPARCRENDERING_EXPORT PipelineSchedule MakePipelineSchedule(
-  const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces, int root);
-
-/**
- * This rank's part of a pipelined frame: receive the composite of the pieces behind it, put
- * `rgba` (and the nearest of the two `depth`s, if given: then W x H distances travel with the
- * pixels) over it, and Post() the result to the next rank (under `tag`; the front piece's
- * result to the root under `tag` + 1). Ranks not in the chain do nothing.
- * On return `rgba`/`depth` hold the composite up to and including this piece.
- */
-VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics);
-
-/**
- * On the root, after its own PipelineStep: receive the finished image into `rgba`/`depth`
- * (unchanged when the root is the front piece; all empty when the chain is). Others: no-op.
- */
-VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
-  CompositeStatistics* statistics = nullptr);
 
 /// Front-to-back order of the pieces implied by `lowerInFront` (any order consistent with it).
 VTKPARCRENDERING_EXPORT std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront);
