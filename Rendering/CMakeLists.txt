@@ -4,7 +4,14 @@ set(classes
 # The ray caster in plain C++ (tested without a window): ray geometry, scan conversion,
 # sampling, the fast and the reference integrators.
 set(raycaster_classes
-  vtkPARCRayCaster)
+  vtkPARCRayGeometry
+  vtkPARCScanConversion
+  vtkPARCSampling
+  vtkPARCFastIntegrator
+  vtkPARCReferenceIntegrator)
+# Header-only: the umbrella header of the pieces above.
+set(raycaster_headers
+  vtkPARCRayCaster.h)
 
 # Sort-last compositing in plain C++: one dispatch, one file per schedule.
 set(compositing_classes
@@ -19,5 +26,6 @@ set(mapper_classes)
 
 vtk_module_add_module(PARC::Rendering
   CLASSES ${classes}
-  NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes})
+  NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
+  NOWRAP_HEADERS ${raycaster_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)

@@ -1,0 +1,66 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCFastIntegrator.h
+ * @brief  The fast front-to-back integrator: rays bounded by the scan-converted ray bounds,
+ *         walking the cube lattice and sampling only the non-empty cubes, in float, with early
+ *         termination.
+ *
+ * This is what the mapper calls every frame; vtkPARCReferenceIntegrator.h is the slow,
+ * independent integrator the tests hold it against.
+ */
+#ifndef vtkPARCFastIntegrator_h
+#define vtkPARCFastIntegrator_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include "vtkPARCRayGeometry.h"    // for RayGeometry
+#include "vtkPARCSampling.h"       // for VolumeSamples, ClassificationTables, ShadingParameters
+#include "vtkPARCScanConversion.h" // for Occupancy, RayBounds
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace vtkparc
+{
+struct VTKPARCRENDERING_EXPORT CastOptions
+{
+  double SampleDistance = 1.0; ///< world units
+  /// Stop a ray once its opacity reaches this; 1 - this bounds the error per channel.
+  double EarlyTerminationOpacity = 0.999;
+  bool SkipEmptySpace = true;  ///< use the PARC bounds and the cube walk
+  bool EarlyTermination = true;
+  /// Index-space box to sample in (inclusive); defaults to the whole volume when empty.
+  std::array<double, 6> Bounds{ { 0, -1, 0, -1, 0, -1 } };
+  /**
+   * Optional, 2 per pixel: the sample indices [first, end) this caster owns along each ray.
+   * Pieces of a volume that share a plane compute these from the same world rays and plane,
+   * so every sample on the plane is taken by exactly one of them.
+   */
+  const std::int64_t* SampleWindow = nullptr;
+};
+
+struct VTKPARCRENDERING_EXPORT CastStatistics
+{
+  std::int64_t Rays = 0;        ///< rays that reached the volume
+  std::int64_t Samples = 0;     ///< samples interpolated
+  std::int64_t VisibleSamples = 0; ///< samples with opacity > 0
+  std::int64_t EarlyTerminated = 0;
+};
+
+/**
+ * Cast every ray of `geometry` front to back. `rgba` gets premultiplied float colour (4 per
+ * pixel), `depth` the distance of the first sample with opacity > 0 (+inf where none).
+ * `maxDistance` (optional, per pixel) ends rays at opaque geometry. `bounds` may be null when
+ * skipping is off.
+ */
+template <typename T>
+void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
+
+} // namespace vtkparc
+
+#endif

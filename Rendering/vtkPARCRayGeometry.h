@@ -1,0 +1,103 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCRayGeometry.h
+ * @brief  How pixels become rays: the camera's matrices, every pixel's ray in world and in the
+ *         volume's index space, and the ray/box clip that casting starts from.
+ *
+ * Kept apart from sampling and integration because scan conversion, the fast integrator and
+ * the reference integrator all cast the same rays: one definition of a pixel's ray keeps
+ * their images comparable sample for sample.
+ */
+#ifndef vtkPARCRayGeometry_h
+#define vtkPARCRayGeometry_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
+
+namespace vtkparc
+{
+/// Row-major 4x4 matrix.
+using Matrix4 = std::array<double, 16>;
+
+/// out = m * in for a homogeneous point or direction (row-major m). Inline: scan conversion
+/// transforms every face corner with it.
+inline void Transform(const Matrix4& m, const double in[4], double out[4])
+{
+  for (int i = 0; i < 4; ++i)
+  {
+    out[i] = m[4 * i] * in[0] + m[4 * i + 1] * in[1] + m[4 * i + 2] * in[2] + m[4 * i + 3] * in[3];
+  }
+}
+
+/// Entry/exit distances of the ray o + t d through the box [lo, hi] (inclusive), slab method:
+/// narrows [t0, t1] and returns whether anything is left. Inline: called once per ray.
+inline bool ClipToBox(const double o[3], const double d[3], const double lo[3], const double hi[3], double& t0, double& t1)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (d[a] == 0)
+    {
+      if (o[a] < lo[a] || o[a] > hi[a])
+      {
+        return false;
+      }
+      continue;
+    }
+    double ta = (lo[a] - o[a]) / d[a];
+    double tb = (hi[a] - o[a]) / d[a];
+    if (ta > tb)
+    {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
+/**
+ * How pixels become rays. Pixel (i, j) of a Width x Height image is the ray through normalized
+ * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1)
+ * (pixel centres; the image may be a sub-rectangle at (X0, Y0) of a larger viewport), or, with
+ * EdgeToEdge, through (2 i / (ViewportWidth - 1) - 1, ...): the first and last pixels on the
+ * viewport's edges. The latter is where vtkRayCastImageDisplayHelper draws texel centres when it
+ * stretches an image over the viewport, so a displayed image shows each ray where it was cast.
+ */
+struct VTKPARCRENDERING_EXPORT RayGeometry
+{
+  Matrix4 WorldFromNDC{};  ///< inverse of the camera's composite projection
+  Matrix4 IndexFromWorld{}; ///< world -> continuous sample index (affine)
+  std::array<double, 3> Eye{ { 0, 0, 0 } };
+  std::array<double, 3> ViewDirection{ { 0, 0, -1 } };
+  bool Perspective = true;
+  bool EdgeToEdge = false;
+  int ViewportWidth = 1, ViewportHeight = 1;
+  int X0 = 0, Y0 = 0, Width = 1, Height = 1;
+
+  /// Normalized device coordinates of pixel (i, j), and back (continuous pixel coordinates).
+  void PixelToNDC(double i, double j, double& x, double& y) const;
+  void NDCToPixel(double x, double y, double& i, double& j) const;
+  /// World-space ray through pixel (i, j): origin and unit direction (double precision).
+  void WorldRay(int i, int j, double origin[3], double direction[3]) const;
+  /// The same ray in index space: position(t) = origin + t * direction, t in world units.
+  void IndexRay(int i, int j, double origin[3], double direction[3]) const;
+  /// World distance along pixel (i, j)'s ray to window depth z in [0, 1] (z-buffer value).
+  double DepthToDistance(int i, int j, double z) const;
+  /// Project a continuous index point to image pixel coordinates; false if behind the eye.
+  bool ProjectIndexPoint(const double p[3], double& x, double& y) const;
+
+  /// Derived by Prepare(): the projection of index space, and every pixel's index-space ray
+  /// (origin and direction, 3 floats each), which scan conversion and casting share.
+  Matrix4 NDCFromIndex{};
+  std::vector<float> Origins, Directions;
+  void Prepare();
+};
+
+} // namespace vtkparc
+
+#endif

@@ -1,0 +1,259 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCSampling.h
+ * @brief  What one sample is: the classification tables and their lookup, the volume and its
+ *         trilinear (or nearest) interpolation, per-voxel gradients, and Phong shading.
+ *
+ * The fast integrator's inner loop is made of these pieces, so the lookups, the Sampler and
+ * the Shader are inline here (one translation unit sees the whole loop and can keep
+ * everything in registers); only the per-volume and per-step preparations live in the .cxx.
+ */
+#ifndef vtkPARCSampling_h
+#define vtkPARCSampling_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace vtkparc
+{
+/// Transfer functions as tables over [ScalarMin, ScalarMax], looked up with linear interpolation.
+struct VTKPARCRENDERING_EXPORT ClassificationTables
+{
+  double ScalarMin = 0, ScalarMax = 1;
+  int Size = 0;
+  std::vector<float> Opacity;       ///< raw scalar opacity, Size entries
+  std::vector<float> CorrectedOpacity; ///< 1 - (1 - a)^(dt / unit), for the current step
+  std::vector<float> Color;         ///< RGB, 3 * Size entries
+  // Gradient opacity over [0, GradientMax]; empty = off.
+  std::vector<float> GradientOpacity;
+  double GradientMax = 1;
+
+  /// Fill CorrectedOpacity for a step of `step` world units and a unit distance `unit`.
+  void CorrectForStep(double step, double unit);
+};
+
+/**
+ * Phong shading of the gradient normal, two-sided: colour * (ambient + diffuse |N.L|) +
+ * specular |N.H|^power, with N the normalised gradient, L the direction to the (first)
+ * light and H the half vector between L and the direction to the eye, all in the data frame
+ * (index axes scaled by the spacing). Where the gradient vanishes there is no normal and the
+ * sample gets colour * (ambient + diffuse), no highlight.
+ */
+struct VTKPARCRENDERING_EXPORT ShadingParameters
+{
+  bool Enabled = false;
+  double Ambient = 0.1, Diffuse = 0.7, Specular = 0.2, SpecularPower = 10;
+  std::array<double, 3> LightDirection{ { 0, 0, 1 } }; ///< unit, data frame, towards the light
+  std::array<double, 3> LightColor{ { 1, 1, 1 } };     ///< colour times intensity
+};
+
+/// A volume of samples in memory (VTK layout, x fastest) and how to read it.
+template <typename T>
+struct VolumeSamples
+{
+  const T* Data = nullptr;
+  std::array<int, 3> Dims{ { 1, 1, 1 } };
+  std::array<double, 3> Spacing{ { 1, 1, 1 } };
+  /// Per-voxel gradient in the data frame (3 floats, world units), or null: needed for
+  /// shading and gradient opacity.
+  const float* Gradient = nullptr;
+  bool Linear = true; ///< trilinear, else nearest
+};
+
+/// Per-voxel gradient in the data frame (central differences, one-sided at the border).
+template <typename T>
+void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude);
+
+// Linear table lookup, clamped at the ends (the convention OpacitySupport::FromTable assumes).
+inline float Lookup(const float* table, int size, float u)
+{
+  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1));
+  int i = static_cast<int>(u);
+  i = std::min(i, size - 2);
+  const float f = u - static_cast<float>(i);
+  return table[i] + f * (table[i + 1] - table[i]);
+}
+
+inline void LookupColor(const float* table, int size, float u, float c[3])
+{
+  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1));
+  int i = static_cast<int>(u);
+  i = std::min(i, size - 2);
+  const float f = u - static_cast<float>(i);
+  const float* a = table + 3 * i;
+  for (int k = 0; k < 3; ++k)
+  {
+    c[k] = a[k] + f * (a[k + 3] - a[k]);
+  }
+}
+
+// Trilinear (or nearest) weights and base offset for index-space point p, clamped into the volume.
+struct Cell
+{
+  std::int64_t Base;
+  float F[3];
+};
+
+template <typename T>
+class Sampler
+{
+public:
+  explicit Sampler(const VolumeSamples<T>& v)
+    : V(v)
+    , Sx(1)
+    , Sy(v.Dims[0])
+    , Sz(static_cast<std::int64_t>(v.Dims[0]) * v.Dims[1])
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Max[a] = static_cast<float>(v.Dims[a] - 1);
+      // A flat axis has no neighbour: step 0 keeps the reads in bounds.
+      this->Step[a] = v.Dims[a] > 1;
+    }
+  }
+
+  inline Cell Locate(const float p[3]) const
+  {
+    Cell c;
+    int i[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float x = std::min(std::max(p[a], 0.0f), this->Max[a]);
+      int xi = static_cast<int>(x);
+      xi -= (xi == this->V.Dims[a] - 1 && xi > 0); // the last sample: use the cell below, f = 1
+      i[a] = xi;
+      c.F[a] = x - static_cast<float>(xi);
+    }
+    c.Base = i[0] + this->Sy * i[1] + this->Sz * i[2];
+    return c;
+  }
+
+  inline float Value(const Cell& c) const
+  {
+    const T* d = this->V.Data + c.Base;
+    if (!this->V.Linear)
+    {
+      const std::int64_t o = (c.F[0] >= 0.5f ? this->Sx * this->Step[0] : 0) +
+        (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) + (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
+      return static_cast<float>(d[o]);
+    }
+    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1], dz = this->Sz * this->Step[2];
+    const float v000 = static_cast<float>(d[0]), v100 = static_cast<float>(d[dx]);
+    const float v010 = static_cast<float>(d[dy]), v110 = static_cast<float>(d[dx + dy]);
+    const float v001 = static_cast<float>(d[dz]), v101 = static_cast<float>(d[dx + dz]);
+    const float v011 = static_cast<float>(d[dy + dz]), v111 = static_cast<float>(d[dx + dy + dz]);
+    const float x00 = v000 + c.F[0] * (v100 - v000), x10 = v010 + c.F[0] * (v110 - v010);
+    const float x01 = v001 + c.F[0] * (v101 - v001), x11 = v011 + c.F[0] * (v111 - v011);
+    const float y0 = x00 + c.F[1] * (x10 - x00), y1 = x01 + c.F[1] * (x11 - x01);
+    return y0 + c.F[2] * (y1 - y0);
+  }
+
+  inline void Gradient(const Cell& c, float g[3]) const
+  {
+    const float* G = this->V.Gradient;
+    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1], dz = this->Sz * this->Step[2];
+    if (!this->V.Linear)
+    {
+      const std::int64_t o = c.Base + (c.F[0] >= 0.5f ? dx : 0) + (c.F[1] >= 0.5f ? dy : 0) + (c.F[2] >= 0.5f ? dz : 0);
+      g[0] = G[3 * o];
+      g[1] = G[3 * o + 1];
+      g[2] = G[3 * o + 2];
+      return;
+    }
+    const std::int64_t o[8] = { c.Base, c.Base + dx, c.Base + dy, c.Base + dx + dy, c.Base + dz, c.Base + dx + dz,
+      c.Base + dy + dz, c.Base + dx + dy + dz };
+    const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]), c.F[0] * (1 - c.F[1]) * (1 - c.F[2]),
+      (1 - c.F[0]) * c.F[1] * (1 - c.F[2]), c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
+      c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
+    g[0] = g[1] = g[2] = 0;
+    for (int k = 0; k < 8; ++k)
+    {
+      g[0] += w[k] * G[3 * o[k]];
+      g[1] += w[k] * G[3 * o[k] + 1];
+      g[2] += w[k] * G[3 * o[k] + 2];
+    }
+  }
+
+private:
+  const VolumeSamples<T>& V;
+  std::int64_t Sx, Sy, Sz;
+  float Max[3];
+  int Step[3];
+};
+
+// The shading model of ShadingParameters in float, with what is constant along a ray (the
+// half vector) set once per ray and the specular power looked up in a table (std::pow per
+// sample costs more than the rest of the shading).
+struct Shader
+{
+  float L[3], Ambient, Diffuse, Specular, LightColor[3];
+  std::vector<float> Power; // |N.H|^p sampled on [0, 1]
+  int PowerLast = 0;
+
+  explicit Shader(const ShadingParameters& s)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->L[a] = static_cast<float>(s.LightDirection[a]);
+      this->LightColor[a] = static_cast<float>(s.LightColor[a]);
+    }
+    this->Ambient = static_cast<float>(s.Ambient);
+    this->Diffuse = static_cast<float>(s.Diffuse);
+    this->Specular = static_cast<float>(s.Specular);
+    if (s.Enabled)
+    {
+      this->Power.resize(4097);
+      this->PowerLast = static_cast<int>(this->Power.size()) - 1;
+      for (int i = 0; i <= this->PowerLast; ++i)
+      {
+        this->Power[i] = static_cast<float>(std::pow(static_cast<double>(i) / this->PowerLast, s.SpecularPower));
+      }
+    }
+  }
+
+  // The half vector for v, the unit direction towards the eye (data frame).
+  void HalfVector(const float v[3], float H[3]) const
+  {
+    float h[3] = { this->L[0] + v[0], this->L[1] + v[1], this->L[2] + v[2] };
+    const float hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    for (int a = 0; a < 3; ++a)
+    {
+      H[a] = hl > 0 ? h[a] / hl : 0.0f;
+    }
+  }
+
+  inline void Shade(const float g[3], const float H[3], float c[3]) const
+  {
+    const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!(len > 1e-12f))
+    {
+      const float k = this->Ambient + this->Diffuse;
+      c[0] *= k;
+      c[1] *= k;
+      c[2] *= k;
+      return;
+    }
+    const float inv = 1.0f / len;
+    const float nl = std::fabs(g[0] * this->L[0] + g[1] * this->L[1] + g[2] * this->L[2]) * inv;
+    const float nh = std::min(1.0f, std::fabs(g[0] * H[0] + g[1] * H[1] + g[2] * H[2]) * inv);
+    const float u = nh * this->PowerLast;
+    const int i = std::min(static_cast<int>(u), this->PowerLast - 1);
+    const float f = u - static_cast<float>(i);
+    const float power = this->Power[i] + f * (this->Power[i + 1] - this->Power[i]);
+    const float diffuse = this->Ambient + this->Diffuse * nl;
+    const float specular = this->Specular * power;
+    for (int a = 0; a < 3; ++a)
+    {
+      c[a] = c[a] * diffuse + specular * this->LightColor[a];
+    }
+  }
+};
+} // namespace vtkparc
+
+#endif

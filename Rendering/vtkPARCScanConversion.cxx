@@ -1,0 +1,280 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkPARCScanConversion.h"
+
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vtkparc
+{
+namespace
+{
+constexpr double Inf = std::numeric_limits<double>::infinity();
+constexpr float InfF = std::numeric_limits<float>::infinity();
+
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+void Occupancy::BuildFaces()
+{
+  const CubeLattice& L = this->Lattice;
+  this->Faces.clear();
+  auto filled = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
+      this->NonEmpty[L.CubeIndex(i, j, k)] != 0;
+  };
+  for (int k = 0; k < L.CubeDims[2]; ++k)
+  {
+    for (int j = 0; j < L.CubeDims[1]; ++j)
+    {
+      for (int i = 0; i < L.CubeDims[0]; ++i)
+      {
+        const std::int64_t c = L.CubeIndex(i, j, k);
+        if (!this->NonEmpty[c])
+        {
+          continue;
+        }
+        const int n[6][3] = { { i - 1, j, k }, { i + 1, j, k }, { i, j - 1, k }, { i, j + 1, k }, { i, j, k - 1 },
+          { i, j, k + 1 } };
+        for (int f = 0; f < 6; ++f)
+        {
+          if (!filled(n[f][0], n[f][1], n[f][2]))
+          {
+            this->Faces.emplace_back(c, f);
+          }
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bounds)
+{
+  const int W = g.Width, H = g.Height;
+  bounds.Width = W;
+  bounds.Height = H;
+  bounds.Front.assign(static_cast<std::size_t>(W) * H, InfF);
+  bounds.Back.assign(static_cast<std::size_t>(W) * H, -InfF);
+  const CubeLattice& L = occupancy.Lattice;
+  const std::size_t nf = occupancy.Faces.size();
+
+  // A perspective eye in (or right next to) a non-empty cube starts its rays inside the
+  // visible set: no face in front of it bounds them from the front, so they start at 0.
+  bool eyeInside = false;
+  if (g.Perspective)
+  {
+    const double e4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
+    double ei[4];
+    Transform(g.IndexFromWorld, e4, ei);
+    int cell[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      cell[a] = static_cast<int>(std::floor(ei[a] / L.CubeSize[a]));
+    }
+    for (int dz = -1; dz <= 1 && !eyeInside; ++dz)
+    {
+      for (int dy = -1; dy <= 1 && !eyeInside; ++dy)
+      {
+        for (int dx = -1; dx <= 1 && !eyeInside; ++dx)
+        {
+          const int i = cell[0] + dx, j = cell[1] + dy, k = cell[2] + dz;
+          eyeInside = i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
+            occupancy.NonEmpty[L.CubeIndex(i, j, k)];
+        }
+      }
+    }
+  }
+
+  // Project every face once: its plane, and its corners in pixel coordinates after clipping
+  // the quad to the half space in front of the eye (w > 0); the clipped quad has up to 5.
+  struct Face
+  {
+    int Axis;
+    float Plane;
+    int N;             // vertices after clipping (0: entirely behind the eye)
+    double X[5], Y[5];
+    int Box[4];        // pixel bounding box, inclusive
+    double Edge[5][3]; // inward edge functions a x + b y + c, unit normals, widened
+  };
+  std::vector<Face> faces(nf);
+  const double wMin = 1e-6;
+  vtkSMPTools::For(0, static_cast<vtkIdType>(nf), [&](vtkIdType f0, vtkIdType f1) {
+    for (vtkIdType f = f0; f < f1; ++f)
+    {
+      const std::int64_t c = occupancy.Faces[f].first;
+      const int side = occupancy.Faces[f].second;
+      const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]), static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
+        static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
+      double lo[3], hi[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = L.FirstSample(a, ijk[a]);
+        hi[a] = L.LastSample(a, ijk[a]);
+      }
+      Face& F = faces[f];
+      F.Axis = side / 2;
+      F.Plane = static_cast<float>(side % 2 ? hi[F.Axis] : lo[F.Axis]);
+      const int u = (F.Axis + 1) % 3, v = (F.Axis + 2) % 3;
+      // Corners in clip space, then Sutherland-Hodgman against w = wMin.
+      double quad[4][4];
+      for (int k = 0; k < 4; ++k)
+      {
+        double p[4];
+        p[F.Axis] = F.Plane;
+        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+        p[v] = (k >= 2) ? hi[v] : lo[v];
+        p[3] = 1;
+        Transform(g.NDCFromIndex, p, quad[k]);
+      }
+      double poly[5][4];
+      int n = 0;
+      for (int k = 0; k < 4; ++k)
+      {
+        const double* a = quad[k];
+        const double* b = quad[(k + 1) % 4];
+        const bool ina = a[3] >= wMin, inb = b[3] >= wMin;
+        if (ina)
+        {
+          std::copy(a, a + 4, poly[n++]);
+        }
+        if (ina != inb)
+        {
+          const double s = (wMin - a[3]) / (b[3] - a[3]);
+          for (int r = 0; r < 4; ++r)
+          {
+            poly[n][r] = a[r] + s * (b[r] - a[r]);
+          }
+          ++n;
+        }
+      }
+      F.N = n;
+      if (n < 3)
+      {
+        F.N = 0;
+        F.Box[0] = 1;
+        F.Box[1] = 0;
+        continue;
+      }
+      double x0 = Inf, x1 = -Inf, y0 = Inf, y1 = -Inf;
+      for (int k = 0; k < n; ++k)
+      {
+        g.NDCToPixel(poly[k][0] / poly[k][3], poly[k][1] / poly[k][3], F.X[k], F.Y[k]);
+        x0 = std::min(x0, F.X[k]);
+        x1 = std::max(x1, F.X[k]);
+        y0 = std::min(y0, F.Y[k]);
+        y1 = std::max(y1, F.Y[k]);
+      }
+      // Edge functions with unit normals pointing inside (the sign of the area gives the
+      // orientation), shifted outward by 0.01 pixel so coverage is conservative.
+      double area = 0;
+      for (int k = 0; k < n; ++k)
+      {
+        area += F.X[k] * F.Y[(k + 1) % n] - F.X[(k + 1) % n] * F.Y[k];
+      }
+      const double orient = area >= 0 ? 1.0 : -1.0;
+      for (int k = 0; k < n; ++k)
+      {
+        const double ex = F.X[(k + 1) % n] - F.X[k], ey = F.Y[(k + 1) % n] - F.Y[k];
+        const double len = std::sqrt(ex * ex + ey * ey);
+        const double inv = len > 0 ? orient / len : 0;
+        F.Edge[k][0] = -ey * inv;
+        F.Edge[k][1] = ex * inv;
+        F.Edge[k][2] = -(F.Edge[k][0] * F.X[k] + F.Edge[k][1] * F.Y[k]) + 0.01;
+      }
+      // One pixel of margin around the bounding box (clamped: far-away vertices of a face
+      // clipped close to the eye can lie far outside the image).
+      auto clampToInt = [](double v, int lo2, int hi2) {
+        return static_cast<int>(std::min(std::max(v, static_cast<double>(lo2)), static_cast<double>(hi2)));
+      };
+      F.Box[0] = clampToInt(std::floor(x0) - 1, 0, W - 1);
+      F.Box[1] = clampToInt(std::ceil(x1) + 1, -1, W - 1);
+      F.Box[2] = clampToInt(std::floor(y0) - 1, 0, H - 1);
+      F.Box[3] = clampToInt(std::ceil(y1) + 1, -1, H - 1);
+      if (x1 < -1 || y1 < -1 || x0 > W || y0 > H)
+      {
+        F.Box[1] = -1; // off screen
+      }
+    }
+  });
+
+  // Rasterize by bands of rows, so each pixel is written by one thread only.
+  const int band = 8;
+  vtkSMPTools::For(0, (H + band - 1) / band, [&](vtkIdType b0, vtkIdType b1) {
+    for (vtkIdType b = b0; b < b1; ++b)
+    {
+      const int r0 = static_cast<int>(b) * band, r1 = std::min(H, r0 + band);
+      for (const Face& F : faces)
+      {
+        const int y0 = std::max(F.Box[2], r0), y1 = std::min(F.Box[3], r1 - 1);
+        if (y0 > y1 || F.Box[0] > F.Box[1] || F.N == 0)
+        {
+          continue;
+        }
+        for (int y = y0; y <= y1; ++y)
+        {
+          for (int x = F.Box[0]; x <= F.Box[1]; ++x)
+          {
+            bool inside = true;
+            for (int k = 0; k < F.N && inside; ++k)
+            {
+              inside = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
+            }
+            if (!inside)
+            {
+              continue;
+            }
+            const std::size_t p = static_cast<std::size_t>(y) * W + x;
+            const float o = g.Origins[3 * p + F.Axis], d = g.Directions[3 * p + F.Axis];
+            if (std::fabs(d) < 1e-20f)
+            {
+              continue; // edge-on: the cube's other faces bound this ray
+            }
+            const float t = (F.Plane - o) / d;
+            bounds.Front[p] = std::min(bounds.Front[p], t);
+            bounds.Back[p] = std::max(bounds.Back[p], t);
+          }
+        }
+      }
+    }
+  });
+  if (eyeInside)
+  {
+    for (std::size_t p = 0; p < bounds.Front.size(); ++p)
+    {
+      if (bounds.Back[p] >= 0)
+      {
+        bounds.Front[p] = 0;
+      }
+    }
+  }
+
+  // Bounding rectangle of the pixels that meet anything.
+  bounds.X0 = W;
+  bounds.X1 = 0;
+  bounds.Y0 = H;
+  bounds.Y1 = 0;
+  for (int y = 0; y < H; ++y)
+  {
+    for (int x = 0; x < W; ++x)
+    {
+      const std::size_t p = static_cast<std::size_t>(y) * W + x;
+      if (bounds.Front[p] <= bounds.Back[p])
+      {
+        bounds.X0 = std::min(bounds.X0, x);
+        bounds.X1 = std::max(bounds.X1, x + 1);
+        bounds.Y0 = std::min(bounds.Y0, y);
+        bounds.Y1 = std::max(bounds.Y1, y + 1);
+      }
+    }
+  }
+  if (bounds.X0 >= bounds.X1)
+  {
+    bounds.X0 = bounds.X1 = bounds.Y0 = bounds.Y1 = 0;
+  }
+}
+
+} // namespace vtkparc

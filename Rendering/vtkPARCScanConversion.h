@@ -1,0 +1,58 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCScanConversion.h
+ * @brief  The first, coarse bound on every ray: the occupancy of the cube lattice, the boundary
+ *         faces of its non-empty cubes, and their scan conversion into per-pixel [front, back]
+ *         distances.
+ *
+ * Apart from the integrators because it is a whole-image pass of its own (once per frame,
+ * threaded over faces and row bands), and because its result is what the fast integrator
+ * trusts never to clip a visible sample.
+ */
+#ifndef vtkPARCScanConversion_h
+#define vtkPARCScanConversion_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include "vtkPARCCubeGrid.h"    // for CubeLattice
+#include "vtkPARCRayGeometry.h" // for RayGeometry
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace vtkparc
+{
+/// Per-pixel [front, back] world distances from the scan-converted non-empty cubes.
+struct VTKPARCRENDERING_EXPORT RayBounds
+{
+  int Width = 0, Height = 0;
+  std::vector<float> Front, Back; ///< Front > Back: the ray meets no non-empty cube
+  /// Bounding rectangle of pixels with a non-empty span: [x0, x1) x [y0, y1).
+  int X0 = 0, X1 = 0, Y0 = 0, Y1 = 0;
+};
+
+/// The occupancy of the cube lattice: what the ray walk consults.
+struct VTKPARCRENDERING_EXPORT Occupancy
+{
+  CubeLattice Lattice;
+  std::vector<std::uint8_t> NonEmpty;
+  /// Boundary faces of the non-empty cubes: (cube index, face 0..5 as -x,+x,-y,+y,-z,+z).
+  std::vector<std::pair<std::int64_t, int>> Faces;
+  /// Recompute Faces from NonEmpty.
+  void BuildFaces();
+};
+
+/**
+ * Scan-convert the boundary faces into per-pixel front/back distances. Pixels are covered
+ * conservatively (edges widened by a small epsilon), and the distance at a covered pixel is the
+ * exact intersection of its ray with the face's plane, so no ray is ever clipped short. Faces
+ * are clipped to the half space in front of a perspective eye; an eye in or next to a
+ * non-empty cube starts every ray at distance 0.
+ */
+VTKPARCRENDERING_EXPORT void ScanConvert(const Occupancy& occupancy, const RayGeometry& geometry, RayBounds& bounds);
+
+} // namespace vtkparc
+
+#endif
