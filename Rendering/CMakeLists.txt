@@ -9,8 +9,10 @@ set(raycaster_classes
   vtkPARCSampling
   vtkPARCFastIntegrator
   vtkPARCReferenceIntegrator)
-# Header-only: the umbrella header of the pieces above.
+# Header-only: the cube walk (inlined into the fast integrator's loop) and the umbrella
+# header of the pieces above.
 set(raycaster_headers
+  vtkPARCCubeWalk.h
   vtkPARCRayCaster.h)
 
 # Sort-last compositing in plain C++: one dispatch, one file per schedule.

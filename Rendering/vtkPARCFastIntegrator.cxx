@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCFastIntegrator.h"
 
+#include "vtkPARCCubeWalk.h"
 #include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
 
@@ -248,70 +249,20 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
         }
         else
         {
-          // 3D DDA over the cube lattice from t0 to t1, sampling runs of non-empty cubes
-          // (each widened by the hair).
-          const double tMid = t0;
-          int cell[3], stepDir[3];
-          double tNext[3], tDelta[3];
-          for (int a = 0; a < 3; ++a)
-          {
-            const double c = L.CubeSize[a];
-            const double x = od[a] + tMid * dd[a];
-            cell[a] = std::min(std::max(static_cast<int>(std::floor(x / c)), 0), L.CubeDims[a] - 1);
-            if (dd[a] > 0)
-            {
-              stepDir[a] = 1;
-              tNext[a] = ((cell[a] + 1) * c - od[a]) / dd[a];
-              tDelta[a] = c / dd[a];
-            }
-            else if (dd[a] < 0)
-            {
-              stepDir[a] = -1;
-              tNext[a] = (cell[a] * c - od[a]) / dd[a];
-              tDelta[a] = -c / dd[a];
-            }
-            else
-            {
-              stepDir[a] = 0;
-              tNext[a] = Inf;
-              tDelta[a] = Inf;
-            }
-          }
-          double t = t0;
-          double runStart = -1;
+          // Sample the runs of non-empty cubes along the ray (each widened by the hair).
+          NonEmptyRuns runs(L, occupancy.NonEmpty.data(), od, dd, t0, t1);
           std::int64_t nextK = kLo; // never sample an index twice
           const std::int64_t lastK = kHi - 1;
-          while (t <= t1 && !done)
+          double runStart, runEnd;
+          while (!done && runs.Next(runStart, runEnd))
           {
-            const int a = tNext[0] < tNext[1] ? (tNext[0] < tNext[2] ? 0 : 2) : (tNext[1] < tNext[2] ? 1 : 2);
-            const double tExit = std::min(tNext[a], t1);
-            const bool inside = cell[0] >= 0 && cell[1] >= 0 && cell[2] >= 0 && cell[0] < L.CubeDims[0] &&
-              cell[1] < L.CubeDims[1] && cell[2] < L.CubeDims[2];
-            const bool filled = inside && occupancy.NonEmpty[L.CubeIndex(cell[0], cell[1], cell[2])];
-            if (filled && runStart < 0)
+            const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
+            const std::int64_t k1 = std::min(lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
+            if (k0 < k1)
             {
-              runStart = t;
+              done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
+              nextK = k1;
             }
-            const bool last = tNext[a] >= t1 || !inside;
-            if (runStart >= 0 && (!filled || last))
-            {
-              const double runEnd = filled ? tExit : t;
-              const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-              const std::int64_t k1 = std::min(lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
-              if (k0 < k1)
-              {
-                done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
-                nextK = k1;
-              }
-              runStart = -1;
-            }
-            if (last)
-            {
-              break;
-            }
-            t = tNext[a];
-            cell[a] += stepDir[a];
-            tNext[a] += tDelta[a];
           }
         }
         stats[1] += ray.Samples;

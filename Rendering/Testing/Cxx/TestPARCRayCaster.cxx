@@ -5,6 +5,7 @@
 // never clips a ray that meets a non-empty cube, and the fast path agrees with the reference.
 #include "PARCTestCheck.h"
 #include "vtkPARCCubeGrid.h"
+#include "vtkPARCCubeWalk.h"
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCRayCaster.h"
 
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
 
 namespace
@@ -167,6 +169,167 @@ double MaxDifference(const std::vector<float>& a, const std::vector<float>& b)
     m = std::max(m, static_cast<double>(std::fabs(a[i] - b[i])));
   }
   return m;
+}
+
+// The cube walk on its own: along random rays clipped to the volume it visits exactly the
+// cubes a brute-force ray/box test finds, front to back, each from where it left the last;
+// and the runs of non-empty cubes are the brute-force cubes' intervals, merged.
+void TestCubeWalk()
+{
+  const int dims[3] = { 48, 40, 36 };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> position(-40, 90), inVolume(0, 35), coin(0, 1);
+  const double eps = 1e-9;
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { dims[0] - 1.0, dims[1] - 1.0, dims[2] - 1.0 };
+  int rays = 0;
+  std::int64_t cubes = 0, runCount = 0;
+  for (int level : { 0, 2, 3, 4 })
+  {
+    const CubeLattice L = CubeLattice::FromLevel(dims, level);
+    std::vector<std::uint8_t> nonEmpty(static_cast<std::size_t>(L.GetNumberOfCubes()));
+    for (auto& n : nonEmpty)
+    {
+      n = coin(rng) < 0.4;
+    }
+    for (int r = 0; r < 400; ++r)
+    {
+      // From anywhere around the volume towards a point inside it.
+      double o[3], d[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        o[a] = position(rng);
+        d[a] = inVolume(rng) - o[a];
+      }
+      if (r % 10 == 0)
+      {
+        d[r / 10 % 3] = 0; // rays parallel to a lattice plane (never on one: o is random)
+      }
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (double& c : d)
+      {
+        c /= len;
+      }
+      double t0 = 0, t1 = INFINITY;
+      if (!ClipToBox(o, d, lo, hi, t0, t1))
+      {
+        continue;
+      }
+      ++rays;
+      // Brute force: every cube's box [i c, (i + 1) c] against the clipped ray, front to back.
+      struct Visit
+      {
+        std::int64_t Cube;
+        double Entry, Exit;
+      };
+      std::vector<Visit> brute;
+      for (int k = 0; k < L.CubeDims[2]; ++k)
+      {
+        for (int j = 0; j < L.CubeDims[1]; ++j)
+        {
+          for (int i = 0; i < L.CubeDims[0]; ++i)
+          {
+            const int ijk[3] = { i, j, k };
+            double blo[3], bhi[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              blo[a] = ijk[a] * static_cast<double>(L.CubeSize[a]);
+              bhi[a] = (ijk[a] + 1) * static_cast<double>(L.CubeSize[a]);
+            }
+            double e = t0, x = t1;
+            if (ClipToBox(o, d, blo, bhi, e, x) && x - e > eps)
+            {
+              brute.push_back({ L.CubeIndex(i, j, k), e, x });
+            }
+          }
+        }
+      }
+      std::sort(brute.begin(), brute.end(), [](const Visit& a, const Visit& b) { return a.Entry < b.Entry; });
+
+      std::vector<Visit> walked;
+      // Where the ray leaves the volume through a face on the lattice's boundary, rounding may
+      // put that crossing a hair before t1: the walk then ends in a cube outside the lattice,
+      // entered at t1 (up to rounding), which holds nothing.
+      const double tol = eps * (1 + std::fabs(t1));
+      CubeWalk walk(L, o, d, t0, t1);
+      bool leftEarly = false;
+      for (int guard = 0; walk.InRange() && guard < 10000; ++guard)
+      {
+        if (walk.InLattice())
+        {
+          walked.push_back({ walk.GetCubeIndex(), walk.GetEntry(), walk.GetExit() });
+        }
+        else
+        {
+          leftEarly = !walk.IsLast() || std::fabs(walk.GetEntry() - t1) > tol;
+        }
+        if (walk.IsLast())
+        {
+          break;
+        }
+        walk.Advance();
+      }
+      PARC_CHECK(!leftEarly, "level %d ray %d: the walk left the lattice inside the volume", level, r);
+      PARC_CHECK(!walked.empty() && walked.front().Entry == t0 && std::fabs(walked.back().Exit - t1) <= tol,
+        "level %d ray %d: the walk does not span [t0, t1]", level, r);
+      bool continuous = true;
+      for (std::size_t n = 1; n < walked.size(); ++n)
+      {
+        continuous = continuous && walked[n].Entry == walked[n - 1].Exit && walked[n].Exit >= walked[n].Entry;
+      }
+      PARC_CHECK(continuous, "level %d ray %d: a cube does not start where the last one ended", level, r);
+      std::vector<std::int64_t> walkedCubes, bruteCubes;
+      for (const Visit& v : walked)
+      {
+        if (v.Exit - v.Entry > eps) // corners crossed in passing have no length
+        {
+          walkedCubes.push_back(v.Cube);
+        }
+      }
+      for (const Visit& v : brute)
+      {
+        bruteCubes.push_back(v.Cube);
+      }
+      cubes += static_cast<std::int64_t>(walkedCubes.size());
+      PARC_CHECK(walkedCubes == bruteCubes, "level %d ray %d: walked %zu cubes, brute force finds %zu", level, r,
+        walkedCubes.size(), bruteCubes.size());
+
+      // Runs of non-empty cubes: consecutive non-empty brute-force cubes, merged.
+      std::vector<std::pair<double, double>> bruteRuns, runs;
+      for (std::size_t n = 0; n < brute.size(); ++n)
+      {
+        if (!nonEmpty[brute[n].Cube])
+        {
+          continue;
+        }
+        if (n > 0 && nonEmpty[brute[n - 1].Cube] && !bruteRuns.empty())
+        {
+          bruteRuns.back().second = brute[n].Exit;
+        }
+        else
+        {
+          bruteRuns.emplace_back(brute[n].Entry, brute[n].Exit);
+        }
+      }
+      NonEmptyRuns walkRuns(L, nonEmpty.data(), o, d, t0, t1);
+      double start, end;
+      while (walkRuns.Next(start, end) && runs.size() <= bruteRuns.size())
+      {
+        runs.emplace_back(start, end);
+      }
+      runCount += static_cast<std::int64_t>(runs.size());
+      bool same = runs.size() == bruteRuns.size();
+      for (std::size_t n = 0; same && n < runs.size(); ++n)
+      {
+        same = std::fabs(runs[n].first - bruteRuns[n].first) <= 1e-7 &&
+          std::fabs(runs[n].second - bruteRuns[n].second) <= 1e-7;
+      }
+      PARC_CHECK(same, "level %d ray %d: %zu runs of non-empty cubes, brute force finds %zu", level, r, runs.size(),
+        bruteRuns.size());
+    }
+  }
+  std::printf("cube walk: %d random rays, %lld cubes visited, %lld runs of non-empty cubes\n", rays,
+    static_cast<long long>(cubes), static_cast<long long>(runCount));
+  PARC_CHECK(rays > 1000, "only %d random rays met the volume", rays);
 }
 
 void TestSkippingIsExact()
@@ -333,6 +496,7 @@ void TestAgainstReference()
 int TestPARCRayCaster(int, char*[])
 {
   vtkSMPTools::SetBackend("STDThread");
+  TestCubeWalk();
   TestSkippingIsExact();
   TestThreadsAndTermination();
   TestWorldFixedLattice();
