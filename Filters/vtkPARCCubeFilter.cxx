@@ -74,10 +74,6 @@ void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& 
   const int nk = L.CubeDims[2];
   std::vector<std::uint8_t> faceMask(nonEmpty.size(), 0);
   std::vector<vtkIdType> slabBoxes(nk + 1, 0), slabFaces(nk + 1, 0);
-  auto filled = [&](int i, int j, int k) {
-    return i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
-      nonEmpty[L.CubeIndex(i, j, k)] != 0;
-  };
   vtkSMPTools::For(0, nk, [&](vtkIdType k0, vtkIdType k1) {
     for (int k = static_cast<int>(k0); k < k1; ++k)
     {
@@ -90,13 +86,8 @@ void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& 
           {
             continue;
           }
-          std::uint8_t mask = 0x3f;
-          if (boundaryOnly)
-          {
-            mask = static_cast<std::uint8_t>((!filled(i - 1, j, k) << 0) | (!filled(i + 1, j, k) << 1) |
-              (!filled(i, j - 1, k) << 2) | (!filled(i, j + 1, k) << 3) | (!filled(i, j, k - 1) << 4) |
-              (!filled(i, j, k + 1) << 5));
-          }
+          // The renderer's rule for the faces that bound empty space (vtkparc::BoundaryFaceMask).
+          const std::uint8_t mask = boundaryOnly ? vtkparc::BoundaryFaceMask(L, nonEmpty, i, j, k) : 0x3f;
           faceMask[c] = mask;
           if (mask)
           {

@@ -337,4 +337,29 @@ std::vector<std::int64_t> CountSlabs(
   return counts;
 }
 
+//------------------------------------------------------------------------------
+std::vector<std::pair<std::int64_t, int>> BoundaryFaces(
+  const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty)
+{
+  std::vector<std::pair<std::int64_t, int>> faces;
+  for (int k = 0; k < lattice.CubeDims[2]; ++k)
+  {
+    for (int j = 0; j < lattice.CubeDims[1]; ++j)
+    {
+      for (int i = 0; i < lattice.CubeDims[0]; ++i)
+      {
+        const std::uint8_t mask = BoundaryFaceMask(lattice, nonEmpty, i, j, k);
+        for (int f = 0; f < 6; ++f)
+        {
+          if ((mask >> f) & 1)
+          {
+            faces.emplace_back(lattice.CubeIndex(i, j, k), f);
+          }
+        }
+      }
+    }
+  }
+  return faces;
+}
+
 } // namespace vtkparc

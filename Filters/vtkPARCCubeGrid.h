@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace vtkparc
@@ -128,6 +129,42 @@ VTKPARCFILTERS_EXPORT std::int64_t ClassifyCubes(const CubeRanges& ranges,
 /// Per-slab counts of non-empty cubes along `axis` (length CubeDims[axis]).
 VTKPARCFILTERS_EXPORT std::vector<std::int64_t> CountSlabs(
   const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty, int axis);
+
+/**
+ * The one rule for which faces of the non-empty cubes bound empty space: face f of cube
+ * (i, j, k), f = 0..5 for -x, +x, -y, +y, -z, +z, is a boundary face when the neighbour across
+ * it is empty or outside the lattice. The renderer scan-converts exactly these faces to bound
+ * its rays, and the cube filter's box output (BoundaryFacesOnly) draws them, so what a user
+ * sees of the boxes is what the renderer skips to.
+ *
+ * Returns bit f set for each boundary face of cube (i, j, k); 0 for an empty cube. Inline: the
+ * cube filter calls it for every cube, from threads.
+ */
+inline std::uint8_t BoundaryFaceMask(
+  const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty, int i, int j, int k)
+{
+  const CubeLattice& L = lattice;
+  auto filled = [&](int ni, int nj, int nk) {
+    return ni >= 0 && nj >= 0 && nk >= 0 && ni < L.CubeDims[0] && nj < L.CubeDims[1] && nk < L.CubeDims[2] &&
+      nonEmpty[L.CubeIndex(ni, nj, nk)] != 0;
+  };
+  if (!nonEmpty[L.CubeIndex(i, j, k)])
+  {
+    return 0;
+  }
+  return static_cast<std::uint8_t>((!filled(i - 1, j, k) << 0) | (!filled(i + 1, j, k) << 1) |
+    (!filled(i, j - 1, k) << 2) | (!filled(i, j + 1, k) << 3) | (!filled(i, j, k - 1) << 4) |
+    (!filled(i, j, k + 1) << 5));
+}
+
+/**
+ * Every boundary face (BoundaryFaceMask) as (cube index, face 0..5): cubes in CubeIndex order
+ * (x fastest), faces in increasing order within a cube. The order is part of the contract: the
+ * renderer's scan conversion visits faces in it, and its float min/max results are the same
+ * for any order only up to ties, so keeping one order keeps images bitwise stable.
+ */
+VTKPARCFILTERS_EXPORT std::vector<std::pair<std::int64_t, int>> BoundaryFaces(
+  const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty);
 
 /**
  * vtkSMPTools starts on its Sequential backend in ParaView's VTK unless the user chose one

@@ -20,35 +20,7 @@ constexpr float InfF = std::numeric_limits<float>::infinity();
 //------------------------------------------------------------------------------
 void Occupancy::BuildFaces()
 {
-  const CubeLattice& L = this->Lattice;
-  this->Faces.clear();
-  auto filled = [&](int i, int j, int k) {
-    return i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
-      this->NonEmpty[L.CubeIndex(i, j, k)] != 0;
-  };
-  for (int k = 0; k < L.CubeDims[2]; ++k)
-  {
-    for (int j = 0; j < L.CubeDims[1]; ++j)
-    {
-      for (int i = 0; i < L.CubeDims[0]; ++i)
-      {
-        const std::int64_t c = L.CubeIndex(i, j, k);
-        if (!this->NonEmpty[c])
-        {
-          continue;
-        }
-        const int n[6][3] = { { i - 1, j, k }, { i + 1, j, k }, { i, j - 1, k }, { i, j + 1, k }, { i, j, k - 1 },
-          { i, j, k + 1 } };
-        for (int f = 0; f < 6; ++f)
-        {
-          if (!filled(n[f][0], n[f][1], n[f][2]))
-          {
-            this->Faces.emplace_back(c, f);
-          }
-        }
-      }
-    }
-  }
+  this->Faces = BoundaryFaces(this->Lattice, this->NonEmpty);
 }
 
 //------------------------------------------------------------------------------

@@ -40,7 +40,8 @@ struct VTKPARCRENDERING_EXPORT Occupancy
   std::vector<std::uint8_t> NonEmpty;
   /// Boundary faces of the non-empty cubes: (cube index, face 0..5 as -x,+x,-y,+y,-z,+z).
   std::vector<std::pair<std::int64_t, int>> Faces;
-  /// Recompute Faces from NonEmpty.
+  /// Recompute Faces from NonEmpty with vtkparc::BoundaryFaces, the rule the cube filter's
+  /// box output (BoundaryFacesOnly) shares.
   void BuildFaces();
 };
 

@@ -11,6 +11,7 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkSMPTools.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -359,6 +360,90 @@ void TestSupport()
   PARC_CHECK(!tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
     "table support");
 }
+// The boundary-face rule against a brute-force count of the interfaces between a non-empty
+// cube and empty space (or the outside), on random occupancy: the same faces, in the order
+// of the contract (cube index, then face), and BoundaryFaceMask agreeing cube by cube.
+void TestBoundaryFaces()
+{
+  std::mt19937 rng(11);
+  const int shapes[][3] = { { 7, 5, 4 }, { 1, 1, 1 }, { 9, 1, 3 }, { 1, 6, 1 }, { 16, 16, 16 } };
+  for (const auto& shape : shapes)
+  {
+    for (double density : { 0.0, 0.3, 0.7, 1.0 })
+    {
+      const int sampleDims[3] = { shape[0] + 1, shape[1] + 1, shape[2] + 1 };
+      const int one[3] = { 1, 1, 1 };
+      const CubeLattice L = CubeLattice::FromCubeSize(sampleDims, one);
+      std::bernoulli_distribution fill(density);
+      std::vector<std::uint8_t> nonEmpty(static_cast<std::size_t>(L.GetNumberOfCubes()));
+      for (auto& n : nonEmpty)
+      {
+        n = fill(rng) ? 1 : 0;
+      }
+      auto filled = [&](const int c[3]) {
+        for (int a = 0; a < 3; ++a)
+        {
+          if (c[a] < 0 || c[a] >= L.CubeDims[a])
+          {
+            return false;
+          }
+        }
+        return nonEmpty[L.CubeIndex(c[0], c[1], c[2])] != 0;
+      };
+      // Every interface between lattice positions p and p + e_a, outside positions included:
+      // exactly one filled side makes one boundary face, on that side.
+      std::vector<std::pair<std::int64_t, int>> expected;
+      for (int a = 0; a < 3; ++a)
+      {
+        const int u = (a + 1) % 3, v = (a + 2) % 3;
+        for (int pu = 0; pu < L.CubeDims[u]; ++pu)
+        {
+          for (int pv = 0; pv < L.CubeDims[v]; ++pv)
+          {
+            for (int p = -1; p < L.CubeDims[a]; ++p)
+            {
+              int lo[3], hi[3];
+              lo[a] = p;
+              hi[a] = p + 1;
+              lo[u] = hi[u] = pu;
+              lo[v] = hi[v] = pv;
+              if (filled(lo) && !filled(hi))
+              {
+                expected.emplace_back(L.CubeIndex(lo[0], lo[1], lo[2]), 2 * a + 1);
+              }
+              else if (!filled(lo) && filled(hi))
+              {
+                expected.emplace_back(L.CubeIndex(hi[0], hi[1], hi[2]), 2 * a);
+              }
+            }
+          }
+        }
+      }
+      std::sort(expected.begin(), expected.end());
+      const auto faces = vtkparc::BoundaryFaces(L, nonEmpty);
+      PARC_CHECK(faces == expected, "%dx%dx%d cubes, density %g: %zu boundary faces, brute force counts %zu",
+        L.CubeDims[0], L.CubeDims[1], L.CubeDims[2], density, faces.size(), expected.size());
+      std::vector<std::uint8_t> masks(nonEmpty.size(), 0);
+      for (const auto& f : expected)
+      {
+        masks[f.first] |= static_cast<std::uint8_t>(1 << f.second);
+      }
+      int wrong = 0;
+      for (int k = 0; k < L.CubeDims[2]; ++k)
+      {
+        for (int j = 0; j < L.CubeDims[1]; ++j)
+        {
+          for (int i = 0; i < L.CubeDims[0]; ++i)
+          {
+            wrong += vtkparc::BoundaryFaceMask(L, nonEmpty, i, j, k) != masks[L.CubeIndex(i, j, k)];
+          }
+        }
+      }
+      PARC_CHECK(wrong == 0, "%dx%dx%d cubes, density %g: %d face masks differ", L.CubeDims[0], L.CubeDims[1],
+        L.CubeDims[2], density, wrong);
+    }
+  }
+}
 } // anonymous namespace
 
 int TestPARCCubeGrid(int, char*[])
@@ -367,6 +452,7 @@ int TestPARCCubeGrid(int, char*[])
   TestRanges();
   TestBlocksAndThreads();
   TestSupport();
+  TestBoundaryFaces();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }
