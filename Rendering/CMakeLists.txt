@@ -22,6 +22,9 @@ set(compositing_classes
   vtkPARCBinarySwap
   vtkPARCDirectSend
   vtkPARCPipelineCompositing)
+# Header-only: every message tag of the project.
+set(compositing_headers
+  vtkPARCCompositeTags.h)
 
 # The mapper's own concerns, each in one file.
 set(mapper_classes)
@@ -29,5 +32,6 @@ set(mapper_classes)
 vtk_module_add_module(PARC::Rendering
   CLASSES ${classes}
   NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
+  NOWRAP_HEADERS ${compositing_headers}
   NOWRAP_HEADERS ${raycaster_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)

@@ -3,13 +3,14 @@
 #include "vtkPARCBinarySwap.h"
 
 #include "vtkPARCCompositeImage.h"
+#include "vtkPARCCompositeTags.h"
 
 #include <algorithm>
 
 namespace vtkparc
 {
 void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba,
-  int root, CompositeStatistics& stats)
+  int root, CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const int n = t.GetSize(), rank = t.GetRank();
   int p2 = 1;
@@ -19,7 +20,8 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
   }
   const int extra = n - p2;
   PixelRect box = NonEmptyRect(rgba, width, height);
-  std::vector<float> in;
+  std::vector<float>& in = buffers.Incoming;
+  std::vector<float>& out = buffers.Outgoing;
 
   // Fold: rank 2k + 1 hands its image to 2k (k < extra), leaving 2^k ranks, still contiguous.
   std::vector<int> active, pieceHi;
@@ -36,17 +38,15 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
   {
     if (rank % 2 == 1)
     {
-      const std::vector<float> out = Pack(rgba, width, box);
-      stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
-      ++stats.Messages;
-      Exchange(t, stats, rank - 1, out, -1, in, 101);
+      PackRect(rgba, nullptr, width, box, out);
+      Exchange(t, stats, rank - 1, out, -1, in, Tags::BinarySwapFold);
     }
     else
     {
-      Exchange(t, stats, -1, {}, rank + 1, in, 101);
+      Exchange(t, stats, -1, {}, rank + 1, in, Tags::BinarySwapFold);
       // The plane between pieces rank and rank + 1: is this (lower) rank in front?
-      Blend(rgba, width, in, !lowerInFront[rank]);
-      box = box.Union(RectOf(in));
+      BlendMessage(rgba, width, in, !lowerInFront[rank]);
+      box = box.Union(MessageRect(in));
     }
   }
 
@@ -55,22 +55,22 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
   PixelRect region = Rows(width, 0, height);
   if (me >= 0)
   {
-    for (int bit = 1; bit < p2; bit <<= 1)
+    // Each pair of partners meets in one round only; the round's tag is for reading traces.
+    int round = 0;
+    for (int bit = 1; bit < p2; bit <<= 1, ++round)
     {
       const int partner = active[me ^ bit];
       const bool lowerHalf = (me & bit) == 0;
       const int mid = region.Y0 + (region.Y1 - region.Y0) / 2;
       const PixelRect keep = lowerHalf ? Rows(width, region.Y0, mid) : Rows(width, mid, region.Y1);
       const PixelRect give = lowerHalf ? Rows(width, mid, region.Y1) : Rows(width, region.Y0, mid);
-      const std::vector<float> out = Pack(rgba, width, box.Intersect(give));
-      stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
-      ++stats.Messages;
-      Exchange(t, stats, partner, out, partner, in, 200 + bit);
+      PackRect(rgba, nullptr, width, box.Intersect(give), out);
+      Exchange(t, stats, partner, out, partner, in, Tags::BinarySwapRound(round));
       // The two halves of this block of 2 * bit active ranks meet after the lower half's last piece.
       const int lowerEnd = (me & ~(2 * bit - 1)) + bit - 1;
       const bool lowerFront = lowerInFront[pieceHi[lowerEnd]];
-      Blend(rgba, width, in, lowerHalf != lowerFront);
-      box = box.Intersect(keep).Union(RectOf(in));
+      BlendMessage(rgba, width, in, lowerHalf != lowerFront);
+      box = box.Intersect(keep).Union(MessageRect(in));
       region = keep;
     }
   }
@@ -92,25 +92,52 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
   const int gatherer = rootActive ? root : root - 1;
   if (me >= 0)
   {
-    Gather(t, active, regions, gatherer, box, width, height, rgba, stats);
+    GatherRegions(t, active, regions, gatherer, box, width, height, rgba, stats, buffers);
   }
   if (!rootActive)
   {
     // Hand the assembled image on to the root (a folded-away rank).
     if (rank == gatherer)
     {
-      const std::vector<float> out = Pack(rgba, width, Rows(width, 0, height));
-      stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
-      ++stats.Messages;
-      Exchange(t, stats, root, out, -1, in, 401);
+      PackRect(rgba, nullptr, width, Rows(width, 0, height), out);
+      Exchange(t, stats, root, out, -1, in, Tags::BinarySwapToRoot);
     }
     else if (rank == root)
     {
-      Exchange(t, stats, -1, {}, gatherer, in, 401);
+      Exchange(t, stats, -1, {}, gatherer, in, Tags::BinarySwapToRoot);
       std::fill(rgba.begin(), rgba.end(), 0.0f);
-      Copy(rgba, width, in);
+      CopyMessage(rgba, width, in);
     }
   }
+}
+
+//------------------------------------------------------------------------------
+std::vector<int> BinarySwapTags(int ranks)
+{
+  std::vector<int> tags;
+  int p2 = 1, rounds = 0;
+  while (2 * p2 <= ranks)
+  {
+    p2 *= 2;
+    ++rounds;
+  }
+  if (p2 < ranks)
+  {
+    tags.push_back(Tags::BinarySwapFold);
+  }
+  for (int round = 0; round < rounds; ++round)
+  {
+    tags.push_back(Tags::BinarySwapRound(round));
+  }
+  if (ranks > 1)
+  {
+    tags.push_back(Tags::GatherBands);
+  }
+  if (p2 < ranks)
+  {
+    tags.push_back(Tags::BinarySwapToRoot);
+  }
+  return tags;
 }
 
 } // namespace vtkparc

@@ -2,29 +2,52 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCCompositeImage.h"
 
+#include "vtkPARCCompositeTags.h"
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
 namespace vtkparc
 {
-// Every message goes through here: the time spent in the transport (waiting for the peer,
-// and the copy) is counted apart from the blending.
+namespace
+{
+// The one place where a sent message is counted.
+void CountSent(CompositeStatistics& stats, const std::vector<float>& out)
+{
+  stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
+  ++stats.Messages;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+} // anonymous namespace
+
+// Every message goes through here or PostMessage: the time spent in the transport (waiting for
+// the peer, and the copy) is counted apart from the blending.
 void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vector<float>& out, int from,
   std::vector<float>& in, int tag)
 {
+  if (to >= 0)
+  {
+    CountSent(stats, out);
+  }
   const auto start = std::chrono::steady_clock::now();
   t.SendReceive(to, out, from, in, tag);
-  stats.TransportSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.TransportSeconds += SecondsSince(start);
 }
 
-// A message: the rectangle, then its RGBA pixels row by row.
-std::vector<float> Pack(const std::vector<float>& rgba, int width, const PixelRect& r)
+void PostMessage(Transport& t, CompositeStatistics& stats, int to, std::vector<float>&& out, int tag)
 {
-  return PackPixels(rgba, nullptr, width, r);
+  CountSent(stats, out);
+  const auto start = std::chrono::steady_clock::now();
+  t.Post(to, std::move(out), tag);
+  stats.TransportSeconds += SecondsSince(start);
 }
 
-PixelRect RectOf(const std::vector<float>& m)
+PixelRect MessageRect(const std::vector<float>& m)
 {
   PixelRect r;
   if (m.size() >= HeaderSize)
@@ -38,9 +61,9 @@ PixelRect RectOf(const std::vector<float>& m)
 }
 
 // dst = front over back, where the message is `front` (messageInFront) or `back`.
-void Blend(std::vector<float>& rgba, int width, const std::vector<float>& m, bool messageInFront)
+void BlendMessage(std::vector<float>& rgba, int width, const std::vector<float>& m, bool messageInFront)
 {
-  const PixelRect r = RectOf(m);
+  const PixelRect r = MessageRect(m);
   if (r.IsEmpty())
   {
     return;
@@ -75,9 +98,9 @@ void Blend(std::vector<float>& rgba, int width, const std::vector<float>& m, boo
   }
 }
 
-void Copy(std::vector<float>& rgba, int width, const std::vector<float>& m)
+void CopyMessage(std::vector<float>& rgba, int width, const std::vector<float>& m)
 {
-  const PixelRect r = RectOf(m);
+  const PixelRect r = MessageRect(m);
   const float* src = m.data() + HeaderSize;
   for (int y = r.Y0; y < r.Y1; ++y)
   {
@@ -97,23 +120,27 @@ PixelRect Rows(int width, int y0, int y1)
 }
 
 // Send this rank's region to `gatherer`, or (on the gatherer) assemble everyone's regions.
-void Gather(Transport& t, const std::vector<int>& owners, const std::vector<PixelRect>& regions, int gatherer,
-  const PixelRect& box, int width, int height, std::vector<float>& rgba, CompositeStatistics& stats)
+void GatherRegions(Transport& t, const std::vector<int>& owners, const std::vector<PixelRect>& regions,
+  int gatherer, const PixelRect& box, int width, int height, std::vector<float>& rgba, CompositeStatistics& stats,
+  CompositeBuffers& buffers)
 {
   const int rank = t.GetRank();
-  std::vector<float> in;
+  std::vector<float>& in = buffers.Incoming;
+  std::vector<float>& out = buffers.Outgoing;
   if (rank == gatherer)
   {
-    std::vector<float> image(4 * static_cast<std::size_t>(width) * height, 0.0f);
+    std::vector<float>& image = buffers.Image;
+    image.assign(4 * static_cast<std::size_t>(width) * height, 0.0f);
     for (std::size_t k = 0; k < owners.size(); ++k)
     {
       if (owners[k] == rank)
       {
-        Copy(image, width, Pack(rgba, width, box.Intersect(regions[k])));
+        PackRect(rgba, nullptr, width, box.Intersect(regions[k]), out);
+        CopyMessage(image, width, out);
         continue;
       }
-      Exchange(t, stats, -1, {}, owners[k], in, 301);
-      Copy(image, width, in);
+      Exchange(t, stats, -1, {}, owners[k], in, Tags::GatherBands);
+      CopyMessage(image, width, in);
     }
     rgba.swap(image);
     return;
@@ -122,22 +149,20 @@ void Gather(Transport& t, const std::vector<int>& owners, const std::vector<Pixe
   {
     if (owners[k] == rank)
     {
-      const std::vector<float> out = Pack(rgba, width, box.Intersect(regions[k]));
-      stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
-      ++stats.Messages;
-      Exchange(t, stats, gatherer, out, -1, in, 301);
+      PackRect(rgba, nullptr, width, box.Intersect(regions[k]), out);
+      Exchange(t, stats, gatherer, out, -1, in, Tags::GatherBands);
     }
   }
 }
 
-// Pipeline messages: the rectangle, then per pixel RGBA (and the depth when it travels too).
-std::vector<float> PackPixels(
-  const std::vector<float>& rgba, const std::vector<float>* depth, int width, const PixelRect& r)
+// The rectangle, then per pixel RGBA (and the depth when it travels too).
+void PackRect(const std::vector<float>& rgba, const std::vector<float>* depth, int width, const PixelRect& r,
+  std::vector<float>& m)
 {
-  std::vector<float> m(HeaderSize, 0.0f);
+  m.assign(HeaderSize, 0.0f);
   if (r.IsEmpty())
   {
-    return m;
+    return;
   }
   m[0] = static_cast<float>(r.X0);
   m[1] = static_cast<float>(r.X1);
@@ -159,13 +184,12 @@ std::vector<float> PackPixels(
       out += channels;
     }
   }
-  return m;
 }
 
 // This rank's pixels over the message's (which lie behind them); depth: the nearer one.
-void UnderPixels(std::vector<float>& rgba, std::vector<float>* depth, int width, const std::vector<float>& m)
+void BlendMessageBehind(std::vector<float>& rgba, std::vector<float>* depth, int width, const std::vector<float>& m)
 {
-  const PixelRect r = RectOf(m);
+  const PixelRect r = MessageRect(m);
   if (r.IsEmpty())
   {
     return;

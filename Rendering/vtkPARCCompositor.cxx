@@ -3,12 +3,74 @@
 #include "vtkPARCCompositor.h"
 
 #include "vtkPARCBinarySwap.h"
+#include "vtkPARCCompositeImage.h"
 #include "vtkPARCDirectSend.h"
+#include "vtkPARCPipelineCompositing.h"
 
 #include <stdexcept>
 
 namespace vtkparc
 {
+namespace
+{
+// One row per method: what it supports, how it runs, which tags it uses.
+using ScheduleFunction = void (*)(Transport&, const std::vector<bool>& lowerInFront,
+  const std::vector<bool>& emptyPieces, int width, int height, std::vector<float>& rgba, int root,
+  CompositeStatistics&, CompositeBuffers&);
+using TagsFunction = std::vector<int> (*)(int ranks);
+
+struct CompositeMethodEntry
+{
+  CompositeMethodTraits Traits;
+  ScheduleFunction Run;
+  TagsFunction Tags;
+};
+
+void RunBinarySwap(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&, int width,
+  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+{
+  BinarySwap(t, lowerInFront, width, height, rgba, root, stats, buffers);
+}
+
+void RunDirectSend(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&, int width,
+  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+{
+  DirectSend(t, lowerInFront, width, height, rgba, root, stats, buffers);
+}
+
+// Indexed by CompositeMethod. Depth and pipelined frames: only through PipelineStep (the
+// mapper's pipelined frames); Composite itself composites colours.
+constexpr CompositeMethodEntry Methods[] = {
+  // Method, name, carries depth, skips empty pieces, any N, pipelines frames.
+  { { CompositeMethod::BinarySwap, "binary swap", false, false, true, false }, RunBinarySwap, BinarySwapTags },
+  { { CompositeMethod::DirectSend, "direct send", false, false, true, false }, RunDirectSend, DirectSendTags },
+  { { CompositeMethod::Pipeline, "pipeline", true, true, true, true }, PipelineComposite, PipelineCompositeTags },
+};
+static_assert(Methods[static_cast<int>(CompositeMethod::BinarySwap)].Traits.Method == CompositeMethod::BinarySwap &&
+    Methods[static_cast<int>(CompositeMethod::DirectSend)].Traits.Method == CompositeMethod::DirectSend &&
+    Methods[static_cast<int>(CompositeMethod::Pipeline)].Traits.Method == CompositeMethod::Pipeline,
+  "the table is indexed by CompositeMethod");
+
+const CompositeMethodEntry& EntryOf(CompositeMethod method)
+{
+  const int index = static_cast<int>(method);
+  const int count = static_cast<int>(sizeof(Methods) / sizeof(Methods[0]));
+  // An unknown value runs direct send, as it always has.
+  return index >= 0 && index < count ? Methods[index] : Methods[static_cast<int>(CompositeMethod::DirectSend)];
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+const CompositeMethodTraits& GetCompositeMethodTraits(CompositeMethod method)
+{
+  return EntryOf(method).Traits;
+}
+
+std::vector<int> CompositeMessageTags(CompositeMethod method, int ranks)
+{
+  return EntryOf(method).Tags(ranks);
+}
+
 //------------------------------------------------------------------------------
 std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront)
 {
@@ -37,6 +99,14 @@ void Composite(Transport& transport, CompositeMethod method, const std::vector<b
   int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
   const std::vector<bool>& emptyPieces)
 {
+  CompositeBuffers buffers;
+  Composite(transport, method, lowerInFront, width, height, rgba, root, statistics, emptyPieces, buffers);
+}
+
+void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront, int width,
+  int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
+  const std::vector<bool>& emptyPieces, CompositeBuffers& buffers)
+{
   const int n = transport.GetSize();
   statistics = CompositeStatistics();
   if (static_cast<int>(lowerInFront.size()) != n - 1)
@@ -51,18 +121,7 @@ void Composite(Transport& transport, CompositeMethod method, const std::vector<b
   {
     return;
   }
-  if (method == CompositeMethod::BinarySwap)
-  {
-    BinarySwap(transport, lowerInFront, width, height, rgba, root, statistics);
-  }
-  else if (method == CompositeMethod::Pipeline)
-  {
-    PipelineComposite(transport, lowerInFront, emptyPieces, width, height, rgba, root, statistics);
-  }
-  else
-  {
-    DirectSend(transport, lowerInFront, width, height, rgba, root, statistics);
-  }
+  EntryOf(method).Run(transport, lowerInFront, emptyPieces, width, height, rgba, root, statistics, buffers);
 }
 
 } // namespace vtkparc

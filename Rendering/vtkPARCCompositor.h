@@ -12,21 +12,20 @@
  * `LowerInFront[b]` says, for the plane between pieces b and b + 1, whether the lower pieces are
  * in front.
  *
- * Schedules, one entry point (Composite):
- * - BinarySwap: for any N, the N - 2^k extra ranks are folded into their neighbour first, then
- *   log2(2^k) rounds of swapping image halves with partners; then the pieces are gathered to
- *   the root.
- * - DirectSend: each rank owns a band of rows, receives every other rank's part of it and
- *   composites them front to back; then the bands are gathered. The simple baseline.
- * - Pipeline: the pieces with something to draw form a chain from the back to the front; each
- *   receives the composite of the pieces behind it, puts its own image over it and passes it
- *   on, and the front one hands the result to the root. Every rank sends one message and waits
- *   only for the rank behind it, so a rank near the back is free as soon as its image has
- *   left: over a sequence of frames the mapper lets it render frame k + 1 while frame k is
- *   still travelling forward (PipelineStep / PipelineFinish are those two halves). Pieces
- *   known to be empty are left out of the chain and send nothing.
+ * Schedules, one entry point (Composite), one file each; GetCompositeMethodTraits says what
+ * each one supports:
+ * - BinarySwap (vtkPARCBinarySwap.h): for any N, the N - 2^k extra ranks are folded into their
+ *   neighbour first, then log2(2^k) rounds of swapping image halves with partners; then the
+ *   pieces are gathered to the root.
+ * - DirectSend (vtkPARCDirectSend.h): each rank owns a band of rows, receives every other
+ *   rank's part of it and composites them front to back; then the bands are gathered. The
+ *   simple baseline.
+ * - Pipeline (vtkPARCPipelineCompositing.h): the pieces with something to draw form a chain
+ *   from the back to the front, each putting its image over the composite of those behind it;
+ *   the mapper overlaps it with rendering the next frame (PipelineStep / PipelineFinish).
  * Messages carry only the bounding rectangle of non-zero pixels (a header and nothing else when
- * that rectangle is empty), so empty slabs cost a few bytes.
+ * that rectangle is empty), so empty slabs cost a few bytes (vtkPARCCompositeImage.h); their
+ * tags are in vtkPARCCompositeTags.h.
  *
  * The transport is abstract so that schedules are tested with simulated ranks (threads) and run
  * over vtkMultiProcessController in the mapper.
@@ -96,6 +95,27 @@ struct VTKPARCRENDERING_EXPORT CompositeStatistics
 /// Bounding rectangle of the pixels with non-zero alpha (or colour) in a W x H RGBA image.
 VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, int width, int height);
 
+/// What a compositing method supports: one row of the table Composite dispatches from.
+struct VTKPARCRENDERING_EXPORT CompositeMethodTraits
+{
+  CompositeMethod Method;
+  const char* Name;
+  /// A depth per pixel can travel with the colours (the nearest depth is kept).
+  bool CarriesDepth;
+  /// Pieces flagged empty send nothing and are waited for by no one.
+  bool SkipsEmptyPieces;
+  /// Works for any number of ranks, not only powers of two.
+  bool AnyRankCount;
+  /// A rank can go on to the next frame as soon as its part has left (PipelineStep).
+  bool PipelinesFrames;
+};
+
+/// The row of `method` (an unknown value gets DirectSend's, as Composite runs it).
+VTKPARCRENDERING_EXPORT const CompositeMethodTraits& GetCompositeMethodTraits(CompositeMethod method);
+
+/// Scratch space reused across frames (defined in vtkPARCCompositeImage.h).
+struct CompositeBuffers;
+
 /**
  * Composite the ranks' images. On entry `rgba` is this rank's W x H premultiplied image; on
  * return the root's `rgba` is the composited image (the other ranks' contents are unspecified).
@@ -107,6 +127,18 @@ VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, i
 VTKPARCRENDERING_EXPORT void Composite(Transport& transport, CompositeMethod method,
   const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba, int root,
   CompositeStatistics& statistics, const std::vector<bool>& emptyPieces = std::vector<bool>());
+
+/**
+ * Composite with scratch space the caller keeps from frame to frame (one per rank), so that
+ * the messages and images of a frame reuse the previous frame's storage. The result is bitwise
+ * the same as with fresh buffers. `rgba` may come back in storage swapped with `buffers`'.
+ */
+VTKPARCRENDERING_EXPORT void Composite(Transport& transport, CompositeMethod method,
+  const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba, int root,
+  CompositeStatistics& statistics, const std::vector<bool>& emptyPieces, CompositeBuffers& buffers);
+
+/// The float-message tags (vtkPARCCompositeTags.h) Composite may use with `method` and `ranks`.
+VTKPARCRENDERING_EXPORT std::vector<int> CompositeMessageTags(CompositeMethod method, int ranks);
 
 /// Front-to-back order of the pieces implied by `lowerInFront` (any order consistent with it).
 VTKPARCRENDERING_EXPORT std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront);

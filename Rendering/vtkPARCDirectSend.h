@@ -11,7 +11,8 @@
 #ifndef vtkPARCDirectSend_h
 #define vtkPARCDirectSend_h
 
-#include "vtkPARCCompositor.h" // for Transport, CompositeStatistics
+#include "vtkPARCCompositeImage.h" // for CompositeBuffers
+#include "vtkPARCCompositor.h"     // for Transport, CompositeStatistics
 #include "vtkPARCRenderingModule.h" // for export macro
 
 #include <vector>
@@ -20,7 +21,11 @@ namespace vtkparc
 {
 /// Direct send of the ranks' W x H images; the result in the root's `rgba`.
 VTKPARCRENDERING_EXPORT void DirectSend(Transport& t, const std::vector<bool>& lowerInFront,
-  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats);
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats,
+  CompositeBuffers& buffers);
+
+/// The float-message tags (vtkPARCCompositeTags.h) it may use with `ranks` ranks.
+VTKPARCRENDERING_EXPORT std::vector<int> DirectSendTags(int ranks);
 
 } // namespace vtkparc
 

@@ -3,6 +3,7 @@
 #include "vtkPARCPipelineCompositing.h"
 
 #include "vtkPARCCompositeImage.h"
+#include "vtkPARCCompositeTags.h"
 
 #include <algorithm>
 #include <limits>
@@ -10,12 +11,18 @@
 
 namespace vtkparc
 {
-void PipelineComposite(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats)
+void PipelineComposite(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces,
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const PipelineSchedule schedule = MakePipelineSchedule(lowerInFront, emptyPieces, root);
-  PipelineStep(t, schedule, width, height, rgba, nullptr, 600, stats);
-  PipelineFinish(t, schedule, width, height, rgba, nullptr, 600, &stats);
+  PipelineStep(t, schedule, width, height, rgba, nullptr, Tags::CompositePipeline, stats, buffers);
+  PipelineFinish(t, schedule, width, height, rgba, nullptr, Tags::CompositePipeline, &stats, buffers);
+}
+
+std::vector<int> PipelineCompositeTags(int ranks)
+{
+  return ranks > 1 ? std::vector<int>{ Tags::CompositePipeline, Tags::PipelineResult(Tags::CompositePipeline) }
+                   : std::vector<int>();
 }
 
 //------------------------------------------------------------------------------
@@ -63,6 +70,13 @@ PipelineSchedule MakePipelineSchedule(
 void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
   std::vector<float>* depth, int tag, CompositeStatistics& stats)
 {
+  CompositeBuffers buffers;
+  PipelineStep(t, schedule, width, height, rgba, depth, tag, stats, buffers);
+}
+
+void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
+  std::vector<float>* depth, int tag, CompositeStatistics& stats, CompositeBuffers& buffers)
+{
   const int rank = t.GetRank();
   const int next = schedule.Next(rank);
   if (next < 0 && std::find(schedule.BackToFront.begin(), schedule.BackToFront.end(), rank) == schedule.BackToFront.end())
@@ -78,24 +92,32 @@ void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int
   const int previous = schedule.Previous(rank);
   if (previous >= 0)
   {
-    std::vector<float> in;
+    std::vector<float>& in = buffers.Incoming;
     Exchange(t, stats, -1, {}, previous, in, tag);
-    UnderPixels(rgba, depth, width, in);
-    box = box.Union(RectOf(in));
+    BlendMessageBehind(rgba, depth, width, in);
+    box = box.Union(MessageRect(in));
   }
   if (next >= 0)
   {
-    std::vector<float> out = PackPixels(rgba, depth, width, box);
-    stats.BytesSent += static_cast<std::int64_t>(out.size() * sizeof(float));
-    ++stats.Messages;
+    PackRect(rgba, depth, width, box, buffers.Outgoing);
     // The result goes to the root under its own tag: the root may also be a link of the chain.
     const bool final = !schedule.BackToFront.empty() && schedule.BackToFront.back() == rank;
-    t.Post(next, std::move(out), final ? tag + 1 : tag);
+    // Post keeps the message until it has left (the rank goes on rendering meanwhile), so
+    // this one buffer is handed over rather than reused.
+    PostMessage(t, stats, next, std::move(buffers.Outgoing), final ? Tags::PipelineResult(tag) : tag);
+    buffers.Outgoing.clear();
   }
 }
 
 void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
   std::vector<float>* depth, int tag, CompositeStatistics* statistics)
+{
+  CompositeBuffers buffers;
+  PipelineFinish(t, schedule, width, height, rgba, depth, tag, statistics, buffers);
+}
+
+void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
+  std::vector<float>* depth, int tag, CompositeStatistics* statistics, CompositeBuffers& buffers)
 {
   CompositeStatistics unused;
   CompositeStatistics& stats = statistics ? *statistics : unused;
@@ -115,9 +137,9 @@ void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, i
   }
   if (from >= 0)
   {
-    std::vector<float> in;
-    Exchange(t, stats, -1, {}, from, in, tag + 1);
-    UnderPixels(rgba, depth, width, in);
+    std::vector<float>& in = buffers.Incoming;
+    Exchange(t, stats, -1, {}, from, in, Tags::PipelineResult(tag));
+    BlendMessageBehind(rgba, depth, width, in);
   }
 }
 

@@ -22,6 +22,7 @@
 namespace vtkparc
 {
 class Transport;
+struct CompositeBuffers;
 struct CompositeStatistics;
 
 /// One frame's pipeline: the ranks in the chain, back to front, and the rank that gets the image.
@@ -46,11 +47,17 @@ VTKPARCRENDERING_EXPORT PipelineSchedule MakePipelineSchedule(
  * This rank's part of a pipelined frame: receive the composite of the pieces behind it, put
  * `rgba` (and the nearest of the two `depth`s, if given: then W x H distances travel with the
  * pixels) over it, and Post() the result to the next rank (under `tag`; the front piece's
- * result to the root under `tag` + 1). Ranks not in the chain do nothing.
+ * result to the root under Tags::PipelineResult(tag) = `tag` + 1, see vtkPARCCompositeTags.h:
+ * the mapper's frames use Tags::PipelineImage). Ranks not in the chain do nothing.
  * On return `rgba`/`depth` hold the composite up to and including this piece.
  */
 VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
   int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics);
+
+/// PipelineStep with scratch space kept by the caller across frames (vtkPARCCompositeImage.h).
+VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
+  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics,
+  CompositeBuffers& buffers);
 
 /**
  * On the root, after its own PipelineStep: receive the finished image into `rgba`/`depth`
@@ -60,10 +67,19 @@ VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const Pipeline
   int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
   CompositeStatistics* statistics = nullptr);
 
-/// One pipelined frame for Composite: PipelineStep and PipelineFinish back to back.
+/// PipelineFinish with scratch space kept by the caller across frames.
+VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
+  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics* statistics,
+  CompositeBuffers& buffers);
+
+/// One pipelined frame for Composite, under Tags::CompositePipeline: PipelineStep and
+/// PipelineFinish back to back.
 VTKPARCRENDERING_EXPORT void PipelineComposite(Transport& t, const std::vector<bool>& lowerInFront,
   const std::vector<bool>& emptyPieces, int width, int height, std::vector<float>& rgba, int root,
-  CompositeStatistics& stats);
+  CompositeStatistics& stats, CompositeBuffers& buffers);
+
+/// The float-message tags Composite's pipeline may use with `ranks` ranks.
+VTKPARCRENDERING_EXPORT std::vector<int> PipelineCompositeTags(int ranks);
 
 } // namespace vtkparc
 

@@ -4,17 +4,26 @@
 // mailboxes): binary swap for every N from 1 to 9 (powers of two and not), direct send and
 // the pipeline, against a serial "over" in visibility order, for parallel and perspective
 // orders, with empty slabs (the pipeline also with them left out of the chain) and any root;
-// the pipeline's depth channel against the nearest depth; the pipeline's schedule.
+// the pipeline's depth channel against the nearest depth; the pipeline's schedule. The message
+// tags: distinct, within MPI's guaranteed tag range for any N, and the ones the schedules really
+// use are the ones they declare. Buffers kept across frames give bitwise the fresh result.
+#include "vtkPARCCompositeImage.h"
+#include "vtkPARCCompositeTags.h"
 #include "vtkPARCCompositor.h"
+
+#include <algorithm>
 
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -29,6 +38,7 @@ public:
   void Post(int from, int to, int tag, const std::vector<float>& m)
   {
     std::lock_guard<std::mutex> lock(this->Mutex);
+    this->Tags.insert(tag);
     this->Boxes[std::make_tuple(from, to, tag)].push_back(m);
     this->Changed.notify_all();
   }
@@ -41,11 +51,18 @@ public:
     q.pop_front();
     return m;
   }
+  /// Every tag a message was sent under.
+  std::set<int> UsedTags()
+  {
+    std::lock_guard<std::mutex> lock(this->Mutex);
+    return this->Tags;
+  }
 
 private:
   std::mutex Mutex;
   std::condition_variable Changed;
   std::map<std::tuple<int, int, int>, std::deque<std::vector<float>>> Boxes;
+  std::set<int> Tags;
 };
 
 class ThreadTransport : public vtkparc::Transport
@@ -107,6 +124,25 @@ std::vector<float> PieceImage(int q, int eye, int w, int h, bool empty, std::mt1
   return img;
 }
 
+const char* NameOf(vtkparc::CompositeMethod method)
+{
+  return vtkparc::GetCompositeMethodTraits(method).Name;
+}
+
+// The tags sent under are among those the method declares for n ranks.
+void CheckUsedTags(Mailboxes& boxes, vtkparc::CompositeMethod method, int n)
+{
+  const std::vector<int> declared = vtkparc::CompositeMessageTags(method, n);
+  for (int tag : boxes.UsedTags())
+  {
+    if (std::find(declared.begin(), declared.end(), tag) == declared.end())
+    {
+      std::printf("FAIL %s n=%d sent under tag %d, which it does not declare\n", NameOf(method), n, tag);
+      ++Failures;
+    }
+  }
+}
+
 void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int root, std::mt19937& rng)
 {
   const int w = 37, h = 29;
@@ -155,6 +191,7 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   {
     t.join();
   }
+  CheckUsedTags(boxes, method, n);
   double err = 0;
   for (std::size_t p = 0; p < expected.size(); ++p)
   {
@@ -162,11 +199,166 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   }
   if (err > 1e-5)
   {
-    std::printf("FAIL %s n=%d eye=%d up=%d root=%d: max error %g\n",
-      method == vtkparc::CompositeMethod::BinarySwap ? "binary swap"
-        : method == vtkparc::CompositeMethod::DirectSend ? "direct send" : "pipeline",
-      n, eye, parallelUp, root, err);
+    std::printf("FAIL %s n=%d eye=%d up=%d root=%d: max error %g\n", NameOf(method), n, eye, parallelUp, root, err);
     ++Failures;
+  }
+}
+const vtkparc::CompositeMethod AllMethods[] = { vtkparc::CompositeMethod::BinarySwap,
+  vtkparc::CompositeMethod::DirectSend, vtkparc::CompositeMethod::Pipeline };
+
+// Every tag distinct (as MPI sees them: float-message tag t is 2t and 2t + 1), above VTK's own,
+// and below the guaranteed MPI_TAG_UB for every method and every N up to 4096.
+void CheckTags()
+{
+  const std::vector<int> floatTags = vtkparc::Tags::FloatMessageTags();
+  const std::vector<int> mpiTags = vtkparc::Tags::MPITags();
+  const std::set<int> distinctFloat(floatTags.begin(), floatTags.end());
+  const std::set<int> distinctMPI(mpiTags.begin(), mpiTags.end());
+  if (distinctFloat.size() != floatTags.size() || distinctMPI.size() != mpiTags.size())
+  {
+    std::printf("FAIL message tags collide\n");
+    ++Failures;
+  }
+  for (int tag : mpiTags)
+  {
+    if (tag <= vtkparc::Tags::VTKReservedTagMax || tag >= vtkparc::Tags::MPITagUpperBound)
+    {
+      std::printf("FAIL MPI tag %d outside (%d, %d)\n", tag, vtkparc::Tags::VTKReservedTagMax,
+        vtkparc::Tags::MPITagUpperBound);
+      ++Failures;
+    }
+  }
+  // The mapper's own tags are in the lists.
+  for (int tag : { vtkparc::Tags::PipelineImage, vtkparc::Tags::PipelineResult(vtkparc::Tags::PipelineImage) })
+  {
+    if (!distinctFloat.count(tag))
+    {
+      std::printf("FAIL the mapper's pipeline tag %d is not listed\n", tag);
+      ++Failures;
+    }
+  }
+  for (int tag : { vtkparc::Tags::FrameKey, vtkparc::Tags::PipelineStatistics })
+  {
+    if (!distinctMPI.count(tag))
+    {
+      std::printf("FAIL the mapper's tag %d is not listed\n", tag);
+      ++Failures;
+    }
+  }
+  int largest = 0;
+  for (auto method : AllMethods)
+  {
+    for (int n = 1; n <= 4096; ++n)
+    {
+      for (int tag : vtkparc::CompositeMessageTags(method, n))
+      {
+        largest = std::max(largest, tag);
+        if (!distinctFloat.count(tag) || 2 * tag + 1 >= vtkparc::Tags::MPITagUpperBound)
+        {
+          std::printf("FAIL %s n=%d uses tag %d (unlisted, or 2t + 1 >= %d)\n", NameOf(method), n, tag,
+            vtkparc::Tags::MPITagUpperBound);
+          ++Failures;
+          n = 4096;
+          break;
+        }
+      }
+    }
+  }
+  if (2 * largest + 1 >= vtkparc::Tags::MPITagUpperBound || largest <= 0)
+  {
+    std::printf("FAIL largest compositing tag %d\n", largest);
+    ++Failures;
+  }
+}
+
+struct FrameResult
+{
+  std::vector<float> RGBA;
+  std::int64_t BytesSent = 0;
+  int Messages = 0;
+};
+
+// One Composite on n thread ranks; `buffers` (one per rank) or fresh ones.
+FrameResult RunFrame(vtkparc::CompositeMethod method, const std::vector<bool>& lowerInFront, int w, int h,
+  std::vector<std::vector<float>> images, int root, const std::vector<bool>& empty,
+  std::vector<vtkparc::CompositeBuffers>* buffers)
+{
+  const int n = static_cast<int>(images.size());
+  Mailboxes boxes;
+  std::vector<vtkparc::CompositeStatistics> stats(n);
+  std::vector<std::thread> ranks;
+  for (int r = 0; r < n; ++r)
+  {
+    ranks.emplace_back([&, r] {
+      ThreadTransport t(boxes, r, n);
+      if (buffers)
+      {
+        vtkparc::Composite(t, method, lowerInFront, w, h, images[r], root, stats[r], empty, (*buffers)[r]);
+      }
+      else
+      {
+        vtkparc::Composite(t, method, lowerInFront, w, h, images[r], root, stats[r], empty);
+      }
+    });
+  }
+  for (auto& t : ranks)
+  {
+    t.join();
+  }
+  FrameResult result;
+  result.RGBA = images[root];
+  for (const auto& s : stats)
+  {
+    result.BytesSent += s.BytesSent;
+    result.Messages += s.Messages;
+  }
+  return result;
+}
+
+// Buffers that went through one frame (another size, other images) give the second frame
+// bitwise the result, and the statistics, of fresh buffers.
+void CheckReusedBuffers(std::mt19937& rng)
+{
+  for (auto method : AllMethods)
+  {
+    for (int n : { 2, 3, 5, 8 })
+    {
+      std::vector<vtkparc::CompositeBuffers> buffers(n);
+      std::vector<bool> empty(n, false);
+      empty[n / 2] = true;
+      FrameResult reused, fresh;
+      int w = 0, h = 0;
+      for (int frame = 0; frame < 2; ++frame)
+      {
+        w = frame == 0 ? 45 : 37;
+        h = frame == 0 ? 33 : 29;
+        const int eye = static_cast<int>(rng() % n);
+        std::vector<bool> lowerInFront(n - 1);
+        for (int b = 0; b < n - 1; ++b)
+        {
+          lowerInFront[b] = b >= eye;
+        }
+        std::vector<std::vector<float>> images(n);
+        for (int q = 0; q < n; ++q)
+        {
+          images[q] = PieceImage(q, eye, w, h, empty[q], rng);
+        }
+        const int root = frame == 0 ? 0 : n - 1;
+        reused = RunFrame(method, lowerInFront, w, h, images, root, empty, &buffers);
+        if (frame == 1)
+        {
+          fresh = RunFrame(method, lowerInFront, w, h, images, root, empty, nullptr);
+        }
+      }
+      if (reused.RGBA.size() != fresh.RGBA.size() ||
+        !std::equal(reused.RGBA.begin(), reused.RGBA.end(), fresh.RGBA.begin(),
+          [](float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }) ||
+        reused.BytesSent != fresh.BytesSent || reused.Messages != fresh.Messages)
+      {
+        std::printf("FAIL %s n=%d: reused buffers differ from fresh ones (%dx%d)\n", NameOf(method), n, w, h);
+        ++Failures;
+      }
+    }
   }
 }
 } // anonymous namespace
@@ -174,8 +366,7 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
 int TestPARCCompositor(int, char*[])
 {
   std::mt19937 rng(5);
-  for (auto method : { vtkparc::CompositeMethod::BinarySwap, vtkparc::CompositeMethod::DirectSend,
-         vtkparc::CompositeMethod::Pipeline })
+  for (auto method : AllMethods)
   {
     for (int n = 1; n <= 9; ++n)
     {
@@ -188,6 +379,15 @@ int TestPARCCompositor(int, char*[])
       }
     }
   }
+  // Larger N: the tags stay those declared (direct send's do not grow with N).
+  Check(vtkparc::CompositeMethod::DirectSend, 64, -1, true, 0, rng);
+  Check(vtkparc::CompositeMethod::DirectSend, 33, 7, true, 32, rng);
+  Check(vtkparc::CompositeMethod::BinarySwap, 37, 5, true, 36, rng);
+  Check(vtkparc::CompositeMethod::BinarySwap, 64, -1, false, 1, rng);
+  Check(vtkparc::CompositeMethod::Pipeline, 40, 11, true, 3, rng);
+  CheckTags();
+  CheckReusedBuffers(rng);
+
   // Empty images cost a header only.
   Mailboxes boxes;
   std::vector<std::thread> ranks;
@@ -258,24 +458,51 @@ int TestPARCCompositor(int, char*[])
     Mailboxes boxes;
     std::vector<std::thread> ranks;
     const int root = n / 2;
+    // With buffers kept over two frames (the first one on other images) as well.
+    std::vector<std::vector<float>> rgbaReused = rgba, depthReused = depth;
     for (int r = 0; r < n; ++r)
     {
       ranks.emplace_back([&, r] {
         ThreadTransport t(boxes, r, n);
         vtkparc::CompositeStatistics stats;
         const auto s = vtkparc::MakePipelineSchedule(lowerInFront, {}, root);
-        vtkparc::PipelineStep(t, s, w, h, rgba[r], &depth[r], 700, stats);
-        vtkparc::PipelineFinish(t, s, w, h, rgba[r], &depth[r], 700);
+        vtkparc::PipelineStep(t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage, stats);
+        vtkparc::PipelineFinish(t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage);
         if (r == n - 1 && stats.Messages != 1)
         {
           std::printf("FAIL the back rank sent %d messages\n", stats.Messages);
           ++Failures;
+        }
+        vtkparc::CompositeBuffers buffers;
+        for (int frame = 0; frame < 2; ++frame)
+        {
+          std::vector<float> image = rgbaReused[r], distance = depthReused[r];
+          if (frame == 0)
+          {
+            std::reverse(image.begin(), image.end());
+            std::reverse(distance.begin(), distance.end());
+          }
+          vtkparc::CompositeStatistics reusedStats;
+          vtkparc::PipelineStep(t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, reusedStats, buffers);
+          vtkparc::PipelineFinish(
+            t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, &reusedStats, buffers);
+          if (frame == 1)
+          {
+            rgbaReused[r].swap(image);
+            depthReused[r].swap(distance);
+          }
         }
       });
     }
     for (auto& t : ranks)
     {
       t.join();
+    }
+    if (std::memcmp(rgbaReused[root].data(), rgba[root].data(), rgba[root].size() * sizeof(float)) != 0 ||
+      std::memcmp(depthReused[root].data(), depth[root].data(), depth[root].size() * sizeof(float)) != 0)
+    {
+      std::printf("FAIL pipeline n=%d: buffers reused over two frames differ from fresh ones\n", n);
+      ++Failures;
     }
     for (std::size_t p = 0; p < nearest.size(); ++p)
     {
