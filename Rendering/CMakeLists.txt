@@ -27,11 +27,15 @@ set(compositing_headers
   vtkPARCCompositeTags.h)
 
 # The mapper's own concerns, each in one file.
-set(mapper_classes)
+set(mapper_classes
+  vtkPARCControllerTransport
+  vtkPARCFrameProtocol
+  vtkPARCRankStatistics
+  vtkPARCRayCastImage
+  vtkPARCSceneBridge)
 
 vtk_module_add_module(PARC::Rendering
   CLASSES ${classes}
   NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
-  NOWRAP_HEADERS ${compositing_headers}
-  NOWRAP_HEADERS ${raycaster_headers})
+  NOWRAP_HEADERS ${raycaster_headers} ${compositing_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)

@@ -47,9 +47,6 @@
 #include "vtkPARCRenderingModule.h" // for export macro
 #include "vtkVolumeMapper.h"
 
-#include <string> // for the private stage methods
-#include <vector> // for the private stage methods
-
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkRenderer;
@@ -74,12 +71,21 @@ public:
 
   ///@{
   /**
-   * Ray-cast image pixels per screen pixel along each axis (1 = full resolution). Default 1.
+   * Screen pixels per ray-cast pixel along each axis (1 = full resolution, 2 = a quarter of
+   * the rays). Default 1.
    */
   vtkSetClampMacro(ImageSampleDistance, double, 0.1, 100.0);
   vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /// The smallest ImageSampleDistance AutoAdjustSampleDistances may choose. Default 1.
   vtkSetClampMacro(MinimumImageSampleDistance, double, 0.1, 100.0);
   vtkGetMacro(MinimumImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /// The largest ImageSampleDistance AutoAdjustSampleDistances may choose. Default 10.
   vtkSetClampMacro(MaximumImageSampleDistance, double, 0.1, 100.0);
   vtkGetMacro(MaximumImageSampleDistance, double);
   ///@}
@@ -130,26 +136,34 @@ public:
   ///@}
 
   ///@{
-  /**
-   * Stop a ray once its accumulated opacity reaches EarlyTerminationOpacity. The default
-   * 0.999 bounds the colour that termination drops to 1/1000 per channel.
-   */
+  /// Stop a ray once its accumulated opacity reaches EarlyTerminationOpacity. Default on.
   vtkSetMacro(EarlyRayTermination, bool);
   vtkGetMacro(EarlyRayTermination, bool);
   vtkBooleanMacro(EarlyRayTermination, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The opacity at which EarlyRayTermination stops a ray. The default 0.999 bounds the colour
+   * that termination drops to 1/1000 per channel.
+   */
   vtkSetClampMacro(EarlyTerminationOpacity, double, 0.0, 1.0);
   vtkGetMacro(EarlyTerminationOpacity, double);
   ///@}
 
   ///@{
   /**
-   * Render with the reference integrator instead (double precision, steps of
-   * ReferenceStep voxels, exact transfer functions, no skipping or termination): for
-   * accuracy studies; orders of magnitude slower. Default off, step 1/16.
+   * Render with the reference integrator instead (double precision, steps of ReferenceStep
+   * voxels, exact transfer functions, no skipping or termination): for accuracy studies;
+   * orders of magnitude slower. Default off.
    */
   vtkSetMacro(UseReferenceIntegrator, bool);
   vtkGetMacro(UseReferenceIntegrator, bool);
   vtkBooleanMacro(UseReferenceIntegrator, bool);
+  ///@}
+
+  ///@{
+  /// The reference integrator's step, in units of the smallest voxel spacing. Default 1/16.
   vtkSetClampMacro(ReferenceStep, double, 1e-3, 1.0);
   vtkGetMacro(ReferenceStep, double);
   ///@}
@@ -185,6 +199,7 @@ public:
   void SetCompositeMethodToBinarySwap() { this->SetCompositeMethod(BINARY_SWAP); }
   void SetCompositeMethodToDirectSend() { this->SetCompositeMethod(DIRECT_SEND); }
   void SetCompositeMethodToPipeline() { this->SetCompositeMethod(PIPELINE); }
+  const char* GetCompositeMethodAsString() const;
   ///@}
 
   /// Whether the last frame went through the pipeline without any collective (see PIPELINE).
@@ -201,16 +216,25 @@ public:
   vtkBooleanMacro(DisplayOnAllRanks, bool);
   ///@}
 
+  /// The slab partitions, as vtkSlabBalancer's methods (the same values).
+  enum PartitionMethods
+  {
+    NAIVE = 0,
+    MIN_MAX = 1,
+    MIN_SQUARED_DEVIATION = 2
+  };
+
   ///@{
   /**
-   * How slabs are assigned to ranks: vtkSlabBalancer::NAIVE, MIN_MAX (default) or
-   * MIN_SQUARED_DEVIATION.
+   * How slabs are assigned to ranks: NAIVE (equal slab counts), MIN_MAX (default: the least
+   * largest per-rank count of non-empty cubes) or MIN_SQUARED_DEVIATION.
    */
-  vtkSetClampMacro(PartitionMethod, int, 0, 2);
+  vtkSetClampMacro(PartitionMethod, int, NAIVE, MIN_SQUARED_DEVIATION);
   vtkGetMacro(PartitionMethod, int);
-  void SetPartitionMethodToNaive() { this->SetPartitionMethod(0); }
-  void SetPartitionMethodToMinMax() { this->SetPartitionMethod(1); }
-  void SetPartitionMethodToMinSquaredDeviation() { this->SetPartitionMethod(2); }
+  void SetPartitionMethodToNaive() { this->SetPartitionMethod(NAIVE); }
+  void SetPartitionMethodToMinMax() { this->SetPartitionMethod(MIN_MAX); }
+  void SetPartitionMethodToMinSquaredDeviation() { this->SetPartitionMethod(MIN_SQUARED_DEVIATION); }
+  const char* GetPartitionMethodAsString() const;
   ///@}
 
   ///@{
@@ -237,25 +261,32 @@ public:
    */
   vtkImageData* GetLastImage();
 
-  ///@{
-  /// Counters of the last render.
+  /// Rays of the last render that reached the volume (this rank's piece in parallel).
   vtkGetMacro(NumberOfRays, vtkIdType);
+  /// Samples the last render interpolated.
   vtkGetMacro(NumberOfSamples, vtkIdType);
+  /// Samples of the last render with opacity > 0.
   vtkGetMacro(NumberOfVisibleSamples, vtkIdType);
+  /// Rays of the last render stopped by EarlyRayTermination.
   vtkGetMacro(NumberOfEarlyTerminatedRays, vtkIdType);
+  /// Non-empty PARC cubes the last classification found (this rank's piece in parallel).
   vtkGetMacro(NumberOfNonEmptyCubes, vtkIdType);
-  /// Milliseconds of the last render's stages.
+  /// Milliseconds the last render spent on cube ranges, gradients and classification.
   vtkGetMacro(ClassificationTime, double);
+  /// Milliseconds the last render spent on scan conversion (and the sample window).
   vtkGetMacro(ScanConversionTime, double);
+  /// Milliseconds the last render spent casting rays.
   vtkGetMacro(CastingTime, double);
+  /// Milliseconds the last render spent drawing the image.
   vtkGetMacro(DisplayTime, double);
+  /// Milliseconds the last render spent compositing across ranks.
   vtkGetMacro(CompositeTime, double);
   /// The part of CompositeTime spent in message exchanges (waiting for other ranks, copying).
   vtkGetMacro(CompositeWaitTime, double);
+  /// Bytes this rank's compositing sent in the last render.
   vtkGetMacro(BytesSent, vtkIdType);
   /// The sample distance the last render used (world units).
   vtkGetMacro(SampleDistanceInUse, double);
-  ///@}
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow*) override;
@@ -269,8 +300,6 @@ public:
   double* GetBounds() VTK_SIZEHINT(6) override;
   void GetBounds(double bounds[6]) override { this->vtkAbstractMapper3D::GetBounds(bounds); }
   ///@}
-
-  struct Scene; // what a render needs from the volume and its input (defined in the .cxx)
 
 protected:
   vtkParallelRayCastMapper();
@@ -296,7 +325,7 @@ protected:
   double ReferenceStep = 1.0 / 16;
   vtkMultiProcessController* Controller = nullptr;
   int CompositeMethod = BINARY_SWAP;
-  int PartitionMethod = 1;
+  int PartitionMethod = MIN_MAX;
   int SlabAxis = 2;
 
   vtkIdType NumberOfRays = 0;
@@ -319,26 +348,7 @@ private:
   vtkParallelRayCastMapper(const vtkParallelRayCastMapper&) = delete;
   void operator=(const vtkParallelRayCastMapper&) = delete;
 
-  // Render's stages. Every one that talks to other ranks is reached by all of them, whatever
-  // happened locally, so that no rank waits forever on another.
-  std::string CheckProperty(vtkVolume* vol, Scene& scene);
-  std::string CheckInput(Scene& scene);
-  bool UpdatePiece(const int wholeExtent[6], bool ghost, Scene& scene, std::string& problem);
-  bool UpdateClassification(vtkVolume* vol, Scene& scene, bool needGradient, bool parallel);
-  std::vector<double> GlobalScalarRange(Scene& scene, bool parallel);
-  void BuildTables(Scene& scene, double scalarMin, double scalarMax);
-  std::string PrepareView(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
-  std::string CastPiece(vtkRenderer* ren, vtkVolume* vol, Scene& scene, const float* maxDistance);
-  void DisplayImage(vtkRenderer* ren, vtkVolume* vol, int W, int H);
-  std::vector<bool> LowerInFront(vtkImageData* input);
-  std::vector<bool> EmptyPieces() const;
-  std::vector<vtkMTimeType> PipelineStamp(vtkVolume* vol, Scene& scene);
-  bool PipelineReady(vtkRenderer* ren, vtkVolume* vol, Scene& scene, int W, int H);
-  void FinishPipelinedFrame(vtkRenderer* ren, vtkVolume* vol, int W, int H, const std::string& castProblem);
-  std::vector<double> StatisticsRow() const;
-  void GatherRankStatistics();
-  void SetRankStatistics(const std::vector<double>& rows, int stride);
-
+  // The state a render keeps between frames, and Render()'s stages (vtkParallelRayCastMapper.cxx).
   class vtkInternals;
   vtkInternals* Internals;
 };

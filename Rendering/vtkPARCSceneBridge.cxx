@@ -1,0 +1,384 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkPARCSceneBridge.h"
+
+#include "vtkAbstractVolumeMapper.h"
+#include "vtkCollection.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeMapper.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace vtkparc
+{
+namespace
+{
+template <typename T>
+void CastTyped(const Scene& scene, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
+  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
+  CastStatistics& stats)
+{
+  VolumeSamples<T> volume;
+  volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
+  volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+  volume.Spacing = { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } };
+  volume.Gradient = gradient;
+  volume.Linear = scene.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
+  if (!reference)
+  {
+    CastRays(volume, tables, shading, occupancy, bounds, geometry, options, maxDistance, rgba, depth, stats);
+    return;
+  }
+  ReferenceFunctions fn;
+  vtkPiecewiseFunction* opacity = scene.Opacity;
+  fn.Opacity = [opacity](double v) { return opacity->GetValue(v); };
+  if (scene.Color)
+  {
+    vtkColorTransferFunction* color = scene.Color;
+    fn.Color = [color](double v, double c[3]) { color->GetColor(v, c); };
+  }
+  else
+  {
+    vtkPiecewiseFunction* gray = scene.Gray;
+    fn.Color = [gray](double v, double c[3]) { c[0] = c[1] = c[2] = gray->GetValue(v); };
+  }
+  if (scene.GradientOpacity)
+  {
+    vtkPiecewiseFunction* go = scene.GradientOpacity;
+    fn.GradientOpacity = [go](double m) { return go->GetValue(m); };
+  }
+  fn.OpacityUnitDistance = scene.Property->GetScalarOpacityUnitDistance();
+  const double minSpacing = std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
+  ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba);
+  depth.assign(rgba.size() / 4, std::numeric_limits<float>::infinity());
+  stats = CastStatistics();
+}
+
+template <typename T>
+void RangesTyped(vtkDataArray* scalars, const int dims[3], CubeRanges& ranges)
+{
+  SampleBlock<T> block;
+  block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
+  block.Dims = { { dims[0], dims[1], dims[2] } };
+  ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+}
+
+// Ranges of the whole lattice's cubes [begin, end) from a block with extent `ext` in `wext`.
+template <typename T>
+void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6], const std::array<int, 3>& begin,
+  const std::array<int, 3>& end, CubeRanges& ranges)
+{
+  SampleBlock<T> block;
+  block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
+  for (int a = 0; a < 3; ++a)
+  {
+    block.Offset[a] = ext[2 * a] - wext[2 * a];
+    block.Dims[a] = ext[2 * a + 1] - ext[2 * a] + 1;
+  }
+  ComputeCubeRanges(block, begin, end, ranges);
+}
+
+template <typename T>
+void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3], std::vector<float>& g, double& gmax)
+{
+  VolumeSamples<T> volume;
+  volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
+  volume.Dims = { { dims[0], dims[1], dims[2] } };
+  volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
+  ComputeGradients(volume, g, gmax);
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+// World <- continuous index of `input` (index 0 = the extent's first sample): the volume's
+// matrix times the image's index-to-physical map.
+void WorldFromIndex(vtkVolume* vol, vtkImageData* input, vtkMatrix4x4* out)
+{
+  vtkNew<vtkMatrix4x4> dataFromIndex;
+  vtkMatrix3x3* dir = input->GetDirectionMatrix();
+  const double* origin = input->GetOrigin();
+  const double* spacing = input->GetSpacing();
+  const int* ext = input->GetExtent();
+  for (int r = 0; r < 3; ++r)
+  {
+    double o = origin[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      dataFromIndex->SetElement(r, c, dir->GetElement(r, c) * spacing[c]);
+      o += dir->GetElement(r, c) * spacing[c] * ext[2 * c];
+    }
+    dataFromIndex->SetElement(r, 3, o);
+  }
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), dataFromIndex, out);
+}
+
+// Lengths of the index axes in world units: the volume's matrix scales the spacing.
+void SetWorldSpacing(vtkVolume* vol, Scene& scene)
+{
+  scene.Input->GetSpacing(scene.Spacing);
+  vtkNew<vtkMatrix4x4> worldFromIndex;
+  WorldFromIndex(vol, scene.Input, worldFromIndex);
+  for (int c = 0; c < 3; ++c)
+  {
+    scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
+      worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
+      worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
+  }
+}
+
+vtkMTimeType TransferFunctionTime(const Scene& scene)
+{
+  vtkMTimeType t = std::max(scene.Property->GetMTime(), scene.Opacity->GetMTime());
+  t = std::max(t, scene.Color ? scene.Color->GetMTime() : scene.Gray->GetMTime());
+  if (scene.GradientOpacity)
+  {
+    t = std::max(t, scene.GradientOpacity->GetMTime());
+  }
+  return t;
+}
+
+// The first switched-on light, in the data frame.
+ShadingParameters MakeShading(
+  vtkRenderer* ren, const Scene& scene, vtkMatrix4x4* worldFromIndex, const RayGeometry& g)
+{
+  ShadingParameters shading;
+  shading.Enabled = scene.Property->GetShade() != 0;
+  if (!shading.Enabled)
+  {
+    return shading;
+  }
+  shading.Ambient = scene.Property->GetAmbient();
+  shading.Diffuse = scene.Property->GetDiffuse();
+  shading.Specular = scene.Property->GetSpecular();
+  shading.SpecularPower = scene.Property->GetSpecularPower();
+  double toLight[3] = { -g.ViewDirection[0], -g.ViewDirection[1], -g.ViewDirection[2] };
+  double lightColor[3] = { 1, 1, 1 };
+  vtkLightCollection* lights = ren->GetLights();
+  vtkCollectionSimpleIterator it;
+  lights->InitTraversal(it);
+  while (vtkLight* light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch())
+    {
+      continue;
+    }
+    double p[3], f[3];
+    light->GetTransformedPosition(p);
+    light->GetTransformedFocalPoint(f);
+    double len = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      toLight[a] = p[a] - f[a];
+      len += toLight[a] * toLight[a];
+    }
+    len = std::sqrt(len);
+    for (double& v : toLight)
+    {
+      v = len > 0 ? v / len : 0;
+    }
+    light->GetDiffuseColor(lightColor);
+    for (double& c : lightColor)
+    {
+      c *= light->GetIntensity();
+    }
+    break;
+  }
+  // World direction -> data frame (index axes scaled by spacing): the transpose of the
+  // rotation part of the linear map.
+  double dl[3] = { 0, 0, 0 };
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      dl[c] += worldFromIndex->GetElement(r, c) / scene.WorldSpacing[c] * toLight[r];
+    }
+  }
+  const double len = std::sqrt(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2]);
+  for (int a = 0; a < 3; ++a)
+  {
+    shading.LightDirection[a] = len > 0 ? dl[a] / len : 0;
+    shading.LightColor[a] = lightColor[a];
+  }
+  return shading;
+}
+
+//------------------------------------------------------------------------------
+void CastScene(const Scene& scene, const ClassificationTables& tables, const ShadingParameters& shading,
+  const Occupancy& occupancy, const RayBounds* bounds, const RayGeometry& geometry, const CastOptions& options,
+  const float* maxDistance, const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
+  std::vector<float>& depth, CastStatistics& stats)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options, maxDistance,
+      gradient, reference, referenceStep, rgba, depth, stats));
+  }
+}
+
+void ComputeSceneCubeRanges(const Scene& scene, CubeRanges& ranges)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, ranges));
+  }
+}
+
+void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6], const std::array<int, 3>& begin,
+  const std::array<int, 3>& end, CubeRanges& ranges)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(
+      BlockRangesTyped<VTK_TT>(scene.Scalars, scene.Input->GetExtent(), wholeExtent, begin, end, ranges));
+  }
+}
+
+void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude));
+  }
+}
+
+//------------------------------------------------------------------------------
+std::string GatherProperty(vtkVolume* vol, int blendMode, Scene& scene)
+{
+  if (blendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return "Only composite blending is supported (blend mode " + std::to_string(blendMode) + ").";
+  }
+  scene.Property = vol->GetProperty();
+  if (!scene.Property)
+  {
+    return "The volume has no vtkVolumeProperty.";
+  }
+  scene.Opacity = scene.Property->GetScalarOpacity();
+  if (scene.Property->GetColorChannels() == 3)
+  {
+    scene.Color = scene.Property->GetRGBTransferFunction();
+  }
+  else
+  {
+    scene.Gray = scene.Property->GetGrayTransferFunction();
+  }
+  if (!scene.Opacity || scene.Opacity->GetSize() == 0)
+  {
+    return "The scalar opacity transfer function is missing or has no points.";
+  }
+  if ((scene.Color && scene.Color->GetSize() == 0) || (scene.Gray && scene.Gray->GetSize() == 0) ||
+    (!scene.Color && !scene.Gray))
+  {
+    return "The colour transfer function is missing or has no points.";
+  }
+  if (!scene.Property->GetDisableGradientOpacity() && scene.Property->HasGradientOpacity())
+  {
+    scene.GradientOpacity = scene.Property->GetGradientOpacity();
+  }
+  return std::string();
+}
+
+
+std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Scene& scene)
+{
+  scene.Input = input;
+  if (!scene.Input)
+  {
+    return "No input image.";
+  }
+  scene.Input->GetDimensions(scene.Dims);
+  const int* ext = scene.Input->GetExtent();
+  if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
+  {
+    return "The input has an empty extent.";
+  }
+  int cellFlag = 0;
+  scene.Scalars = vtkAbstractMapper::GetScalars(
+    scene.Input, mapper->GetScalarMode(), mapper->GetArrayAccessMode(), mapper->GetArrayId(), mapper->GetArrayName(), cellFlag);
+  if (!scene.Scalars)
+  {
+    return "The input has no scalars to render.";
+  }
+  if (cellFlag)
+  {
+    return "Cell scalars are not supported; the ray caster interpolates point scalars.";
+  }
+  if (scene.Scalars->GetNumberOfComponents() != 1)
+  {
+    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfComponents()) +
+      " components; only one-component scalars are supported.";
+  }
+  if (scene.Scalars->GetNumberOfTuples() != scene.Input->GetNumberOfPoints())
+  {
+    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfTuples()) + " tuples for " +
+      std::to_string(scene.Input->GetNumberOfPoints()) + " points.";
+  }
+  scene.Input->GetSpacing(scene.Spacing);
+  if (!(scene.Spacing[0] > 0 && scene.Spacing[1] > 0 && scene.Spacing[2] > 0))
+  {
+    std::ostringstream os;
+    os << "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", " << scene.Spacing[2]
+       << ") must be positive.";
+    return os.str();
+  }
+  return std::string();
+}
+
+
+void BuildTables(const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& t)
+{
+  t.ScalarMin = scalarMin;
+  t.ScalarMax = scalarMax;
+  // Integer data: one entry per integer value, so the entries sit exactly on the values the
+  // voxels hold and lookups of voxel values are exact; otherwise 4096 entries.
+  const int type = scene.Scalars ? scene.Scalars->GetDataType() : VTK_FLOAT;
+  const bool integral = type != VTK_FLOAT && type != VTK_DOUBLE;
+  const double range = t.ScalarMax - t.ScalarMin;
+  t.Size = integral && range >= 1 && range < 65536 ? static_cast<int>(range) + 1 : 4096;
+  if (!(t.ScalarMax > t.ScalarMin))
+  {
+    t.ScalarMax = t.ScalarMin + 1; // constant volume (or no data)
+    t.Size = 2;
+  }
+  if (!std::isfinite(t.ScalarMin))
+  {
+    t.ScalarMin = 0;
+    t.ScalarMax = 1;
+  }
+  t.Opacity.resize(t.Size);
+  t.Color.resize(3 * static_cast<std::size_t>(t.Size));
+  scene.Opacity->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Opacity.data());
+  if (scene.Color)
+  {
+    scene.Color->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Color.data());
+  }
+  else
+  {
+    std::vector<float> gray(t.Size);
+    scene.Gray->GetTable(t.ScalarMin, t.ScalarMax, t.Size, gray.data());
+    for (int i = 0; i < t.Size; ++i)
+    {
+      t.Color[3 * i] = t.Color[3 * i + 1] = t.Color[3 * i + 2] = gray[i];
+    }
+  }
+}
+
+
+} // namespace vtkparc

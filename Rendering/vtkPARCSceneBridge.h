@@ -1,0 +1,85 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCSceneBridge.h
+ * @brief  From VTK's objects (volume, property, image, renderer) to the plain C++ ray caster.
+ *
+ * What a render needs from the scene is gathered and validated into a Scene; the ray
+ * caster's templates are dispatched over the scalar type here, so the mapper never switches
+ * on a type itself. Index space is the input image's: index 0 is its extent's first sample.
+ */
+#ifndef vtkPARCSceneBridge_h
+#define vtkPARCSceneBridge_h
+
+#include "vtkPARCRenderingModule.h" // for export macro
+
+#include "vtkPARCRayCaster.h" // for the ray caster's types
+#include "vtkType.h"          // for vtkMTimeType
+
+#include <array>
+#include <string>
+#include <vector>
+
+class vtkAbstractVolumeMapper;
+class vtkColorTransferFunction;
+class vtkDataArray;
+class vtkImageData;
+class vtkMatrix4x4;
+class vtkPiecewiseFunction;
+class vtkRenderer;
+class vtkVolume;
+class vtkVolumeProperty;
+
+namespace vtkparc
+{
+/// Everything a render needs from the volume and its input, gathered and validated first.
+struct Scene
+{
+  vtkImageData* Input = nullptr;
+  vtkDataArray* Scalars = nullptr;
+  vtkVolumeProperty* Property = nullptr;
+  vtkPiecewiseFunction* Opacity = nullptr;
+  vtkColorTransferFunction* Color = nullptr;
+  vtkPiecewiseFunction* Gray = nullptr;
+  vtkPiecewiseFunction* GradientOpacity = nullptr;
+  int Dims[3] = { 0, 0, 0 };
+  double Spacing[3] = { 1, 1, 1 };
+  double WorldSpacing[3] = { 1, 1, 1 };
+};
+
+/// The property's transfer functions into `scene`; an empty string, or what is wrong.
+VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);
+/// The input and its scalars (chosen by `mapper`'s scalar mode and array) into `scene`.
+VTKPARCRENDERING_EXPORT std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Scene& scene);
+
+/// World <- continuous index of `input`: the volume's matrix times the image's index-to-physical map.
+VTKPARCRENDERING_EXPORT void WorldFromIndex(vtkVolume* volume, vtkImageData* input, vtkMatrix4x4* out);
+/// Spacing and the lengths of the index axes in world units (the volume's matrix scales them).
+VTKPARCRENDERING_EXPORT void SetWorldSpacing(vtkVolume* volume, Scene& scene);
+/// The latest modification of the property or any of its transfer functions.
+VTKPARCRENDERING_EXPORT vtkMTimeType TransferFunctionTime(const Scene& scene);
+/// The property's shading with the renderer's first switched-on light, in the data frame.
+VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(
+  vtkRenderer* renderer, const Scene& scene, vtkMatrix4x4* worldFromIndex, const RayGeometry& geometry);
+/// The transfer functions as tables over [scalarMin, scalarMax] (see ClassificationTables).
+VTKPARCRENDERING_EXPORT void BuildTables(
+  const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& tables);
+
+/// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars.
+VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance, const float* gradient,
+  bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
+  CastStatistics& statistics);
+/// Ranges of every cube of `ranges.Lattice`, a lattice over the scene's input.
+VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(const Scene& scene, CubeRanges& ranges);
+/// Ranges of the whole-extent lattice's cubes [begin, end) from the scene's input block.
+VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
+  const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);
+/// Per-voxel gradients of the scene's scalars (see ComputeGradients).
+VTKPARCRENDERING_EXPORT void ComputeSceneGradients(
+  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude);
+
+} // namespace vtkparc
+
+#endif
