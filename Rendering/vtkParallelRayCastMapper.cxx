@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkParallelRayCastMapper.h"
 
+#include "vtkPARCCompositeImage.h"
 #include "vtkPARCCompositeTags.h"
 #include "vtkPARCCompositor.h"
 #include "vtkPARCControllerTransport.h"
@@ -167,6 +168,7 @@ public:
   // ---- messages: the transport whose sends outlive a frame, the frame-key protocol
   std::unique_ptr<vtkparc::ControllerTransport> Transport;
   vtkparc::FrameProtocol Protocol;
+  vtkparc::CompositeBuffers CompositeScratch; // reused from frame to frame
 
   vtkparc::ControllerTransport& TransportFor(vtkMultiProcessController* controller)
   {
@@ -673,7 +675,7 @@ bool vtkParallelRayCastMapper::vtkInternals::CompositePieces(vtkVolume* vol)
   std::vector<float>& rgba = this->Image.RGBA;
   std::vector<float>& depth = this->Image.Depth;
   vtkparc::Composite(transport, CompositeMethodOf(self->CompositeMethod), lowerInFront, this->Width, this->Height,
-    rgba, 0, cstats, this->EmptyPieces());
+    rgba, 0, cstats, this->EmptyPieces(), this->CompositeScratch);
   // The depth of the composited image: the nearest visible sample over all pieces.
   std::vector<float> nearest(depth.size());
   controller->Reduce(depth.data(), nearest.data(), static_cast<vtkIdType>(depth.size()), vtkCommunicator::MIN_OP, 0);
@@ -1278,7 +1280,8 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   try
   {
     vtkparc::PipelineStep(
-      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, cstats);
+      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, cstats,
+      this->CompositeScratch);
   }
   catch (const std::exception& e)
   {
@@ -1303,7 +1306,8 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   try
   {
     vtkparc::PipelineFinish(
-      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, &cstats);
+      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, &cstats,
+      this->CompositeScratch);
   }
   catch (const std::exception& e)
   {
