@@ -2,11 +2,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vtkPARCCubeWalk.h
- * @brief  The 3D DDA over the cube lattice: the cubes a ray crosses, in order, and the runs of
- *         consecutive non-empty cubes among them, which are all the fast integrator samples.
+ * @brief  The 3D DDA over the cube lattice: the cubes a ray crosses, front to back, each with
+ *         the ray distances where the ray enters and leaves it.
  *
- * A piece of its own so that the walk can be tested against a brute-force ray/box test
- * without casting anything. Header-only and inline on purpose: the fast integrator runs it
+ * The fast integrator walks every ray through the lattice and samples only the runs of
+ * non-empty cubes it meets. A piece of its own so that the walk can be tested against a
+ * brute-force ray/box test without casting anything. Header-only and inline on purpose: the fast integrator runs it
  * for every ray inside its hot loop, and the compiler must see through it (no virtual calls,
  * no std::function, state in plain members it can keep in registers).
  *
@@ -119,62 +120,6 @@ private:
   double TNext[3];  // ray distance to the next face crossing along each axis
   double TDelta[3]; // ray distance between face crossings along each axis
   int ExitAxis;     // argmin of TNext
-};
-
-/**
- * The runs of consecutive non-empty cubes along a CubeWalk: [start, end] ray distances, front
- * to back, each the entry of its first cube to the exit of its last (or t1). Empty cubes between
- * runs are what skipping saves; the integrator samples each run and nothing else.
- */
-class NonEmptyRuns
-{
-public:
-  NonEmptyRuns(const CubeLattice& lattice, const std::uint8_t* nonEmpty, const double origin[3],
-    const double direction[3], double t0, double t1)
-    : Walk(lattice, origin, direction, t0, t1)
-    , NonEmpty(nonEmpty)
-  {
-  }
-
-  /// The next run in [start, end]; false when there is none left.
-  bool Next(double& start, double& end)
-  {
-    CubeWalk& w = this->Walk;
-    double runStart = -1;
-    while (!this->Done && w.InRange())
-    {
-      const double tExit = w.GetExit();
-      const bool inside = w.InLattice();
-      const bool filled = inside && this->NonEmpty[w.GetCubeIndex()];
-      if (filled && runStart < 0)
-      {
-        runStart = w.GetEntry();
-      }
-      const bool last = w.IsLast();
-      const bool closes = runStart >= 0 && (!filled || last);
-      if (closes)
-      {
-        start = runStart;
-        end = filled ? tExit : w.GetEntry();
-      }
-      if (last)
-      {
-        this->Done = true;
-        return closes;
-      }
-      w.Advance();
-      if (closes)
-      {
-        return true;
-      }
-    }
-    return false;
-  }
-
-private:
-  CubeWalk Walk;
-  const std::uint8_t* NonEmpty;
-  bool Done = false;
 };
 
 } // namespace vtkparc

@@ -249,20 +249,39 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
         }
         else
         {
-          // Sample the runs of non-empty cubes along the ray (each widened by the hair).
-          NonEmptyRuns runs(L, occupancy.NonEmpty.data(), od, dd, t0, t1);
+          // Walk the cube lattice from t0 to t1, sampling runs of non-empty cubes (each
+          // widened by the hair).
+          CubeWalk cubes(L, od, dd, t0, t1);
+          double runStart = -1;
           std::int64_t nextK = kLo; // never sample an index twice
           const std::int64_t lastK = kHi - 1;
-          double runStart, runEnd;
-          while (!done && runs.Next(runStart, runEnd))
+          while (cubes.InRange() && !done)
           {
-            const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-            const std::int64_t k1 = std::min(lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
-            if (k0 < k1)
+            const double tExit = cubes.GetExit();
+            const bool inside = cubes.InLattice();
+            const bool filled = inside && occupancy.NonEmpty[cubes.GetCubeIndex()];
+            if (filled && runStart < 0)
             {
-              done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
-              nextK = k1;
+              runStart = cubes.GetEntry();
             }
+            const bool last = cubes.IsLast();
+            if (runStart >= 0 && (!filled || last))
+            {
+              const double runEnd = filled ? tExit : cubes.GetEntry();
+              const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
+              const std::int64_t k1 = std::min(lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
+              if (k0 < k1)
+              {
+                done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
+                nextK = k1;
+              }
+              runStart = -1;
+            }
+            if (last)
+            {
+              break;
+            }
+            cubes.Advance();
           }
         }
         stats[1] += ray.Samples;

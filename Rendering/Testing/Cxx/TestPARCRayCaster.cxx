@@ -172,25 +172,19 @@ double MaxDifference(const std::vector<float>& a, const std::vector<float>& b)
 }
 
 // The cube walk on its own: along random rays clipped to the volume it visits exactly the
-// cubes a brute-force ray/box test finds, front to back, each from where it left the last;
-// and the runs of non-empty cubes are the brute-force cubes' intervals, merged.
+// cubes a brute-force ray/box test finds, front to back, each from where it left the last.
 void TestCubeWalk()
 {
   const int dims[3] = { 48, 40, 36 };
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> position(-40, 90), inVolume(0, 35), coin(0, 1);
+  std::uniform_real_distribution<double> position(-40, 90), inVolume(0, 35);
   const double eps = 1e-9;
   const double lo[3] = { 0, 0, 0 }, hi[3] = { dims[0] - 1.0, dims[1] - 1.0, dims[2] - 1.0 };
   int rays = 0;
-  std::int64_t cubes = 0, runCount = 0;
+  std::int64_t cubes = 0;
   for (int level : { 0, 2, 3, 4 })
   {
     const CubeLattice L = CubeLattice::FromLevel(dims, level);
-    std::vector<std::uint8_t> nonEmpty(static_cast<std::size_t>(L.GetNumberOfCubes()));
-    for (auto& n : nonEmpty)
-    {
-      n = coin(rng) < 0.4;
-    }
     for (int r = 0; r < 400; ++r)
     {
       // From anywhere around the volume towards a point inside it.
@@ -292,43 +286,9 @@ void TestCubeWalk()
       cubes += static_cast<std::int64_t>(walkedCubes.size());
       PARC_CHECK(walkedCubes == bruteCubes, "level %d ray %d: walked %zu cubes, brute force finds %zu", level, r,
         walkedCubes.size(), bruteCubes.size());
-
-      // Runs of non-empty cubes: consecutive non-empty brute-force cubes, merged.
-      std::vector<std::pair<double, double>> bruteRuns, runs;
-      for (std::size_t n = 0; n < brute.size(); ++n)
-      {
-        if (!nonEmpty[brute[n].Cube])
-        {
-          continue;
-        }
-        if (n > 0 && nonEmpty[brute[n - 1].Cube] && !bruteRuns.empty())
-        {
-          bruteRuns.back().second = brute[n].Exit;
-        }
-        else
-        {
-          bruteRuns.emplace_back(brute[n].Entry, brute[n].Exit);
-        }
-      }
-      NonEmptyRuns walkRuns(L, nonEmpty.data(), o, d, t0, t1);
-      double start, end;
-      while (walkRuns.Next(start, end) && runs.size() <= bruteRuns.size())
-      {
-        runs.emplace_back(start, end);
-      }
-      runCount += static_cast<std::int64_t>(runs.size());
-      bool same = runs.size() == bruteRuns.size();
-      for (std::size_t n = 0; same && n < runs.size(); ++n)
-      {
-        same = std::fabs(runs[n].first - bruteRuns[n].first) <= 1e-7 &&
-          std::fabs(runs[n].second - bruteRuns[n].second) <= 1e-7;
-      }
-      PARC_CHECK(same, "level %d ray %d: %zu runs of non-empty cubes, brute force finds %zu", level, r, runs.size(),
-        bruteRuns.size());
     }
   }
-  std::printf("cube walk: %d random rays, %lld cubes visited, %lld runs of non-empty cubes\n", rays,
-    static_cast<long long>(cubes), static_cast<long long>(runCount));
+  std::printf("cube walk: %d random rays, %lld cubes visited\n", rays, static_cast<long long>(cubes));
   PARC_CHECK(rays > 1000, "only %d random rays met the volume", rays);
 }
 
