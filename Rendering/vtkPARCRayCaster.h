@@ -29,7 +29,7 @@
 #include "vtkPARCRayGeometry.h"         // Matrix4, RayGeometry, ClipToBox
 #include "vtkPARCSampling.h"            // tables, VolumeSamples, Sampler, gradients, shading
 #include "vtkPARCScanConversion.h"      // Occupancy, RayBounds, ScanConvert
-#include "vtkPARCCubeWalk.h"            // CubeWalk, NonEmptyRuns
+#include "vtkPARCCubeWalk.h"            // CubeWalk
 #include "vtkPARCFastIntegrator.h"      // CastOptions, CastStatistics, CastRays
 #include "vtkPARCReferenceIntegrator.h" // ReferenceFunctions, ReferenceCast
 
