@@ -64,7 +64,7 @@ def main():
                     # ParaView's own volume rendering of the same scene, same ranks, same orbit.
                     sys.path.insert(0, os.path.join(ROOT, "Scripts"))
                     from parc_datasets import DATASETS
-                    name = DATASETS[dataset][0]
+                    name = DATASETS[dataset].file
                     raw = os.path.join(ROOT, "Data", name) if not name.endswith(".xz") else os.path.join(work, name[:-3])
                     pv = subprocess.run(xvfb + mpi + ["-np", str(n), "pvbatch", os.path.join(HERE, "pv_volume_orbit.py"),
                                                       dataset, raw, str(args.size), str(args.frames)],

@@ -14,9 +14,10 @@ from parc_datasets import DATASETS  # noqa: E402
 from paraview.simple import *  # noqa: E402,F401,F403
 
 dataset, raw, size, frames = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
-name, dims, spacing, kind, big, onodes, cnodes, shade = DATASETS[dataset]
-reader = ImageReader(FileNames=[raw], DataScalarType="unsigned short" if kind == "ushort" else "unsigned char",
-                     DataByteOrder="BigEndian" if big else "LittleEndian",
+ds = DATASETS[dataset]
+dims, spacing = ds.dims, ds.spacing
+reader = ImageReader(FileNames=[raw], DataScalarType="unsigned short" if ds.scalar_type == "ushort" else "unsigned char",
+                     DataByteOrder="BigEndian" if ds.big_endian else "LittleEndian",
                      DataExtent=[0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1], DataSpacing=list(spacing),
                      FileLowerLeft=1)
 view = CreateView("RenderView")
@@ -27,10 +28,10 @@ display = Show(reader, view)
 display.SetRepresentationType("Volume")
 ColorBy(display, ("POINTS", "ImageFile"))
 ctf = GetColorTransferFunction("ImageFile")
-ctf.RGBPoints = [v for node in cnodes for v in node]
+ctf.RGBPoints = [v for node in ds.color for v in node]
 otf = GetOpacityTransferFunction("ImageFile")
-otf.Points = [v for x, a in onodes for v in (x, a, 0.5, 0.0)]
-display.Shade = 1 if shade else 0
+otf.Points = [v for x, a in ds.opacity for v in (x, a, 0.5, 0.0)]
+display.Shade = 1 if ds.shade else 0
 centre = [0.5 * (d - 1) * s for d, s in zip(dims, spacing)]
 radius = 1.2 * max((d - 1) * s for d, s in zip(dims, spacing))
 times = []

@@ -3,20 +3,57 @@
 """The volumes in Data/ and the one transfer function each is shown with, shared by the main
 job, the benchmarks and the ParaView comparison (so every renderer gets the same scene)."""
 
-# name: (file, dims, spacing, scalar type, big endian, opacity nodes, colour nodes, shade)
+from typing import NamedTuple, Tuple
+
+
+class Dataset(NamedTuple):
+    """One volume in Data/ and the transfer function it is shown with."""
+
+    file: str
+    """File name in Data/: raw voxels, x fastest, or the same xz-compressed (".xz")."""
+    dims: Tuple[int, int, int]
+    """Points along x, y and z."""
+    spacing: Tuple[float, float, float]
+    """Point spacing along x, y and z."""
+    scalar_type: str
+    """Voxel type in the file: "uchar" (8-bit) or "ushort" (16-bit)."""
+    big_endian: bool
+    """Byte order of 16-bit voxels in the file (True: big endian)."""
+    opacity: Tuple[Tuple[float, float], ...]
+    """Scalar opacity nodes (scalar, opacity), piecewise linear."""
+    color: Tuple[Tuple[float, float, float, float], ...]
+    """Colour nodes (scalar, r, g, b), linear in RGB."""
+    shade: bool
+    """Whether the volume is shaded (ambient 0.2, diffuse 0.8, specular 0.3, power 20)."""
+
+
 DATASETS = {
-    "neghip": ("neghip_64x64x64_uint8.raw", (64, 64, 64), (1, 1, 1), "uchar", False,
-               ((0, 0), (40, 0), (255, .6)), ((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)), False),
-    "hydrogen": ("hydrogen_atom_128x128x128_uint8.raw.xz", (128, 128, 128), (1, 1, 1), "uchar", False,
-                 ((0, 0), (8, 0), (40, .08), (255, .4)), ((0, 0, 0, 0), (10, .2, .4, 1), (60, .4, 1, .6), (255, 1, 1, .3)),
-                 False),
-    "engine": ("engine_256x256x128_uint8.raw.xz", (256, 256, 128), (1, 1, 1), "uchar", False,
-               ((0, 0), (70, 0), (100, .03), (170, .05), (200, .6), (255, .8)),
-               ((0, 0, 0, 0), (80, .6, .6, .7), (180, .9, .7, .4), (255, 1, 1, 1)), False),
-    "cthead": ("CThead_256x256x113_uint16be.raw.xz", (256, 256, 113), (1, 1, 2), "ushort", True,
-               ((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)),
-               ((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)), True),
+    "neghip": Dataset(
+        file="neghip_64x64x64_uint8.raw", dims=(64, 64, 64), spacing=(1, 1, 1),
+        scalar_type="uchar", big_endian=False,
+        opacity=((0, 0), (40, 0), (255, .6)),
+        color=((0, 0, 0, 0), (40, .9, .3, .1), (120, 1, .9, .4), (255, 1, 1, 1)),
+        shade=False),
+    "hydrogen": Dataset(
+        file="hydrogen_atom_128x128x128_uint8.raw.xz", dims=(128, 128, 128), spacing=(1, 1, 1),
+        scalar_type="uchar", big_endian=False,
+        opacity=((0, 0), (8, 0), (40, .08), (255, .4)),
+        color=((0, 0, 0, 0), (10, .2, .4, 1), (60, .4, 1, .6), (255, 1, 1, .3)),
+        shade=False),
+    "engine": Dataset(
+        file="engine_256x256x128_uint8.raw.xz", dims=(256, 256, 128), spacing=(1, 1, 1),
+        scalar_type="uchar", big_endian=False,
+        opacity=((0, 0), (70, 0), (100, .03), (170, .05), (200, .6), (255, .8)),
+        color=((0, 0, 0, 0), (80, .6, .6, .7), (180, .9, .7, .4), (255, 1, 1, 1)),
+        shade=False),
+    "cthead": Dataset(
+        file="CThead_256x256x113_uint16be.raw.xz", dims=(256, 256, 113), spacing=(1, 1, 2),
+        scalar_type="ushort", big_endian=True,
+        opacity=((0, 0), (500, 0), (700, .03), (1050, .03), (1250, .8), (3300, .9)),
+        color=((0, 0, 0, 0), (600, .75, .45, .35), (1100, .95, .85, .75), (2000, 1, 1, .95)),
+        shade=True),
 }
+"""Dataset name -> Dataset."""
 
 
 def volume_property(name):
@@ -24,18 +61,18 @@ def volume_property(name):
     the table says so)."""
     from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
     from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
-    _, _, _, _, _, onodes, cnodes, shade = DATASETS[name]
+    ds = DATASETS[name]
     color = vtkColorTransferFunction()
-    for x, r, g, b in cnodes:
+    for x, r, g, b in ds.color:
         color.AddRGBPoint(x, r, g, b)
     opacity = vtkPiecewiseFunction()
-    for x, a in onodes:
+    for x, a in ds.opacity:
         opacity.AddPoint(x, a)
     prop = vtkVolumeProperty()
     prop.SetColor(color)
     prop.SetScalarOpacity(opacity)
     prop.SetInterpolationTypeToLinear()
-    if shade:
+    if ds.shade:
         prop.ShadeOn()
         prop.SetAmbient(0.2)
         prop.SetDiffuse(0.8)
@@ -48,14 +85,18 @@ def raw_reader(name, path):
     """A vtkImageReader2 over the uncompressed raw file `path` of dataset `name`; it reads only
     the slices a request asks for."""
     from vtkmodules.vtkIOImage import vtkImageReader2
-    _, dims, spacing, kind, big, _, _, _ = DATASETS[name]
+    ds = DATASETS[name]
+    dims = ds.dims
     reader = vtkImageReader2()
     reader.SetFileName(path)
     reader.SetFileDimensionality(3)
-    reader.SetDataScalarTypeToUnsignedShort() if kind == "ushort" else reader.SetDataScalarTypeToUnsignedChar()
-    reader.SetDataByteOrderToBigEndian() if big else reader.SetDataByteOrderToLittleEndian()
+    if ds.scalar_type == "ushort":
+        reader.SetDataScalarTypeToUnsignedShort()
+    else:
+        reader.SetDataScalarTypeToUnsignedChar()
+    reader.SetDataByteOrderToBigEndian() if ds.big_endian else reader.SetDataByteOrderToLittleEndian()
     reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
-    reader.SetDataSpacing(*spacing)
+    reader.SetDataSpacing(*ds.spacing)
     reader.FileLowerLeftOn()  # the files store the first row at the bottom
     return reader
 
@@ -67,14 +108,14 @@ def load_image(name, data_dir):
     import numpy as np
     from vtkmodules.util.numpy_support import numpy_to_vtk
     from vtkmodules.vtkCommonDataModel import vtkImageData
-    file, dims, spacing, kind, big, _, _, _ = DATASETS[name]
-    path = os.path.join(data_dir, file)
+    ds = DATASETS[name]
+    path = os.path.join(data_dir, ds.file)
     raw = lzma.open(path).read() if path.endswith(".xz") else open(path, "rb").read()
-    dtype = np.dtype(np.uint16 if kind == "ushort" else np.uint8).newbyteorder(">" if big else "<")
+    dtype = np.dtype(np.uint16 if ds.scalar_type == "ushort" else np.uint8).newbyteorder(">" if ds.big_endian else "<")
     values = np.frombuffer(raw, dtype=dtype).astype(dtype.newbyteorder("="))
     image = vtkImageData()
-    image.SetDimensions(*dims)
-    image.SetSpacing(*spacing)
+    image.SetDimensions(*ds.dims)
+    image.SetSpacing(*ds.spacing)
     array = numpy_to_vtk(values, deep=True)
     array.SetName(name)
     image.GetPointData().SetScalars(array)

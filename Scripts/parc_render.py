@@ -59,7 +59,8 @@ def main():
     controller = vtkMPIController()
     controller.Initialize()
     rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
-    name, dims, spacing = DATASETS[args.dataset][:3]
+    ds = DATASETS[args.dataset]
+    name, dims, spacing = ds.file, ds.dims, ds.spacing
     path = os.path.join(DATA, name)
     if path.endswith(".xz"):
         # Decompress once (rank 0) so the reader can read single slices from a raw file.
