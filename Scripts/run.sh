@@ -40,7 +40,10 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   || { cat "$build/configure.log"; exit 1; }
 ninja -C "$build"
 
-pythonpath="$build/lib/python3.11/site-packages"
+# The package directory as configured (lib/pythonX.Y/site-packages for /usr/bin/python3).
+pydest=$(sed -n 's/^VTKPARC_PYTHON_DESTINATION:[A-Z]*=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
+[ -n "$pydest" ] || pydest="lib/$(/usr/bin/python3 -c 'import sys; print(f"python{sys.version_info.major}.{sys.version_info.minor}")')/site-packages"
+pythonpath="$build/$pydest"
 xvfb=(xvfb-run -a -s "-noreset -screen 0 1280x1024x24")
 # ---- 3. the job
 if [ "$mode" = main ]; then
