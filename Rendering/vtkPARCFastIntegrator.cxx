@@ -251,7 +251,10 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
         {
           // Walk the cube lattice from t0 to t1, sampling runs of non-empty cubes (each
           // widened by the hair).
-          CubeWalk cubes(L, od, dd, t0, t1);
+          // (in the lattice's own index space: t is the same in both)
+          const double latticeOrigin[3] = { od[0] - occupancy.Origin[0], od[1] - occupancy.Origin[1],
+            od[2] - occupancy.Origin[2] };
+          CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
           double runStart = -1;
           std::int64_t nextK = kLo; // never sample an index twice
           const std::int64_t lastK = kHi - 1;

@@ -45,7 +45,7 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
     int cell[3];
     for (int a = 0; a < 3; ++a)
     {
-      cell[a] = static_cast<int>(std::floor(ei[a] / L.CubeSize[a]));
+      cell[a] = static_cast<int>(std::floor((ei[a] - occupancy.Origin[a]) / L.CubeSize[a]));
     }
     for (int dz = -1; dz <= 1 && !eyeInside; ++dz)
     {
@@ -84,8 +84,8 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
       double lo[3], hi[3];
       for (int a = 0; a < 3; ++a)
       {
-        lo[a] = L.FirstSample(a, ijk[a]);
-        hi[a] = L.LastSample(a, ijk[a]);
+        lo[a] = occupancy.Origin[a] + L.FirstSample(a, ijk[a]);
+        hi[a] = occupancy.Origin[a] + L.LastSample(a, ijk[a]);
       }
       Face& F = faces[f];
       F.Axis = side / 2;

@@ -18,6 +18,7 @@
 #include "vtkPARCCubeGrid.h"    // for CubeLattice
 #include "vtkPARCRayGeometry.h" // for RayGeometry
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -37,6 +38,11 @@ struct VTKPARCRENDERING_EXPORT RayBounds
 struct VTKPARCRENDERING_EXPORT Occupancy
 {
   CubeLattice Lattice;
+  /**
+   * Where the lattice's sample 0 lies in the caster's index space. A rank's piece is
+   * anchored at the whole extent's lattice, and its input starts one ghost sample before it.
+   */
+  std::array<int, 3> Origin{ { 0, 0, 0 } };
   std::vector<std::uint8_t> NonEmpty;
   /// Boundary faces of the non-empty cubes: (cube index, face 0..5 as -x,+x,-y,+y,-z,+z).
   std::vector<std::pair<std::int64_t, int>> Faces;

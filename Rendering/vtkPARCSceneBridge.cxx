@@ -72,11 +72,13 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
 }
 
 template <typename T>
-void RangesTyped(vtkDataArray* scalars, const int dims[3], CubeRanges& ranges)
+void RangesTyped(vtkDataArray* scalars, const int dims[3], const std::array<int, 3>& origin, CubeRanges& ranges)
 {
   SampleBlock<T> block;
   block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   block.Dims = { { dims[0], dims[1], dims[2] } };
+  // The block's first sample, in the lattice's indices.
+  block.Offset = { { -origin[0], -origin[1], -origin[2] } };
   ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
 }
 
@@ -232,11 +234,11 @@ void CastScene(const Scene& scene, const ClassificationTables& tables, const Sha
   }
 }
 
-void ComputeSceneCubeRanges(const Scene& scene, CubeRanges& ranges)
+void ComputeSceneCubeRanges(const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges)
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, ranges));
+    vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, origin, ranges));
   }
 }
 

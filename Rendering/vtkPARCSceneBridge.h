@@ -71,8 +71,12 @@ VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationT
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance, const float* gradient,
   bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
   CastStatistics& statistics);
-/// Ranges of every cube of `ranges.Lattice`, a lattice over the scene's input.
-VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(const Scene& scene, CubeRanges& ranges);
+/**
+ * Ranges of every cube of `ranges.Lattice`, a lattice whose sample 0 is the input's sample
+ * `origin` (index space: the input's first sample is 0).
+ */
+VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(
+  const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges);
 /// Ranges of the whole-extent lattice's cubes [begin, end) from the scene's input block.
 VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);

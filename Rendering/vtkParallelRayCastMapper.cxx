@@ -23,6 +23,7 @@
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
+#include "vtkDoubleArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -128,6 +129,7 @@ public:
   vtkMTimeType InputMTime = 0;
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   vtkparc::CubeRanges Ranges;
+  std::array<int, 3> RangesOrigin{ { 0, 0, 0 } }; // the lattice's sample 0 in the input
   std::vector<float> Gradient;
   double GradientMax = 0;
   bool HaveGradient = false;
@@ -163,6 +165,7 @@ public:
   vtkMTimeType BalancedTime = 0;
   int BalancedMethod = -1;
   std::vector<double> SlabCounts;
+  vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
   // ---- messages: the transport whose sends outlive a frame, the frame-key protocol
@@ -329,6 +332,19 @@ void vtkParallelRayCastMapper::GetPieceExtent(int extent[6]) const
 vtkTable* vtkParallelRayCastMapper::GetRankStatistics()
 {
   return this->Internals->RankStatistics;
+}
+
+vtkDoubleArray* vtkParallelRayCastMapper::GetSlabCosts()
+{
+  vtkInternals& in = *this->Internals;
+  const vtkIdType n = in.Parallel ? static_cast<vtkIdType>(in.SlabCounts.size()) : 0;
+  in.SlabCostArray->SetName("SlabCosts");
+  in.SlabCostArray->SetNumberOfTuples(n);
+  for (vtkIdType s = 0; s < n; ++s)
+  {
+    in.SlabCostArray->SetValue(s, in.SlabCounts[s]);
+  }
+  return in.SlabCostArray;
 }
 
 vtkImageData* vtkParallelRayCastMapper::GetLastImage()
@@ -953,20 +969,31 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       this->Dims != std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
     try
     {
-      // Serial: the level's lattice. Parallel: the whole volume's cube size on this piece.
+      // Serial: the level's lattice over the input. Parallel: the whole extent's lattice, on
+      // this rank's slabs: the cubes it skips with are the cubes it was balanced on (the
+      // input's ghost layer lies outside them).
       vtkparc::CubeLattice lattice;
+      std::array<int, 3> origin{ { 0, 0, 0 } };
       if (this->Parallel)
       {
-        lattice = vtkparc::CubeLattice::FromCubeSize(scene.Dims, this->Layout.Lattice.CubeSize.data());
+        const int* ext = scene.Input->GetExtent();
+        int pieceDims[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          pieceDims[a] = this->PieceExtent[2 * a + 1] - this->PieceExtent[2 * a] + 1;
+          origin[a] = this->PieceExtent[2 * a] - ext[2 * a];
+        }
+        lattice = vtkparc::CubeLattice::FromCubeSize(pieceDims, this->Layout.Lattice.CubeSize.data());
       }
       else
       {
         lattice = vtkparc::SlabLayout::FromLevel(scene.Input->GetExtent(), self->PARCLevel, self->SlabAxis).Lattice;
       }
-      if (inputChanged || this->Ranges.Lattice != lattice)
+      if (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin)
       {
         this->Ranges.Reset(lattice);
-        vtkparc::ComputeSceneCubeRanges(scene, this->Ranges);
+        vtkparc::ComputeSceneCubeRanges(scene, origin, this->Ranges);
+        this->RangesOrigin = origin;
         this->ClassifiedRanges = false;
       }
       if (inputChanged)
@@ -1037,6 +1064,7 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       const auto support = vtkparc::OpacitySupport::FromTable(
         t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
       this->Occupancy.Lattice = this->Ranges.Lattice;
+      this->Occupancy.Origin = this->RangesOrigin;
       self->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
       this->Occupancy.BuildFaces();
     }

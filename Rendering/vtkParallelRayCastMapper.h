@@ -47,6 +47,7 @@
 #include "vtkPARCRenderingModule.h" // for export macro
 #include "vtkVolumeMapper.h"
 
+class vtkDoubleArray;
 class vtkImageData;
 class vtkMultiProcessController;
 class vtkRenderer;
@@ -252,6 +253,15 @@ public:
    * (the part of CompositeMs spent waiting for other ranks' messages). Empty elsewhere.
    */
   vtkTable* GetRankStatistics();
+
+  /**
+   * After a parallel render, on every rank: the cost of each slab along SlabAxis that the
+   * last balance partitioned (non-empty PARC cubes of the whole-extent lattice, summed over
+   * the ranks), one value per slab. Each rank's "Cubes" in GetRankStatistics() is the sum
+   * over its slabs [FirstSlab, EndSlab): the cubes it skips with are the cubes it was balanced
+   * on. Empty before the first balance and serially.
+   */
+  vtkDoubleArray* GetSlabCosts();
 
   /**
    * The float image of the last render: point arrays "RGBA" (premultiplied, 4 components) and

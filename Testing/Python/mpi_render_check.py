@@ -8,7 +8,8 @@ volume serially in the same process and compares the float images: they must agr
 per channel for parallel and perspective cameras, views along the slab axis (both ways),
 across it, oblique, and with shading (ghost layers); then over an orbit in which only the
 camera moves, where the pipeline must run every frame after the first without collectives,
-and the depth must match too. Prints OK on rank 0."""
+and the depth must match too. Each rank's non-empty cubes must be the balanced slab costs of
+its slabs (the lattice it skips with is the one it was balanced on). Prints OK on rank 0."""
 import sys
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
@@ -88,6 +89,15 @@ for k, (offset, up, parallel, shade) in enumerate(views):
         ext = [0] * 6
         stats = parallel_mapper.GetRankStatistics()
         samples = [stats.GetValueByName(r, "Samples").ToDouble() for r in range(size)]
+        # The cubes each rank skips with are the cubes it was balanced on.
+        costs = vtk_to_numpy(parallel_mapper.GetSlabCosts())
+        for r in range(size):
+            first, end = (int(stats.GetValueByName(r, c).ToDouble()) for c in ("FirstSlab", "EndSlab"))
+            cubes = stats.GetValueByName(r, "Cubes").ToDouble()
+            if cubes != costs[first:end].sum():
+                print(f"MISMATCH rank {r}: skips with {cubes:.0f} cubes, balanced on {costs[first:end].sum():.0f}",
+                      flush=True)
+                worst = 1.0
         print(f"N={size} {method} view {k}: max |parallel - serial| = {err:.2e}; per-rank samples "
               f"{[int(s) for s in samples]}, bytes {parallel_mapper.GetBytesSent()}", flush=True)
 
