@@ -17,6 +17,7 @@ wall time over its frames is the throughput), and rank 0 writes
   <out>/parc_render.exr           the same as float premultiplied RGBA + depth (OpenEXR)
   <out>/parc_render_report.txt    per-rank cubes, rays, samples, times and bytes; max/mean
   <out>/parc_render_report.csv    the same, one row per method, frame and rank
+  <out>/parc_render_slabs.csv     the per-slab costs each balance used (for parc_report.py)
 and prints where they are."""
 import argparse
 import csv
@@ -107,12 +108,15 @@ def main():
         ren.ResetCameraClippingRange()
 
     rows = []
+    slab_costs = {}  # method -> the per-slab costs the renderer balanced with
     summary = {}
     throughput = {}
     for method in methods:
         mapper.SetPartitionMethod(METHODS[method])
         camera(0)
         rw.Render()  # warm-up: reads the piece, balances, classifies
+        costs = mapper.GetSlabCosts()
+        slab_costs[method] = [costs.GetValue(s) for s in range(costs.GetNumberOfValues())]
         frame_ms, orbit_ms = [], []
         for repeat in range(args.repeats):
             controller.Barrier()
@@ -193,7 +197,14 @@ def main():
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
                         "composite_ms", "bytes_sent", "composite_wait_ms", "frame_ms", "orbit_ms_per_frame"])
             w.writerows([r + [throughput[r[0]]] for r in rows])
-        for f in ("parc_render.png", "parc_render.exr", "parc_render_report.txt", "parc_render_report.csv"):
+        with open(os.path.join(args.out, "parc_render_slabs.csv"), "w", newline="") as fh:
+            # What the renderer balanced: the per-slab costs and each rank's slabs, per method
+            # (Scripts/parc_report.py turns them into the balance report).
+            w = csv.writer(fh)
+            w.writerow(["dataset", "ranks", "method", "slab", "cost"])
+            w.writerows([[args.dataset, ranks, m, s, c] for m in methods for s, c in enumerate(slab_costs[m])])
+        for f in ("parc_render.png", "parc_render.exr", "parc_render_report.txt", "parc_render_report.csv",
+                  "parc_render_slabs.csv"):
             print("wrote", os.path.abspath(os.path.join(args.out, f)))
     controller.Finalize(1)
     return 0

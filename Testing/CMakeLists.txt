@@ -30,13 +30,6 @@ add_test(NAME PARC::Python-installed
     -P "${CMAKE_CURRENT_SOURCE_DIR}/InstallAndImport.cmake")
 set_tests_properties(PARC::Python-installed PROPERTIES PASS_REGULAR_EXPRESSION "vtkparc installed OK" LABELS PARC)
 
-# The README's main job, as a smoke test of its report.
-add_test(NAME PARC::MainJob-report
-  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_report.py"
-    --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job")
-set_tests_properties(PARC::MainJob-report PROPERTIES ENVIRONMENT "${_env}"
-  PASS_REGULAR_EXPRESSION "max/mean: naive [0-9.]+ -> MinMax 1\\.0[0-9]+" LABELS PARC)
-
 # Distributed rendering: N ranks (oversubscribed on small machines) against a serial render
 # in the same run, to 1e-5 per channel, for several cameras; binary swap for N = 2..8 and
 # direct send. A timeout guards against a hang.
@@ -65,13 +58,19 @@ add_test(NAME PARC::MPI-render-N3-direct-send
 set_tests_properties(PARC::MPI-render-N3-direct-send PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
 
-# The README's main job, small: 2 ranks, 2 frames.
-add_test(NAME PARC::MainJob-render-MPI2
-  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+# The README's main job, small: 4 ranks, 2 frames; then its balance report, which reads the
+# partitions the renderer used from the render's output (a fixture: the report needs it).
+add_test(NAME PARC::MainJob-render-MPI4
+  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 4 ${MPIEXEC_PREFLAGS}
     "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_render.py" --frames 2 --size 128
     --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-render")
-set_tests_properties(PARC::MainJob-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
-  PASS_REGULAR_EXPRESSION "wrote .*parc_render_report.csv" LABELS PARC)
+set_tests_properties(PARC::MainJob-render-MPI4 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
+  PASS_REGULAR_EXPRESSION "wrote .*parc_render_slabs.csv" FIXTURES_SETUP main-job LABELS PARC)
+add_test(NAME PARC::MainJob-report
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_report.py"
+    --out "${CMAKE_BINARY_DIR}/Testing/Temporary/main-job-render")
+set_tests_properties(PARC::MainJob-report PROPERTIES ENVIRONMENT "${_env}" FIXTURES_REQUIRED main-job
+  PASS_REGULAR_EXPRESSION "max/mean: naive [0-9.]+ -> MinMax 1\\.0[0-9]+" LABELS PARC)
 add_test(NAME PARC::MainJob-render-MPI3-pipeline
   COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
     "${Python3_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/Scripts/parc_render.py" --frames 3 --size 128
