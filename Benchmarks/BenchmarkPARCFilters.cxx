@@ -55,22 +55,27 @@ vtkSmartPointer<vtkImageData> Synthetic(int n, int type)
   image->AllocateScalars(type, 1);
   T* p = static_cast<T*>(image->GetPointData()->GetScalars()->GetVoidPointer(0));
   const double maxValue = type == VTK_UNSIGNED_CHAR ? 255.0 : 4095.0;
-  vtkSMPTools::For(0, n, [&](vtkIdType z0, vtkIdType z1) {
-    for (vtkIdType z = z0; z < z1; ++z)
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType z0, vtkIdType z1)
     {
-      for (int y = 0; y < n; ++y)
+      for (vtkIdType z = z0; z < z1; ++z)
       {
-        for (int x = 0; x < n; ++x)
+        for (int y = 0; y < n; ++y)
         {
-          const double u = 2.0 * x / (n - 1) - 1, v = 2.0 * y / (n - 1) - 1, w = 2.0 * z / (n - 1) - 1;
-          const double r = std::sqrt(u * u + v * v);
-          const double ml = (1 - std::sin(M_PI * w / 2) + 0.25 * (1 + std::cos(2 * M_PI * 6 * std::cos(M_PI * r / 2)))) / 2.5;
-          p[x + static_cast<std::size_t>(n) * (y + static_cast<std::size_t>(n) * z)] =
-            static_cast<T>(std::min(maxValue, std::max(0.0, ml * maxValue)));
+          for (int x = 0; x < n; ++x)
+          {
+            const double u = 2.0 * x / (n - 1) - 1, v = 2.0 * y / (n - 1) - 1,
+                         w = 2.0 * z / (n - 1) - 1;
+            const double r = std::sqrt(u * u + v * v);
+            const double ml = (1 - std::sin(M_PI * w / 2) +
+                                0.25 * (1 + std::cos(2 * M_PI * 6 * std::cos(M_PI * r / 2)))) /
+              2.5;
+            p[x + static_cast<std::size_t>(n) * (y + static_cast<std::size_t>(n) * z)] =
+              static_cast<T>(std::min(maxValue, std::max(0.0, ml * maxValue)));
+          }
         }
       }
-    }
-  });
+    });
   return image;
 }
 
@@ -124,30 +129,39 @@ void BenchCubes(const char* name, vtkImageData* image, double lo, double hi, std
       vtkparc::SampleBlock<T> block;
       block.Data = static_cast<const T*>(image->GetPointData()->GetScalars()->GetVoidPointer(0));
       block.Dims = { { dims[0], dims[1], dims[2] } };
-      const double core = MedianSeconds(
-        runs, [&] { vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, lattice.CubeDims, ranges); });
-      rows.push_back({ "cube-ranges", name, "level " + std::to_string(level), threads, core, voxels / core / 1e6 });
+      const double core = MedianSeconds(runs,
+        [&] {
+          vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, lattice.CubeDims, ranges);
+        });
+      rows.push_back({ "cube-ranges", name, "level " + std::to_string(level), threads, core,
+        voxels / core / 1e6 });
 
       vtkNew<vtkPARCCubeFilter> f;
       f->SetInputData(image);
       f->SetLevel(level);
       f->SetLowThreshold(lo);
       f->SetHighThreshold(hi);
-      const double filter = MedianSeconds(runs, [&] {
-        image->GetPointData()->GetScalars()->Modified(); // force the voxel pass every run
-        f->Update();
-      });
+      const double filter = MedianSeconds(runs,
+        [&]
+        {
+          image->GetPointData()->GetScalars()->Modified(); // force the voxel pass every run
+          f->Update();
+        });
       rows.push_back({ "cube-filter", name,
-        "level " + std::to_string(level) + ", " + std::to_string(f->GetNumberOfNonEmptyCubes()) + " cubes",
+        "level " + std::to_string(level) + ", " + std::to_string(f->GetNumberOfNonEmptyCubes()) +
+          " cubes",
         threads, filter, voxels / filter / 1e6 });
       // Re-classification only (threshold change): no voxel is read.
       double step = 0;
-      const double reclassify = MedianSeconds(runs, [&] {
-        step += 1;
-        f->SetLowThreshold(lo + step);
-        f->Update();
-      });
-      rows.push_back({ "cube-reclassify", name, "level " + std::to_string(level), threads, reclassify, 0 });
+      const double reclassify = MedianSeconds(runs,
+        [&]
+        {
+          step += 1;
+          f->SetLowThreshold(lo + step);
+          f->Update();
+        });
+      rows.push_back(
+        { "cube-reclassify", name, "level " + std::to_string(level), threads, reclassify, 0 });
     }
   }
 }
@@ -163,20 +177,25 @@ void BenchPartitions(std::vector<Row>& rows)
     uniform[i] = d(rng);
     // A volume-like profile: empty borders, two lobes.
     const double x = (i + 0.5) / n;
-    profile[i] = std::floor(4096 * (std::exp(-std::pow((x - 0.35) / 0.08, 2)) + std::exp(-std::pow((x - 0.65) / 0.1, 2))));
+    profile[i] = std::floor(4096 *
+      (std::exp(-std::pow((x - 0.35) / 0.08, 2)) + std::exp(-std::pow((x - 0.65) / 0.1, 2))));
   }
   vtkSMPTools::Initialize(1);
-  for (const auto& input : { std::make_pair("uniform-random", &uniform), std::make_pair("two-lobes", &profile) })
+  for (const auto& input :
+    { std::make_pair("uniform-random", &uniform), std::make_pair("two-lobes", &profile) })
   {
     for (auto method : { vtkparc::PartitionMethod::Naive, vtkparc::PartitionMethod::MinMax,
            vtkparc::PartitionMethod::MinSquaredDeviation })
     {
       vtkparc::SlabPartition result;
-      const double t = MedianSeconds(7, [&] { result = vtkparc::PartitionSlabs(*input.second, pieces, method); });
+      const double t =
+        MedianSeconds(7, [&] { result = vtkparc::PartitionSlabs(*input.second, pieces, method); });
       const char* names[] = { "naive", "minmax", "minsqdev" };
       char detail[128];
-      std::snprintf(detail, sizeof(detail), "n=%d P=%d max/mean %.4f", n, pieces, result.GetImbalance());
-      rows.push_back({ std::string("partition-") + names[static_cast<int>(method)], input.first, detail, 1, t, 0 });
+      std::snprintf(
+        detail, sizeof(detail), "n=%d P=%d max/mean %.4f", n, pieces, result.GetImbalance());
+      rows.push_back({ std::string("partition-") + names[static_cast<int>(method)], input.first,
+        detail, 1, t, 0 });
     }
   }
 }
@@ -213,13 +232,14 @@ int main(int argc, char* argv[])
 
   std::ofstream csv(argv[1]);
   csv << "benchmark,dataset,detail,threads,median_seconds,mvoxels_per_second\n";
-  std::printf("%-16s %-24s %-34s %7s %12s %10s\n", "benchmark", "dataset", "detail", "threads", "median ms", "Mvox/s");
+  std::printf("%-16s %-24s %-34s %7s %12s %10s\n", "benchmark", "dataset", "detail", "threads",
+    "median ms", "Mvox/s");
   for (const auto& r : rows)
   {
-    csv << r.What << "," << r.Dataset << ",\"" << r.Detail << "\"," << r.Threads << "," << r.Seconds << "," << r.Rate
-        << "\n";
-    std::printf("%-16s %-24s %-34s %7d %12.3f %10.0f\n", r.What.c_str(), r.Dataset.c_str(), r.Detail.c_str(),
-      r.Threads, 1e3 * r.Seconds, r.Rate);
+    csv << r.What << "," << r.Dataset << ",\"" << r.Detail << "\"," << r.Threads << "," << r.Seconds
+        << "," << r.Rate << "\n";
+    std::printf("%-16s %-24s %-34s %7d %12.3f %10.0f\n", r.What.c_str(), r.Dataset.c_str(),
+      r.Detail.c_str(), r.Threads, 1e3 * r.Seconds, r.Rate);
   }
   return 0;
 }

@@ -51,8 +51,8 @@ constexpr int FaceCorners[6][4] = {
 
 // Per-cube ranges of the owned cubes from an input block with extent `ext` in `wext`.
 template <typename T>
-void ComputeRanges(const T* data, const int ext[6], const int wext[6], const std::array<int, 3>& begin,
-  const std::array<int, 3>& end, vtkparc::CubeRanges& ranges)
+void ComputeRanges(const T* data, const int ext[6], const int wext[6],
+  const std::array<int, 3>& begin, const std::array<int, 3>& end, vtkparc::CubeRanges& ranges)
 {
   vtkparc::SampleBlock<T> block;
   block.Data = data;
@@ -68,39 +68,43 @@ void ComputeRanges(const T* data, const int ext[6], const int wext[6], const std
 // sum for write offsets, and a parallel fill into preallocated arrays (count, scan, fill as
 // vtkFlyingEdges3D does). Corner positions are base + X[i] + Y[j] + Z[k] with per-axis
 // tables, which is the index-to-physical map of the image (direction matrix included).
-void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& nonEmpty, bool boundaryOnly,
-  const double base[3], const double spacing[3], const double direction[9], bool mirrored, vtkPolyData* output)
+void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& nonEmpty,
+  bool boundaryOnly, const double base[3], const double spacing[3], const double direction[9],
+  bool mirrored, vtkPolyData* output)
 {
   const int nk = L.CubeDims[2];
   std::vector<std::uint8_t> faceMask(nonEmpty.size(), 0);
   std::vector<vtkIdType> slabBoxes(nk + 1, 0), slabFaces(nk + 1, 0);
-  vtkSMPTools::For(0, nk, [&](vtkIdType k0, vtkIdType k1) {
-    for (int k = static_cast<int>(k0); k < k1; ++k)
+  vtkSMPTools::For(0, nk,
+    [&](vtkIdType k0, vtkIdType k1)
     {
-      for (int j = 0; j < L.CubeDims[1]; ++j)
+      for (int k = static_cast<int>(k0); k < k1; ++k)
       {
-        for (int i = 0; i < L.CubeDims[0]; ++i)
+        for (int j = 0; j < L.CubeDims[1]; ++j)
         {
-          const std::int64_t c = L.CubeIndex(i, j, k);
-          if (!nonEmpty[c])
+          for (int i = 0; i < L.CubeDims[0]; ++i)
           {
-            continue;
-          }
-          // The renderer's rule for the faces that bound empty space (vtkparc::BoundaryFaceMask).
-          const std::uint8_t mask = boundaryOnly ? vtkparc::BoundaryFaceMask(L, nonEmpty, i, j, k) : 0x3f;
-          faceMask[c] = mask;
-          if (mask)
-          {
-            ++slabBoxes[k + 1];
-            for (int f = 0; f < 6; ++f)
+            const std::int64_t c = L.CubeIndex(i, j, k);
+            if (!nonEmpty[c])
             {
-              slabFaces[k + 1] += (mask >> f) & 1;
+              continue;
+            }
+            // The renderer's rule for the faces that bound empty space (vtkparc::BoundaryFaceMask).
+            const std::uint8_t mask =
+              boundaryOnly ? vtkparc::BoundaryFaceMask(L, nonEmpty, i, j, k) : 0x3f;
+            faceMask[c] = mask;
+            if (mask)
+            {
+              ++slabBoxes[k + 1];
+              for (int f = 0; f < 6; ++f)
+              {
+                slabFaces[k + 1] += (mask >> f) & 1;
+              }
             }
           }
         }
       }
-    }
-  });
+    });
   for (int k = 0; k < nk; ++k)
   {
     slabBoxes[k + 1] += slabBoxes[k];
@@ -133,52 +137,54 @@ void BuildBoxes(const vtkparc::CubeLattice& L, const std::vector<std::uint8_t>& 
   vtkIdType* conn = connectivity->GetPointer(0);
   vtkIdType* ids = cubeIndex->GetPointer(0);
   off[faces] = 4 * faces;
-  vtkSMPTools::For(0, nk, [&](vtkIdType k0, vtkIdType k1) {
-    for (int k = static_cast<int>(k0); k < k1; ++k)
+  vtkSMPTools::For(0, nk,
+    [&](vtkIdType k0, vtkIdType k1)
     {
-      vtkIdType box = slabBoxes[k], face = slabFaces[k];
-      const int z[2] = { L.FirstSample(2, k), L.LastSample(2, k) };
-      for (int j = 0; j < L.CubeDims[1]; ++j)
+      for (int k = static_cast<int>(k0); k < k1; ++k)
       {
-        const int y[2] = { L.FirstSample(1, j), L.LastSample(1, j) };
-        for (int i = 0; i < L.CubeDims[0]; ++i)
+        vtkIdType box = slabBoxes[k], face = slabFaces[k];
+        const int z[2] = { L.FirstSample(2, k), L.LastSample(2, k) };
+        for (int j = 0; j < L.CubeDims[1]; ++j)
         {
-          const std::int64_t c = L.CubeIndex(i, j, k);
-          const std::uint8_t mask = faceMask[c];
-          if (!mask)
+          const int y[2] = { L.FirstSample(1, j), L.LastSample(1, j) };
+          for (int i = 0; i < L.CubeDims[0]; ++i)
           {
-            continue;
-          }
-          const int x[2] = { L.FirstSample(0, i), L.LastSample(0, i) };
-          for (int corner = 0; corner < 8; ++corner)
-          {
-            const double* px = &axis[0][3 * x[corner & 1]];
-            const double* py = &axis[1][3 * y[(corner >> 1) & 1]];
-            const double* pz = &axis[2][3 * z[(corner >> 2) & 1]];
-            double* out = xyz + 3 * (8 * box + corner);
-            for (int r = 0; r < 3; ++r)
+            const std::int64_t c = L.CubeIndex(i, j, k);
+            const std::uint8_t mask = faceMask[c];
+            if (!mask)
             {
-              out[r] = base[r] + px[r] + py[r] + pz[r];
+              continue;
             }
-          }
-          for (int f = 0; f < 6; ++f)
-          {
-            if ((mask >> f) & 1)
+            const int x[2] = { L.FirstSample(0, i), L.LastSample(0, i) };
+            for (int corner = 0; corner < 8; ++corner)
             {
-              for (int v = 0; v < 4; ++v)
+              const double* px = &axis[0][3 * x[corner & 1]];
+              const double* py = &axis[1][3 * y[(corner >> 1) & 1]];
+              const double* pz = &axis[2][3 * z[(corner >> 2) & 1]];
+              double* out = xyz + 3 * (8 * box + corner);
+              for (int r = 0; r < 3; ++r)
               {
-                conn[4 * face + v] = 8 * box + FaceCorners[f][mirrored ? 3 - v : v];
+                out[r] = base[r] + px[r] + py[r] + pz[r];
               }
-              off[face] = 4 * face;
-              ids[face] = static_cast<vtkIdType>(c);
-              ++face;
             }
+            for (int f = 0; f < 6; ++f)
+            {
+              if ((mask >> f) & 1)
+              {
+                for (int v = 0; v < 4; ++v)
+                {
+                  conn[4 * face + v] = 8 * box + FaceCorners[f][mirrored ? 3 - v : v];
+                }
+                off[face] = 4 * face;
+                ids[face] = static_cast<vtkIdType>(c);
+                ++face;
+              }
+            }
+            ++box;
           }
-          ++box;
         }
       }
-    }
-  });
+    });
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   output->SetPoints(points);
@@ -222,7 +228,8 @@ public:
   }
 
   // The lattice for a whole extent, from Level or CubeSize.
-  static bool MakeLattice(vtkPARCCubeFilter* self, const int wholeExtent[6], vtkparc::CubeLattice& lattice)
+  static bool MakeLattice(
+    vtkPARCCubeFilter* self, const int wholeExtent[6], vtkparc::CubeLattice& lattice)
   {
     const int dims[3] = { wholeExtent[1] - wholeExtent[0] + 1, wholeExtent[3] - wholeExtent[2] + 1,
       wholeExtent[5] - wholeExtent[4] + 1 };
@@ -366,8 +373,8 @@ int vtkPARCCubeFilter::RequestData(
   const double* spacing = input->GetSpacing();
   if (!(spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0))
   {
-    vtkErrorMacro(<< "The input's spacing (" << spacing[0] << ", " << spacing[1] << ", " << spacing[2]
-                  << ") must be positive.");
+    vtkErrorMacro(<< "The input's spacing (" << spacing[0] << ", " << spacing[1] << ", "
+                  << spacing[2] << ") must be positive.");
     return 0;
   }
 
@@ -468,13 +475,15 @@ int vtkPARCCubeFilter::RequestData(
       this->OpacityFunction->GetNodeValue(i, v);
       nodes[i] = { v[0], v[1], v[2], v[3] };
     }
-    support = vtkparc::OpacitySupport::FromPiecewiseFunction(nodes, this->OpacityFunction->GetClamping() != 0);
+    support = vtkparc::OpacitySupport::FromPiecewiseFunction(
+      nodes, this->OpacityFunction->GetClamping() != 0);
   }
   else
   {
     support = vtkparc::OpacitySupport::FromThresholds(this->LowThreshold, this->HighThreshold);
   }
-  this->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(internals.Ranges, support, internals.NonEmpty);
+  this->NumberOfNonEmptyCubes =
+    vtkparc::ClassifyCubes(internals.Ranges, support, internals.NonEmpty);
 
   // ---- geometry of the lattice's first sample, for output points and the range image
   input->TransformIndexToPhysicalPoint(wext[0], wext[2], wext[4], internals.FirstSampleOrigin);
@@ -512,7 +521,8 @@ int vtkPARCCubeFilter::RequestData(
     fd->AddArray(arr);
     internals.SlabCounts[a] = arr;
   }
-  auto addInts = [fd](const char* name, const int* v, int n) {
+  auto addInts = [fd](const char* name, const int* v, int n)
+  {
     vtkNew<vtkIntArray> arr;
     arr->SetName(name);
     arr->SetNumberOfValues(n);

@@ -4,8 +4,8 @@
 
 #include "vtkPARCOpacitySupport.h"
 
-#include "vtkSMPThreadLocal.h"
 #include "vtkPARCScalarTypes.h"
+#include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -67,8 +67,8 @@ inline void FoldRow(const T* __restrict src, T* __restrict mn, T* __restrict mx,
 }
 
 template <typename T>
-inline void FoldRowPair(const T* __restrict srcMin, const T* __restrict srcMax, T* __restrict mn,
-  T* __restrict mx, int n)
+inline void FoldRowPair(
+  const T* __restrict srcMin, const T* __restrict srcMax, T* __restrict mn, T* __restrict mx, int n)
 {
   for (int i = 0; i < n; ++i)
   {
@@ -197,13 +197,15 @@ private:
 void EnsureThreadedSMPBackend()
 {
   static std::once_flag once;
-  std::call_once(once, [] {
-    const char* chosen = std::getenv("VTK_SMP_BACKEND_IN_USE");
-    if ((!chosen || !*chosen) && std::strcmp(vtkSMPTools::GetBackend(), "Sequential") == 0)
+  std::call_once(once,
+    []
     {
-      vtkSMPTools::SetBackend("STDThread");
-    }
-  });
+      const char* chosen = std::getenv("VTK_SMP_BACKEND_IN_USE");
+      if ((!chosen || !*chosen) && std::strcmp(vtkSMPTools::GetBackend(), "Sequential") == 0)
+      {
+        vtkSMPTools::SetBackend("STDThread");
+      }
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -263,14 +265,15 @@ void ComputeCubeRanges(const SampleBlock<T>& block, const std::array<int, 3>& cu
   if (ranges.Minimum.size() != static_cast<std::size_t>(L.GetNumberOfCubes()) ||
     ranges.Maximum.size() != ranges.Minimum.size())
   {
-    throw std::invalid_argument("vtkparc: cube ranges are not sized for their lattice (call Reset)");
+    throw std::invalid_argument(
+      "vtkparc: cube ranges are not sized for their lattice (call Reset)");
   }
   for (int a = 0; a < 3; ++a)
   {
     if (cubeBegin[a] < 0 || cubeEnd[a] > L.CubeDims[a])
     {
-      throw std::invalid_argument("vtkparc: cube range along axis " + std::to_string(a) +
-        " is outside the lattice");
+      throw std::invalid_argument(
+        "vtkparc: cube range along axis " + std::to_string(a) + " is outside the lattice");
     }
     if (cubeBegin[a] >= cubeEnd[a])
     {
@@ -292,8 +295,8 @@ void ComputeCubeRanges(const SampleBlock<T>& block, const std::array<int, 3>& cu
 }
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
-  template VTKPARCFILTERS_EXPORT void ComputeCubeRanges<T>(const SampleBlock<T>&,                  \
-    const std::array<int, 3>&, const std::array<int, 3>&, CubeRanges&)
+  template VTKPARCFILTERS_EXPORT void ComputeCubeRanges<T>(                                        \
+    const SampleBlock<T>&, const std::array<int, 3>&, const std::array<int, 3>&, CubeRanges&)
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

@@ -70,7 +70,9 @@ struct VTKPARCFILTERS_EXPORT CubeLattice
   /// Flat index of cube (i, j, k), x fastest.
   std::int64_t CubeIndex(int i, int j, int k) const
   {
-    return i + static_cast<std::int64_t>(this->CubeDims[0]) * (j + static_cast<std::int64_t>(this->CubeDims[1]) * k);
+    return i +
+      static_cast<std::int64_t>(this->CubeDims[0]) *
+      (j + static_cast<std::int64_t>(this->CubeDims[1]) * k);
   }
 
   bool operator==(const CubeLattice& o) const
@@ -123,8 +125,8 @@ void ComputeCubeRanges(const SampleBlock<T>& block, const std::array<int, 3>& cu
  * Cubes that were not computed (empty ranges) are always empty. Returns the number of
  * non-empty cubes.
  */
-VTKPARCFILTERS_EXPORT std::int64_t ClassifyCubes(const CubeRanges& ranges,
-  const OpacitySupport& support, std::vector<std::uint8_t>& nonEmpty);
+VTKPARCFILTERS_EXPORT std::int64_t ClassifyCubes(
+  const CubeRanges& ranges, const OpacitySupport& support, std::vector<std::uint8_t>& nonEmpty);
 
 /// Per-slab counts of non-empty cubes along `axis` (length CubeDims[axis]).
 VTKPARCFILTERS_EXPORT std::vector<std::int64_t> CountSlabs(
@@ -144,9 +146,10 @@ inline std::uint8_t BoundaryFaceMask(
   const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty, int i, int j, int k)
 {
   const CubeLattice& L = lattice;
-  auto filled = [&](int ni, int nj, int nk) {
-    return ni >= 0 && nj >= 0 && nk >= 0 && ni < L.CubeDims[0] && nj < L.CubeDims[1] && nk < L.CubeDims[2] &&
-      nonEmpty[L.CubeIndex(ni, nj, nk)] != 0;
+  auto filled = [&](int ni, int nj, int nk)
+  {
+    return ni >= 0 && nj >= 0 && nk >= 0 && ni < L.CubeDims[0] && nj < L.CubeDims[1] &&
+      nk < L.CubeDims[2] && nonEmpty[L.CubeIndex(ni, nj, nk)] != 0;
   };
   if (!nonEmpty[L.CubeIndex(i, j, k)])
   {

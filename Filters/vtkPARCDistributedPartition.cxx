@@ -9,8 +9,9 @@
 
 namespace vtkparc
 {
-bool PartitionSlabsOverRanks(vtkMultiProcessController* controller, bool ok, std::vector<double>& costs,
-  int pieces, PartitionMethod method, SlabPartition& partition, std::string& problem)
+bool PartitionSlabsOverRanks(vtkMultiProcessController* controller, bool ok,
+  std::vector<double>& costs, int pieces, PartitionMethod method, SlabPartition& partition,
+  std::string& problem)
 {
   if (controller && controller->GetNumberOfProcesses() > 1)
   {
@@ -28,8 +29,8 @@ bool PartitionSlabsOverRanks(vtkMultiProcessController* controller, bool ok, std
       return false;
     }
     std::vector<double> summed(costs.size());
-    controller->AllReduce(costs.data(), summed.data(), static_cast<vtkIdType>(costs.size()),
-      vtkCommunicator::SUM_OP);
+    controller->AllReduce(
+      costs.data(), summed.data(), static_cast<vtkIdType>(costs.size()), vtkCommunicator::SUM_OP);
     costs.swap(summed);
   }
   else if (!ok)

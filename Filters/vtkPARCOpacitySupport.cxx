@@ -48,7 +48,8 @@ OpacitySupport OpacitySupport::FromIntervals(std::vector<ValueInterval> interval
       v.HighClosed = true;
     }
   }
-  intervals.erase(std::remove_if(intervals.begin(), intervals.end(), IsEmptyInterval), intervals.end());
+  intervals.erase(
+    std::remove_if(intervals.begin(), intervals.end(), IsEmptyInterval), intervals.end());
   std::sort(intervals.begin(), intervals.end(), StartsBefore);
 
   OpacitySupport result;
@@ -58,7 +59,8 @@ OpacitySupport OpacitySupport::FromIntervals(std::vector<ValueInterval> interval
     {
       ValueInterval& last = result.Intervals.back();
       // Merge if they overlap, or touch at a point one of them contains.
-      const bool touches = v.Low < last.High || (v.Low == last.High && (v.LowClosed || last.HighClosed));
+      const bool touches =
+        v.Low < last.High || (v.Low == last.High && (v.LowClosed || last.HighClosed));
       if (touches)
       {
         if (v.High > last.High)
@@ -85,7 +87,8 @@ OpacitySupport OpacitySupport::FromThresholds(double low, double high)
 }
 
 //------------------------------------------------------------------------------
-OpacitySupport OpacitySupport::FromPiecewiseFunction(const std::vector<OpacityNode>& nodes, bool clamping)
+OpacitySupport OpacitySupport::FromPiecewiseFunction(
+  const std::vector<OpacityNode>& nodes, bool clamping)
 {
   std::vector<ValueInterval> parts;
   if (nodes.empty())

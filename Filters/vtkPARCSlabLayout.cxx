@@ -54,7 +54,8 @@ SlabLayout SlabLayout::FromLevel(const int wholeExtent[6], int level, int axis)
 {
   int dims[3];
   Dimensions(wholeExtent, axis, dims);
-  return Make(wholeExtent, axis, CubeLattice::FromLevel(dims, level < 0 ? AutomaticLevel(dims) : level));
+  return Make(
+    wholeExtent, axis, CubeLattice::FromLevel(dims, level < 0 ? AutomaticLevel(dims) : level));
 }
 
 SlabLayout SlabLayout::FromCubeSize(const int wholeExtent[6], const int cubeSize[3], int axis)

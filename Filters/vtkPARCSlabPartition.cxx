@@ -148,7 +148,8 @@ std::vector<int> MinMaxCuts(const std::vector<double>& S, int pieces)
     // Closest prefix cost to the ideal share; S is sorted, so look at both sides of the
     // first position at or past the target and take the smallest index of the winning value.
     const double target = total * (static_cast<double>(k) / pieces);
-    const int up = static_cast<int>(std::lower_bound(S.begin() + a, S.begin() + b + 1, target) - S.begin());
+    const int up =
+      static_cast<int>(std::lower_bound(S.begin() + a, S.begin() + b + 1, target) - S.begin());
     int choice;
     if (up > b)
     {
@@ -163,7 +164,8 @@ std::vector<int> MinMaxCuts(const std::vector<double>& S, int pieces)
       choice = (target - S[up - 1] <= S[up] - target) ? up - 1 : up;
     }
     // Smallest index in [a, b] holding the same prefix value (zero-cost slabs tie).
-    choice = static_cast<int>(std::lower_bound(S.begin() + a, S.begin() + choice + 1, S[choice]) - S.begin());
+    choice = static_cast<int>(
+      std::lower_bound(S.begin() + a, S.begin() + choice + 1, S[choice]) - S.begin());
     cuts[k] = choice;
   }
   return cuts;
@@ -173,7 +175,8 @@ std::vector<int> MinSquaredDeviationCuts(const std::vector<double>& S, int piece
 {
   const int n = static_cast<int>(S.size()) - 1;
   const double mean = S[n] / pieces;
-  auto cost = [&](int i, int j) {
+  auto cost = [&](int i, int j)
+  {
     const double d = (S[j] - S[i]) - mean;
     return d * d;
   };

@@ -130,12 +130,13 @@ int vtkSlabBalancer::RequestData(
   }
 
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  const int requestPieces = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  const int requestPieces =
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
   const int requestPiece = outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
   vtkDataObject* input =
     this->GetNumberOfInputConnections(0) > 0 ? vtkDataObject::GetData(inputVector[0]) : nullptr;
-  const bool distributed = input && requestPieces > 1 && this->Controller &&
-    this->Controller->GetNumberOfProcesses() > 1;
+  const bool distributed =
+    input && requestPieces > 1 && this->Controller && this->Controller->GetNumberOfProcesses() > 1;
 
   std::vector<double> values;
   int wext[6] = { 0, -1, 0, -1, 0, -1 };
@@ -145,8 +146,8 @@ int vtkSlabBalancer::RequestData(
   // waits forever; the costs are summed over the ranks first.
   std::string problem;
   if (!vtkparc::PartitionSlabsOverRanks(distributed ? this->Controller : nullptr, ok, values,
-        this->NumberOfPieces, static_cast<vtkparc::PartitionMethod>(this->Method), internals.Partition,
-        problem))
+        this->NumberOfPieces, static_cast<vtkparc::PartitionMethod>(this->Method),
+        internals.Partition, problem))
   {
     if (!problem.empty())
     {
@@ -201,7 +202,8 @@ int vtkSlabBalancer::RequestData(
 }
 
 //------------------------------------------------------------------------------
-bool vtkSlabBalancer::GatherCosts(vtkDataObject* input, std::vector<double>& values, int wext[6], int& width)
+bool vtkSlabBalancer::GatherCosts(
+  vtkDataObject* input, std::vector<double>& values, int wext[6], int& width)
 {
   vtkDataArray* costs = nullptr;
   if (input)
@@ -238,12 +240,14 @@ bool vtkSlabBalancer::GatherCosts(vtkDataObject* input, std::vector<double>& val
     {
       // Derived: the slabs along the axis, one sample across it.
       std::fill(wext, wext + 6, 0);
-      wext[2 * this->SlabAxis + 1] = static_cast<int>(costs->GetNumberOfTuples()) * std::max(width, 1);
+      wext[2 * this->SlabAxis + 1] =
+        static_cast<int>(costs->GetNumberOfTuples()) * std::max(width, 1);
     }
   }
   if (costs->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro(<< "Slab costs have " << costs->GetNumberOfComponents() << " components; 1 is needed.");
+    vtkErrorMacro(<< "Slab costs have " << costs->GetNumberOfComponents()
+                  << " components; 1 is needed.");
     return false;
   }
   if (width < 1)

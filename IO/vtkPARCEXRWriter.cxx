@@ -59,18 +59,20 @@ void vtkPARCEXRWriter::WriteData()
   image->GetDimensions(dims);
   if (dims[0] < 1 || dims[1] < 1 || dims[2] != 1)
   {
-    vtkErrorMacro(<< "The input must be a non-empty 2D image; its dimensions are " << dims[0] << " x " << dims[1]
-                  << " x " << dims[2] << ".");
+    vtkErrorMacro(<< "The input must be a non-empty 2D image; its dimensions are " << dims[0]
+                  << " x " << dims[1] << " x " << dims[2] << ".");
     return;
   }
-  vtkDataArray* color = this->ColorArrayName ? image->GetPointData()->GetArray(this->ColorArrayName) : nullptr;
+  vtkDataArray* color =
+    this->ColorArrayName ? image->GetPointData()->GetArray(this->ColorArrayName) : nullptr;
   if (!color || color->GetNumberOfComponents() != 4)
   {
-    vtkErrorMacro(<< "The input has no 4-component array '" << (this->ColorArrayName ? this->ColorArrayName : "")
-                  << "'.");
+    vtkErrorMacro(<< "The input has no 4-component array '"
+                  << (this->ColorArrayName ? this->ColorArrayName : "") << "'.");
     return;
   }
-  vtkDataArray* depth = this->DepthArrayName ? image->GetPointData()->GetArray(this->DepthArrayName) : nullptr;
+  vtkDataArray* depth =
+    this->DepthArrayName ? image->GetPointData()->GetArray(this->DepthArrayName) : nullptr;
   if (depth && depth->GetNumberOfComponents() != 1)
   {
     vtkErrorMacro(<< "Array '" << this->DepthArrayName << "' must have one component.");
@@ -110,12 +112,15 @@ void vtkPARCEXRWriter::WriteData()
     {
       header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
       frame.insert(names[c],
-        Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(float), 4 * sizeof(float) * w));
+        Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(float),
+          4 * sizeof(float) * w));
     }
     if (depth)
     {
       header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-      frame.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
+      frame.insert("Z",
+        Imf::Slice(
+          Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
     }
     {
       Imf::OutputFile file(temporary.c_str(), header);
@@ -140,6 +145,8 @@ void vtkPARCEXRWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
-  os << indent << "ColorArrayName: " << (this->ColorArrayName ? this->ColorArrayName : "(none)") << "\n";
-  os << indent << "DepthArrayName: " << (this->DepthArrayName ? this->DepthArrayName : "(none)") << "\n";
+  os << indent << "ColorArrayName: " << (this->ColorArrayName ? this->ColorArrayName : "(none)")
+     << "\n";
+  os << indent << "DepthArrayName: " << (this->DepthArrayName ? this->DepthArrayName : "(none)")
+     << "\n";
 }

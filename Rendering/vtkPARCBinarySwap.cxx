@@ -9,8 +9,8 @@
 
 namespace vtkparc
 {
-void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba,
-  int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, int height,
+  std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const int n = t.GetSize(), rank = t.GetRank();
   int p2 = 1;
@@ -66,7 +66,8 @@ void BinarySwap(Transport& t, const std::vector<bool>& lowerInFront, int width, 
       const PixelRect give = lowerHalf ? Rows(width, mid, region.Y1) : Rows(width, region.Y0, mid);
       PackRect(rgba, nullptr, width, box.Intersect(give), out);
       Exchange(t, stats, partner, out, partner, in, Tags::BinarySwapRound(round));
-      // The two halves of this block of 2 * bit active ranks meet after the lower half's last piece.
+      // The two halves of this block of 2 * bit active ranks meet after the lower half's last
+      // piece.
       const int lowerEnd = (me & ~(2 * bit - 1)) + bit - 1;
       const bool lowerFront = lowerInFront[pieceHi[lowerEnd]];
       BlendMessage(rgba, width, in, lowerHalf != lowerFront);

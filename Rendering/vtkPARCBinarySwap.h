@@ -11,8 +11,8 @@
 #ifndef vtkPARCBinarySwap_h
 #define vtkPARCBinarySwap_h
 
-#include "vtkPARCCompositeImage.h" // for CompositeBuffers
-#include "vtkPARCCompositor.h"     // for Transport, CompositeStatistics
+#include "vtkPARCCompositeImage.h"  // for CompositeBuffers
+#include "vtkPARCCompositor.h"      // for Transport, CompositeStatistics
 #include "vtkPARCRenderingModule.h" // for export macro
 
 #include <vector>

@@ -27,8 +27,8 @@ double SecondsSince(std::chrono::steady_clock::time_point start)
 
 // Every message goes through here or PostMessage: the time spent in the transport (waiting for
 // the peer, and the copy) is counted apart from the blending.
-void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vector<float>& out, int from,
-  std::vector<float>& in, int tag)
+void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vector<float>& out,
+  int from, std::vector<float>& in, int tag)
 {
   if (to >= 0)
   {
@@ -39,7 +39,8 @@ void Exchange(Transport& t, CompositeStatistics& stats, int to, const std::vecto
   stats.TransportSeconds += SecondsSince(start);
 }
 
-void PostMessage(Transport& t, CompositeStatistics& stats, int to, std::vector<float>&& out, int tag)
+void PostMessage(
+  Transport& t, CompositeStatistics& stats, int to, std::vector<float>&& out, int tag)
 {
   CountSent(stats, out);
   const auto start = std::chrono::steady_clock::now();
@@ -61,7 +62,8 @@ PixelRect MessageRect(const std::vector<float>& m)
 }
 
 // dst = front over back, where the message is `front` (messageInFront) or `back`.
-void BlendMessage(std::vector<float>& rgba, int width, const std::vector<float>& m, bool messageInFront)
+void BlendMessage(
+  std::vector<float>& rgba, int width, const std::vector<float>& m, bool messageInFront)
 {
   const PixelRect r = MessageRect(m);
   if (r.IsEmpty())
@@ -104,7 +106,8 @@ void CopyMessage(std::vector<float>& rgba, int width, const std::vector<float>& 
   const float* src = m.data() + HeaderSize;
   for (int y = r.Y0; y < r.Y1; ++y)
   {
-    std::copy(src, src + 4 * (r.X1 - r.X0), &rgba[4 * (static_cast<std::size_t>(y) * width + r.X0)]);
+    std::copy(
+      src, src + 4 * (r.X1 - r.X0), &rgba[4 * (static_cast<std::size_t>(y) * width + r.X0)]);
     src += 4 * (r.X1 - r.X0);
   }
 }
@@ -120,9 +123,9 @@ PixelRect Rows(int width, int y0, int y1)
 }
 
 // Send this rank's region to `gatherer`, or (on the gatherer) assemble everyone's regions.
-void GatherRegions(Transport& t, const std::vector<int>& owners, const std::vector<PixelRect>& regions,
-  int gatherer, const PixelRect& box, int width, int height, std::vector<float>& rgba, CompositeStatistics& stats,
-  CompositeBuffers& buffers)
+void GatherRegions(Transport& t, const std::vector<int>& owners,
+  const std::vector<PixelRect>& regions, int gatherer, const PixelRect& box, int width, int height,
+  std::vector<float>& rgba, CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const int rank = t.GetRank();
   std::vector<float>& in = buffers.Incoming;
@@ -156,8 +159,8 @@ void GatherRegions(Transport& t, const std::vector<int>& owners, const std::vect
 }
 
 // The rectangle, then per pixel RGBA (and the depth when it travels too).
-void PackRect(const std::vector<float>& rgba, const std::vector<float>* depth, int width, const PixelRect& r,
-  std::vector<float>& m)
+void PackRect(const std::vector<float>& rgba, const std::vector<float>* depth, int width,
+  const PixelRect& r, std::vector<float>& m)
 {
   m.assign(HeaderSize, 0.0f);
   if (r.IsEmpty())
@@ -187,7 +190,8 @@ void PackRect(const std::vector<float>& rgba, const std::vector<float>* depth, i
 }
 
 // This rank's pixels over the message's (which lie behind them); depth: the nearer one.
-void BlendMessageBehind(std::vector<float>& rgba, std::vector<float>* depth, int width, const std::vector<float>& m)
+void BlendMessageBehind(
+  std::vector<float>& rgba, std::vector<float>* depth, int width, const std::vector<float>& m)
 {
   const PixelRect r = MessageRect(m);
   if (r.IsEmpty())

@@ -16,7 +16,7 @@
 #ifndef vtkPARCCompositeImage_h
 #define vtkPARCCompositeImage_h
 
-#include "vtkPARCCompositor.h" // for Transport, PixelRect, CompositeStatistics
+#include "vtkPARCCompositor.h"      // for Transport, PixelRect, CompositeStatistics
 #include "vtkPARCRenderingModule.h" // for export macro
 
 #include <vector>

@@ -88,12 +88,14 @@ constexpr int MPIDataTag(int tag)
 // The float-message tags in increasing order, each schedule's range ending below the next one.
 static_assert(MPILengthTag(BinarySwapFold) > VTKReservedTagMax, "VTK's own tags are below ours");
 static_assert(BinarySwapFold < BinarySwapRound(0), "fold and rounds are disjoint");
-static_assert(BinarySwapRound(BinarySwapMaxRounds - 1) < GatherBands, "rounds end below the gather");
+static_assert(
+  BinarySwapRound(BinarySwapMaxRounds - 1) < GatherBands, "rounds end below the gather");
 static_assert(GatherBands < BinarySwapToRoot, "gather and hand-on are disjoint");
 static_assert(BinarySwapToRoot < DirectSendBands, "binary swap ends below direct send");
 static_assert(DirectSendBands < CompositePipeline, "direct send ends below the pipeline");
 static_assert(PipelineResult(CompositePipeline) < PipelineImage, "the two pipelines are disjoint");
-// Float tags occupy MPI tags up to MPIDataTag(PipelineResult(PipelineImage)); the raw ones lie above.
+// Float tags occupy MPI tags up to MPIDataTag(PipelineResult(PipelineImage)); the raw ones lie
+// above.
 static_assert(MPIDataTag(PipelineResult(PipelineImage)) < FrameKey, "raw tags above float tags");
 static_assert(FrameKey < PipelineStatistics, "raw tags are distinct");
 static_assert(PipelineStatistics < MPITagUpperBound, "within the guaranteed MPI_TAG_UB");

@@ -26,14 +26,16 @@ struct CompositeMethodEntry
   TagsFunction Tags;
 };
 
-void RunBinarySwap(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+void RunBinarySwap(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&,
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats,
+  CompositeBuffers& buffers)
 {
   BinarySwap(t, lowerInFront, width, height, rgba, root, stats, buffers);
 }
 
-void RunDirectSend(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+void RunDirectSend(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>&,
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats,
+  CompositeBuffers& buffers)
 {
   DirectSend(t, lowerInFront, width, height, rgba, root, stats, buffers);
 }
@@ -42,12 +44,17 @@ void RunDirectSend(Transport& t, const std::vector<bool>& lowerInFront, const st
 // mapper's pipelined frames); Composite itself composites colours.
 constexpr CompositeMethodEntry Methods[] = {
   // Method, name, carries depth, skips empty pieces, any N, pipelines frames.
-  { { CompositeMethod::BinarySwap, "binary swap", false, false, true, false }, RunBinarySwap, BinarySwapTags },
-  { { CompositeMethod::DirectSend, "direct send", false, false, true, false }, RunDirectSend, DirectSendTags },
-  { { CompositeMethod::Pipeline, "pipeline", true, true, true, true }, PipelineComposite, PipelineCompositeTags },
+  { { CompositeMethod::BinarySwap, "binary swap", false, false, true, false }, RunBinarySwap,
+    BinarySwapTags },
+  { { CompositeMethod::DirectSend, "direct send", false, false, true, false }, RunDirectSend,
+    DirectSendTags },
+  { { CompositeMethod::Pipeline, "pipeline", true, true, true, true }, PipelineComposite,
+    PipelineCompositeTags },
 };
-static_assert(Methods[static_cast<int>(CompositeMethod::BinarySwap)].Traits.Method == CompositeMethod::BinarySwap &&
-    Methods[static_cast<int>(CompositeMethod::DirectSend)].Traits.Method == CompositeMethod::DirectSend &&
+static_assert(Methods[static_cast<int>(CompositeMethod::BinarySwap)].Traits.Method ==
+      CompositeMethod::BinarySwap &&
+    Methods[static_cast<int>(CompositeMethod::DirectSend)].Traits.Method ==
+      CompositeMethod::DirectSend &&
     Methods[static_cast<int>(CompositeMethod::Pipeline)].Traits.Method == CompositeMethod::Pipeline,
   "the table is indexed by CompositeMethod");
 
@@ -56,7 +63,8 @@ const CompositeMethodEntry& EntryOf(CompositeMethod method)
   const int index = static_cast<int>(method);
   const int count = static_cast<int>(sizeof(Methods) / sizeof(Methods[0]));
   // An unknown value runs direct send, as it always has.
-  return index >= 0 && index < count ? Methods[index] : Methods[static_cast<int>(CompositeMethod::DirectSend)];
+  return index >= 0 && index < count ? Methods[index]
+                                     : Methods[static_cast<int>(CompositeMethod::DirectSend)];
 }
 } // anonymous namespace
 
@@ -95,23 +103,25 @@ std::vector<int> VisibilityOrder(const std::vector<bool>& lowerInFront)
 }
 
 //------------------------------------------------------------------------------
-void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
+void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront,
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
   const std::vector<bool>& emptyPieces)
 {
   CompositeBuffers buffers;
-  Composite(transport, method, lowerInFront, width, height, rgba, root, statistics, emptyPieces, buffers);
+  Composite(
+    transport, method, lowerInFront, width, height, rgba, root, statistics, emptyPieces, buffers);
 }
 
-void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront, int width,
-  int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
+void Composite(Transport& transport, CompositeMethod method, const std::vector<bool>& lowerInFront,
+  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& statistics,
   const std::vector<bool>& emptyPieces, CompositeBuffers& buffers)
 {
   const int n = transport.GetSize();
   statistics = CompositeStatistics();
   if (static_cast<int>(lowerInFront.size()) != n - 1)
   {
-    throw std::invalid_argument("vtkparc: compositing needs one visibility flag per plane between pieces");
+    throw std::invalid_argument(
+      "vtkparc: compositing needs one visibility flag per plane between pieces");
   }
   if (rgba.size() != 4 * static_cast<std::size_t>(width) * height || root < 0 || root >= n)
   {
@@ -121,7 +131,8 @@ void Composite(Transport& transport, CompositeMethod method, const std::vector<b
   {
     return;
   }
-  EntryOf(method).Run(transport, lowerInFront, emptyPieces, width, height, rgba, root, statistics, buffers);
+  EntryOf(method).Run(
+    transport, lowerInFront, emptyPieces, width, height, rgba, root, statistics, buffers);
 }
 
 } // namespace vtkparc

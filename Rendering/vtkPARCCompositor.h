@@ -55,7 +55,8 @@ public:
    * an order that cannot deadlock when two ranks exchange with each other. Either peer may be
    * -1 (no send, or no receive).
    */
-  virtual void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) = 0;
+  virtual void SendReceive(
+    int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) = 0;
 
   /**
    * Send `out` to `to` without waiting for it to be received, where the transport can (the
@@ -93,7 +94,8 @@ struct VTKPARCRENDERING_EXPORT CompositeStatistics
 };
 
 /// Bounding rectangle of the pixels with non-zero alpha (or colour) in a W x H RGBA image.
-VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(const std::vector<float>& rgba, int width, int height);
+VTKPARCRENDERING_EXPORT PixelRect NonEmptyRect(
+  const std::vector<float>& rgba, int width, int height);
 
 /// What a compositing method supports: one row of the table Composite dispatches from.
 struct VTKPARCRENDERING_EXPORT CompositeMethodTraits
@@ -111,7 +113,8 @@ struct VTKPARCRENDERING_EXPORT CompositeMethodTraits
 };
 
 /// The row of `method` (an unknown value gets DirectSend's, as Composite runs it).
-VTKPARCRENDERING_EXPORT const CompositeMethodTraits& GetCompositeMethodTraits(CompositeMethod method);
+VTKPARCRENDERING_EXPORT const CompositeMethodTraits& GetCompositeMethodTraits(
+  CompositeMethod method);
 
 /// Scratch space reused across frames (defined in vtkPARCCompositeImage.h).
 struct CompositeBuffers;

@@ -38,7 +38,8 @@ public:
   int GetRank() const override;
   int GetSize() const override;
 
-  void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override;
+  void SendReceive(
+    int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override;
   /// With MPI: returns at once; the buffer is kept until CompleteSends().
   void Post(int to, std::vector<float>&& out, int tag) override;
   /// A fixed-length message of doubles under `tag` itself (MPI only), kept until CompleteSends().

@@ -7,9 +7,9 @@
  *
  * The fast integrator walks every ray through the lattice and samples only the runs of
  * non-empty cubes it meets. A piece of its own so that the walk can be tested against a
- * brute-force ray/box test without casting anything. Header-only and inline on purpose: the fast integrator runs it
- * for every ray inside its hot loop, and the compiler must see through it (no virtual calls,
- * no std::function, state in plain members it can keep in registers).
+ * brute-force ray/box test without casting anything. Header-only and inline on purpose: the fast
+ * integrator runs it for every ray inside its hot loop, and the compiler must see through it (no
+ * virtual calls, no std::function, state in plain members it can keep in registers).
  *
  * Cube (i, j, k) of the walk spans [i c, (i + 1) c] along each axis in index space (c the
  * cube size in cells), so the last cube of an axis may reach past the volume's last sample;
@@ -36,7 +36,8 @@ namespace vtkparc
 class CubeWalk
 {
 public:
-  CubeWalk(const CubeLattice& lattice, const double origin[3], const double direction[3], double t0, double t1)
+  CubeWalk(const CubeLattice& lattice, const double origin[3], const double direction[3], double t0,
+    double t1)
     : Lattice(lattice)
     , T(t0)
     , T1(t1)
@@ -46,7 +47,8 @@ public:
     {
       const double c = lattice.CubeSize[a];
       const double x = origin[a] + t0 * direction[a];
-      this->Cube[a] = std::min(std::max(static_cast<int>(std::floor(x / c)), 0), lattice.CubeDims[a] - 1);
+      this->Cube[a] =
+        std::min(std::max(static_cast<int>(std::floor(x / c)), 0), lattice.CubeDims[a] - 1);
       if (direction[a] > 0)
       {
         this->Step[a] = 1;
@@ -76,12 +78,16 @@ public:
   bool InLattice() const
   {
     const CubeLattice& L = this->Lattice;
-    return this->Cube[0] >= 0 && this->Cube[1] >= 0 && this->Cube[2] >= 0 && this->Cube[0] < L.CubeDims[0] &&
-      this->Cube[1] < L.CubeDims[1] && this->Cube[2] < L.CubeDims[2];
+    return this->Cube[0] >= 0 && this->Cube[1] >= 0 && this->Cube[2] >= 0 &&
+      this->Cube[0] < L.CubeDims[0] && this->Cube[1] < L.CubeDims[1] &&
+      this->Cube[2] < L.CubeDims[2];
   }
 
   /// Flat index (CubeLattice::CubeIndex) of the cube at hand; only valid InLattice().
-  std::int64_t GetCubeIndex() const { return this->Lattice.CubeIndex(this->Cube[0], this->Cube[1], this->Cube[2]); }
+  std::int64_t GetCubeIndex() const
+  {
+    return this->Lattice.CubeIndex(this->Cube[0], this->Cube[1], this->Cube[2]);
+  }
 
   /// Ray distance where the walk entered the cube at hand (t0 for the first).
   double GetEntry() const { return this->T; }

@@ -7,11 +7,12 @@
 
 namespace vtkparc
 {
-void DirectSend(Transport& t, const std::vector<bool>& lowerInFront, int width, int height, std::vector<float>& rgba,
-  int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+void DirectSend(Transport& t, const std::vector<bool>& lowerInFront, int width, int height,
+  std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const int n = t.GetSize(), rank = t.GetRank();
-  auto band = [&](int q) {
+  auto band = [&](int q)
+  {
     return Rows(width, static_cast<int>(static_cast<long long>(q) * height / n),
       static_cast<int>(static_cast<long long>(q + 1) * height / n));
   };
@@ -42,13 +43,15 @@ void DirectSend(Transport& t, const std::vector<bool>& lowerInFront, int width, 
     owners[q] = q;
     regions[q] = band(q);
   }
-  GatherRegions(t, owners, regions, root, NonEmptyRect(rgba, width, height), width, height, rgba, stats, buffers);
+  GatherRegions(t, owners, regions, root, NonEmptyRect(rgba, width, height), width, height, rgba,
+    stats, buffers);
 }
 
 //------------------------------------------------------------------------------
 std::vector<int> DirectSendTags(int ranks)
 {
-  return ranks > 1 ? std::vector<int>{ Tags::DirectSendBands, Tags::GatherBands } : std::vector<int>();
+  return ranks > 1 ? std::vector<int>{ Tags::DirectSendBands, Tags::GatherBands }
+                   : std::vector<int>();
 }
 
 } // namespace vtkparc

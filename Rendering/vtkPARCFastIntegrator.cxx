@@ -69,7 +69,8 @@ struct RayIntegrator
   }
 
   // Returns true when the ray is opaque enough to stop.
-  bool Run(const float* o, const float* d, double step, std::int64_t kBegin, std::int64_t kEnd, bool terminate)
+  bool Run(const float* o, const float* d, double step, std::int64_t kBegin, std::int64_t kEnd,
+    bool terminate)
   {
     // Everything the loop touches in locals: stores to the accumulators could otherwise alias
     // the float tables and members, and the compiler would reload them on every sample.
@@ -151,9 +152,10 @@ inline std::int64_t FirstSampleAt(double t, double step)
 } // anonymous namespace
 
 template <typename T>
-void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables, const ShadingParameters& shading,
-  const Occupancy& occupancy, const RayBounds* bounds, const RayGeometry& g, const CastOptions& options,
-  const float* maxDistance, std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
+void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& g, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
 {
   const int W = g.Width, H = g.Height;
   rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
@@ -182,123 +184,129 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   const float scale = static_cast<float>(range > 0 ? (tables.Size - 1) / range : 0.0);
   const float shift = static_cast<float>(-tables.ScalarMin * scale);
   const bool needGradient = volume.Gradient && (shading.Enabled || !tables.GradientOpacity.empty());
-  const float gradientScale = static_cast<float>(
-    tables.GradientOpacity.size() > 1 && tables.GradientMax > 0 ? (tables.GradientOpacity.size() - 1) / tables.GradientMax
-                                                                 : 0.0);
+  const float gradientScale =
+    static_cast<float>(tables.GradientOpacity.size() > 1 && tables.GradientMax > 0
+        ? (tables.GradientOpacity.size() - 1) / tables.GradientMax
+        : 0.0);
   const CubeLattice& L = occupancy.Lattice;
   const bool walk = skip && !occupancy.NonEmpty.empty();
 
   const int rx0 = skip ? bounds->X0 : 0, rx1 = skip ? bounds->X1 : W;
   const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
-  std::vector<std::array<std::int64_t, 4>> rowStats(static_cast<std::size_t>(H), { { 0, 0, 0, 0 } });
+  std::vector<std::array<std::int64_t, 4>> rowStats(
+    static_cast<std::size_t>(H), { { 0, 0, 0, 0 } });
   const Shader lighting(shading);
 
-  vtkSMPTools::For(ry0, ry1, 1, [&](vtkIdType j0, vtkIdType j1) {
-    RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, scale, shift, gradientScale,
-      static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, {}, 0, 0 };
-    for (vtkIdType j = j0; j < j1; ++j)
+  vtkSMPTools::For(ry0, ry1, 1,
+    [&](vtkIdType j0, vtkIdType j1)
     {
-      auto& stats = rowStats[j];
-      for (int i = rx0; i < rx1; ++i)
+      RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, scale, shift,
+        gradientScale, static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, {}, 0, 0 };
+      for (vtkIdType j = j0; j < j1; ++j)
       {
-        const std::size_t p = static_cast<std::size_t>(j) * W + i;
-        const float* o = &g.Origins[3 * p];
-        const float* d = &g.Directions[3 * p];
-        double od[3] = { o[0], o[1], o[2] }, dd[3] = { d[0], d[1], d[2] };
-        double t0 = 0, t1 = Inf;
-        if (maxDistance)
+        auto& stats = rowStats[j];
+        for (int i = rx0; i < rx1; ++i)
         {
-          t1 = std::min(t1, static_cast<double>(maxDistance[p]));
-        }
-        // A hair (1e-4 of a cube) in ray distance: PARC bounds and cube runs are widened by it
-        // so that rounding in a boundary distance never drops a sample of a non-empty cube;
-        // what the hair adds lies in empty cubes, where the opacity is zero.
-        const double hair = 1e-4 * std::min({ L.CubeSize[0], L.CubeSize[1], L.CubeSize[2] }) /
-          std::max({ std::fabs(dd[0]), std::fabs(dd[1]), std::fabs(dd[2]), 1e-30 });
-        if (skip)
-        {
-          if (!(bounds->Front[p] <= bounds->Back[p]))
+          const std::size_t p = static_cast<std::size_t>(j) * W + i;
+          const float* o = &g.Origins[3 * p];
+          const float* d = &g.Directions[3 * p];
+          double od[3] = { o[0], o[1], o[2] }, dd[3] = { d[0], d[1], d[2] };
+          double t0 = 0, t1 = Inf;
+          if (maxDistance)
           {
-            continue;
+            t1 = std::min(t1, static_cast<double>(maxDistance[p]));
           }
-          t0 = std::max(t0, static_cast<double>(bounds->Front[p]) - hair);
-          t1 = std::min(t1, static_cast<double>(bounds->Back[p]) + hair);
-        }
-        if (!ClipToBox(od, dd, lo, hi, t0, t1))
-        {
-          continue;
-        }
-        // The sample indices this ray may take: the clipped interval, within the window.
-        std::int64_t kLo = FirstSampleAt(t0, step), kHi = static_cast<std::int64_t>(std::floor(t1 / step)) + 1;
-        if (options.SampleWindow)
-        {
-          kLo = std::max(kLo, options.SampleWindow[2 * p]);
-          kHi = std::min(kHi, options.SampleWindow[2 * p + 1]);
-          if (kLo >= kHi)
+          // A hair (1e-4 of a cube) in ray distance: PARC bounds and cube runs are widened by it
+          // so that rounding in a boundary distance never drops a sample of a non-empty cube;
+          // what the hair adds lies in empty cubes, where the opacity is zero.
+          const double hair = 1e-4 * std::min({ L.CubeSize[0], L.CubeSize[1], L.CubeSize[2] }) /
+            std::max({ std::fabs(dd[0]), std::fabs(dd[1]), std::fabs(dd[2]), 1e-30 });
+          if (skip)
           {
-            continue;
-          }
-        }
-        ++stats[0];
-        ray.Begin(d);
-        bool done = false;
-        if (!walk)
-        {
-          ray.Run(o, d, step, kLo, kHi, options.EarlyTermination);
-          done = ray.C[3] >= ray.Terminate && options.EarlyTermination;
-        }
-        else
-        {
-          // Walk the cube lattice from t0 to t1, sampling runs of non-empty cubes (each
-          // widened by the hair).
-          // (in the lattice's own index space: t is the same in both)
-          const double latticeOrigin[3] = { od[0] - occupancy.Origin[0], od[1] - occupancy.Origin[1],
-            od[2] - occupancy.Origin[2] };
-          CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
-          double runStart = -1;
-          std::int64_t nextK = kLo; // never sample an index twice
-          const std::int64_t lastK = kHi - 1;
-          while (cubes.InRange() && !done)
-          {
-            const double tExit = cubes.GetExit();
-            const bool inside = cubes.InLattice();
-            const bool filled = inside && occupancy.NonEmpty[cubes.GetCubeIndex()];
-            if (filled && runStart < 0)
+            if (!(bounds->Front[p] <= bounds->Back[p]))
             {
-              runStart = cubes.GetEntry();
+              continue;
             }
-            const bool last = cubes.IsLast();
-            if (runStart >= 0 && (!filled || last))
+            t0 = std::max(t0, static_cast<double>(bounds->Front[p]) - hair);
+            t1 = std::min(t1, static_cast<double>(bounds->Back[p]) + hair);
+          }
+          if (!ClipToBox(od, dd, lo, hi, t0, t1))
+          {
+            continue;
+          }
+          // The sample indices this ray may take: the clipped interval, within the window.
+          std::int64_t kLo = FirstSampleAt(t0, step),
+                       kHi = static_cast<std::int64_t>(std::floor(t1 / step)) + 1;
+          if (options.SampleWindow)
+          {
+            kLo = std::max(kLo, options.SampleWindow[2 * p]);
+            kHi = std::min(kHi, options.SampleWindow[2 * p + 1]);
+            if (kLo >= kHi)
             {
-              const double runEnd = filled ? tExit : cubes.GetEntry();
-              const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-              const std::int64_t k1 = std::min(lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
-              if (k0 < k1)
+              continue;
+            }
+          }
+          ++stats[0];
+          ray.Begin(d);
+          bool done = false;
+          if (!walk)
+          {
+            ray.Run(o, d, step, kLo, kHi, options.EarlyTermination);
+            done = ray.C[3] >= ray.Terminate && options.EarlyTermination;
+          }
+          else
+          {
+            // Walk the cube lattice from t0 to t1, sampling runs of non-empty cubes (each
+            // widened by the hair).
+            // (in the lattice's own index space: t is the same in both)
+            const double latticeOrigin[3] = { od[0] - occupancy.Origin[0],
+              od[1] - occupancy.Origin[1], od[2] - occupancy.Origin[2] };
+            CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
+            double runStart = -1;
+            std::int64_t nextK = kLo; // never sample an index twice
+            const std::int64_t lastK = kHi - 1;
+            while (cubes.InRange() && !done)
+            {
+              const double tExit = cubes.GetExit();
+              const bool inside = cubes.InLattice();
+              const bool filled = inside && occupancy.NonEmpty[cubes.GetCubeIndex()];
+              if (filled && runStart < 0)
               {
-                done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
-                nextK = k1;
+                runStart = cubes.GetEntry();
               }
-              runStart = -1;
+              const bool last = cubes.IsLast();
+              if (runStart >= 0 && (!filled || last))
+              {
+                const double runEnd = filled ? tExit : cubes.GetEntry();
+                const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
+                const std::int64_t k1 = std::min(
+                  lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
+                if (k0 < k1)
+                {
+                  done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
+                  nextK = k1;
+                }
+                runStart = -1;
+              }
+              if (last)
+              {
+                break;
+              }
+              cubes.Advance();
             }
-            if (last)
-            {
-              break;
-            }
-            cubes.Advance();
           }
+          stats[1] += ray.Samples;
+          stats[2] += ray.Visible;
+          stats[3] += done ? 1 : 0;
+          float* out = &rgba[4 * p];
+          for (int c = 0; c < 4; ++c)
+          {
+            out[c] = ray.C[c];
+          }
+          depth[p] = ray.Depth;
         }
-        stats[1] += ray.Samples;
-        stats[2] += ray.Visible;
-        stats[3] += done ? 1 : 0;
-        float* out = &rgba[4 * p];
-        for (int c = 0; c < 4; ++c)
-        {
-          out[c] = ray.C[c];
-        }
-        depth[p] = ray.Depth;
       }
-    }
-  });
+    });
   for (const auto& r : rowStats)
   {
     statistics.Rays += r[0];
@@ -309,9 +317,10 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
 }
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
-  template VTKPARCRENDERING_EXPORT void CastRays<T>(const VolumeSamples<T>&, const ClassificationTables&,      \
-    const ShadingParameters&, const Occupancy&, const RayBounds*, const RayGeometry&, const CastOptions&,      \
-    const float*, std::vector<float>&, std::vector<float>&, CastStatistics&);
+  template VTKPARCRENDERING_EXPORT void CastRays<T>(const VolumeSamples<T>&,                       \
+    const ClassificationTables&, const ShadingParameters&, const Occupancy&, const RayBounds*,     \
+    const RayGeometry&, const CastOptions&, const float*, std::vector<float>&,                     \
+    std::vector<float>&, CastStatistics&);
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

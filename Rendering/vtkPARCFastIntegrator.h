@@ -29,7 +29,7 @@ struct VTKPARCRENDERING_EXPORT CastOptions
   double SampleDistance = 1.0; ///< world units
   /// Stop a ray once its opacity reaches this; 1 - this bounds the error per channel.
   double EarlyTerminationOpacity = 0.999;
-  bool SkipEmptySpace = true;  ///< use the PARC bounds and the cube walk
+  bool SkipEmptySpace = true; ///< use the PARC bounds and the cube walk
   bool EarlyTermination = true;
   /// Index-space box to sample in (inclusive); defaults to the whole volume when empty.
   std::array<double, 6> Bounds{ { 0, -1, 0, -1, 0, -1 } };
@@ -43,8 +43,8 @@ struct VTKPARCRENDERING_EXPORT CastOptions
 
 struct VTKPARCRENDERING_EXPORT CastStatistics
 {
-  std::int64_t Rays = 0;        ///< rays that reached the volume
-  std::int64_t Samples = 0;     ///< samples interpolated
+  std::int64_t Rays = 0;           ///< rays that reached the volume
+  std::int64_t Samples = 0;        ///< samples interpolated
   std::int64_t VisibleSamples = 0; ///< samples with opacity > 0
   std::int64_t EarlyTerminated = 0;
 };

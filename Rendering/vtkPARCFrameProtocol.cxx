@@ -24,7 +24,8 @@ FrameProtocol::Agreement FrameProtocol::Wait(ControllerTransport& transport)
   for (std::size_t r = 0; 4 * r < this->All.size(); ++r)
   {
     agreement.AllReady = agreement.AllReady && this->All[4 * r] == 1;
-    agreement.Agree = agreement.Agree && this->All[4 * r + 1] == this->Mine[1] && this->All[4 * r + 2] == this->Mine[2];
+    agreement.Agree = agreement.Agree && this->All[4 * r + 1] == this->Mine[1] &&
+      this->All[4 * r + 2] == this->Mine[2];
   }
   return agreement;
 }

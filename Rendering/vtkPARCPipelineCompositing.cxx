@@ -11,18 +11,21 @@
 
 namespace vtkparc
 {
-void PipelineComposite(Transport& t, const std::vector<bool>& lowerInFront, const std::vector<bool>& emptyPieces,
-  int width, int height, std::vector<float>& rgba, int root, CompositeStatistics& stats, CompositeBuffers& buffers)
+void PipelineComposite(Transport& t, const std::vector<bool>& lowerInFront,
+  const std::vector<bool>& emptyPieces, int width, int height, std::vector<float>& rgba, int root,
+  CompositeStatistics& stats, CompositeBuffers& buffers)
 {
   const PipelineSchedule schedule = MakePipelineSchedule(lowerInFront, emptyPieces, root);
   PipelineStep(t, schedule, width, height, rgba, nullptr, Tags::CompositePipeline, stats, buffers);
-  PipelineFinish(t, schedule, width, height, rgba, nullptr, Tags::CompositePipeline, &stats, buffers);
+  PipelineFinish(
+    t, schedule, width, height, rgba, nullptr, Tags::CompositePipeline, &stats, buffers);
 }
 
 std::vector<int> PipelineCompositeTags(int ranks)
 {
-  return ranks > 1 ? std::vector<int>{ Tags::CompositePipeline, Tags::PipelineResult(Tags::CompositePipeline) }
-                   : std::vector<int>();
+  return ranks > 1
+    ? std::vector<int>{ Tags::CompositePipeline, Tags::PipelineResult(Tags::CompositePipeline) }
+    : std::vector<int>();
 }
 
 //------------------------------------------------------------------------------
@@ -48,7 +51,9 @@ int PipelineSchedule::Next(int rank) const
 
 int PipelineSchedule::FinalSender() const
 {
-  return this->BackToFront.empty() || this->BackToFront.back() == this->Root ? -1 : this->BackToFront.back();
+  return this->BackToFront.empty() || this->BackToFront.back() == this->Root
+    ? -1
+    : this->BackToFront.back();
 }
 
 PipelineSchedule MakePipelineSchedule(
@@ -67,19 +72,22 @@ PipelineSchedule MakePipelineSchedule(
   return schedule;
 }
 
-void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
-  std::vector<float>* depth, int tag, CompositeStatistics& stats)
+void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height,
+  std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& stats)
 {
   CompositeBuffers buffers;
   PipelineStep(t, schedule, width, height, rgba, depth, tag, stats, buffers);
 }
 
-void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
-  std::vector<float>* depth, int tag, CompositeStatistics& stats, CompositeBuffers& buffers)
+void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int height,
+  std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& stats,
+  CompositeBuffers& buffers)
 {
   const int rank = t.GetRank();
   const int next = schedule.Next(rank);
-  if (next < 0 && std::find(schedule.BackToFront.begin(), schedule.BackToFront.end(), rank) == schedule.BackToFront.end())
+  if (next < 0 &&
+    std::find(schedule.BackToFront.begin(), schedule.BackToFront.end(), rank) ==
+      schedule.BackToFront.end())
   {
     return;
   }
@@ -104,20 +112,22 @@ void PipelineStep(Transport& t, const PipelineSchedule& schedule, int width, int
     const bool final = !schedule.BackToFront.empty() && schedule.BackToFront.back() == rank;
     // Post keeps the message until it has left (the rank goes on rendering meanwhile), so
     // this one buffer is handed over rather than reused.
-    PostMessage(t, stats, next, std::move(buffers.Outgoing), final ? Tags::PipelineResult(tag) : tag);
+    PostMessage(
+      t, stats, next, std::move(buffers.Outgoing), final ? Tags::PipelineResult(tag) : tag);
     buffers.Outgoing.clear();
   }
 }
 
-void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
-  std::vector<float>* depth, int tag, CompositeStatistics* statistics)
+void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height,
+  std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics* statistics)
 {
   CompositeBuffers buffers;
   PipelineFinish(t, schedule, width, height, rgba, depth, tag, statistics, buffers);
 }
 
-void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height, std::vector<float>& rgba,
-  std::vector<float>* depth, int tag, CompositeStatistics* statistics, CompositeBuffers& buffers)
+void PipelineFinish(Transport& t, const PipelineSchedule& schedule, int width, int height,
+  std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics* statistics,
+  CompositeBuffers& buffers)
 {
   CompositeStatistics unused;
   CompositeStatistics& stats = statistics ? *statistics : unused;

@@ -51,26 +51,27 @@ VTKPARCRENDERING_EXPORT PipelineSchedule MakePipelineSchedule(
  * the mapper's frames use Tags::PipelineImage). Ranks not in the chain do nothing.
  * On return `rgba`/`depth` hold the composite up to and including this piece.
  */
-VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics);
+VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule,
+  int width, int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
+  CompositeStatistics& statistics);
 
 /// PipelineStep with scratch space kept by the caller across frames (vtkPARCCompositeImage.h).
-VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics& statistics,
-  CompositeBuffers& buffers);
+VTKPARCRENDERING_EXPORT void PipelineStep(Transport& transport, const PipelineSchedule& schedule,
+  int width, int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
+  CompositeStatistics& statistics, CompositeBuffers& buffers);
 
 /**
  * On the root, after its own PipelineStep: receive the finished image into `rgba`/`depth`
  * (unchanged when the root is the front piece; all empty when the chain is). Others: no-op.
  */
-VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
+VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule,
+  int width, int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
   CompositeStatistics* statistics = nullptr);
 
 /// PipelineFinish with scratch space kept by the caller across frames.
-VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule, int width,
-  int height, std::vector<float>& rgba, std::vector<float>* depth, int tag, CompositeStatistics* statistics,
-  CompositeBuffers& buffers);
+VTKPARCRENDERING_EXPORT void PipelineFinish(Transport& transport, const PipelineSchedule& schedule,
+  int width, int height, std::vector<float>& rgba, std::vector<float>* depth, int tag,
+  CompositeStatistics* statistics, CompositeBuffers& buffers);
 
 /// One pipelined frame for Composite, under Tags::CompositePipeline: PipelineStep and
 /// PipelineFinish back to back.

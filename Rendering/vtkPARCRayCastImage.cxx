@@ -36,7 +36,8 @@ void RayCastImage::Clear(int width, int height)
   this->Width = width;
   this->Height = height;
   this->RGBA.assign(4 * static_cast<std::size_t>(width) * height, 0.0f);
-  this->Depth.assign(static_cast<std::size_t>(width) * height, std::numeric_limits<float>::infinity());
+  this->Depth.assign(
+    static_cast<std::size_t>(width) * height, std::numeric_limits<float>::infinity());
 }
 
 //------------------------------------------------------------------------------
@@ -44,7 +45,8 @@ const float* RayCastImage::CaptureOpaqueDepth(vtkRenderer* ren, const RayGeometr
 {
   const int* size = ren->GetSize();
   const int W = g.Width, H = g.Height;
-  if (ren->GetNumberOfPropsRendered() <= 0 || !ren->GetRenderWindow() || size[0] <= 0 || size[1] <= 0)
+  if (ren->GetNumberOfPropsRendered() <= 0 || !ren->GetRenderWindow() || size[0] <= 0 ||
+    size[1] <= 0)
   {
     return nullptr;
   }
@@ -58,14 +60,17 @@ const float* RayCastImage::CaptureOpaqueDepth(vtkRenderer* ren, const RayGeometr
   this->MaxDistance.assign(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
   for (int j = 0; j < H; ++j)
   {
-    const int wy = std::min(size[1] - 1, static_cast<int>(std::lround(j * (size[1] - 1.0) / std::max(H - 1, 1))));
+    const int wy = std::min(
+      size[1] - 1, static_cast<int>(std::lround(j * (size[1] - 1.0) / std::max(H - 1, 1))));
     for (int i = 0; i < W; ++i)
     {
-      const int wx = std::min(size[0] - 1, static_cast<int>(std::lround(i * (size[0] - 1.0) / std::max(W - 1, 1))));
+      const int wx = std::min(
+        size[0] - 1, static_cast<int>(std::lround(i * (size[0] - 1.0) / std::max(W - 1, 1))));
       const float zv = z[static_cast<std::size_t>(wy) * size[0] + wx];
       if (zv < 1.0f)
       {
-        this->MaxDistance[static_cast<std::size_t>(j) * W + i] = static_cast<float>(g.DepthToDistance(i, j, zv));
+        this->MaxDistance[static_cast<std::size_t>(j) * W + i] =
+          static_cast<float>(g.DepthToDistance(i, j, zv));
       }
     }
   }
@@ -82,12 +87,14 @@ void RayCastImage::DisplayOn(vtkRenderer* ren, vtkVolume* vol)
   const std::size_t n = this->Bytes.size();
   for (std::size_t k = 0; k < n; ++k)
   {
-    this->Bytes[k] = static_cast<unsigned char>(std::min(std::max(this->RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
+    this->Bytes[k] =
+      static_cast<unsigned char>(std::min(std::max(this->RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
   }
   int memory[2] = { W, H };
   int imageOrigin[2] = { 0, 0 };
   // Rays already end at opaque geometry: draw the image in front of it (near plane).
-  this->Display->RenderTexture(vol, ren, memory, memory, memory, imageOrigin, 1e-6f, this->Bytes.data());
+  this->Display->RenderTexture(
+    vol, ren, memory, memory, memory, imageOrigin, 1e-6f, this->Bytes.data());
 }
 
 void RayCastImage::ReleaseGraphicsResources(vtkWindow* window)

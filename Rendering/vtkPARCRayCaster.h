@@ -26,11 +26,11 @@
 #define vtkPARCRayCaster_h
 
 // One header per concern; this one gathers them for the mapper and the tests.
-#include "vtkPARCRayGeometry.h"         // Matrix4, RayGeometry, ClipToBox
-#include "vtkPARCSampling.h"            // tables, VolumeSamples, Sampler, gradients, shading
-#include "vtkPARCScanConversion.h"      // Occupancy, RayBounds, ScanConvert
 #include "vtkPARCCubeWalk.h"            // CubeWalk
 #include "vtkPARCFastIntegrator.h"      // CastOptions, CastStatistics, CastRays
+#include "vtkPARCRayGeometry.h"         // Matrix4, RayGeometry, ClipToBox
 #include "vtkPARCReferenceIntegrator.h" // ReferenceFunctions, ReferenceCast
+#include "vtkPARCSampling.h"            // tables, VolumeSamples, Sampler, gradients, shading
+#include "vtkPARCScanConversion.h"      // Occupancy, RayBounds, ScanConvert
 
 #endif

@@ -44,79 +44,84 @@ void RayGeometry::Prepare()
   // coordinates: the per-pixel work is two divisions and a normalisation in world length.
   const Matrix4 indexFromNDC = Multiply(this->IndexFromWorld, this->WorldFromNDC);
   const double eye4[4] = { this->Eye[0], this->Eye[1], this->Eye[2], 1 };
-  const double view4[4] = { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2], 0 };
+  const double view4[4] = { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2],
+    0 };
   double eyeIndex[4], viewIndex[4];
   Transform(this->IndexFromWorld, eye4, eyeIndex);
   Transform(this->IndexFromWorld, view4, viewIndex);
   const std::size_t n = static_cast<std::size_t>(this->Width) * this->Height;
   this->Origins.resize(3 * n);
   this->Directions.resize(3 * n);
-  vtkSMPTools::For(0, this->Height, [&](vtkIdType j0, vtkIdType j1) {
-    for (vtkIdType j = j0; j < j1; ++j)
+  vtkSMPTools::For(0, this->Height,
+    [&](vtkIdType j0, vtkIdType j1)
     {
-      for (int i = 0; i < this->Width; ++i)
+      for (vtkIdType j = j0; j < j1; ++j)
       {
-        double x, y;
-        this->PixelToNDC(i, static_cast<double>(j), x, y);
-        double nearI[3], farI[3], d[3];
-        double nw = 0, fw = 0;
+        for (int i = 0; i < this->Width; ++i)
         {
-          double nh[4], fh[4];
-          for (int r = 0; r < 4; ++r)
+          double x, y;
+          this->PixelToNDC(i, static_cast<double>(j), x, y);
+          double nearI[3], farI[3], d[3];
+          double nw = 0, fw = 0;
           {
-            const double* m = &indexFromNDC[4 * r];
-            const double base = m[0] * x + m[1] * y + m[3];
-            nh[r] = base - m[2];
-            fh[r] = base + m[2];
+            double nh[4], fh[4];
+            for (int r = 0; r < 4; ++r)
+            {
+              const double* m = &indexFromNDC[4 * r];
+              const double base = m[0] * x + m[1] * y + m[3];
+              nh[r] = base - m[2];
+              fh[r] = base + m[2];
+            }
+            nw = nh[3];
+            fw = fh[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              nearI[a] = nh[a] / nw;
+              farI[a] = fh[a] / fw;
+              d[a] = farI[a] - nearI[a];
+            }
           }
-          nw = nh[3];
-          fw = fh[3];
-          for (int a = 0; a < 3; ++a)
-          {
-            nearI[a] = nh[a] / nw;
-            farI[a] = fh[a] / fw;
-            d[a] = farI[a] - nearI[a];
-          }
-        }
-        // Unit length in world units.
-        double len = 0;
-        for (int r = 0; r < 3; ++r)
-        {
-          const double w = worldFromIndex[4 * r] * d[0] + worldFromIndex[4 * r + 1] * d[1] + worldFromIndex[4 * r + 2] * d[2];
-          len += w * w;
-        }
-        len = std::sqrt(len);
-        double o[3];
-        if (this->Perspective)
-        {
-          o[0] = eyeIndex[0];
-          o[1] = eyeIndex[1];
-          o[2] = eyeIndex[2];
-        }
-        else
-        {
-          // Back along the view direction to the eye's plane: s = (near - eye) . view, in world.
-          double s = 0;
+          // Unit length in world units.
+          double len = 0;
           for (int r = 0; r < 3; ++r)
           {
-            const double w = worldFromIndex[4 * r] * nearI[0] + worldFromIndex[4 * r + 1] * nearI[1] +
-              worldFromIndex[4 * r + 2] * nearI[2] + worldFromIndex[4 * r + 3];
-            s += (w - this->Eye[r]) * this->ViewDirection[r];
+            const double w = worldFromIndex[4 * r] * d[0] + worldFromIndex[4 * r + 1] * d[1] +
+              worldFromIndex[4 * r + 2] * d[2];
+            len += w * w;
           }
+          len = std::sqrt(len);
+          double o[3];
+          if (this->Perspective)
+          {
+            o[0] = eyeIndex[0];
+            o[1] = eyeIndex[1];
+            o[2] = eyeIndex[2];
+          }
+          else
+          {
+            // Back along the view direction to the eye's plane: s = (near - eye) . view, in world.
+            double s = 0;
+            for (int r = 0; r < 3; ++r)
+            {
+              const double w = worldFromIndex[4 * r] * nearI[0] +
+                worldFromIndex[4 * r + 1] * nearI[1] + worldFromIndex[4 * r + 2] * nearI[2] +
+                worldFromIndex[4 * r + 3];
+              s += (w - this->Eye[r]) * this->ViewDirection[r];
+            }
+            for (int a = 0; a < 3; ++a)
+            {
+              o[a] = nearI[a] - s * viewIndex[a];
+            }
+          }
+          const std::size_t p = 3 * (static_cast<std::size_t>(j) * this->Width + i);
           for (int a = 0; a < 3; ++a)
           {
-            o[a] = nearI[a] - s * viewIndex[a];
+            this->Origins[p + a] = static_cast<float>(o[a]);
+            this->Directions[p + a] = static_cast<float>(d[a] / len);
           }
         }
-        const std::size_t p = 3 * (static_cast<std::size_t>(j) * this->Width + i);
-        for (int a = 0; a < 3; ++a)
-        {
-          this->Origins[p + a] = static_cast<float>(o[a]);
-          this->Directions[p + a] = static_cast<float>(d[a] / len);
-        }
       }
-    }
-  });
+    });
 }
 
 void RayGeometry::PixelToNDC(double i, double j, double& x, double& y) const

@@ -36,7 +36,8 @@ inline void Transform(const Matrix4& m, const double in[4], double out[4])
 
 /// Entry/exit distances of the ray o + t d through the box [lo, hi] (inclusive), slab method:
 /// narrows [t0, t1] and returns whether anything is left. Inline: called once per ray.
-inline bool ClipToBox(const double o[3], const double d[3], const double lo[3], const double hi[3], double& t0, double& t1)
+inline bool ClipToBox(const double o[3], const double d[3], const double lo[3], const double hi[3],
+  double& t0, double& t1)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -70,7 +71,7 @@ inline bool ClipToBox(const double o[3], const double d[3], const double lo[3], 
  */
 struct VTKPARCRENDERING_EXPORT RayGeometry
 {
-  Matrix4 WorldFromNDC{};  ///< inverse of the camera's composite projection
+  Matrix4 WorldFromNDC{};   ///< inverse of the camera's composite projection
   Matrix4 IndexFromWorld{}; ///< world -> continuous sample index (affine)
   std::array<double, 3> Eye{ { 0, 0, 0 } };
   std::array<double, 3> ViewDirection{ { 0, 0, -1 } };

@@ -18,20 +18,23 @@ constexpr double Inf = std::numeric_limits<double>::infinity();
 
 //------------------------------------------------------------------------------
 template <typename T>
-void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn, const ShadingParameters& shading,
-  const RayGeometry& g, double step, const float* maxDistance, std::vector<float>& rgba)
+void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
+  const ShadingParameters& shading, const RayGeometry& g, double step, const float* maxDistance,
+  std::vector<float>& rgba)
 {
   const int W = g.Width, H = g.Height;
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
-  auto at = [&](int x, int y, int z) {
+  auto at = [&](int x, int y, int z)
+  {
     x = std::min(std::max(x, 0), nx - 1);
     y = std::min(std::max(y, 0), ny - 1);
     z = std::min(std::max(z, 0), nz - 1);
     return static_cast<double>(volume.Data[x + nx * (y + static_cast<std::int64_t>(ny) * z)]);
   };
   // Central-difference gradient at a voxel, one-sided at the border, in the data frame.
-  auto voxelGradient = [&](int x, int y, int z, double out[3]) {
+  auto voxelGradient = [&](int x, int y, int z, double out[3])
+  {
     const int c[3] = { x, y, z };
     for (int a = 0; a < 3; ++a)
     {
@@ -45,129 +48,140 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
   const double exponent = fn.OpacityUnitDistance > 0 ? step / fn.OpacityUnitDistance : 1.0;
   const double lo[3] = { 0, 0, 0 };
   const double hi[3] = { nx - 1.0, ny - 1.0, nz - 1.0 };
-  vtkSMPTools::For(0, H, [&](vtkIdType j0, vtkIdType j1) {
-    for (vtkIdType j = j0; j < j1; ++j)
+  vtkSMPTools::For(0, H,
+    [&](vtkIdType j0, vtkIdType j1)
     {
-      for (int i = 0; i < W; ++i)
+      for (vtkIdType j = j0; j < j1; ++j)
       {
-        double o[3], d[3];
-        g.IndexRay(i, static_cast<int>(j), o, d);
-        double t0 = 0, t1 = Inf;
-        const std::size_t p = static_cast<std::size_t>(j) * W + i;
-        if (maxDistance)
+        for (int i = 0; i < W; ++i)
         {
-          t1 = maxDistance[p];
-        }
-        if (!ClipToBox(o, d, lo, hi, t0, t1))
-        {
-          continue;
-        }
-        double view[3] = { -d[0] * volume.Spacing[0], -d[1] * volume.Spacing[1], -d[2] * volume.Spacing[2] };
-        const double vl = std::sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
-        for (double& v : view)
-        {
-          v /= vl;
-        }
-        double C[4] = { 0, 0, 0, 0 };
-        for (std::int64_t k = static_cast<std::int64_t>(std::ceil(t0 / step)); k * step <= t1; ++k)
-        {
-          const double t = k * step;
-          double x[3];
-          int b[3];
-          double f[3];
-          for (int a = 0; a < 3; ++a)
+          double o[3], d[3];
+          g.IndexRay(i, static_cast<int>(j), o, d);
+          double t0 = 0, t1 = Inf;
+          const std::size_t p = static_cast<std::size_t>(j) * W + i;
+          if (maxDistance)
           {
-            x[a] = std::min(std::max(o[a] + t * d[a], lo[a]), hi[a]);
-            b[a] = std::min(static_cast<int>(std::floor(x[a])), std::max(volume.Dims[a] - 2, 0));
-            f[a] = x[a] - b[a];
+            t1 = maxDistance[p];
           }
-          double value = 0, grad[3] = { 0, 0, 0 };
-          const bool needGradient = shading.Enabled || fn.GradientOpacity;
-          for (int corner = 0; corner < 8; ++corner)
-          {
-            const int cx = b[0] + (corner & 1), cy = b[1] + ((corner >> 1) & 1), cz = b[2] + ((corner >> 2) & 1);
-            double w = ((corner & 1) ? f[0] : 1 - f[0]) * (((corner >> 1) & 1) ? f[1] : 1 - f[1]) *
-              (((corner >> 2) & 1) ? f[2] : 1 - f[2]);
-            if (!volume.Linear)
-            {
-              w = (((corner & 1) != 0) == (f[0] >= 0.5) && (((corner >> 1) & 1) != 0) == (f[1] >= 0.5) &&
-                    (((corner >> 2) & 1) != 0) == (f[2] >= 0.5))
-                ? 1.0
-                : 0.0;
-            }
-            if (w == 0)
-            {
-              continue;
-            }
-            value += w * at(cx, cy, cz);
-            if (needGradient)
-            {
-              double gv[3];
-              voxelGradient(cx, cy, cz, gv);
-              for (int a = 0; a < 3; ++a)
-              {
-                grad[a] += w * gv[a];
-              }
-            }
-          }
-          double alpha = std::min(std::max(fn.Opacity(value), 0.0), 1.0);
-          if (fn.GradientOpacity)
-          {
-            alpha *= fn.GradientOpacity(std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]));
-          }
-          if (!(alpha > 0))
+          if (!ClipToBox(o, d, lo, hi, t0, t1))
           {
             continue;
           }
-          alpha = 1 - std::pow(1 - alpha, exponent);
-          double c[3];
-          fn.Color(value, c);
-          if (shading.Enabled)
+          double view[3] = { -d[0] * volume.Spacing[0], -d[1] * volume.Spacing[1],
+            -d[2] * volume.Spacing[2] };
+          const double vl = std::sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
+          for (double& v : view)
           {
-            const double len = std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
-            if (len > 1e-12)
-            {
-              const double* L = shading.LightDirection.data();
-              double h[3] = { L[0] + view[0], L[1] + view[1], L[2] + view[2] };
-              const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-              double nl = 0, nh = 0;
-              for (int a = 0; a < 3; ++a)
-              {
-                nl += grad[a] / len * L[a];
-                nh += grad[a] / len * (hl > 0 ? h[a] / hl : 0);
-              }
-              const double spec = shading.Specular * std::pow(std::fabs(nh), shading.SpecularPower);
-              for (int a = 0; a < 3; ++a)
-              {
-                c[a] = c[a] * (shading.Ambient + shading.Diffuse * std::fabs(nl)) + spec * shading.LightColor[a];
-              }
-            }
-            else
-            {
-              for (double& v : c)
-              {
-                v *= shading.Ambient + shading.Diffuse;
-              }
-            }
+            v /= vl;
           }
-          const double w = (1 - C[3]) * alpha;
-          C[0] += w * c[0];
-          C[1] += w * c[1];
-          C[2] += w * c[2];
-          C[3] += w;
-        }
-        for (int c = 0; c < 4; ++c)
-        {
-          rgba[4 * p + c] = static_cast<float>(C[c]);
+          double C[4] = { 0, 0, 0, 0 };
+          for (std::int64_t k = static_cast<std::int64_t>(std::ceil(t0 / step)); k * step <= t1;
+               ++k)
+          {
+            const double t = k * step;
+            double x[3];
+            int b[3];
+            double f[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              x[a] = std::min(std::max(o[a] + t * d[a], lo[a]), hi[a]);
+              b[a] = std::min(static_cast<int>(std::floor(x[a])), std::max(volume.Dims[a] - 2, 0));
+              f[a] = x[a] - b[a];
+            }
+            double value = 0, grad[3] = { 0, 0, 0 };
+            const bool needGradient = shading.Enabled || fn.GradientOpacity;
+            for (int corner = 0; corner < 8; ++corner)
+            {
+              const int cx = b[0] + (corner & 1), cy = b[1] + ((corner >> 1) & 1),
+                        cz = b[2] + ((corner >> 2) & 1);
+              double w = ((corner & 1) ? f[0] : 1 - f[0]) *
+                (((corner >> 1) & 1) ? f[1] : 1 - f[1]) * (((corner >> 2) & 1) ? f[2] : 1 - f[2]);
+              if (!volume.Linear)
+              {
+                w = (((corner & 1) != 0) == (f[0] >= 0.5) &&
+                      (((corner >> 1) & 1) != 0) == (f[1] >= 0.5) &&
+                      (((corner >> 2) & 1) != 0) == (f[2] >= 0.5))
+                  ? 1.0
+                  : 0.0;
+              }
+              if (w == 0)
+              {
+                continue;
+              }
+              value += w * at(cx, cy, cz);
+              if (needGradient)
+              {
+                double gv[3];
+                voxelGradient(cx, cy, cz, gv);
+                for (int a = 0; a < 3; ++a)
+                {
+                  grad[a] += w * gv[a];
+                }
+              }
+            }
+            double alpha = std::min(std::max(fn.Opacity(value), 0.0), 1.0);
+            if (fn.GradientOpacity)
+            {
+              alpha *= fn.GradientOpacity(
+                std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]));
+            }
+            if (!(alpha > 0))
+            {
+              continue;
+            }
+            alpha = 1 - std::pow(1 - alpha, exponent);
+            double c[3];
+            fn.Color(value, c);
+            if (shading.Enabled)
+            {
+              const double len =
+                std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+              if (len > 1e-12)
+              {
+                const double* L = shading.LightDirection.data();
+                double h[3] = { L[0] + view[0], L[1] + view[1], L[2] + view[2] };
+                const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+                double nl = 0, nh = 0;
+                for (int a = 0; a < 3; ++a)
+                {
+                  nl += grad[a] / len * L[a];
+                  nh += grad[a] / len * (hl > 0 ? h[a] / hl : 0);
+                }
+                const double spec =
+                  shading.Specular * std::pow(std::fabs(nh), shading.SpecularPower);
+                for (int a = 0; a < 3; ++a)
+                {
+                  c[a] = c[a] * (shading.Ambient + shading.Diffuse * std::fabs(nl)) +
+                    spec * shading.LightColor[a];
+                }
+              }
+              else
+              {
+                for (double& v : c)
+                {
+                  v *= shading.Ambient + shading.Diffuse;
+                }
+              }
+            }
+            const double w = (1 - C[3]) * alpha;
+            C[0] += w * c[0];
+            C[1] += w * c[1];
+            C[2] += w * c[2];
+            C[3] += w;
+          }
+          for (int c = 0; c < 4; ++c)
+          {
+            rgba[4 * p + c] = static_cast<float>(C[c]);
+          }
         }
       }
-    }
-  });
+    });
 }
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
-  template VTKPARCRENDERING_EXPORT void ReferenceCast<T>(const VolumeSamples<T>&, const ReferenceFunctions&,   \
-    const ShadingParameters&, const RayGeometry&, double, const float*, std::vector<float>&);
+  template VTKPARCRENDERING_EXPORT void ReferenceCast<T>(const VolumeSamples<T>&,                  \
+    const ReferenceFunctions&, const ShadingParameters&, const RayGeometry&, double, const float*, \
+    std::vector<float>&);
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

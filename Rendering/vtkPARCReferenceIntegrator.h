@@ -36,8 +36,8 @@ struct ReferenceFunctions
 
 template <typename T>
 void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& functions,
-  const ShadingParameters& shading, const RayGeometry& geometry, double step, const float* maxDistance,
-  std::vector<float>& rgba);
+  const ShadingParameters& shading, const RayGeometry& geometry, double step,
+  const float* maxDistance, std::vector<float>& rgba);
 
 } // namespace vtkparc
 

@@ -27,9 +27,9 @@ struct VTKPARCRENDERING_EXPORT ClassificationTables
 {
   double ScalarMin = 0, ScalarMax = 1;
   int Size = 0;
-  std::vector<float> Opacity;       ///< raw scalar opacity, Size entries
+  std::vector<float> Opacity;          ///< raw scalar opacity, Size entries
   std::vector<float> CorrectedOpacity; ///< 1 - (1 - a)^(dt / unit), for the current step
-  std::vector<float> Color;         ///< RGB, 3 * Size entries
+  std::vector<float> Color;            ///< RGB, 3 * Size entries
   // Gradient opacity over [0, GradientMax]; empty = off.
   std::vector<float> GradientOpacity;
   double GradientMax = 1;
@@ -68,7 +68,8 @@ struct VolumeSamples
 
 /// Per-voxel gradient in the data frame (central differences, one-sided at the border).
 template <typename T>
-void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude);
+void ComputeGradients(
+  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude);
 
 // Linear table lookup, clamped at the ends (the convention OpacitySupport::FromTable assumes).
 inline float Lookup(const float* table, int size, float u)
@@ -140,10 +141,12 @@ public:
     if (!this->V.Linear)
     {
       const std::int64_t o = (c.F[0] >= 0.5f ? this->Sx * this->Step[0] : 0) +
-        (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) + (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
+        (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) +
+        (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
       return static_cast<float>(d[o]);
     }
-    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1], dz = this->Sz * this->Step[2];
+    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
+                       dz = this->Sz * this->Step[2];
     const float v000 = static_cast<float>(d[0]), v100 = static_cast<float>(d[dx]);
     const float v010 = static_cast<float>(d[dy]), v110 = static_cast<float>(d[dx + dy]);
     const float v001 = static_cast<float>(d[dz]), v101 = static_cast<float>(d[dx + dz]);
@@ -157,19 +160,22 @@ public:
   inline void Gradient(const Cell& c, float g[3]) const
   {
     const float* G = this->V.Gradient;
-    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1], dz = this->Sz * this->Step[2];
+    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
+                       dz = this->Sz * this->Step[2];
     if (!this->V.Linear)
     {
-      const std::int64_t o = c.Base + (c.F[0] >= 0.5f ? dx : 0) + (c.F[1] >= 0.5f ? dy : 0) + (c.F[2] >= 0.5f ? dz : 0);
+      const std::int64_t o =
+        c.Base + (c.F[0] >= 0.5f ? dx : 0) + (c.F[1] >= 0.5f ? dy : 0) + (c.F[2] >= 0.5f ? dz : 0);
       g[0] = G[3 * o];
       g[1] = G[3 * o + 1];
       g[2] = G[3 * o + 2];
       return;
     }
-    const std::int64_t o[8] = { c.Base, c.Base + dx, c.Base + dy, c.Base + dx + dy, c.Base + dz, c.Base + dx + dz,
-      c.Base + dy + dz, c.Base + dx + dy + dz };
-    const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]), c.F[0] * (1 - c.F[1]) * (1 - c.F[2]),
-      (1 - c.F[0]) * c.F[1] * (1 - c.F[2]), c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
+    const std::int64_t o[8] = { c.Base, c.Base + dx, c.Base + dy, c.Base + dx + dy, c.Base + dz,
+      c.Base + dx + dz, c.Base + dy + dz, c.Base + dx + dy + dz };
+    const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]),
+      c.F[0] * (1 - c.F[1]) * (1 - c.F[2]), (1 - c.F[0]) * c.F[1] * (1 - c.F[2]),
+      c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
       c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
     g[0] = g[1] = g[2] = 0;
     for (int k = 0; k < 8; ++k)
@@ -212,7 +218,8 @@ struct Shader
       this->PowerLast = static_cast<int>(this->Power.size()) - 1;
       for (int i = 0; i <= this->PowerLast; ++i)
       {
-        this->Power[i] = static_cast<float>(std::pow(static_cast<double>(i) / this->PowerLast, s.SpecularPower));
+        this->Power[i] =
+          static_cast<float>(std::pow(static_cast<double>(i) / this->PowerLast, s.SpecularPower));
       }
     }
   }

@@ -54,8 +54,8 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
         for (int dx = -1; dx <= 1 && !eyeInside; ++dx)
         {
           const int i = cell[0] + dx, j = cell[1] + dy, k = cell[2] + dz;
-          eyeInside = i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] && k < L.CubeDims[2] &&
-            occupancy.NonEmpty[L.CubeIndex(i, j, k)];
+          eyeInside = i >= 0 && j >= 0 && k >= 0 && i < L.CubeDims[0] && j < L.CubeDims[1] &&
+            k < L.CubeDims[2] && occupancy.NonEmpty[L.CubeIndex(i, j, k)];
         }
       }
     }
@@ -67,152 +67,159 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
   {
     int Axis;
     float Plane;
-    int N;             // vertices after clipping (0: entirely behind the eye)
+    int N; // vertices after clipping (0: entirely behind the eye)
     double X[5], Y[5];
     int Box[4];        // pixel bounding box, inclusive
     double Edge[5][3]; // inward edge functions a x + b y + c, unit normals, widened
   };
   std::vector<Face> faces(nf);
   const double wMin = 1e-6;
-  vtkSMPTools::For(0, static_cast<vtkIdType>(nf), [&](vtkIdType f0, vtkIdType f1) {
-    for (vtkIdType f = f0; f < f1; ++f)
+  vtkSMPTools::For(0, static_cast<vtkIdType>(nf),
+    [&](vtkIdType f0, vtkIdType f1)
     {
-      const std::int64_t c = occupancy.Faces[f].first;
-      const int side = occupancy.Faces[f].second;
-      const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]), static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
-        static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
-      double lo[3], hi[3];
-      for (int a = 0; a < 3; ++a)
+      for (vtkIdType f = f0; f < f1; ++f)
       {
-        lo[a] = occupancy.Origin[a] + L.FirstSample(a, ijk[a]);
-        hi[a] = occupancy.Origin[a] + L.LastSample(a, ijk[a]);
-      }
-      Face& F = faces[f];
-      F.Axis = side / 2;
-      F.Plane = static_cast<float>(side % 2 ? hi[F.Axis] : lo[F.Axis]);
-      const int u = (F.Axis + 1) % 3, v = (F.Axis + 2) % 3;
-      // Corners in clip space, then Sutherland-Hodgman against w = wMin.
-      double quad[4][4];
-      for (int k = 0; k < 4; ++k)
-      {
-        double p[4];
-        p[F.Axis] = F.Plane;
-        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
-        p[v] = (k >= 2) ? hi[v] : lo[v];
-        p[3] = 1;
-        Transform(g.NDCFromIndex, p, quad[k]);
-      }
-      double poly[5][4];
-      int n = 0;
-      for (int k = 0; k < 4; ++k)
-      {
-        const double* a = quad[k];
-        const double* b = quad[(k + 1) % 4];
-        const bool ina = a[3] >= wMin, inb = b[3] >= wMin;
-        if (ina)
+        const std::int64_t c = occupancy.Faces[f].first;
+        const int side = occupancy.Faces[f].second;
+        const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]),
+          static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
+          static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
+        double lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
         {
-          std::copy(a, a + 4, poly[n++]);
+          lo[a] = occupancy.Origin[a] + L.FirstSample(a, ijk[a]);
+          hi[a] = occupancy.Origin[a] + L.LastSample(a, ijk[a]);
         }
-        if (ina != inb)
+        Face& F = faces[f];
+        F.Axis = side / 2;
+        F.Plane = static_cast<float>(side % 2 ? hi[F.Axis] : lo[F.Axis]);
+        const int u = (F.Axis + 1) % 3, v = (F.Axis + 2) % 3;
+        // Corners in clip space, then Sutherland-Hodgman against w = wMin.
+        double quad[4][4];
+        for (int k = 0; k < 4; ++k)
         {
-          const double s = (wMin - a[3]) / (b[3] - a[3]);
-          for (int r = 0; r < 4; ++r)
+          double p[4];
+          p[F.Axis] = F.Plane;
+          p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+          p[v] = (k >= 2) ? hi[v] : lo[v];
+          p[3] = 1;
+          Transform(g.NDCFromIndex, p, quad[k]);
+        }
+        double poly[5][4];
+        int n = 0;
+        for (int k = 0; k < 4; ++k)
+        {
+          const double* a = quad[k];
+          const double* b = quad[(k + 1) % 4];
+          const bool ina = a[3] >= wMin, inb = b[3] >= wMin;
+          if (ina)
           {
-            poly[n][r] = a[r] + s * (b[r] - a[r]);
+            std::copy(a, a + 4, poly[n++]);
           }
-          ++n;
+          if (ina != inb)
+          {
+            const double s = (wMin - a[3]) / (b[3] - a[3]);
+            for (int r = 0; r < 4; ++r)
+            {
+              poly[n][r] = a[r] + s * (b[r] - a[r]);
+            }
+            ++n;
+          }
+        }
+        F.N = n;
+        if (n < 3)
+        {
+          F.N = 0;
+          F.Box[0] = 1;
+          F.Box[1] = 0;
+          continue;
+        }
+        double x0 = Inf, x1 = -Inf, y0 = Inf, y1 = -Inf;
+        for (int k = 0; k < n; ++k)
+        {
+          g.NDCToPixel(poly[k][0] / poly[k][3], poly[k][1] / poly[k][3], F.X[k], F.Y[k]);
+          x0 = std::min(x0, F.X[k]);
+          x1 = std::max(x1, F.X[k]);
+          y0 = std::min(y0, F.Y[k]);
+          y1 = std::max(y1, F.Y[k]);
+        }
+        // Edge functions with unit normals pointing inside (the sign of the area gives the
+        // orientation), shifted outward by 0.01 pixel so coverage is conservative.
+        double area = 0;
+        for (int k = 0; k < n; ++k)
+        {
+          area += F.X[k] * F.Y[(k + 1) % n] - F.X[(k + 1) % n] * F.Y[k];
+        }
+        const double orient = area >= 0 ? 1.0 : -1.0;
+        for (int k = 0; k < n; ++k)
+        {
+          const double ex = F.X[(k + 1) % n] - F.X[k], ey = F.Y[(k + 1) % n] - F.Y[k];
+          const double len = std::sqrt(ex * ex + ey * ey);
+          const double inv = len > 0 ? orient / len : 0;
+          F.Edge[k][0] = -ey * inv;
+          F.Edge[k][1] = ex * inv;
+          F.Edge[k][2] = -(F.Edge[k][0] * F.X[k] + F.Edge[k][1] * F.Y[k]) + 0.01;
+        }
+        // One pixel of margin around the bounding box (clamped: far-away vertices of a face
+        // clipped close to the eye can lie far outside the image).
+        auto clampToInt = [](double v, int lo2, int hi2)
+        {
+          return static_cast<int>(
+            std::min(std::max(v, static_cast<double>(lo2)), static_cast<double>(hi2)));
+        };
+        F.Box[0] = clampToInt(std::floor(x0) - 1, 0, W - 1);
+        F.Box[1] = clampToInt(std::ceil(x1) + 1, -1, W - 1);
+        F.Box[2] = clampToInt(std::floor(y0) - 1, 0, H - 1);
+        F.Box[3] = clampToInt(std::ceil(y1) + 1, -1, H - 1);
+        if (x1 < -1 || y1 < -1 || x0 > W || y0 > H)
+        {
+          F.Box[1] = -1; // off screen
         }
       }
-      F.N = n;
-      if (n < 3)
-      {
-        F.N = 0;
-        F.Box[0] = 1;
-        F.Box[1] = 0;
-        continue;
-      }
-      double x0 = Inf, x1 = -Inf, y0 = Inf, y1 = -Inf;
-      for (int k = 0; k < n; ++k)
-      {
-        g.NDCToPixel(poly[k][0] / poly[k][3], poly[k][1] / poly[k][3], F.X[k], F.Y[k]);
-        x0 = std::min(x0, F.X[k]);
-        x1 = std::max(x1, F.X[k]);
-        y0 = std::min(y0, F.Y[k]);
-        y1 = std::max(y1, F.Y[k]);
-      }
-      // Edge functions with unit normals pointing inside (the sign of the area gives the
-      // orientation), shifted outward by 0.01 pixel so coverage is conservative.
-      double area = 0;
-      for (int k = 0; k < n; ++k)
-      {
-        area += F.X[k] * F.Y[(k + 1) % n] - F.X[(k + 1) % n] * F.Y[k];
-      }
-      const double orient = area >= 0 ? 1.0 : -1.0;
-      for (int k = 0; k < n; ++k)
-      {
-        const double ex = F.X[(k + 1) % n] - F.X[k], ey = F.Y[(k + 1) % n] - F.Y[k];
-        const double len = std::sqrt(ex * ex + ey * ey);
-        const double inv = len > 0 ? orient / len : 0;
-        F.Edge[k][0] = -ey * inv;
-        F.Edge[k][1] = ex * inv;
-        F.Edge[k][2] = -(F.Edge[k][0] * F.X[k] + F.Edge[k][1] * F.Y[k]) + 0.01;
-      }
-      // One pixel of margin around the bounding box (clamped: far-away vertices of a face
-      // clipped close to the eye can lie far outside the image).
-      auto clampToInt = [](double v, int lo2, int hi2) {
-        return static_cast<int>(std::min(std::max(v, static_cast<double>(lo2)), static_cast<double>(hi2)));
-      };
-      F.Box[0] = clampToInt(std::floor(x0) - 1, 0, W - 1);
-      F.Box[1] = clampToInt(std::ceil(x1) + 1, -1, W - 1);
-      F.Box[2] = clampToInt(std::floor(y0) - 1, 0, H - 1);
-      F.Box[3] = clampToInt(std::ceil(y1) + 1, -1, H - 1);
-      if (x1 < -1 || y1 < -1 || x0 > W || y0 > H)
-      {
-        F.Box[1] = -1; // off screen
-      }
-    }
-  });
+    });
 
   // Rasterize by bands of rows, so each pixel is written by one thread only.
   const int band = 8;
-  vtkSMPTools::For(0, (H + band - 1) / band, [&](vtkIdType b0, vtkIdType b1) {
-    for (vtkIdType b = b0; b < b1; ++b)
+  vtkSMPTools::For(0, (H + band - 1) / band,
+    [&](vtkIdType b0, vtkIdType b1)
     {
-      const int r0 = static_cast<int>(b) * band, r1 = std::min(H, r0 + band);
-      for (const Face& F : faces)
+      for (vtkIdType b = b0; b < b1; ++b)
       {
-        const int y0 = std::max(F.Box[2], r0), y1 = std::min(F.Box[3], r1 - 1);
-        if (y0 > y1 || F.Box[0] > F.Box[1] || F.N == 0)
+        const int r0 = static_cast<int>(b) * band, r1 = std::min(H, r0 + band);
+        for (const Face& F : faces)
         {
-          continue;
-        }
-        for (int y = y0; y <= y1; ++y)
-        {
-          for (int x = F.Box[0]; x <= F.Box[1]; ++x)
+          const int y0 = std::max(F.Box[2], r0), y1 = std::min(F.Box[3], r1 - 1);
+          if (y0 > y1 || F.Box[0] > F.Box[1] || F.N == 0)
           {
-            bool inside = true;
-            for (int k = 0; k < F.N && inside; ++k)
+            continue;
+          }
+          for (int y = y0; y <= y1; ++y)
+          {
+            for (int x = F.Box[0]; x <= F.Box[1]; ++x)
             {
-              inside = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
+              bool inside = true;
+              for (int k = 0; k < F.N && inside; ++k)
+              {
+                inside = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
+              }
+              if (!inside)
+              {
+                continue;
+              }
+              const std::size_t p = static_cast<std::size_t>(y) * W + x;
+              const float o = g.Origins[3 * p + F.Axis], d = g.Directions[3 * p + F.Axis];
+              if (std::fabs(d) < 1e-20f)
+              {
+                continue; // edge-on: the cube's other faces bound this ray
+              }
+              const float t = (F.Plane - o) / d;
+              bounds.Front[p] = std::min(bounds.Front[p], t);
+              bounds.Back[p] = std::max(bounds.Back[p], t);
             }
-            if (!inside)
-            {
-              continue;
-            }
-            const std::size_t p = static_cast<std::size_t>(y) * W + x;
-            const float o = g.Origins[3 * p + F.Axis], d = g.Directions[3 * p + F.Axis];
-            if (std::fabs(d) < 1e-20f)
-            {
-              continue; // edge-on: the cube's other faces bound this ray
-            }
-            const float t = (F.Plane - o) / d;
-            bounds.Front[p] = std::min(bounds.Front[p], t);
-            bounds.Back[p] = std::max(bounds.Back[p], t);
           }
         }
       }
-    }
-  });
+    });
   if (eyeInside)
   {
     for (std::size_t p = 0; p < bounds.Front.size(); ++p)

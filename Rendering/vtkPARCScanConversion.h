@@ -58,7 +58,8 @@ struct VTKPARCRENDERING_EXPORT Occupancy
  * are clipped to the half space in front of a perspective eye; an eye in or next to a
  * non-empty cube starts every ray at distance 0.
  */
-VTKPARCRENDERING_EXPORT void ScanConvert(const Occupancy& occupancy, const RayGeometry& geometry, RayBounds& bounds);
+VTKPARCRENDERING_EXPORT void ScanConvert(
+  const Occupancy& occupancy, const RayGeometry& geometry, RayBounds& bounds);
 
 } // namespace vtkparc
 

@@ -32,8 +32,8 @@ template <typename T>
 void CastTyped(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
-  CastStatistics& stats)
+  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
+  std::vector<float>& depth, CastStatistics& stats)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
@@ -43,7 +43,8 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
   volume.Linear = scene.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
   if (!reference)
   {
-    CastRays(volume, tables, shading, occupancy, bounds, geometry, options, maxDistance, rgba, depth, stats);
+    CastRays(volume, tables, shading, occupancy, bounds, geometry, options, maxDistance, rgba,
+      depth, stats);
     return;
   }
   ReferenceFunctions fn;
@@ -65,14 +66,16 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
     fn.GradientOpacity = [go](double m) { return go->GetValue(m); };
   }
   fn.OpacityUnitDistance = scene.Property->GetScalarOpacityUnitDistance();
-  const double minSpacing = std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
+  const double minSpacing =
+    std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
   ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba);
   depth.assign(rgba.size() / 4, std::numeric_limits<float>::infinity());
   stats = CastStatistics();
 }
 
 template <typename T>
-void RangesTyped(vtkDataArray* scalars, const int dims[3], const std::array<int, 3>& origin, CubeRanges& ranges)
+void RangesTyped(
+  vtkDataArray* scalars, const int dims[3], const std::array<int, 3>& origin, CubeRanges& ranges)
 {
   SampleBlock<T> block;
   block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
@@ -84,8 +87,8 @@ void RangesTyped(vtkDataArray* scalars, const int dims[3], const std::array<int,
 
 // Ranges of the whole lattice's cubes [begin, end) from a block with extent `ext` in `wext`.
 template <typename T>
-void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6], const std::array<int, 3>& begin,
-  const std::array<int, 3>& end, CubeRanges& ranges)
+void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6],
+  const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges)
 {
   SampleBlock<T> block;
   block.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
@@ -98,7 +101,8 @@ void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6]
 }
 
 template <typename T>
-void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3], std::vector<float>& g, double& gmax)
+void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
+  std::vector<float>& g, double& gmax)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
@@ -139,9 +143,10 @@ void SetWorldSpacing(vtkVolume* vol, Scene& scene)
   WorldFromIndex(vol, scene.Input, worldFromIndex);
   for (int c = 0; c < 3; ++c)
   {
-    scene.WorldSpacing[c] = std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
-      worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
-      worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
+    scene.WorldSpacing[c] =
+      std::sqrt(worldFromIndex->GetElement(0, c) * worldFromIndex->GetElement(0, c) +
+        worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
+        worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
   }
 }
 
@@ -222,19 +227,21 @@ ShadingParameters MakeShading(
 }
 
 //------------------------------------------------------------------------------
-void CastScene(const Scene& scene, const ClassificationTables& tables, const ShadingParameters& shading,
-  const Occupancy& occupancy, const RayBounds* bounds, const RayGeometry& geometry, const CastOptions& options,
-  const float* maxDistance, const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
+void CastScene(const Scene& scene, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
+  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
   std::vector<float>& depth, CastStatistics& stats)
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options, maxDistance,
-      gradient, reference, referenceStep, rgba, depth, stats));
+    vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options,
+      maxDistance, gradient, reference, referenceStep, rgba, depth, stats));
   }
 }
 
-void ComputeSceneCubeRanges(const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges)
+void ComputeSceneCubeRanges(
+  const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges)
 {
   switch (scene.Scalars->GetDataType())
   {
@@ -242,13 +249,13 @@ void ComputeSceneCubeRanges(const Scene& scene, const std::array<int, 3>& origin
   }
 }
 
-void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6], const std::array<int, 3>& begin,
-  const std::array<int, 3>& end, CubeRanges& ranges)
+void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
+  const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges)
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(
-      BlockRangesTyped<VTK_TT>(scene.Scalars, scene.Input->GetExtent(), wholeExtent, begin, end, ranges));
+    vtkTemplateMacro(BlockRangesTyped<VTK_TT>(
+      scene.Scalars, scene.Input->GetExtent(), wholeExtent, begin, end, ranges));
   }
 }
 
@@ -256,7 +263,8 @@ void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, dou
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude));
+    vtkTemplateMacro(
+      GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude));
   }
 }
 
@@ -297,7 +305,6 @@ std::string GatherProperty(vtkVolume* vol, int blendMode, Scene& scene)
   return std::string();
 }
 
-
 std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Scene& scene)
 {
   scene.Input = input;
@@ -312,8 +319,8 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
     return "The input has an empty extent.";
   }
   int cellFlag = 0;
-  scene.Scalars = vtkAbstractMapper::GetScalars(
-    scene.Input, mapper->GetScalarMode(), mapper->GetArrayAccessMode(), mapper->GetArrayId(), mapper->GetArrayName(), cellFlag);
+  scene.Scalars = vtkAbstractMapper::GetScalars(scene.Input, mapper->GetScalarMode(),
+    mapper->GetArrayAccessMode(), mapper->GetArrayId(), mapper->GetArrayName(), cellFlag);
   if (!scene.Scalars)
   {
     return "The input has no scalars to render.";
@@ -329,20 +336,19 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
   }
   if (scene.Scalars->GetNumberOfTuples() != scene.Input->GetNumberOfPoints())
   {
-    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfTuples()) + " tuples for " +
-      std::to_string(scene.Input->GetNumberOfPoints()) + " points.";
+    return "The scalars have " + std::to_string(scene.Scalars->GetNumberOfTuples()) +
+      " tuples for " + std::to_string(scene.Input->GetNumberOfPoints()) + " points.";
   }
   scene.Input->GetSpacing(scene.Spacing);
   if (!(scene.Spacing[0] > 0 && scene.Spacing[1] > 0 && scene.Spacing[2] > 0))
   {
     std::ostringstream os;
-    os << "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", " << scene.Spacing[2]
-       << ") must be positive.";
+    os << "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", "
+       << scene.Spacing[2] << ") must be positive.";
     return os.str();
   }
   return std::string();
 }
-
 
 void BuildTables(const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& t)
 {
@@ -381,6 +387,5 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
     }
   }
 }
-
 
 } // namespace vtkparc

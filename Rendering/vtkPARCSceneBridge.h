@@ -50,17 +50,20 @@ struct Scene
 /// The property's transfer functions into `scene`; an empty string, or what is wrong.
 VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);
 /// The input and its scalars (chosen by `mapper`'s scalar mode and array) into `scene`.
-VTKPARCRENDERING_EXPORT std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Scene& scene);
+VTKPARCRENDERING_EXPORT std::string GatherInput(
+  vtkImageData* input, vtkAbstractVolumeMapper* mapper, Scene& scene);
 
-/// World <- continuous index of `input`: the volume's matrix times the image's index-to-physical map.
-VTKPARCRENDERING_EXPORT void WorldFromIndex(vtkVolume* volume, vtkImageData* input, vtkMatrix4x4* out);
+/// World <- continuous index of `input`: the volume's matrix times the image's index-to-physical
+/// map.
+VTKPARCRENDERING_EXPORT void WorldFromIndex(
+  vtkVolume* volume, vtkImageData* input, vtkMatrix4x4* out);
 /// Spacing and the lengths of the index axes in world units (the volume's matrix scales them).
 VTKPARCRENDERING_EXPORT void SetWorldSpacing(vtkVolume* volume, Scene& scene);
 /// The latest modification of the property or any of its transfer functions.
 VTKPARCRENDERING_EXPORT vtkMTimeType TransferFunctionTime(const Scene& scene);
 /// The property's shading with the renderer's first switched-on light, in the data frame.
-VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(
-  vtkRenderer* renderer, const Scene& scene, vtkMatrix4x4* worldFromIndex, const RayGeometry& geometry);
+VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(vtkRenderer* renderer, const Scene& scene,
+  vtkMatrix4x4* worldFromIndex, const RayGeometry& geometry);
 /// The transfer functions as tables over [scalarMin, scalarMax] (see ClassificationTables).
 VTKPARCRENDERING_EXPORT void BuildTables(
   const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& tables);
@@ -68,9 +71,9 @@ VTKPARCRENDERING_EXPORT void BuildTables(
 /// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars.
 VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
-  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance, const float* gradient,
-  bool reference, double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
-  CastStatistics& statistics);
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
+  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
+  std::vector<float>& depth, CastStatistics& statistics);
 /**
  * Ranges of every cube of `ranges.Lattice`, a lattice whose sample 0 is the input's sample
  * `origin` (index space: the input's first sample is 0).

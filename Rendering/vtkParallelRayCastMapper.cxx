@@ -77,7 +77,8 @@ vtkparc::Matrix4 ToMatrix4(vtkMatrix4x4* m)
 
 // The samples a rank asks its input for: its slabs with `ghost` samples on each side; a rank
 // without slabs still asks for one slice (an empty request is not one every reader honours).
-void RequestExtentOf(const vtkparc::SlabLayout& layout, int first, int end, int ghost, int request[6])
+void RequestExtentOf(
+  const vtkparc::SlabLayout& layout, int first, int end, int ghost, int request[6])
 {
   layout.SampleExtent(first, end, ghost, request);
   if (first >= end)
@@ -203,7 +204,8 @@ public:
   std::string GatherInput();
   bool ReadWholeExtent(std::string& problem);
   bool UpdatePiece(bool ghost, std::string& problem);
-  std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem);
+  std::vector<double> CountSlabCubes(
+    const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem);
   bool UpdateClassification(vtkVolume* vol, bool needGradient);
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
@@ -215,7 +217,10 @@ public:
   void FinishPipelinedFrame(vtkRenderer* ren, vtkVolume* vol, const std::string& castProblem);
   vtkparc::RankStatistics Statistics() const;
   void SetRankStatistics(const std::vector<vtkparc::RankStatistics>& ranks);
-  bool EveryRank(bool ok) const { return !this->Parallel || vtkparc::AllRanksOk(this->Self->Controller, ok); }
+  bool EveryRank(bool ok) const
+  {
+    return !this->Parallel || vtkparc::AllRanksOk(this->Self->Controller, ok);
+  }
 };
 
 //------------------------------------------------------------------------------
@@ -260,7 +265,8 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
       {
         const auto layout = vtkparc::SlabLayout::FromLevel(whole, this->PARCLevel, this->SlabAxis);
         int first, end;
-        layout.EvenSlabs(this->Controller->GetLocalProcessId(), this->Controller->GetNumberOfProcesses(), first, end);
+        layout.EvenSlabs(this->Controller->GetLocalProcessId(),
+          this->Controller->GetNumberOfProcesses(), first, end);
         RequestExtentOf(layout, first, end, 1, in.RequestExtent);
         in.HaveRequest = true;
       }
@@ -370,7 +376,8 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     case vtkInternals::Sync::Failed:
       return;
   }
-  auto aborted = [&]() { return !in.Parallel && ren->GetRenderWindow() && ren->GetRenderWindow()->CheckAbortStatus(); };
+  auto aborted = [&]()
+  { return !in.Parallel && ren->GetRenderWindow() && ren->GetRenderWindow()->CheckAbortStatus(); };
   if (!in.PerVolumeInitialization(vol) || aborted())
   {
     return;
@@ -424,12 +431,15 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
     if (this->LastCastSeconds > 0 && allocated > 0 && allocated < 1e6)
     {
       const double scale = std::sqrt(this->LastCastSeconds / allocated);
-      self->ImageSampleDistance = std::min(std::max(self->ImageSampleDistance * scale,
-        self->MinimumImageSampleDistance), self->MaximumImageSampleDistance);
+      self->ImageSampleDistance =
+        std::min(std::max(self->ImageSampleDistance * scale, self->MinimumImageSampleDistance),
+          self->MaximumImageSampleDistance);
     }
   }
-  this->Width = std::max(1, static_cast<int>(std::ceil(std::max(size[0], 1) / self->ImageSampleDistance)));
-  this->Height = std::max(1, static_cast<int>(std::ceil(std::max(size[1], 1) / self->ImageSampleDistance)));
+  this->Width =
+    std::max(1, static_cast<int>(std::ceil(std::max(size[0], 1) / self->ImageSampleDistance)));
+  this->Height =
+    std::max(1, static_cast<int>(std::ceil(std::max(size[1], 1) / self->ImageSampleDistance)));
   this->Scene = vtkparc::Scene();
   return true;
 }
@@ -438,8 +448,8 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
 // (MPI) Agree on the frame before anything else. A rank whose scene has not changed since the
 // last synchronized frame casts at once, while the frame before may still be travelling
 // through the pipeline; if every rank was ready, the frame ends here.
-vtkParallelRayCastMapper::vtkInternals::Sync vtkParallelRayCastMapper::vtkInternals::SynchronizeFrame(
-  vtkRenderer* ren, vtkVolume* vol)
+vtkParallelRayCastMapper::vtkInternals::Sync
+vtkParallelRayCastMapper::vtkInternals::SynchronizeFrame(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
   if (!this->Parallel || !this->TransportFor(self->Controller).IsNonBlocking())
@@ -456,8 +466,8 @@ vtkParallelRayCastMapper::vtkInternals::Sync vtkParallelRayCastMapper::vtkIntern
   key.Add(self->SlabAxis);
   key.Add(self->PARCLevel);
   key.Add(self->DisplayOnAllRanks);
-  vtkMatrix4x4* projection =
-    ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  vtkMatrix4x4* projection = ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+    ren->GetTiledAspectRatio(), -1, 1);
   key.Add(projection->GetData(), 16);
   key.Add(vol->GetMatrix()->GetData(), 16);
   const bool ready = self->CompositeMethod == PIPELINE && this->PipelineReady(ren, vol);
@@ -467,8 +477,9 @@ vtkParallelRayCastMapper::vtkInternals::Sync vtkParallelRayCastMapper::vtkIntern
   if (!agreement.Agree)
   {
     this->Protocol.Invalidate();
-    vtkErrorWithObjectMacro(self, << "The ranks disagree on the camera, image size, volume matrix or mapper "
-                                     "settings (every rank must render the same view); nothing drawn.");
+    vtkErrorWithObjectMacro(
+      self, << "The ranks disagree on the camera, image size, volume matrix or mapper "
+               "settings (every rank must render the same view); nothing drawn.");
     return Sync::Failed;
   }
   if (agreement.AllReady)
@@ -496,7 +507,8 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
     if (!this->EveryRank(haveExtent && problem.empty()))
     {
       vtkErrorWithObjectMacro(
-        self, << (problem.empty() ? "Another rank cannot render (see its error); nothing drawn." : problem));
+        self, << (problem.empty() ? "Another rank cannot render (see its error); nothing drawn."
+                                  : problem));
       return false;
     }
   }
@@ -546,16 +558,19 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
 //------------------------------------------------------------------------------
 // The rays of this view, and where opaque geometry already drawn ends them (rank 0's window
 // holds it; every rank ends its rays at the same depths).
-bool vtkParallelRayCastMapper::vtkInternals::PerImageInitialization(vtkRenderer* ren, vtkVolume* vol)
+bool vtkParallelRayCastMapper::vtkInternals::PerImageInitialization(
+  vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
   const std::string problem = this->PrepareView(ren, vol);
   if (!this->EveryRank(problem.empty()))
   {
-    vtkErrorWithObjectMacro(self, << (problem.empty() ? "Another rank cannot render; nothing drawn." : problem));
+    vtkErrorWithObjectMacro(
+      self, << (problem.empty() ? "Another rank cannot render; nothing drawn." : problem));
     return false;
   }
-  this->MaxDistance = this->Rank == 0 ? this->Image.CaptureOpaqueDepth(ren, this->Geometry) : nullptr;
+  this->MaxDistance =
+    this->Rank == 0 ? this->Image.CaptureOpaqueDepth(ren, this->Geometry) : nullptr;
   if (this->Parallel)
   {
     vtkMultiProcessController* controller = self->Controller;
@@ -595,7 +610,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   const vtkparc::RayGeometry& g = this->Geometry;
   const vtkparc::Scene& scene = this->Scene;
   auto stageStart = Clock::now();
-  const vtkparc::ShadingParameters shading = vtkparc::MakeShading(ren, scene, this->WorldFromIndex, g);
+  const vtkparc::ShadingParameters shading =
+    vtkparc::MakeShading(ren, scene, this->WorldFromIndex, g);
   vtkparc::CastOptions options;
   options.SampleDistance = self->SampleDistanceInUse;
   options.SkipEmptySpace = self->SkipEmptySpace;
@@ -616,7 +632,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     this->ComputeSampleWindow(vol);
     options.SampleWindow = this->SampleWindow.data();
   }
-  const bool emptyPiece = this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
+  const bool emptyPiece =
+    this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
   const bool skip = self->SkipEmptySpace && !self->UseReferenceIntegrator;
   if (skip && !emptyPiece)
   {
@@ -642,8 +659,9 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   {
     try
     {
-      vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy, skip ? &this->Bounds : nullptr, g, options,
-        this->MaxDistance, this->HaveGradient ? this->Gradient.data() : nullptr, self->UseReferenceIntegrator,
+      vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy,
+        skip ? &this->Bounds : nullptr, g, options, this->MaxDistance,
+        this->HaveGradient ? this->Gradient.data() : nullptr, self->UseReferenceIntegrator,
         self->ReferenceStep, image.RGBA, image.Depth, stats);
     }
     catch (const std::exception& e)
@@ -690,11 +708,12 @@ bool vtkParallelRayCastMapper::vtkInternals::CompositePieces(vtkVolume* vol)
   vtkparc::CompositeStatistics cstats;
   std::vector<float>& rgba = this->Image.RGBA;
   std::vector<float>& depth = this->Image.Depth;
-  vtkparc::Composite(transport, CompositeMethodOf(self->CompositeMethod), lowerInFront, this->Width, this->Height,
-    rgba, 0, cstats, this->EmptyPieces(), this->CompositeScratch);
+  vtkparc::Composite(transport, CompositeMethodOf(self->CompositeMethod), lowerInFront, this->Width,
+    this->Height, rgba, 0, cstats, this->EmptyPieces(), this->CompositeScratch);
   // The depth of the composited image: the nearest visible sample over all pieces.
   std::vector<float> nearest(depth.size());
-  controller->Reduce(depth.data(), nearest.data(), static_cast<vtkIdType>(depth.size()), vtkCommunicator::MIN_OP, 0);
+  controller->Reduce(
+    depth.data(), nearest.data(), static_cast<vtkIdType>(depth.size()), vtkCommunicator::MIN_OP, 0);
   if (this->Rank == 0)
   {
     depth.swap(nearest);
@@ -747,14 +766,16 @@ std::string vtkParallelRayCastMapper::vtkInternals::GatherProperty(vtkVolume* vo
   std::string problem = vtkparc::GatherProperty(vol, this->Self->BlendMode, this->Scene);
   if (problem.empty() && !this->Image.CanDisplay())
   {
-    problem = "No vtkRayCastImageDisplayHelper override is registered; link or import VTK::RenderingVolumeOpenGL2.";
+    problem = "No vtkRayCastImageDisplayHelper override is registered; link or import "
+              "VTK::RenderingVolumeOpenGL2.";
   }
   return problem;
 }
 
 std::string vtkParallelRayCastMapper::vtkInternals::GatherInput()
 {
-  return vtkparc::GatherInput(vtkImageData::SafeDownCast(this->Self->GetInput()), this->Self, this->Scene);
+  return vtkparc::GatherInput(
+    vtkImageData::SafeDownCast(this->Self->GetInput()), this->Self, this->Scene);
 }
 
 //------------------------------------------------------------------------------
@@ -773,7 +794,8 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
     }
   }
   if (problem.empty() &&
-    (wholeExtent[0] > wholeExtent[1] || wholeExtent[2] > wholeExtent[3] || wholeExtent[4] > wholeExtent[5]))
+    (wholeExtent[0] > wholeExtent[1] || wholeExtent[2] > wholeExtent[3] ||
+      wholeExtent[4] > wholeExtent[5]))
   {
     problem = "No input, or its whole extent is empty.";
   }
@@ -794,14 +816,16 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
   }
   try
   {
-    const auto layout = vtkparc::SlabLayout::FromLevel(wholeExtent, self->PARCLevel, self->SlabAxis);
-    if (!this->HaveLayout || layout != this->Layout || this->Cuts.size() != static_cast<std::size_t>(this->Ranks + 1))
+    const auto layout =
+      vtkparc::SlabLayout::FromLevel(wholeExtent, self->PARCLevel, self->SlabAxis);
+    if (!this->HaveLayout || layout != this->Layout ||
+      this->Cuts.size() != static_cast<std::size_t>(this->Ranks + 1))
     {
       // A new layout starts from the naive split; the first balance moves it.
       this->Layout = layout;
       this->HaveLayout = true;
-      this->Cuts = vtkparc::PartitionSlabs(
-        std::vector<double>(layout.GetNumberOfSlabs(), 0.0), this->Ranks, vtkparc::PartitionMethod::Naive)
+      this->Cuts = vtkparc::PartitionSlabs(std::vector<double>(layout.GetNumberOfSlabs(), 0.0),
+        this->Ranks, vtkparc::PartitionMethod::Naive)
                      .Cuts;
       this->BalancedTime = 0;
     }
@@ -826,7 +850,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
   const int slabs = layout.GetNumberOfSlabs();
   const vtkMTimeType tfTime = vtkparc::TransferFunctionTime(this->Scene);
   // Whether to re-balance must be the same decision everywhere: it opens collectives.
-  int localBalance = this->BalancedTime != tfTime || this->BalancedMethod != self->PartitionMethod ? 1 : 0;
+  int localBalance =
+    this->BalancedTime != tfTime || this->BalancedMethod != self->PartitionMethod ? 1 : 0;
   int anyBalance = 0;
   controller->AllReduce(&localBalance, &anyBalance, 1, vtkCommunicator::MAX_OP);
   const bool balance = anyBalance != 0;
@@ -880,8 +905,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
     this->SlabCounts = counts;
     this->BalancedTime = tfTime;
     this->BalancedMethod = self->PartitionMethod;
-    const bool moved =
-      partition.Cuts[this->Rank] != this->Cuts[this->Rank] || partition.Cuts[this->Rank + 1] != this->Cuts[this->Rank + 1];
+    const bool moved = partition.Cuts[this->Rank] != this->Cuts[this->Rank] ||
+      partition.Cuts[this->Rank + 1] != this->Cuts[this->Rank + 1];
     this->Cuts = partition.Cuts;
     int anyMoved = 0, mine = moved ? 1 : 0;
     controller->AllReduce(&mine, &anyMoved, 1, vtkCommunicator::MAX_OP);
@@ -903,8 +928,8 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   const std::vector<double> range = this->GlobalScalarRange();
   vtkparc::ClassificationTables tables;
   vtkparc::BuildTables(this->Scene, range[0], range[1], tables);
-  const auto support = vtkparc::OpacitySupport::FromTable(tables.Opacity.data(), tables.Size, tables.ScalarMin,
-    (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
+  const auto support = vtkparc::OpacitySupport::FromTable(tables.Opacity.data(), tables.Size,
+    tables.ScalarMin, (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
   std::vector<double> counts(lattice.CubeDims[axis], 0.0);
   if (first >= end)
   {
@@ -917,7 +942,8 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   stop[axis] = end;
   try
   {
-    vtkparc::ComputeBlockCubeRanges(this->Scene, this->Layout.WholeExtent.data(), begin, stop, ranges);
+    vtkparc::ComputeBlockCubeRanges(
+      this->Scene, this->Layout.WholeExtent.data(), begin, stop, ranges);
   }
   catch (const std::exception& e)
   {
@@ -936,7 +962,8 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
 //------------------------------------------------------------------------------
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
 {
-  double range[2] = { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  double range[2] = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
   if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
   {
     this->Scene.Scalars->GetRange(range, 0);
@@ -959,12 +986,14 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkparc::Scene& scene = this->Scene;
-  const bool emptyPiece = this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
+  const bool emptyPiece =
+    this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
   std::string problem;
   if (!emptyPiece)
   {
     vtkparc::SetWorldSpacing(vol, scene);
-    const bool inputChanged = this->Scalars != scene.Scalars || this->ScalarsMTime != scene.Scalars->GetMTime() ||
+    const bool inputChanged = this->Scalars != scene.Scalars ||
+      this->ScalarsMTime != scene.Scalars->GetMTime() ||
       this->InputMTime != scene.Input->GetMTime() ||
       this->Dims != std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
     try
@@ -983,11 +1012,14 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
           pieceDims[a] = this->PieceExtent[2 * a + 1] - this->PieceExtent[2 * a] + 1;
           origin[a] = this->PieceExtent[2 * a] - ext[2 * a];
         }
-        lattice = vtkparc::CubeLattice::FromCubeSize(pieceDims, this->Layout.Lattice.CubeSize.data());
+        lattice =
+          vtkparc::CubeLattice::FromCubeSize(pieceDims, this->Layout.Lattice.CubeSize.data());
       }
       else
       {
-        lattice = vtkparc::SlabLayout::FromLevel(scene.Input->GetExtent(), self->PARCLevel, self->SlabAxis).Lattice;
+        lattice =
+          vtkparc::SlabLayout::FromLevel(scene.Input->GetExtent(), self->PARCLevel, self->SlabAxis)
+            .Lattice;
       }
       if (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin)
       {
@@ -1020,16 +1052,19 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   if (!this->EveryRank(problem.empty()) || !problem.empty())
   {
     vtkErrorWithObjectMacro(
-      self, << (problem.empty() ? "Another rank cannot prepare its piece; nothing drawn." : problem));
+      self, << (problem.empty() ? "Another rank cannot prepare its piece; nothing drawn."
+                                : problem));
     return false;
   }
 
-  const double minSpacing = emptyPiece ? std::numeric_limits<double>::infinity()
-                                       : std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
+  const double minSpacing = emptyPiece
+    ? std::numeric_limits<double>::infinity()
+    : std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
   double step = self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing;
   if (self->LockSampleDistanceToInputSpacing && !emptyPiece)
   {
-    const double average = (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
+    const double average =
+      (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
     const int* e = this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent();
     const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
     step = average / 200.0 * std::cbrt(voxels / 8.0);
@@ -1065,7 +1100,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
         t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
       this->Occupancy.Lattice = this->Ranges.Lattice;
       this->Occupancy.Origin = this->RangesOrigin;
-      self->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
+      self->NumberOfNonEmptyCubes =
+        vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
       this->Occupancy.BuildFaces();
     }
     else
@@ -1086,7 +1122,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
 {
   vtkparc::RayGeometry& g = this->Geometry;
   vtkCamera* camera = ren->GetActiveCamera();
-  vtkMatrix4x4* projection = camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  vtkMatrix4x4* projection =
+    camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
   vtkNew<vtkMatrix4x4> worldFromNDC, indexFromWorld;
   vtkMatrix4x4::Invert(projection, worldFromNDC);
   vtkparc::WorldFromIndex(vol, this->Scene.Input, this->WorldFromIndex);
@@ -1137,59 +1174,63 @@ void vtkParallelRayCastMapper::vtkInternals::ComputeSampleWindow(vtkVolume* vol)
     vtkMatrix4x4::Invert(worldFromWhole, wholeFromWorld);
   }
   const double lowerPlane = static_cast<double>(this->PieceExtent[2 * a] - wholeExtent[2 * a]);
-  const double upperPlane = this->LastPiece ? std::numeric_limits<double>::infinity()
-                                            : static_cast<double>(this->PieceExtent[2 * a + 1] - wholeExtent[2 * a]);
-  const double firstPlane =
-    this->PieceExtent[2 * a] == wholeExtent[2 * a] ? -std::numeric_limits<double>::infinity() : lowerPlane;
+  const double upperPlane = this->LastPiece
+    ? std::numeric_limits<double>::infinity()
+    : static_cast<double>(this->PieceExtent[2 * a + 1] - wholeExtent[2 * a]);
+  const double firstPlane = this->PieceExtent[2 * a] == wholeExtent[2 * a]
+    ? -std::numeric_limits<double>::infinity()
+    : lowerPlane;
   this->SampleWindow.resize(2 * static_cast<std::size_t>(W) * H);
   const double step = self->SampleDistanceInUse;
   const double* row = wholeFromWorld->GetData() + 4 * a;
   std::int64_t* window = this->SampleWindow.data();
-  vtkSMPTools::For(0, H, [&](vtkIdType j0, vtkIdType j1) {
-    for (vtkIdType j = j0; j < j1; ++j)
+  vtkSMPTools::For(0, H,
+    [&](vtkIdType j0, vtkIdType j1)
     {
-      for (int i = 0; i < W; ++i)
+      for (vtkIdType j = j0; j < j1; ++j)
       {
-        double o[3], d[3];
-        g.WorldRay(i, static_cast<int>(j), o, d);
-        const double oz = row[0] * o[0] + row[1] * o[1] + row[2] * o[2] + row[3];
-        const double dz = row[0] * d[0] + row[1] * d[1] + row[2] * d[2];
-        std::int64_t first = std::numeric_limits<std::int64_t>::min() / 2;
-        std::int64_t end = std::numeric_limits<std::int64_t>::max() / 2;
-        // Owned: firstPlane <= z(t) < upperPlane, with z(t) = oz + t dz.
-        auto at = [&](double plane) { return (plane - oz) / dz; };
-        if (dz > 0)
+        for (int i = 0; i < W; ++i)
         {
-          if (std::isfinite(firstPlane))
+          double o[3], d[3];
+          g.WorldRay(i, static_cast<int>(j), o, d);
+          const double oz = row[0] * o[0] + row[1] * o[1] + row[2] * o[2] + row[3];
+          const double dz = row[0] * d[0] + row[1] * d[1] + row[2] * d[2];
+          std::int64_t first = std::numeric_limits<std::int64_t>::min() / 2;
+          std::int64_t end = std::numeric_limits<std::int64_t>::max() / 2;
+          // Owned: firstPlane <= z(t) < upperPlane, with z(t) = oz + t dz.
+          auto at = [&](double plane) { return (plane - oz) / dz; };
+          if (dz > 0)
           {
-            first = static_cast<std::int64_t>(std::ceil(at(firstPlane) / step));
+            if (std::isfinite(firstPlane))
+            {
+              first = static_cast<std::int64_t>(std::ceil(at(firstPlane) / step));
+            }
+            if (std::isfinite(upperPlane))
+            {
+              end = static_cast<std::int64_t>(std::ceil(at(upperPlane) / step));
+            }
           }
-          if (std::isfinite(upperPlane))
+          else if (dz < 0)
           {
-            end = static_cast<std::int64_t>(std::ceil(at(upperPlane) / step));
+            if (std::isfinite(upperPlane))
+            {
+              first = static_cast<std::int64_t>(std::floor(at(upperPlane) / step)) + 1;
+            }
+            if (std::isfinite(firstPlane))
+            {
+              end = static_cast<std::int64_t>(std::floor(at(firstPlane) / step)) + 1;
+            }
           }
+          else if (!(oz >= firstPlane && oz < upperPlane))
+          {
+            end = first; // the ray runs inside another piece's slab
+          }
+          const std::size_t p = static_cast<std::size_t>(j) * W + i;
+          window[2 * p] = first;
+          window[2 * p + 1] = end;
         }
-        else if (dz < 0)
-        {
-          if (std::isfinite(upperPlane))
-          {
-            first = static_cast<std::int64_t>(std::floor(at(upperPlane) / step)) + 1;
-          }
-          if (std::isfinite(firstPlane))
-          {
-            end = static_cast<std::int64_t>(std::floor(at(firstPlane) / step)) + 1;
-          }
-        }
-        else if (!(oz >= firstPlane && oz < upperPlane))
-        {
-          end = first; // the ray runs inside another piece's slab
-        }
-        const std::size_t p = static_cast<std::size_t>(j) * W + i;
-        window[2 * p] = first;
-        window[2 * p + 1] = end;
       }
-    }
-  });
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -1230,7 +1271,8 @@ std::vector<bool> vtkParallelRayCastMapper::vtkInternals::EmptyPieces() const
   // balanced with), draw nothing in any view.
   const int ranks = static_cast<int>(this->Cuts.size()) - 1;
   std::vector<bool> empty(std::max(ranks, 0), false);
-  const bool known = this->SlabCounts.size() == static_cast<std::size_t>(this->Layout.GetNumberOfSlabs());
+  const bool known =
+    this->SlabCounts.size() == static_cast<std::size_t>(this->Layout.GetNumberOfSlabs());
   for (int r = 0; r < ranks; ++r)
   {
     double cubes = 0;
@@ -1244,7 +1286,8 @@ std::vector<bool> vtkParallelRayCastMapper::vtkInternals::EmptyPieces() const
 }
 
 //------------------------------------------------------------------------------
-std::vector<vtkMTimeType> vtkParallelRayCastMapper::vtkInternals::PipelineStamp(vtkVolume* vol) const
+std::vector<vtkMTimeType> vtkParallelRayCastMapper::vtkInternals::PipelineStamp(
+  vtkVolume* vol) const
 {
   // Everything a synchronized frame set up from: while it is unchanged (and the pipeline's
   // whole extent, which PipelineReady checks), the slabs, tables and classification stay valid.
@@ -1258,7 +1301,8 @@ std::vector<vtkMTimeType> vtkParallelRayCastMapper::vtkInternals::PipelineStamp(
 bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
-  if (!this->Protocol.IsSynchronized() || self->DisplayOnAllRanks || !this->GatherProperty(vol).empty())
+  if (!this->Protocol.IsSynchronized() || self->DisplayOnAllRanks ||
+    !this->GatherProperty(vol).empty())
   {
     return false;
   }
@@ -1280,8 +1324,8 @@ bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtk
   {
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
   }
-  if (!std::equal(whole, whole + 6, this->Layout.WholeExtent.begin()) || !this->GatherInput().empty() ||
-    !this->Protocol.Reusable(this->PipelineStamp(vol)))
+  if (!std::equal(whole, whole + 6, this->Layout.WholeExtent.begin()) ||
+    !this->GatherInput().empty() || !this->Protocol.Reusable(this->PipelineStamp(vol)))
   {
     return false;
   }
@@ -1300,16 +1344,16 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   // Every rank is past the previous frame (they all sent this frame's key): its messages have
   // been received, and their buffers can go.
   transport.CompleteSends();
-  const vtkparc::PipelineSchedule schedule = vtkparc::MakePipelineSchedule(this->LowerInFront(), this->EmptyPieces(), 0);
+  const vtkparc::PipelineSchedule schedule =
+    vtkparc::MakePipelineSchedule(this->LowerInFront(), this->EmptyPieces(), 0);
   vtkparc::CompositeStatistics cstats;
   std::string problem = castProblem;
   std::vector<float>& rgba = this->Image.RGBA;
   std::vector<float>& depth = this->Image.Depth;
   try
   {
-    vtkparc::PipelineStep(
-      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, cstats,
-      this->CompositeScratch);
+    vtkparc::PipelineStep(transport, schedule, this->Width, this->Height, rgba, &depth,
+      vtkparc::Tags::PipelineImage, cstats, this->CompositeScratch);
   }
   catch (const std::exception& e)
   {
@@ -1327,15 +1371,15 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   if (this->Rank != 0)
   {
     const auto row = mine.ToRow();
-    transport.PostDoubles(0, std::vector<double>(row.begin(), row.end()), vtkparc::Tags::PipelineStatistics);
+    transport.PostDoubles(
+      0, std::vector<double>(row.begin(), row.end()), vtkparc::Tags::PipelineStatistics);
     return; // on to the next frame; the image travels on without this rank
   }
   const auto finishStart = Clock::now();
   try
   {
-    vtkparc::PipelineFinish(
-      transport, schedule, this->Width, this->Height, rgba, &depth, vtkparc::Tags::PipelineImage, &cstats,
-      this->CompositeScratch);
+    vtkparc::PipelineFinish(transport, schedule, this->Width, this->Height, rgba, &depth,
+      vtkparc::Tags::PipelineImage, &cstats, this->CompositeScratch);
   }
   catch (const std::exception& e)
   {
@@ -1352,7 +1396,8 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   for (int r = 1; r < this->Ranks; ++r)
   {
     double row[vtkparc::RankStatistics::RowSize];
-    transport.ReceiveDoubles(r, row, vtkparc::RankStatistics::RowSize, vtkparc::Tags::PipelineStatistics);
+    transport.ReceiveDoubles(
+      r, row, vtkparc::RankStatistics::RowSize, vtkparc::Tags::PipelineStatistics);
     ranks.push_back(vtkparc::RankStatistics::FromRow(row));
     failed = failed || ranks.back().Failed;
   }
@@ -1361,7 +1406,8 @@ void vtkParallelRayCastMapper::vtkInternals::FinishPipelinedFrame(
   if (failed)
   {
     this->Protocol.Invalidate();
-    vtkErrorWithObjectMacro(self, << "A rank failed in the pipelined frame (see its error); nothing drawn.");
+    vtkErrorWithObjectMacro(
+      self, << "A rank failed in the pipelined frame (see its error); nothing drawn.");
     return;
   }
   this->DisplayRenderedImage(ren, vol);
@@ -1384,7 +1430,8 @@ vtkparc::RankStatistics vtkParallelRayCastMapper::vtkInternals::Statistics() con
   return s;
 }
 
-void vtkParallelRayCastMapper::vtkInternals::SetRankStatistics(const std::vector<vtkparc::RankStatistics>& ranks)
+void vtkParallelRayCastMapper::vtkInternals::SetRankStatistics(
+  const std::vector<vtkparc::RankStatistics>& ranks)
 {
   // Only rank 0 holds the rows; elsewhere the table is empty.
   this->RankStatistics =
@@ -1400,7 +1447,8 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
-  os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing << "\n";
+  os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing
+     << "\n";
   os << indent << "ReportProgress: " << this->ReportProgress << "\n";
   os << indent << "PARCLevel: " << this->PARCLevel << "\n";
   os << indent << "SkipEmptySpace: " << this->SkipEmptySpace << "\n";
@@ -1414,11 +1462,12 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SlabAxis: " << this->SlabAxis << "\n";
   os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";
   os << indent << "LastFramePipelined: " << this->LastFramePipelined << "\n";
-  os << indent << "Last render: " << this->NumberOfRays << " rays, " << this->NumberOfSamples << " samples ("
-     << this->NumberOfVisibleSamples << " visible), " << this->NumberOfEarlyTerminatedRays
-     << " terminated early, " << this->NumberOfNonEmptyCubes << " non-empty cubes; ms: classify "
-     << this->ClassificationTime << ", scan " << this->ScanConversionTime << ", cast " << this->CastingTime
-     << ", display " << this->DisplayTime << ", composite " << this->CompositeTime << " (" << this->BytesSent
+  os << indent << "Last render: " << this->NumberOfRays << " rays, " << this->NumberOfSamples
+     << " samples (" << this->NumberOfVisibleSamples << " visible), "
+     << this->NumberOfEarlyTerminatedRays << " terminated early, " << this->NumberOfNonEmptyCubes
+     << " non-empty cubes; ms: classify " << this->ClassificationTime << ", scan "
+     << this->ScanConversionTime << ", cast " << this->CastingTime << ", display "
+     << this->DisplayTime << ", composite " << this->CompositeTime << " (" << this->BytesSent
      << " bytes sent)\n";
 }
 

@@ -234,7 +234,10 @@ public:
   vtkGetMacro(PartitionMethod, int);
   void SetPartitionMethodToNaive() { this->SetPartitionMethod(NAIVE); }
   void SetPartitionMethodToMinMax() { this->SetPartitionMethod(MIN_MAX); }
-  void SetPartitionMethodToMinSquaredDeviation() { this->SetPartitionMethod(MIN_SQUARED_DEVIATION); }
+  void SetPartitionMethodToMinSquaredDeviation()
+  {
+    this->SetPartitionMethod(MIN_SQUARED_DEVIATION);
+  }
   const char* GetPartitionMethodAsString() const;
   ///@}
 
@@ -317,8 +320,8 @@ protected:
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   /// In parallel, asks the input for this rank's piece (plus ghosts) as one exact extent.
-  vtkTypeBool ProcessRequest(vtkInformation* request, vtkInformationVector** inInfo,
-    vtkInformationVector* outInfo) override;
+  vtkTypeBool ProcessRequest(
+    vtkInformation* request, vtkInformationVector** inInfo, vtkInformationVector* outInfo) override;
 
   double SampleDistance = -1;
   double ImageSampleDistance = 1;

@@ -24,8 +24,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace
@@ -33,7 +33,8 @@ namespace
 
 // Sphere distance field: value = distance from the centre, so the cubes inside a shell are
 // easy to reason about; stored as `type`.
-vtkSmartPointer<vtkImageData> MakeSphere(int type, const int dims[3], const double origin[3], const double spacing[3])
+vtkSmartPointer<vtkImageData> MakeSphere(
+  int type, const int dims[3], const double origin[3], const double spacing[3])
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(dims[0], dims[1], dims[2]);
@@ -49,7 +50,8 @@ vtkSmartPointer<vtkImageData> MakeSphere(int type, const int dims[3], const doub
     {
       for (int x = 0; x < dims[0]; ++x, ++id)
       {
-        const double r = std::sqrt((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
+        const double r =
+          std::sqrt((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
         s->SetComponent(id, 0, std::floor(r));
       }
     }
@@ -58,7 +60,8 @@ vtkSmartPointer<vtkImageData> MakeSphere(int type, const int dims[3], const doub
 }
 
 // Non-empty cubes by a direct scan of the samples, for the lattice of `level`.
-vtkIdType BruteCount(vtkImageData* image, int level, double lo, double hi, std::vector<vtkIdType>* zCounts)
+vtkIdType BruteCount(
+  vtkImageData* image, int level, double lo, double hi, std::vector<vtkIdType>* zCounts)
 {
   int dims[3];
   image->GetDimensions(dims);
@@ -88,7 +91,8 @@ vtkIdType BruteCount(vtkImageData* image, int level, double lo, double hi, std::
           {
             for (int x = i * c[0]; x <= std::min((i + 1) * c[0], dims[0] - 1); ++x)
             {
-              const double v = s->GetComponent(x + dims[0] * (y + static_cast<vtkIdType>(dims[1]) * z), 0);
+              const double v =
+                s->GetComponent(x + dims[0] * (y + static_cast<vtkIdType>(dims[1]) * z), 0);
               mn = std::min(mn, v);
               mx = std::max(mx, v);
             }
@@ -112,8 +116,9 @@ void TestAllTypes()
 {
   const int dims[3] = { 21, 18, 25 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
-  const int types[] = { VTK_CHAR, VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT, VTK_INT,
-    VTK_UNSIGNED_INT, VTK_LONG, VTK_UNSIGNED_LONG, VTK_LONG_LONG, VTK_UNSIGNED_LONG_LONG, VTK_FLOAT, VTK_DOUBLE };
+  const int types[] = { VTK_CHAR, VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT,
+    VTK_INT, VTK_UNSIGNED_INT, VTK_LONG, VTK_UNSIGNED_LONG, VTK_LONG_LONG, VTK_UNSIGNED_LONG_LONG,
+    VTK_FLOAT, VTK_DOUBLE };
   for (int type : types)
   {
     auto image = MakeSphere(type, dims, origin, spacing);
@@ -127,13 +132,17 @@ void TestAllTypes()
       f->Update();
       std::vector<vtkIdType> z;
       const vtkIdType expected = BruteCount(image, level, 6, 8, &z);
-      PARC_CHECK(f->GetNumberOfNonEmptyCubes() == expected, "type %d level %d: %lld cubes, brute force %lld", type,
-        level, static_cast<long long>(f->GetNumberOfNonEmptyCubes()), static_cast<long long>(expected));
+      PARC_CHECK(f->GetNumberOfNonEmptyCubes() == expected,
+        "type %d level %d: %lld cubes, brute force %lld", type, level,
+        static_cast<long long>(f->GetNumberOfNonEmptyCubes()), static_cast<long long>(expected));
       vtkIdTypeArray* counts = f->GetSlabCounts(2);
-      PARC_CHECK(counts && counts->GetNumberOfValues() == static_cast<vtkIdType>(z.size()), "slab count length");
-      for (vtkIdType k = 0; counts && k < counts->GetNumberOfValues() && k < static_cast<vtkIdType>(z.size()); ++k)
+      PARC_CHECK(counts && counts->GetNumberOfValues() == static_cast<vtkIdType>(z.size()),
+        "slab count length");
+      for (vtkIdType k = 0;
+           counts && k < counts->GetNumberOfValues() && k < static_cast<vtkIdType>(z.size()); ++k)
       {
-        PARC_CHECK(counts->GetValue(k) == z[k], "type %d level %d slab %lld", type, level, static_cast<long long>(k));
+        PARC_CHECK(counts->GetValue(k) == z[k], "type %d level %d slab %lld", type, level,
+          static_cast<long long>(k));
       }
       PARC_CHECK(f->GetOutput()->GetNumberOfCells() == 6 * expected, "6 quads per cube");
     }
@@ -173,8 +182,8 @@ void TestReclassifyWithoutRereading()
   // Support (10, inf): a cube is visible iff its max exceeds 10 (the corner cube holding the
   // silent 250 is visible either way, so the brute force over current voxels agrees).
   const vtkIdType expectedOtf = BruteCount(image, 3, std::nextafter(10.0, 11.0), 1e9, nullptr);
-  PARC_CHECK(withOtf == expectedOtf, "opacity classification %lld, expected %lld", static_cast<long long>(withOtf),
-    static_cast<long long>(expectedOtf));
+  PARC_CHECK(withOtf == expectedOtf, "opacity classification %lld, expected %lld",
+    static_cast<long long>(withOtf), static_cast<long long>(expectedOtf));
   otf->AddPoint(11, 0.0); // edit the function alone: the filter must notice (MTime)
   otf->AddPoint(200, 0.0);
   otf->AddPoint(240, 1.0);
@@ -222,11 +231,12 @@ void TestPieces()
         slabSum[i] += f->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i));
       }
     }
-    PARC_CHECK(sum == total, "%d pieces: %lld cubes, whole %lld", pieces, static_cast<long long>(sum),
-      static_cast<long long>(total));
+    PARC_CHECK(sum == total, "%d pieces: %lld cubes, whole %lld", pieces,
+      static_cast<long long>(sum), static_cast<long long>(total));
     for (std::size_t i = 0; i < slabSum.size(); ++i)
     {
-      PARC_CHECK(slabSum[i] == whole->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i)), "x slab %zu", i);
+      PARC_CHECK(slabSum[i] == whole->GetSlabCounts(0)->GetValue(static_cast<vtkIdType>(i)),
+        "x slab %zu", i);
     }
   }
 
@@ -234,19 +244,22 @@ void TestPieces()
   double b[6], ib[6];
   whole->GetOutput()->GetBounds(b);
   image->GetBounds(ib);
-  PARC_CHECK(b[0] >= ib[0] && b[1] <= ib[1] && b[2] >= ib[2] && b[3] <= ib[3] && b[4] >= ib[4] && b[5] <= ib[5],
+  PARC_CHECK(b[0] >= ib[0] && b[1] <= ib[1] && b[2] >= ib[2] && b[3] <= ib[3] && b[4] >= ib[4] &&
+      b[5] <= ib[5],
     "cube bounds [%g %g %g %g %g %g] outside image", b[0], b[1], b[2], b[3], b[4], b[5]);
   // Field data the balancer reads.
   vtkFieldData* fd = whole->GetOutput()->GetFieldData();
-  PARC_CHECK(fd->GetArray("WholeExtent") && fd->GetArray("CubeSize") && fd->GetArray("CubeDimensions") &&
-      fd->GetArray("SlabCountsX") && fd->GetArray("SlabCountsY") && fd->GetArray("SlabCountsZ"),
+  PARC_CHECK(fd->GetArray("WholeExtent") && fd->GetArray("CubeSize") &&
+      fd->GetArray("CubeDimensions") && fd->GetArray("SlabCountsX") &&
+      fd->GetArray("SlabCountsY") && fd->GetArray("SlabCountsZ"),
     "field data");
   PARC_CHECK(whole->GetOutput()->GetCellData()->GetArray("CubeIndex") != nullptr, "CubeIndex");
   vtkImageData* ranges = whole->GetCubeRangeImage();
   int cd[3];
   whole->GetCubeDimensions(cd);
   PARC_CHECK(ranges && ranges->GetNumberOfPoints() == cd[0] * cd[1] * cd[2] &&
-      ranges->GetPointData()->GetArray("CubeMinimum") && ranges->GetPointData()->GetArray("CubeMaximum"),
+      ranges->GetPointData()->GetArray("CubeMinimum") &&
+      ranges->GetPointData()->GetArray("CubeMaximum"),
     "cube range image");
 }
 
@@ -266,10 +279,12 @@ void TestGeometry()
   image->GetPointData()->GetScalars()->SetComponent(0, 0, 9); // corner sample of cube 0 only
   image->Modified();
   f->Update();
-  PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 1 && f->GetOutput()->GetNumberOfCells() == 6, "one box");
+  PARC_CHECK(
+    f->GetNumberOfNonEmptyCubes() == 1 && f->GetOutput()->GetNumberOfCells() == 6, "one box");
   double b[6];
   f->GetOutput()->GetBounds(b);
-  PARC_CHECK(b[0] == 0 && b[1] == 4 && b[2] == 0 && b[3] == 2 && b[4] == 0 && b[5] == 2, "box bounds");
+  PARC_CHECK(
+    b[0] == 0 && b[1] == 4 && b[2] == 0 && b[3] == 2 && b[4] == 0 && b[5] == 2, "box bounds");
   // Outward normals: each quad's normal points away from the box centre.
   vtkPolyData* out = f->GetOutput();
   for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
@@ -283,9 +298,11 @@ void TestGeometry()
     out->GetPoint(pts[2], p2);
     double u[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
     double v[3] = { p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2] };
-    double n[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+    double n[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+      u[0] * v[1] - u[1] * v[0] };
     double d[3] = { p0[0] - 2, p0[1] - 1, p0[2] - 1 };
-    PARC_CHECK(n[0] * d[0] + n[1] * d[1] + n[2] * d[2] > 0, "quad %lld faces inward", static_cast<long long>(c));
+    PARC_CHECK(n[0] * d[0] + n[1] * d[1] + n[2] * d[2] > 0, "quad %lld faces inward",
+      static_cast<long long>(c));
   }
   // The shared sample x = 2 puts a value in both cubes; boundary faces drop the shared pair.
   image->GetPointData()->GetScalars()->SetComponent(2, 0, 9);
@@ -293,14 +310,16 @@ void TestGeometry()
   f->BoundaryFacesOnlyOn();
   f->Update();
   PARC_CHECK(f->GetNumberOfNonEmptyCubes() == 2 && f->GetOutput()->GetNumberOfCells() == 10,
-    "two boxes: %lld cubes, %lld boundary faces", static_cast<long long>(f->GetNumberOfNonEmptyCubes()),
+    "two boxes: %lld cubes, %lld boundary faces",
+    static_cast<long long>(f->GetNumberOfNonEmptyCubes()),
     static_cast<long long>(f->GetOutput()->GetNumberOfCells()));
 }
 
 void TestBadInput()
 {
   vtkNew<vtkTest::ErrorObserver> errors;
-  auto expectError = [&](vtkPARCCubeFilter* f, const char* what) {
+  auto expectError = [&](vtkPARCCubeFilter* f, const char* what)
+  {
     errors->Clear();
     f->AddObserver(vtkCommand::ErrorEvent, errors);
     f->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
@@ -313,7 +332,8 @@ void TestBadInput()
       const std::string msg = errors->GetErrorMessage();
       const std::size_t eol = msg.find('\n');
       std::printf("expected error for %s: %s\n", what,
-        msg.substr(eol == std::string::npos ? 0 : eol + 1, msg.find('\n', eol + 1) - eol - 1).c_str());
+        msg.substr(eol == std::string::npos ? 0 : eol + 1, msg.find('\n', eol + 1) - eol - 1)
+          .c_str());
     }
   };
   {

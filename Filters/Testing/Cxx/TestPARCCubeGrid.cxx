@@ -30,11 +30,13 @@ void TestLattice()
   const CubeLattice L = CubeLattice::FromLevel(dims, 3);
   // 63 cells / 8 -> 8 cells per cube, 8 cubes; 10 cells / 8 -> 2 cells, 5 cubes (not 8);
   // a flat axis holds one cube spanning its sample.
-  PARC_CHECK(L.CubeSize[0] == 8 && L.CubeDims[0] == 8, "x: %d cells, %d cubes", L.CubeSize[0], L.CubeDims[0]);
-  PARC_CHECK(L.CubeSize[1] == 2 && L.CubeDims[1] == 5, "y: %d cells, %d cubes", L.CubeSize[1], L.CubeDims[1]);
+  PARC_CHECK(L.CubeSize[0] == 8 && L.CubeDims[0] == 8, "x: %d cells, %d cubes", L.CubeSize[0],
+    L.CubeDims[0]);
+  PARC_CHECK(L.CubeSize[1] == 2 && L.CubeDims[1] == 5, "y: %d cells, %d cubes", L.CubeSize[1],
+    L.CubeDims[1]);
   PARC_CHECK(L.CubeDims[2] == 1 && L.FirstSample(2, 0) == 0 && L.LastSample(2, 0) == 0, "flat z");
-  PARC_CHECK(L.FirstSample(0, 7) == 56 && L.LastSample(0, 7) == 63, "last x cube [%d, %d]", L.FirstSample(0, 7),
-    L.LastSample(0, 7));
+  PARC_CHECK(L.FirstSample(0, 7) == 56 && L.LastSample(0, 7) == 63, "last x cube [%d, %d]",
+    L.FirstSample(0, 7), L.LastSample(0, 7));
   PARC_CHECK(L.LastSample(0, 2) == L.FirstSample(0, 3), "neighbours share their boundary sample");
   const CubeLattice L0 = CubeLattice::FromLevel(dims, 0);
   PARC_CHECK(L0.CubeDims[0] == 1 && L0.CubeSize[0] == 63, "level 0");
@@ -42,7 +44,8 @@ void TestLattice()
   PARC_CHECK(L9.CubeDims[0] == 63 && L9.CubeSize[0] == 1, "level 9: %d cubes", L9.CubeDims[0]);
   const int size[3] = { 5, 5, 5 };
   const CubeLattice Ls = CubeLattice::FromCubeSize(dims, size);
-  PARC_CHECK(Ls.CubeDims[0] == 13 && Ls.LastSample(0, 12) == 63, "cube size 5: %d cubes", Ls.CubeDims[0]);
+  PARC_CHECK(
+    Ls.CubeDims[0] == 13 && Ls.LastSample(0, 12) == 63, "cube size 5: %d cubes", Ls.CubeDims[0]);
   bool threw = false;
   try
   {
@@ -100,8 +103,8 @@ std::vector<T> RandomVolume(const int dims[3], std::mt19937& rng, bool specials)
 
 // Brute force over one cube's samples; NaN ignored.
 template <typename T>
-void BruteRange(const std::vector<T>& v, const int dims[3], const CubeLattice& L, int i, int j, int k,
-  double& mn, double& mx)
+void BruteRange(const std::vector<T>& v, const int dims[3], const CubeLattice& L, int i, int j,
+  int k, double& mn, double& mx)
 {
   mn = INFINITY;
   mx = -INFINITY;
@@ -111,7 +114,8 @@ void BruteRange(const std::vector<T>& v, const int dims[3], const CubeLattice& L
     {
       for (int x = L.FirstSample(0, i); x <= L.LastSample(0, i); ++x)
       {
-        const double s = static_cast<double>(v[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)]);
+        const double s =
+          static_cast<double>(v[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)]);
         if (std::isnan(s))
         {
           continue;
@@ -149,8 +153,9 @@ void TestRangesOfType(const char* name, std::mt19937& rng)
             BruteRange(v, dims, L, i, j, k, mn, mx);
             const auto c = L.CubeIndex(i, j, k);
             PARC_CHECK(ranges.Minimum[c] == mn && ranges.Maximum[c] == mx,
-              "%s dims %dx%dx%d level %d cube (%d,%d,%d): [%g, %g] vs brute [%g, %g]", name, dims[0],
-              dims[1], dims[2], level, i, j, k, ranges.Minimum[c], ranges.Maximum[c], mn, mx);
+              "%s dims %dx%dx%d level %d cube (%d,%d,%d): [%g, %g] vs brute [%g, %g]", name,
+              dims[0], dims[1], dims[2], level, i, j, k, ranges.Minimum[c], ranges.Maximum[c], mn,
+              mx);
           }
         }
       }
@@ -188,14 +193,17 @@ void TestRanges()
   PARC_CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 0, "all-NaN cubes must be empty");
   nan[0] = 5.0f;
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, L.CubeDims, ranges);
-  PARC_CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 1 && ranges.Minimum[0] == 5 && ranges.Maximum[0] == 5,
+  PARC_CHECK(vtkparc::ClassifyCubes(ranges, all, flags) == 1 && ranges.Minimum[0] == 5 &&
+      ranges.Maximum[0] == 5,
     "one value among NaN");
   // +inf is a value: thresholds reaching it keep the cube.
   nan[0] = INFINITY;
   vtkparc::ComputeCubeRanges(block, { { 0, 0, 0 } }, L.CubeDims, ranges);
-  PARC_CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, INFINITY), flags) == 1,
+  PARC_CHECK(vtkparc::ClassifyCubes(
+               ranges, vtkparc::OpacitySupport::FromThresholds(10, INFINITY), flags) == 1,
     "+inf sample against [10, inf]");
-  PARC_CHECK(vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, 1e30), flags) == 0,
+  PARC_CHECK(
+    vtkparc::ClassifyCubes(ranges, vtkparc::OpacitySupport::FromThresholds(10, 1e30), flags) == 0,
     "+inf sample against [10, 1e30]");
 }
 
@@ -231,24 +239,28 @@ void TestBlocksAndThreads()
   piece.Dims = { { dims[0], dims[1], z1 - z0 + 1 } };
   vtkparc::CubeRanges partial;
   partial.Reset(L);
-  vtkparc::ComputeCubeRanges(piece, { { 0, 0, 2 } }, { { L.CubeDims[0], L.CubeDims[1], 5 } }, partial);
+  vtkparc::ComputeCubeRanges(
+    piece, { { 0, 0, 2 } }, { { L.CubeDims[0], L.CubeDims[1], 5 } }, partial);
   for (int k = 0; k < L.CubeDims[2]; ++k)
   {
     const auto c = L.CubeIndex(1, 1, k);
     if (k >= 2 && k < 5)
     {
-      PARC_CHECK(partial.Minimum[c] == serial.Minimum[c] && partial.Maximum[c] == serial.Maximum[c], "slab %d", k);
+      PARC_CHECK(partial.Minimum[c] == serial.Minimum[c] && partial.Maximum[c] == serial.Maximum[c],
+        "slab %d", k);
     }
     else
     {
-      PARC_CHECK(partial.Minimum[c] == INFINITY && partial.Maximum[c] == -INFINITY, "uncomputed slab %d", k);
+      PARC_CHECK(
+        partial.Minimum[c] == INFINITY && partial.Maximum[c] == -INFINITY, "uncomputed slab %d", k);
     }
   }
   // Asking for cubes the block does not hold is an error, not a read out of bounds.
   bool threw = false;
   try
   {
-    vtkparc::ComputeCubeRanges(piece, { { 0, 0, 1 } }, { { L.CubeDims[0], L.CubeDims[1], 5 } }, partial);
+    vtkparc::ComputeCubeRanges(
+      piece, { { 0, 0, 1 } }, { { L.CubeDims[0], L.CubeDims[1], 5 } }, partial);
   }
   catch (const std::invalid_argument&)
   {
@@ -261,13 +273,16 @@ void TestSupport()
 {
   using vtkparc::OpacitySupport;
   const auto t = OpacitySupport::FromThresholds(10, 20);
-  PARC_CHECK(t.Overlaps(20, 30) && t.Overlaps(0, 10) && !t.Overlaps(20.5, 30) && !t.Overlaps(0, 9.99),
+  PARC_CHECK(
+    t.Overlaps(20, 30) && t.Overlaps(0, 10) && !t.Overlaps(20.5, 30) && !t.Overlaps(0, 9.99),
     "thresholds are inclusive");
-  PARC_CHECK(!t.Overlaps(NAN, 15) && !OpacitySupport::FromThresholds(5, 1).Overlaps(-1e9, 1e9), "NaN / empty");
+  PARC_CHECK(!t.Overlaps(NAN, 15) && !OpacitySupport::FromThresholds(5, 1).Overlaps(-1e9, 1e9),
+    "NaN / empty");
 
   // The exact rules, case by case, with the function itself as the witness.
   vtkNew<vtkPiecewiseFunction> f;
-  auto supportOf = [&](vtkPiecewiseFunction* fn) {
+  auto supportOf = [&](vtkPiecewiseFunction* fn)
+  {
     std::vector<vtkparc::OpacityNode> nodes(fn->GetSize());
     for (int i = 0; i < fn->GetSize(); ++i)
     {
@@ -280,7 +295,8 @@ void TestSupport()
   f->AddPoint(0, 0);
   f->AddPoint(100, 1);
   auto s = supportOf(f);
-  PARC_CHECK(!s.Overlaps(0, 0) && s.Overlaps(0, 1e-9) && s.Overlaps(150, 200) && !s.Overlaps(-5, -1),
+  PARC_CHECK(
+    !s.Overlaps(0, 0) && s.Overlaps(0, 1e-9) && s.Overlaps(150, 200) && !s.Overlaps(-5, -1),
     "ramp from zero: background at 0 stays empty");
   f->RemoveAllPoints();
   f->AddPoint(50, 0);
@@ -288,8 +304,8 @@ void TestSupport()
   f->AddPoint(70, 0);
   f->AddPoint(80, 0.5);
   s = supportOf(f);
-  PARC_CHECK(s.Contains(60) && !s.Contains(70) && s.Overlaps(69.9, 70) &&
-      !s.Contains(50) && s.Contains(80) && s.Overlaps(80, 1000),
+  PARC_CHECK(s.Contains(60) && !s.Contains(70) && s.Overlaps(69.9, 70) && !s.Contains(50) &&
+      s.Contains(80) && s.Overlaps(80, 1000),
     "tent functions (clamped right end at 80 stays visible)");
   f->ClampingOff();
   s = supportOf(f);
@@ -299,7 +315,8 @@ void TestSupport()
   f->AddPoint(0, 0, 0.5, 1.0); // piecewise constant: 0 below the midpoint (5), 1 from it
   f->AddPoint(10, 1);
   s = supportOf(f);
-  PARC_CHECK(!s.Overlaps(1, 4.9) && s.Overlaps(4.9, 5.0) && f->GetValue(4.9) == 0 && f->GetValue(5.0) > 0,
+  PARC_CHECK(
+    !s.Overlaps(1, 4.9) && s.Overlaps(4.9, 5.0) && f->GetValue(4.9) == 0 && f->GetValue(5.0) > 0,
     "step at the midpoint");
 
   // Randomised: the set must contain every x where GetValue(x) > 0 (never miss a visible
@@ -314,7 +331,8 @@ void TestSupport()
     for (int i = 0; i < nodes; ++i)
     {
       const double y = (u01(rng) < 0.4) ? 0.0 : uy(rng);
-      f->AddPoint(i * 100.0 / (nodes - 1), y, u01(rng), trial % 3 == 0 ? 1.0 : (trial % 3 == 1 ? 0.0 : u01(rng)));
+      f->AddPoint(i * 100.0 / (nodes - 1), y, u01(rng),
+        trial % 3 == 0 ? 1.0 : (trial % 3 == 1 ? 0.0 : u01(rng)));
     }
     s = supportOf(f);
     for (int q = 0; q < 400; ++q)
@@ -322,7 +340,8 @@ void TestSupport()
       const double x = ux(rng);
       const bool visible = f->GetValue(x) > 0;
       const bool contained = s.Contains(x);
-      PARC_CHECK(!visible || contained, "trial %d: GetValue(%.17g) = %g but not in the set", trial, x, f->GetValue(x));
+      PARC_CHECK(!visible || contained, "trial %d: GetValue(%.17g) = %g but not in the set", trial,
+        x, f->GetValue(x));
       if (contained && !visible)
       {
         // Allowed only where GetValue's own rounding flushes a positive curve to zero (the
@@ -349,7 +368,8 @@ void TestSupport()
         {
           segmentVisible = f->GetValue(lo + (hi - lo) * q2 / 2000.0) > 0;
         }
-        PARC_CHECK(segmentVisible, "trial %d: %.17g in the set but its segment [%g, %g] is invisible", trial, x, lo, hi);
+        PARC_CHECK(segmentVisible,
+          "trial %d: %.17g in the set but its segment [%g, %g] is invisible", trial, x, lo, hi);
       }
     }
   }
@@ -357,7 +377,8 @@ void TestSupport()
   // The table form a ray caster looks up: linear between entries, clamped at the ends.
   const float table[5] = { 0, 0, 0.5f, 0, 0 };
   const auto tab = OpacitySupport::FromTable(table, 5, 0.0, 10.0);
-  PARC_CHECK(!tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
+  PARC_CHECK(
+    !tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
     "table support");
 }
 // The boundary-face rule against a brute-force count of the interfaces between a non-empty
@@ -380,7 +401,8 @@ void TestBoundaryFaces()
       {
         n = fill(rng) ? 1 : 0;
       }
-      auto filled = [&](const int c[3]) {
+      auto filled = [&](const int c[3])
+      {
         for (int a = 0; a < 3; ++a)
         {
           if (c[a] < 0 || c[a] >= L.CubeDims[a])
@@ -421,8 +443,9 @@ void TestBoundaryFaces()
       }
       std::sort(expected.begin(), expected.end());
       const auto faces = vtkparc::BoundaryFaces(L, nonEmpty);
-      PARC_CHECK(faces == expected, "%dx%dx%d cubes, density %g: %zu boundary faces, brute force counts %zu",
-        L.CubeDims[0], L.CubeDims[1], L.CubeDims[2], density, faces.size(), expected.size());
+      PARC_CHECK(faces == expected,
+        "%dx%dx%d cubes, density %g: %zu boundary faces, brute force counts %zu", L.CubeDims[0],
+        L.CubeDims[1], L.CubeDims[2], density, faces.size(), expected.size());
       std::vector<std::uint8_t> masks(nonEmpty.size(), 0);
       for (const auto& f : expected)
       {
@@ -439,8 +462,8 @@ void TestBoundaryFaces()
           }
         }
       }
-      PARC_CHECK(wrong == 0, "%dx%dx%d cubes, density %g: %d face masks differ", L.CubeDims[0], L.CubeDims[1],
-        L.CubeDims[2], density, wrong);
+      PARC_CHECK(wrong == 0, "%dx%dx%d cubes, density %g: %d face masks differ", L.CubeDims[0],
+        L.CubeDims[1], L.CubeDims[2], density, wrong);
     }
   }
 }

@@ -49,7 +49,8 @@ void TestAgainstLattice()
       }
       if (first >= end)
       {
-        PARC_CHECK(extent[2 * axis + 1] == extent[2 * axis] - 1, "trial %d: empty run not empty", trial);
+        PARC_CHECK(
+          extent[2 * axis + 1] == extent[2 * axis] - 1, "trial %d: empty run not empty", trial);
         continue;
       }
       // Brute force: the samples the cubes of the run span, then the ghosts, clamped.
@@ -59,27 +60,32 @@ void TestAgainstLattice()
         low = std::min(low, lo + layout.Lattice.FirstSample(axis, s));
         high = std::max(high, lo + layout.Lattice.LastSample(axis, s));
       }
-      PARC_CHECK(extent[2 * axis] == std::max(lo, low - ghost) && extent[2 * axis + 1] == std::min(hi, high + ghost),
-        "trial %d: slabs [%d, %d) ghost %d -> [%d, %d], expected [%d, %d]", trial, first, end, ghost,
-        extent[2 * axis], extent[2 * axis + 1], std::max(lo, low - ghost), std::min(hi, high + ghost));
+      PARC_CHECK(extent[2 * axis] == std::max(lo, low - ghost) &&
+          extent[2 * axis + 1] == std::min(hi, high + ghost),
+        "trial %d: slabs [%d, %d) ghost %d -> [%d, %d], expected [%d, %d]", trial, first, end,
+        ghost, extent[2 * axis], extent[2 * axis + 1], std::max(lo, low - ghost),
+        std::min(hi, high + ghost));
       if (end < n)
       {
         int next[6];
         layout.SampleExtent(end, n, 0, next);
         int self[6];
         layout.SampleExtent(first, end, 0, self);
-        PARC_CHECK(next[2 * axis] == self[2 * axis + 1], "trial %d: neighbours do not share a plane", trial);
+        PARC_CHECK(
+          next[2 * axis] == self[2 * axis + 1], "trial %d: neighbours do not share a plane", trial);
       }
     }
     // Even slabs are the naive partition.
     const int pieces = 1 + static_cast<int>(rng() % 9);
     const auto naive =
-      vtkparc::PartitionSlabs(std::vector<double>(n, 1.0), pieces, vtkparc::PartitionMethod::Naive).Cuts;
+      vtkparc::PartitionSlabs(std::vector<double>(n, 1.0), pieces, vtkparc::PartitionMethod::Naive)
+        .Cuts;
     for (int p = 0; p < pieces; ++p)
     {
       int first, end;
       layout.EvenSlabs(p, pieces, first, end);
-      PARC_CHECK(first == naive[p] && end == naive[p + 1], "trial %d: even slabs of piece %d", trial, p);
+      PARC_CHECK(
+        first == naive[p] && end == naive[p + 1], "trial %d: even slabs of piece %d", trial, p);
     }
   }
 }
@@ -92,7 +98,8 @@ void TestAutomaticLevel()
     const int dims[3] = { 1, cells + 1, 2 };
     const int level = vtkparc::AutomaticLevel(dims);
     const auto lattice = vtkparc::CubeLattice::FromLevel(dims, level);
-    PARC_CHECK(lattice.CubeSize[1] <= 4 || level == 12, "%d cells: cube size %d", cells, lattice.CubeSize[1]);
+    PARC_CHECK(lattice.CubeSize[1] <= 4 || level == 12, "%d cells: cube size %d", cells,
+      lattice.CubeSize[1]);
     if (level > 0)
     {
       const auto coarser = vtkparc::CubeLattice::FromLevel(dims, level - 1);

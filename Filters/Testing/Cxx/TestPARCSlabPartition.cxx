@@ -19,13 +19,13 @@ namespace
 using vtkparc::PartitionMethod;
 using vtkparc::PartitionSlabs;
 
-
 // Every non-decreasing cut vector 0 = c0 <= c1 <= ... <= c(P-1) <= cP = n.
 void ForEachCuts(int n, int pieces, const std::function<void(const std::vector<int>&)>& visit)
 {
   std::vector<int> cuts(pieces + 1, 0);
   cuts[pieces] = n;
-  std::function<void(int)> rec = [&](int k) {
+  std::function<void(int)> rec = [&](int k)
+  {
     if (k == pieces)
     {
       visit(cuts);
@@ -84,7 +84,8 @@ std::vector<double> Prefix(const std::vector<double>& c)
 
 // MinMax tie rule, stated independently: among optimal cut vectors, minimise
 // (|S[c1] - T/P|, c1, |S[c2] - 2T/P|, c2, ...) lexicographically.
-bool MinMaxTieLess(const std::vector<double>& S, int pieces, const std::vector<int>& a, const std::vector<int>& b)
+bool MinMaxTieLess(
+  const std::vector<double>& S, int pieces, const std::vector<int>& a, const std::vector<int>& b)
 {
   const double total = S.back();
   for (int k = 1; k < pieces; ++k)
@@ -116,26 +117,31 @@ bool ReverseLexLess(const std::vector<int>& a, const std::vector<int>& b)
   return false;
 }
 
-void CheckAgainstBruteForce(const std::vector<double>& costs, int pieces, bool exactTies, int& differing)
+void CheckAgainstBruteForce(
+  const std::vector<double>& costs, int pieces, bool exactTies, int& differing)
 {
   const int n = static_cast<int>(costs.size());
   const std::vector<double> S = Prefix(costs);
   double bestMax = INFINITY, bestSq = INFINITY;
-  ForEachCuts(n, pieces, [&](const std::vector<int>& cuts) {
-    bestMax = std::min(bestMax, MaxCost(S, cuts));
-    bestSq = std::min(bestSq, SquaredDeviation(S, cuts));
-  });
+  ForEachCuts(n, pieces,
+    [&](const std::vector<int>& cuts)
+    {
+      bestMax = std::min(bestMax, MaxCost(S, cuts));
+      bestSq = std::min(bestSq, SquaredDeviation(S, cuts));
+    });
   std::vector<int> tieMax, tieSq;
-  ForEachCuts(n, pieces, [&](const std::vector<int>& cuts) {
-    if (MaxCost(S, cuts) == bestMax && (tieMax.empty() || MinMaxTieLess(S, pieces, cuts, tieMax)))
+  ForEachCuts(n, pieces,
+    [&](const std::vector<int>& cuts)
     {
-      tieMax = cuts;
-    }
-    if (SquaredDeviation(S, cuts) == bestSq && (tieSq.empty() || ReverseLexLess(cuts, tieSq)))
-    {
-      tieSq = cuts;
-    }
-  });
+      if (MaxCost(S, cuts) == bestMax && (tieMax.empty() || MinMaxTieLess(S, pieces, cuts, tieMax)))
+      {
+        tieMax = cuts;
+      }
+      if (SquaredDeviation(S, cuts) == bestSq && (tieSq.empty() || ReverseLexLess(cuts, tieSq)))
+      {
+        tieSq = cuts;
+      }
+    });
 
   if (S.back() == 0)
   {
@@ -144,19 +150,24 @@ void CheckAgainstBruteForce(const std::vector<double>& costs, int pieces, bool e
   }
   const auto mm = PartitionSlabs(costs, pieces, PartitionMethod::MinMax);
   const auto sq = PartitionSlabs(costs, pieces, PartitionMethod::MinSquaredDeviation);
-  PARC_CHECK(mm.Cuts.size() == static_cast<std::size_t>(pieces + 1) && mm.Cuts.front() == 0 && mm.Cuts.back() == n,
+  PARC_CHECK(mm.Cuts.size() == static_cast<std::size_t>(pieces + 1) && mm.Cuts.front() == 0 &&
+      mm.Cuts.back() == n,
     "n=%d P=%d", n, pieces);
-  PARC_CHECK(std::is_sorted(mm.Cuts.begin(), mm.Cuts.end()), "MinMax cuts not sorted n=%d P=%d", n, pieces);
-  PARC_CHECK(std::is_sorted(sq.Cuts.begin(), sq.Cuts.end()), "MinSq cuts not sorted n=%d P=%d", n, pieces);
+  PARC_CHECK(
+    std::is_sorted(mm.Cuts.begin(), mm.Cuts.end()), "MinMax cuts not sorted n=%d P=%d", n, pieces);
+  PARC_CHECK(
+    std::is_sorted(sq.Cuts.begin(), sq.Cuts.end()), "MinSq cuts not sorted n=%d P=%d", n, pieces);
   PARC_CHECK(MaxCost(S, mm.Cuts) == bestMax, "MinMax max %.17g, brute force %.17g (n=%d P=%d)",
     MaxCost(S, mm.Cuts), bestMax, n, pieces);
-  PARC_CHECK(mm.GetMaximumCost() == bestMax, "reported max %.17g vs %.17g", mm.GetMaximumCost(), bestMax);
+  PARC_CHECK(
+    mm.GetMaximumCost() == bestMax, "reported max %.17g vs %.17g", mm.GetMaximumCost(), bestMax);
   const double sqValue = SquaredDeviation(S, sq.Cuts);
   PARC_CHECK(std::fabs(sqValue - bestSq) <= 1e-9 * std::max(1.0, bestSq),
     "MinSq value %.17g, brute force %.17g (n=%d P=%d)", sqValue, bestSq, n, pieces);
   if (exactTies)
   {
-    auto show = [](const std::vector<int>& v) {
+    auto show = [](const std::vector<int>& v)
+    {
       std::string s;
       for (int x : v)
       {
@@ -169,10 +180,10 @@ void CheckAgainstBruteForce(const std::vector<double>& costs, int pieces, bool e
     {
       list += std::to_string(c) + " ";
     }
-    PARC_CHECK(mm.Cuts == tieMax, "MinMax tie rule: cuts %s, brute force %s (costs %s P=%d)", show(mm.Cuts).c_str(),
-      show(tieMax).c_str(), list.c_str(), pieces);
-    PARC_CHECK(sq.Cuts == tieSq, "MinSq tie rule: cuts %s, brute force %s (costs %s P=%d)", show(sq.Cuts).c_str(),
-      show(tieSq).c_str(), list.c_str(), pieces);
+    PARC_CHECK(mm.Cuts == tieMax, "MinMax tie rule: cuts %s, brute force %s (costs %s P=%d)",
+      show(mm.Cuts).c_str(), show(tieMax).c_str(), list.c_str(), pieces);
+    PARC_CHECK(sq.Cuts == tieSq, "MinSq tie rule: cuts %s, brute force %s (costs %s P=%d)",
+      show(sq.Cuts).c_str(), show(tieSq).c_str(), list.c_str(), pieces);
   }
   // Lists where the objectives disagree: each method must be strictly better at its own.
   if (SquaredDeviation(S, mm.Cuts) > bestSq * (1 + 1e-9) + 1e-12 && MaxCost(S, sq.Cuts) > bestMax)
@@ -224,16 +235,18 @@ void TestBruteForce()
       }
     }
   }
-  std::printf("brute force: %d cases, %d where MinMax and MinSquaredDeviation differ\n", cases, differing);
-  PARC_CHECK(differing > 10, "expected lists where the objectives give different answers, got %d", differing);
+  std::printf(
+    "brute force: %d cases, %d where MinMax and MinSquaredDeviation differ\n", cases, differing);
+  PARC_CHECK(differing > 10, "expected lists where the objectives give different answers, got %d",
+    differing);
 
   // A hand-made one: MinMax = 7 ({3,4}{5}{2,5}) forces a piece of 7; MinSq prefers 6,5,7 or so.
   const std::vector<double> costs = { 3, 4, 5, 2, 5 };
   const auto mm = PartitionSlabs(costs, 3, PartitionMethod::MinMax);
   const auto sq = PartitionSlabs(costs, 3, PartitionMethod::MinSquaredDeviation);
   PARC_CHECK(mm.GetMaximumCost() == 7, "max %g", mm.GetMaximumCost());
-  PARC_CHECK(sq.GetSquaredDeviation() <= mm.GetSquaredDeviation(), "%g vs %g", sq.GetSquaredDeviation(),
-    mm.GetSquaredDeviation());
+  PARC_CHECK(sq.GetSquaredDeviation() <= mm.GetSquaredDeviation(), "%g vs %g",
+    sq.GetSquaredDeviation(), mm.GetSquaredDeviation());
 }
 
 void TestNaiveAndEdges()
@@ -241,15 +254,17 @@ void TestNaiveAndEdges()
   const std::vector<double> ten(10, 1.0);
   auto naive = PartitionSlabs(ten, 4, PartitionMethod::Naive);
   PARC_CHECK((naive.Cuts == std::vector<int>{ 0, 2, 5, 7, 10 }), "naive cuts");
-  PARC_CHECK(naive.GetMaximumCost() == 3 && std::fabs(naive.GetImbalance() - 3 / 2.5) < 1e-12, "naive costs");
+  PARC_CHECK(naive.GetMaximumCost() == 3 && std::fabs(naive.GetImbalance() - 3 / 2.5) < 1e-12,
+    "naive costs");
 
   // More pieces than slabs: valid, some pieces empty, max is the largest slab.
   const std::vector<double> three = { 5, 1, 2 };
-  for (auto m : { PartitionMethod::Naive, PartitionMethod::MinMax, PartitionMethod::MinSquaredDeviation })
+  for (auto m :
+    { PartitionMethod::Naive, PartitionMethod::MinMax, PartitionMethod::MinSquaredDeviation })
   {
     const auto p = PartitionSlabs(three, 7, m);
-    PARC_CHECK(p.GetNumberOfPieces() == 7 && p.Cuts.back() == 3 && p.GetTotalCost() == 8, "P > n method %d",
-      static_cast<int>(m));
+    PARC_CHECK(p.GetNumberOfPieces() == 7 && p.Cuts.back() == 3 && p.GetTotalCost() == 8,
+      "P > n method %d", static_cast<int>(m));
     if (m != PartitionMethod::Naive)
     {
       PARC_CHECK(p.GetMaximumCost() == 5, "P > n max %g", p.GetMaximumCost());
@@ -257,7 +272,8 @@ void TestNaiveAndEdges()
   }
   // All zero: every partition is optimal; the naive one is returned, imbalance 1.
   const auto zeros = PartitionSlabs(std::vector<double>(6, 0.0), 3, PartitionMethod::MinMax);
-  PARC_CHECK((zeros.Cuts == std::vector<int>{ 0, 2, 4, 6 }) && zeros.GetImbalance() == 1.0, "all zero");
+  PARC_CHECK(
+    (zeros.Cuts == std::vector<int>{ 0, 2, 4, 6 }) && zeros.GetImbalance() == 1.0, "all zero");
   // One slab.
   const auto one = PartitionSlabs({ 4.0 }, 3, PartitionMethod::MinSquaredDeviation);
   PARC_CHECK(one.GetMaximumCost() == 4 && one.Cuts.back() == 1, "one slab");
@@ -269,7 +285,8 @@ void TestNaiveAndEdges()
   PARC_CHECK(spike.GetMaximumCost() == 100, "spike %g", spike.GetMaximumCost());
 
   // Bad input throws, naming the problem.
-  auto throws = [](const std::vector<double>& c, int pieces) {
+  auto throws = [](const std::vector<double>& c, int pieces)
+  {
     try
     {
       PartitionSlabs(c, pieces, PartitionMethod::MinMax);

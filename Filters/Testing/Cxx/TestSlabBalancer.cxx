@@ -48,21 +48,25 @@ void TestArrayCosts()
 
   b->SetMethodToMinMax();
   b->Update();
-  PARC_CHECK(b->GetMaximumPieceCost() == 15 && naiveMax == 30, "MinMax max %g naive %g", b->GetMaximumPieceCost(), naiveMax);
-  PARC_CHECK(std::fabs(b->GetImbalance() - 15 / (41.0 / 3)) < 1e-12, "imbalance %g", b->GetImbalance());
+  PARC_CHECK(b->GetMaximumPieceCost() == 15 && naiveMax == 30, "MinMax max %g naive %g",
+    b->GetMaximumPieceCost(), naiveMax);
+  PARC_CHECK(
+    std::fabs(b->GetImbalance() - 15 / (41.0 / 3)) < 1e-12, "imbalance %g", b->GetImbalance());
   // Extent along x: slabs [a, b) of width 4 -> samples [4a, 4b], shared with the next piece.
   int e0[6], e1[6];
   b->GetPieceExtent(0, e0);
   b->GetPieceExtent(1, e1);
-  PARC_CHECK(e0[1] == e1[0] && e0[0] == 0 && e0[2] == 0 && e0[3] == 19 && e0[4] == -5 && e0[5] == 30,
+  PARC_CHECK(
+    e0[1] == e1[0] && e0[0] == 0 && e0[2] == 0 && e0[3] == 19 && e0[4] == -5 && e0[5] == 30,
     "extent overlap: [%d %d] then [%d %d]", e0[0], e0[1], e1[0], e1[1]);
   int e2[6];
   b->GetPieceExtent(2, e2);
   PARC_CHECK(e2[1] == 39, "last piece ends at the whole extent: %d", e2[1]);
 
   vtkTable* t = b->GetOutput();
-  PARC_CHECK(t->GetNumberOfRows() == 3 && t->GetColumnByName("Cost") && t->GetColumnByName("Extent") &&
-      t->GetColumnByName("FirstSlab") && t->GetColumnByName("EndSlab"),
+  PARC_CHECK(t->GetNumberOfRows() == 3 && t->GetColumnByName("Cost") &&
+      t->GetColumnByName("Extent") && t->GetColumnByName("FirstSlab") &&
+      t->GetColumnByName("EndSlab"),
     "table");
   double sum = 0;
   for (int p = 0; p < 3; ++p)
@@ -88,7 +92,8 @@ void TestArrayCosts()
     b->GetPieceExtent(p, e);
     empties += e[0] > e[1];
   }
-  PARC_CHECK(b->GetMaximumPieceCost() == 12 && empties >= 3, "P > n: max %g, %d empty", b->GetMaximumPieceCost(), empties);
+  PARC_CHECK(b->GetMaximumPieceCost() == 12 && empties >= 3, "P > n: max %g, %d empty",
+    b->GetMaximumPieceCost(), empties);
 
   // Any numeric array type.
   vtkNew<vtkFloatArray> fc;
@@ -130,7 +135,8 @@ void TestFromCubeFilter()
     PARC_CHECK(e[0] == -32 && e[1] == 31 && e[2] == -32 && e[3] == 31, "piece %d across", p);
     PARC_CHECK(p > 0 || e[4] == -32, "first piece starts at the whole extent");
     PARC_CHECK(p < 3 || e[5] == 31, "last piece ends at the whole extent");
-    PARC_CHECK(p == 0 || e[4] == prev[5], "piece %d starts at %d, previous ended at %d", p, e[4], prev[5]);
+    PARC_CHECK(
+      p == 0 || e[4] == prev[5], "piece %d starts at %d, previous ended at %d", p, e[4], prev[5]);
     std::copy(e, e + 6, prev);
   }
 }
@@ -138,20 +144,23 @@ void TestFromCubeFilter()
 void TestBadInput()
 {
   vtkNew<vtkTest::ErrorObserver> errors;
-  auto expectError = [&](vtkSlabBalancer* b, const char* what) {
+  auto expectError = [&](vtkSlabBalancer* b, const char* what)
+  {
     errors->Clear();
     b->AddObserver(vtkCommand::ErrorEvent, errors);
     b->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
     b->Update();
     PARC_CHECK(errors->GetError(), "no error for %s", what);
-    PARC_CHECK(b->GetOutput()->GetNumberOfRows() == 0 && b->GetMaximumPieceCost() == 0, "output for %s", what);
+    PARC_CHECK(b->GetOutput()->GetNumberOfRows() == 0 && b->GetMaximumPieceCost() == 0,
+      "output for %s", what);
     if (errors->GetError())
     {
       // Print the message line only: ctest treats a line starting "ERROR: " as a failure.
       const std::string msg = errors->GetErrorMessage();
       const std::size_t eol = msg.find('\n');
       std::printf("expected error for %s: %s\n", what,
-        msg.substr(eol == std::string::npos ? 0 : eol + 1, msg.find('\n', eol + 1) - eol - 1).c_str());
+        msg.substr(eol == std::string::npos ? 0 : eol + 1, msg.find('\n', eol + 1) - eol - 1)
+          .c_str());
     }
   };
   vtkNew<vtkSlabBalancer> b;

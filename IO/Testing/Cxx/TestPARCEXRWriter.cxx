@@ -74,7 +74,9 @@ int TestPARCEXRWriter(int argc, char* argv[])
     for (int k = 0; k < 5; ++k)
     {
       c[k].resize(w * h);
-      frame.insert(names[k], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(c[k].data()), sizeof(float), sizeof(float) * w));
+      frame.insert(names[k],
+        Imf::Slice(
+          Imf::FLOAT, reinterpret_cast<char*>(c[k].data()), sizeof(float), sizeof(float) * w));
     }
     file.setFrameBuffer(frame);
     file.readPixels(box.min.y, box.max.y);

@@ -5,26 +5,26 @@
 #define PARCTestScenes_h
 
 #include "vtkColorTransferFunction.h"
-#include "vtkParallelRayCastMapper.h"
-#include "vtkRegressionTestImage.h"
-#include "vtkRenderWindow.h"
-#include "vtkRenderWindowInteractor.h"
-#include "vtkRenderer.h"
-#include "vtkVolume.h"
 #include "vtkImageData.h"
 #include "vtkImageReader2.h"
 #include "vtkLZMADataCompressor.h"
 #include "vtkNew.h"
+#include "vtkParallelRayCastMapper.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRegressionTestImage.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderWindowInteractor.h"
+#include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkUnsignedShortArray.h"
+#include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
 #include <cstdint>
-#include <iostream>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <vector>
 
@@ -46,7 +46,8 @@ inline vtkSmartPointer<vtkImageData> ReadNeghip()
 inline vtkSmartPointer<vtkImageData> ReadCTHead()
 {
   std::ifstream in(VTKPARC_DATA_DIR "/CThead_256x256x113_uint16be.raw.xz", std::ios::binary);
-  std::vector<unsigned char> packed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> packed(
+    (std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::size_t n = 256u * 256u * 113u;
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(256, 256, 113);
@@ -54,7 +55,8 @@ inline vtkSmartPointer<vtkImageData> ReadCTHead()
   image->AllocateScalars(VTK_UNSIGNED_SHORT, 1);
   auto* p = static_cast<std::uint16_t*>(image->GetPointData()->GetScalars()->GetVoidPointer(0));
   vtkNew<vtkLZMADataCompressor> xz;
-  const std::size_t got = xz->Uncompress(packed.data(), packed.size(), reinterpret_cast<unsigned char*>(p), 2 * n);
+  const std::size_t got =
+    xz->Uncompress(packed.data(), packed.size(), reinterpret_cast<unsigned char*>(p), 2 * n);
   if (got != 2 * n)
   {
     std::printf("cannot decompress the CT head (%zu of %zu bytes)\n", got, 2 * n);

@@ -76,7 +76,8 @@ public:
   }
   int GetRank() const override { return this->Rank; }
   int GetSize() const override { return this->Size; }
-  void SendReceive(int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override
+  void SendReceive(
+    int to, const std::vector<float>& out, int from, std::vector<float>& in, int tag) override
   {
     if (to >= 0)
     {
@@ -137,13 +138,15 @@ void CheckUsedTags(Mailboxes& boxes, vtkparc::CompositeMethod method, int n)
   {
     if (std::find(declared.begin(), declared.end(), tag) == declared.end())
     {
-      std::printf("FAIL %s n=%d sent under tag %d, which it does not declare\n", NameOf(method), n, tag);
+      std::printf(
+        "FAIL %s n=%d sent under tag %d, which it does not declare\n", NameOf(method), n, tag);
       ++Failures;
     }
   }
 }
 
-void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int root, std::mt19937& rng)
+void Check(
+  vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int root, std::mt19937& rng)
 {
   const int w = 37, h = 29;
   // The planes: below the eye's piece the upper side is in front, above it the lower side.
@@ -181,11 +184,13 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   std::vector<std::thread> ranks;
   for (int r = 0; r < n; ++r)
   {
-    ranks.emplace_back([&, r] {
-      ThreadTransport t(boxes, r, n);
-      vtkparc::CompositeStatistics stats;
-      vtkparc::Composite(t, method, lowerInFront, w, h, results[r], root, stats, empty);
-    });
+    ranks.emplace_back(
+      [&, r]
+      {
+        ThreadTransport t(boxes, r, n);
+        vtkparc::CompositeStatistics stats;
+        vtkparc::Composite(t, method, lowerInFront, w, h, results[r], root, stats, empty);
+      });
   }
   for (auto& t : ranks)
   {
@@ -199,7 +204,8 @@ void Check(vtkparc::CompositeMethod method, int n, int eye, bool parallelUp, int
   }
   if (err > 1e-5)
   {
-    std::printf("FAIL %s n=%d eye=%d up=%d root=%d: max error %g\n", NameOf(method), n, eye, parallelUp, root, err);
+    std::printf("FAIL %s n=%d eye=%d up=%d root=%d: max error %g\n", NameOf(method), n, eye,
+      parallelUp, root, err);
     ++Failures;
   }
 }
@@ -229,7 +235,8 @@ void CheckTags()
     }
   }
   // The mapper's own tags are in the lists.
-  for (int tag : { vtkparc::Tags::PipelineImage, vtkparc::Tags::PipelineResult(vtkparc::Tags::PipelineImage) })
+  for (int tag :
+    { vtkparc::Tags::PipelineImage, vtkparc::Tags::PipelineResult(vtkparc::Tags::PipelineImage) })
   {
     if (!distinctFloat.count(tag))
     {
@@ -255,8 +262,8 @@ void CheckTags()
         largest = std::max(largest, tag);
         if (!distinctFloat.count(tag) || 2 * tag + 1 >= vtkparc::Tags::MPITagUpperBound)
         {
-          std::printf("FAIL %s n=%d uses tag %d (unlisted, or 2t + 1 >= %d)\n", NameOf(method), n, tag,
-            vtkparc::Tags::MPITagUpperBound);
+          std::printf("FAIL %s n=%d uses tag %d (unlisted, or 2t + 1 >= %d)\n", NameOf(method), n,
+            tag, vtkparc::Tags::MPITagUpperBound);
           ++Failures;
           n = 4096;
           break;
@@ -279,8 +286,8 @@ struct FrameResult
 };
 
 // One Composite on n thread ranks; `buffers` (one per rank) or fresh ones.
-FrameResult RunFrame(vtkparc::CompositeMethod method, const std::vector<bool>& lowerInFront, int w, int h,
-  std::vector<std::vector<float>> images, int root, const std::vector<bool>& empty,
+FrameResult RunFrame(vtkparc::CompositeMethod method, const std::vector<bool>& lowerInFront, int w,
+  int h, std::vector<std::vector<float>> images, int root, const std::vector<bool>& empty,
   std::vector<vtkparc::CompositeBuffers>* buffers)
 {
   const int n = static_cast<int>(images.size());
@@ -289,17 +296,20 @@ FrameResult RunFrame(vtkparc::CompositeMethod method, const std::vector<bool>& l
   std::vector<std::thread> ranks;
   for (int r = 0; r < n; ++r)
   {
-    ranks.emplace_back([&, r] {
-      ThreadTransport t(boxes, r, n);
-      if (buffers)
+    ranks.emplace_back(
+      [&, r]
       {
-        vtkparc::Composite(t, method, lowerInFront, w, h, images[r], root, stats[r], empty, (*buffers)[r]);
-      }
-      else
-      {
-        vtkparc::Composite(t, method, lowerInFront, w, h, images[r], root, stats[r], empty);
-      }
-    });
+        ThreadTransport t(boxes, r, n);
+        if (buffers)
+        {
+          vtkparc::Composite(
+            t, method, lowerInFront, w, h, images[r], root, stats[r], empty, (*buffers)[r]);
+        }
+        else
+        {
+          vtkparc::Composite(t, method, lowerInFront, w, h, images[r], root, stats[r], empty);
+        }
+      });
   }
   for (auto& t : ranks)
   {
@@ -355,7 +365,8 @@ void CheckReusedBuffers(std::mt19937& rng)
           [](float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }) ||
         reused.BytesSent != fresh.BytesSent || reused.Messages != fresh.Messages)
       {
-        std::printf("FAIL %s n=%d: reused buffers differ from fresh ones (%dx%d)\n", NameOf(method), n, w, h);
+        std::printf(
+          "FAIL %s n=%d: reused buffers differ from fresh ones (%dx%d)\n", NameOf(method), n, w, h);
         ++Failures;
       }
     }
@@ -373,9 +384,10 @@ int TestPARCCompositor(int, char*[])
       for (int trial = 0; trial < 4; ++trial)
       {
         const int root = trial == 3 ? n - 1 : 0;
-        Check(method, n, -1, true, root, rng);                 // parallel, looking up the axis
-        Check(method, n, -1, false, root, rng);                // parallel, looking down
-        Check(method, n, static_cast<int>(rng() % n), true, root, rng); // perspective eye in a piece
+        Check(method, n, -1, true, root, rng);  // parallel, looking up the axis
+        Check(method, n, -1, false, root, rng); // parallel, looking down
+        Check(
+          method, n, static_cast<int>(rng() % n), true, root, rng); // perspective eye in a piece
       }
     }
   }
@@ -394,11 +406,14 @@ int TestPARCCompositor(int, char*[])
   std::vector<vtkparc::CompositeStatistics> stats(4);
   for (int r = 0; r < 4; ++r)
   {
-    ranks.emplace_back([&, r] {
-      ThreadTransport t(boxes, r, 4);
-      std::vector<float> img(4 * 64 * 64, 0.0f);
-      vtkparc::Composite(t, vtkparc::CompositeMethod::BinarySwap, { true, true, true }, 64, 64, img, 0, stats[r]);
-    });
+    ranks.emplace_back(
+      [&, r]
+      {
+        ThreadTransport t(boxes, r, 4);
+        std::vector<float> img(4 * 64 * 64, 0.0f);
+        vtkparc::Composite(
+          t, vtkparc::CompositeMethod::BinarySwap, { true, true, true }, 64, 64, img, 0, stats[r]);
+      });
   }
   for (auto& t : ranks)
   {
@@ -418,10 +433,12 @@ int TestPARCCompositor(int, char*[])
   // The pipeline's schedule: back to front, empty pieces left out, the result to the root.
   {
     // Perspective eye in piece 2 of 5: front to back 2 1 0 3 4; piece 3 empty.
-    const auto s = vtkparc::MakePipelineSchedule({ false, false, true, true }, { false, false, false, true, false }, 1);
+    const auto s = vtkparc::MakePipelineSchedule(
+      { false, false, true, true }, { false, false, false, true, false }, 1);
     const std::vector<int> expected = { 4, 0, 1, 2 };
     if (s.BackToFront != expected || s.Previous(4) != -1 || s.Next(4) != 0 || s.Previous(0) != 4 ||
-      s.Next(2) != 1 || s.FinalSender() != 2 || s.Next(3) != -1 || s.Previous(3) != -1 || s.Next(1) != 2)
+      s.Next(2) != 1 || s.FinalSender() != 2 || s.Next(3) != -1 || s.Previous(3) != -1 ||
+      s.Next(1) != 2)
     {
       std::printf("FAIL pipeline schedule\n");
       ++Failures;
@@ -441,7 +458,8 @@ int TestPARCCompositor(int, char*[])
     const int w = 23, h = 17;
     std::vector<bool> lowerInFront(n - 1, true);
     std::vector<std::vector<float>> rgba(n), depth(n);
-    std::vector<float> nearest(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+    std::vector<float> nearest(
+      static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
     for (int q = 0; q < n; ++q)
     {
       rgba[q] = PieceImage(q, -1, w, h, q == 1, rng);
@@ -462,44 +480,50 @@ int TestPARCCompositor(int, char*[])
     std::vector<std::vector<float>> rgbaReused = rgba, depthReused = depth;
     for (int r = 0; r < n; ++r)
     {
-      ranks.emplace_back([&, r] {
-        ThreadTransport t(boxes, r, n);
-        vtkparc::CompositeStatistics stats;
-        const auto s = vtkparc::MakePipelineSchedule(lowerInFront, {}, root);
-        vtkparc::PipelineStep(t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage, stats);
-        vtkparc::PipelineFinish(t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage);
-        if (r == n - 1 && stats.Messages != 1)
+      ranks.emplace_back(
+        [&, r]
         {
-          std::printf("FAIL the back rank sent %d messages\n", stats.Messages);
-          ++Failures;
-        }
-        vtkparc::CompositeBuffers buffers;
-        for (int frame = 0; frame < 2; ++frame)
-        {
-          std::vector<float> image = rgbaReused[r], distance = depthReused[r];
-          if (frame == 0)
+          ThreadTransport t(boxes, r, n);
+          vtkparc::CompositeStatistics stats;
+          const auto s = vtkparc::MakePipelineSchedule(lowerInFront, {}, root);
+          vtkparc::PipelineStep(
+            t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage, stats);
+          vtkparc::PipelineFinish(t, s, w, h, rgba[r], &depth[r], vtkparc::Tags::PipelineImage);
+          if (r == n - 1 && stats.Messages != 1)
           {
-            std::reverse(image.begin(), image.end());
-            std::reverse(distance.begin(), distance.end());
+            std::printf("FAIL the back rank sent %d messages\n", stats.Messages);
+            ++Failures;
           }
-          vtkparc::CompositeStatistics reusedStats;
-          vtkparc::PipelineStep(t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, reusedStats, buffers);
-          vtkparc::PipelineFinish(
-            t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, &reusedStats, buffers);
-          if (frame == 1)
+          vtkparc::CompositeBuffers buffers;
+          for (int frame = 0; frame < 2; ++frame)
           {
-            rgbaReused[r].swap(image);
-            depthReused[r].swap(distance);
+            std::vector<float> image = rgbaReused[r], distance = depthReused[r];
+            if (frame == 0)
+            {
+              std::reverse(image.begin(), image.end());
+              std::reverse(distance.begin(), distance.end());
+            }
+            vtkparc::CompositeStatistics reusedStats;
+            vtkparc::PipelineStep(
+              t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, reusedStats, buffers);
+            vtkparc::PipelineFinish(
+              t, s, w, h, image, &distance, vtkparc::Tags::PipelineImage, &reusedStats, buffers);
+            if (frame == 1)
+            {
+              rgbaReused[r].swap(image);
+              depthReused[r].swap(distance);
+            }
           }
-        }
-      });
+        });
     }
     for (auto& t : ranks)
     {
       t.join();
     }
-    if (std::memcmp(rgbaReused[root].data(), rgba[root].data(), rgba[root].size() * sizeof(float)) != 0 ||
-      std::memcmp(depthReused[root].data(), depth[root].data(), depth[root].size() * sizeof(float)) != 0)
+    if (std::memcmp(
+          rgbaReused[root].data(), rgba[root].data(), rgba[root].size() * sizeof(float)) != 0 ||
+      std::memcmp(
+        depthReused[root].data(), depth[root].data(), depth[root].size() * sizeof(float)) != 0)
     {
       std::printf("FAIL pipeline n=%d: buffers reused over two frames differ from fresh ones\n", n);
       ++Failures;
@@ -508,7 +532,8 @@ int TestPARCCompositor(int, char*[])
     {
       if (depth[root][p] != nearest[p])
       {
-        std::printf("FAIL pipeline depth n=%d pixel %zu: %g, expected %g\n", n, p, depth[root][p], nearest[p]);
+        std::printf("FAIL pipeline depth n=%d pixel %zu: %g, expected %g\n", n, p, depth[root][p],
+          nearest[p]);
         ++Failures;
         break;
       }

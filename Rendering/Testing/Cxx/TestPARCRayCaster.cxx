@@ -33,11 +33,14 @@ std::vector<unsigned short> MakeVolume(const int dims[3])
     {
       for (int x = 0; x < dims[0]; ++x)
       {
-        const double r1 = std::sqrt(std::pow(x - 14.0, 2) + std::pow(y - 20.0, 2) + std::pow(z - 17.0, 2));
-        const double r2 = std::sqrt(std::pow(x - 35.0, 2) + std::pow(y - 18.0, 2) + std::pow(z - 20.0, 2));
+        const double r1 =
+          std::sqrt(std::pow(x - 14.0, 2) + std::pow(y - 20.0, 2) + std::pow(z - 17.0, 2));
+        const double r2 =
+          std::sqrt(std::pow(x - 35.0, 2) + std::pow(y - 18.0, 2) + std::pow(z - 20.0, 2));
         double f = 1000 * std::exp(-r1 * r1 / 40) + 800 * std::exp(-r2 * r2 / 20);
         f += (std::fabs(r1 - 11) < 0.8) ? 300 : 0; // a thin shell
-        v[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)] = static_cast<unsigned short>(f);
+        v[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)] =
+          static_cast<unsigned short>(f);
       }
     }
   }
@@ -60,13 +63,15 @@ RayGeometry MakeGeometry(bool perspective, const double eye[3], const double tar
     up[0] = 1;
     up[1] = 0;
   }
-  double r[3] = { f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0] };
+  double r[3] = { f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2],
+    f[0] * up[1] - f[1] * up[0] };
   const double rl = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
   for (double& c : r)
   {
     c /= rl;
   }
-  const double u[3] = { r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0] };
+  const double u[3] = { r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+    r[0] * f[1] - r[1] * f[0] };
   // World from NDC: x, y span a window; z in [-1, 1] maps to distances [near, far] (perspective:
   // the frustum with a 40 degree opening; orthographic: a 60 x 60 window).
   const double nearD = 1, farD = 200;
@@ -156,7 +161,8 @@ struct Setup
     block.Dims = this->Volume.Dims;
     ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
     Occ.Lattice = ranges.Lattice;
-    ClassifyCubes(ranges, OpacitySupport::FromTable(Tables.Opacity.data(), Tables.Size, 0, 1), Occ.NonEmpty);
+    ClassifyCubes(
+      ranges, OpacitySupport::FromTable(Tables.Opacity.data(), Tables.Size, 0, 1), Occ.NonEmpty);
     Occ.BuildFaces();
   }
 };
@@ -237,7 +243,8 @@ void TestCubeWalk()
           }
         }
       }
-      std::sort(brute.begin(), brute.end(), [](const Visit& a, const Visit& b) { return a.Entry < b.Entry; });
+      std::sort(brute.begin(), brute.end(),
+        [](const Visit& a, const Visit& b) { return a.Entry < b.Entry; });
 
       std::vector<Visit> walked;
       // Where the ray leaves the volume through a face on the lattice's boundary, rounding may
@@ -262,15 +269,19 @@ void TestCubeWalk()
         }
         walk.Advance();
       }
-      PARC_CHECK(!leftEarly, "level %d ray %d: the walk left the lattice inside the volume", level, r);
-      PARC_CHECK(!walked.empty() && walked.front().Entry == t0 && std::fabs(walked.back().Exit - t1) <= tol,
+      PARC_CHECK(
+        !leftEarly, "level %d ray %d: the walk left the lattice inside the volume", level, r);
+      PARC_CHECK(
+        !walked.empty() && walked.front().Entry == t0 && std::fabs(walked.back().Exit - t1) <= tol,
         "level %d ray %d: the walk does not span [t0, t1]", level, r);
       bool continuous = true;
       for (std::size_t n = 1; n < walked.size(); ++n)
       {
-        continuous = continuous && walked[n].Entry == walked[n - 1].Exit && walked[n].Exit >= walked[n].Entry;
+        continuous =
+          continuous && walked[n].Entry == walked[n - 1].Exit && walked[n].Exit >= walked[n].Entry;
       }
-      PARC_CHECK(continuous, "level %d ray %d: a cube does not start where the last one ended", level, r);
+      PARC_CHECK(
+        continuous, "level %d ray %d: a cube does not start where the last one ended", level, r);
       std::vector<std::int64_t> walkedCubes, bruteCubes;
       for (const Visit& v : walked)
       {
@@ -284,17 +295,20 @@ void TestCubeWalk()
         bruteCubes.push_back(v.Cube);
       }
       cubes += static_cast<std::int64_t>(walkedCubes.size());
-      PARC_CHECK(walkedCubes == bruteCubes, "level %d ray %d: walked %zu cubes, brute force finds %zu", level, r,
-        walkedCubes.size(), bruteCubes.size());
+      PARC_CHECK(walkedCubes == bruteCubes,
+        "level %d ray %d: walked %zu cubes, brute force finds %zu", level, r, walkedCubes.size(),
+        bruteCubes.size());
     }
   }
-  std::printf("cube walk: %d random rays, %lld cubes visited\n", rays, static_cast<long long>(cubes));
+  std::printf(
+    "cube walk: %d random rays, %lld cubes visited\n", rays, static_cast<long long>(cubes));
   PARC_CHECK(rays > 1000, "only %d random rays met the volume", rays);
 }
 
 void TestSkippingIsExact()
 {
-  const double eyes[][3] = { { 24, 20, -80 }, { 24, -70, 18 }, { -60, 70, 90 }, { 130, 20, 18 }, { 20, 21, 17 } };
+  const double eyes[][3] = { { 24, 20, -80 }, { 24, -70, 18 }, { -60, 70, 90 }, { 130, 20, 18 },
+    { 20, 21, 17 } };
   for (int level : { 2, 3, 4 })
   {
     Setup s(level, 0.5);
@@ -319,16 +333,17 @@ void TestSkippingIsExact()
         CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
         CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
         const double diff = MaxDifference(a, b);
-        PARC_CHECK(diff <= 1e-6, "level %d eye (%g %g %g) %s: skipping changed the image by %g", level, eye[0], eye[1],
-          eye[2], perspective ? "perspective" : "parallel", diff);
-        PARC_CHECK(sa.VisibleSamples == sb.VisibleSamples, "visible samples %lld vs %lld", static_cast<long long>(sa.VisibleSamples),
-          static_cast<long long>(sb.VisibleSamples));
+        PARC_CHECK(diff <= 1e-6, "level %d eye (%g %g %g) %s: skipping changed the image by %g",
+          level, eye[0], eye[1], eye[2], perspective ? "perspective" : "parallel", diff);
+        PARC_CHECK(sa.VisibleSamples == sb.VisibleSamples, "visible samples %lld vs %lld",
+          static_cast<long long>(sa.VisibleSamples), static_cast<long long>(sb.VisibleSamples));
         PARC_CHECK(sa.Samples <= sb.Samples, "skipping took more samples");
         if (level == 3 && eye[2] == -80 && perspective)
         {
-          std::printf("level 3 front view: %lld samples with skipping, %lld without (%.1f%%); %lld visible\n",
-            static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples), 100.0 * sa.Samples / sb.Samples,
-            static_cast<long long>(sa.VisibleSamples));
+          std::printf(
+            "level 3 front view: %lld samples with skipping, %lld without (%.1f%%); %lld visible\n",
+            static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples),
+            100.0 * sa.Samples / sb.Samples, static_cast<long long>(sa.VisibleSamples));
           PARC_CHECK(sa.Samples < sb.Samples / 2, "skipping saved too little");
         }
       }
@@ -355,8 +370,8 @@ void TestThreadsAndTermination()
     vtkSMPTools::Initialize(threads);
     std::vector<float> img, depth;
     CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, depth, stats);
-    PARC_CHECK(img == ref && depth == refDepth, "%d threads: image differs from sequential (max %g)", threads,
-      MaxDifference(img, ref));
+    PARC_CHECK(img == ref && depth == refDepth,
+      "%d threads: image differs from sequential (max %g)", threads, MaxDifference(img, ref));
   }
   // Early termination drops at most 1 - opacity threshold per channel.
   CastOptions full = o;
@@ -364,10 +379,11 @@ void TestThreadsAndTermination()
   std::vector<float> all, d2;
   CastStatistics fullStats;
   CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, full, nullptr, all, d2, fullStats);
-  PARC_CHECK(MaxDifference(all, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6, "termination error %g",
-    MaxDifference(all, ref));
-  PARC_CHECK(stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0, "termination counters %lld / %lld",
-    static_cast<long long>(stats.EarlyTerminated), static_cast<long long>(fullStats.EarlyTerminated));
+  PARC_CHECK(MaxDifference(all, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6,
+    "termination error %g", MaxDifference(all, ref));
+  PARC_CHECK(stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0,
+    "termination counters %lld / %lld", static_cast<long long>(stats.EarlyTerminated),
+    static_cast<long long>(fullStats.EarlyTerminated));
 }
 
 // Samples sit at t = k * step from the ray origin whatever box the ray is clipped to: the
@@ -397,9 +413,11 @@ void TestWorldFixedLattice()
       over[p + c] = f[p + c] + (1 - f[p + 3]) * b[p + c];
     }
   }
-  PARC_CHECK(MaxDifference(over, w) <= 1e-5, "front over back differs from the whole by %g", MaxDifference(over, w));
-  PARC_CHECK(sf.Samples + sb.Samples == sw.Samples, "samples %lld + %lld vs %lld", static_cast<long long>(sf.Samples),
-    static_cast<long long>(sb.Samples), static_cast<long long>(sw.Samples));
+  PARC_CHECK(MaxDifference(over, w) <= 1e-5, "front over back differs from the whole by %g",
+    MaxDifference(over, w));
+  PARC_CHECK(sf.Samples + sb.Samples == sw.Samples, "samples %lld + %lld vs %lld",
+    static_cast<long long>(sf.Samples), static_cast<long long>(sb.Samples),
+    static_cast<long long>(sw.Samples));
 }
 
 // Fast path against the independent reference on the same scene.
@@ -410,14 +428,16 @@ void TestAgainstReference()
   const RayGeometry g = MakeGeometry(false, eye, target, 48);
   ReferenceFunctions fn;
   // The same functions the tables sample, evaluated exactly (linear between integer nodes).
-  auto lerp = [](const std::vector<float>& t, int stride, int c, double v) {
+  auto lerp = [](const std::vector<float>& t, int stride, int c, double v)
+  {
     v = std::min(std::max(v, 0.0), 1300.0);
     const int i = std::min(static_cast<int>(v), 1299);
     const double f = v - i;
     return t[stride * i + c] * (1 - f) + t[stride * (i + 1) + c] * f;
   };
   fn.Opacity = [&](double v) { return lerp(s.Tables.Opacity, 1, 0, v); };
-  fn.Color = [&](double v, double c[3]) {
+  fn.Color = [&](double v, double c[3])
+  {
     for (int k = 0; k < 3; ++k)
     {
       c[k] = lerp(s.Tables.Color, 3, k, v);
@@ -442,8 +462,8 @@ void TestAgainstReference()
       se += (ref[i] - img[i]) * (ref[i] - img[i]);
     }
     const double rmse = std::sqrt(se / ref.size());
-    std::printf("fast (step %g) vs reference (step 1/16): RMSE %.5f (%.2f/255), max %.4f\n", step, rmse, rmse * 255,
-      MaxDifference(ref, img));
+    std::printf("fast (step %g) vs reference (step 1/16): RMSE %.5f (%.2f/255), max %.4f\n", step,
+      rmse, rmse * 255, MaxDifference(ref, img));
     // At the reference's own step only float precision and early termination separate them.
     if (step < 0.1)
     {
