@@ -72,11 +72,16 @@ public:
 
   ///@{
   /**
-   * Visible range [LowThreshold, HighThreshold], inclusive. Defaults: the whole double range,
-   * so every cube with a non-NaN sample is non-empty. Used when UseOpacityFunction is off.
+   * Lower end of the visible range [LowThreshold, HighThreshold], inclusive. Default: the
+   * lowest double, so every cube with a non-NaN sample is non-empty. Used when
+   * UseOpacityFunction is off.
    */
   vtkSetMacro(LowThreshold, double);
   vtkGetMacro(LowThreshold, double);
+  ///@}
+
+  ///@{
+  /// Upper end of the visible range, inclusive. Default: the largest double.
   vtkSetMacro(HighThreshold, double);
   vtkGetMacro(HighThreshold, double);
   ///@}

@@ -91,12 +91,15 @@ public:
 
   ///@{
   /**
-   * With SetSlabCosts: the image extent the slabs cut, and the samples per slab. Defaults:
-   * extent (0, -1, 0, -1, 0, -1), meaning [0, n * SlabWidth] along SlabAxis and [0, 0]
-   * across it; width 1.
+   * With SetSlabCosts: the image extent the slabs cut. Default (0, -1, 0, -1, 0, -1), meaning
+   * [0, n * SlabWidth] along SlabAxis and [0, 0] across it.
    */
   vtkSetVector6Macro(WholeExtent, int);
   vtkGetVector6Macro(WholeExtent, int);
+  ///@}
+
+  ///@{
+  /// With SetSlabCosts: the cells per slab along SlabAxis. Default 1.
   vtkSetMacro(SlabWidth, int);
   vtkGetMacro(SlabWidth, int);
   ///@}

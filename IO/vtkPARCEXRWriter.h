@@ -34,9 +34,13 @@ public:
   ///@}
 
   ///@{
-  /// Names of the colour (4 components) and depth (1 component) arrays. Defaults "RGBA", "Depth".
+  /// Name of the colour point array (4 components, premultiplied RGBA). Default "RGBA".
   vtkSetStringMacro(ColorArrayName);
   vtkGetStringMacro(ColorArrayName);
+  ///@}
+
+  ///@{
+  /// Name of the depth point array (1 component, written as Z). Default "Depth".
   vtkSetStringMacro(DepthArrayName);
   vtkGetStringMacro(DepthArrayName);
   ///@}

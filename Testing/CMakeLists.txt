@@ -89,3 +89,16 @@ foreach (n IN ITEMS 1 2 3 4)
   set_tests_properties(PARC::Orbit-fingerprints-N${n} PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2
     TIMEOUT 300 PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
 endforeach ()
+
+# The C++ tree stays in VTK's format (.clang-format at the root).
+find_program(VTKPARC_CLANG_FORMAT NAMES clang-format clang-format-14)
+if (VTKPARC_CLANG_FORMAT)
+  file(GLOB_RECURSE _cxx_sources CONFIGURE_DEPENDS
+    "${CMAKE_SOURCE_DIR}/Filters/*.h" "${CMAKE_SOURCE_DIR}/Filters/*.cxx"
+    "${CMAKE_SOURCE_DIR}/Rendering/*.h" "${CMAKE_SOURCE_DIR}/Rendering/*.cxx"
+    "${CMAKE_SOURCE_DIR}/IO/*.h" "${CMAKE_SOURCE_DIR}/IO/*.cxx"
+    "${CMAKE_SOURCE_DIR}/Testing/*.h" "${CMAKE_SOURCE_DIR}/Benchmarks/*.cxx")
+  add_test(NAME PARC::Format
+    COMMAND "${VTKPARC_CLANG_FORMAT}" --dry-run --Werror ${_cxx_sources})
+  set_tests_properties(PARC::Format PROPERTIES LABELS PARC)
+endif ()
