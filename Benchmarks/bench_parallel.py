@@ -15,31 +15,30 @@ Frames follow each other with no barrier, so the orbit's wall time per frame (me
 over the orbit per configuration) and plots: per-rank samples for naive vs balanced, max/mean
 load over the number of ranks, and throughput per compositor over the number of ranks.
 """
-import argparse
 import csv
 import os
 import statistics
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+import bench_common
+from bench_common import HERE, ROOT
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(ROOT, "build"))
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p = bench_common.parser(__doc__)
     p.add_argument("--datasets", default="neghip,cthead")
     p.add_argument("--ranks", default="1,2,4,8")
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--frames", type=int, default=8)
-    p.add_argument("--repeats", type=int, default=3)
+    bench_common.add_repeats(p, 3)
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    env = dict(os.environ, PYTHONPATH=os.path.join(args.build, "lib", "python3.11", "site-packages"))
-    mpi = ["mpirun", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-    xvfb = ["xvfb-run", "-a", "-s", "-noreset -screen 0 1280x1024x24"]
+    env = bench_common.environment(args.build)
+    bench_common.setup_sys_path(args.build)
+    from parc_datasets import DATASETS
+    mpi = bench_common.mpirun()
+    xvfb = bench_common.XVFB
     ranks_list = [int(n) for n in args.ranks.split(",")]
     summary = []
     per_rank = {}
@@ -62,8 +61,6 @@ def main():
                 paraview_ms = float("nan")
                 if compositor == "binary-swap":
                     # ParaView's own volume rendering of the same scene, same ranks, same orbit.
-                    sys.path.insert(0, os.path.join(ROOT, "Scripts"))
-                    from parc_datasets import DATASETS
                     name = DATASETS[dataset].file
                     raw = os.path.join(ROOT, "Data", name) if not name.endswith(".xz") else os.path.join(work, name[:-3])
                     pv = subprocess.run(xvfb + mpi + ["-np", str(n), "pvbatch", os.path.join(HERE, "pv_volume_orbit.py"),

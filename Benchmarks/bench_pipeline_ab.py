@@ -13,21 +13,18 @@ see the same machine load, with VTK_SMP_MAX_THREADS=--threads per rank (1: N = 2
 pipeline_ab_summary.csv (medians and the pipeline / binary swap ratio of orbit wall time per
 frame; < 1: the pipeline is faster).
 """
-import argparse
 import csv
 import os
 import statistics
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+import bench_common
+from bench_common import ROOT
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(ROOT, "build"))
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p = bench_common.parser(__doc__)
     p.add_argument("--datasets", default="neghip,cthead")
     p.add_argument("--ranks", default="2,4")
     p.add_argument("--threads", type=int, default=1)
@@ -35,10 +32,9 @@ def main():
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--size", type=int, default=512)
     args = p.parse_args()
-    env = dict(os.environ, PYTHONPATH=os.path.join(args.build, "lib", "python3.11", "site-packages"),
-               VTK_SMP_MAX_THREADS=str(args.threads))
-    mpi = ["mpirun", "--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-    xvfb = ["xvfb-run", "-a", "-s", "-noreset -screen 0 1280x1024x24"]
+    env = bench_common.environment(args.build, threads=args.threads)
+    mpi = bench_common.mpirun()
+    xvfb = bench_common.XVFB
     runs = []
     for dataset in args.datasets.split(","):
         for n in [int(x) for x in args.ranks.split(",")]:

@@ -18,7 +18,6 @@ Writes render.csv (one row per mapper, setting and view), render_summary.csv (me
 orbit) and a time-vs-error Pareto plot per dataset. Times are medians of 3 renders per view,
 after a warm-up render.
 """
-import argparse
 import csv
 import math
 import os
@@ -28,14 +27,12 @@ import time
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+import bench_common
+from bench_common import ROOT
 
 
 def parse():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(ROOT, "build"))
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p = bench_common.parser(__doc__)
     p.add_argument("--size", type=int, default=512)
     p.add_argument("--views", type=int, default=4)
     p.add_argument("--datasets", default="neghip,cthead,hydrogen,engine")
@@ -46,7 +43,7 @@ def parse():
 
 
 args = parse()
-sys.path.insert(0, os.path.join(args.build, "lib", "python3.11", "site-packages"))
+bench_common.setup_sys_path(args.build)  # the build's vtkparc, and Scripts/ (parc_datasets)
 
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume, vtkWindowToImageFilter  # noqa: E402
@@ -55,8 +52,6 @@ import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: E402,F401
 
 import vtkparc  # noqa: E402
-
-sys.path.insert(0, os.path.join(ROOT, "Scripts"))
 from parc_datasets import load_image, volume_property  # noqa: E402
 
 

@@ -7,21 +7,18 @@
 
 Decompresses the CT head from Data/ into the build tree, runs BenchmarkPARCFilters (cube
 pass throughput, partition speed) and writes filters.csv and filters.png under --out."""
-import argparse
 import csv
 import lzma
 import os
 import subprocess
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
+import bench_common
+from bench_common import ROOT
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(ROOT, "build"))
-    p.add_argument("--out", default=os.path.join(HERE, "results"))
+    p = bench_common.parser(__doc__)
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     data_dir = os.path.join(args.build, "Benchmarks", "data")
