@@ -102,3 +102,10 @@ if (VTKPARC_CLANG_FORMAT)
     COMMAND "${VTKPARC_CLANG_FORMAT}" --dry-run --Werror ${_cxx_sources})
   set_tests_properties(PARC::Format PROPERTIES LABELS PARC)
 endif ()
+
+# The stress suite: bad input and extreme scenes, each case in its own process under a timeout
+# (Testing/README.md lists them; the list test keeps that table in step with the suite).
+add_test(NAME PARC::Stress-list
+  COMMAND "${CMAKE_COMMAND}" "-DPYTHON=${Python3_EXECUTABLE}" "-DSUITE=${_py}/stress_suite.py"
+    "-DREADME=${CMAKE_CURRENT_SOURCE_DIR}/README.md" -P "${CMAKE_CURRENT_SOURCE_DIR}/StressList.cmake")
+set_tests_properties(PARC::Stress-list PROPERTIES ENVIRONMENT "${_env}" LABELS PARC)
