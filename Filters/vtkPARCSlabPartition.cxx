@@ -298,6 +298,12 @@ SlabPartition PartitionSlabs(const std::vector<double>& costs, int pieces, Parti
   }
   const int n = static_cast<int>(costs.size());
   const std::vector<double> S = PrefixSums(costs);
+  if (!std::isfinite(S[n]))
+  {
+    throw std::invalid_argument("vtkparc: the " + std::to_string(n) +
+      " slab costs add up to more than the largest double (their total is not finite); "
+      "scale them down");
+  }
   SlabPartition result;
   if (method == PartitionMethod::Naive || n == 0 || S[n] == 0.0)
   {
@@ -310,7 +316,19 @@ SlabPartition PartitionSlabs(const std::vector<double>& costs, int pieces, Parti
   }
   else if (method == PartitionMethod::MinSquaredDeviation)
   {
-    result.Cuts = MinSquaredDeviationCuts(S, pieces);
+    // Squared deviations of totals above 2^400 could overflow: scale the sums by a power of
+    // two, which is exact and leaves the optimum (and its ties) unchanged.
+    int exponent = 0;
+    std::frexp(S[n], &exponent);
+    std::vector<double> scaled = S;
+    if (exponent > 400)
+    {
+      for (double& s : scaled)
+      {
+        s = std::ldexp(s, 400 - exponent);
+      }
+    }
+    result.Cuts = MinSquaredDeviationCuts(scaled, pieces);
   }
   else
   {

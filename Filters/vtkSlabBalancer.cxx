@@ -255,6 +255,13 @@ bool vtkSlabBalancer::GatherCosts(
     vtkErrorMacro(<< "SlabWidth " << width << " must be at least 1.");
     return false;
   }
+  if (costs->GetNumberOfTuples() == 0)
+  {
+    vtkErrorMacro(<< "The slab costs" << (costs->GetName() ? " '" : "")
+                  << (costs->GetName() ? costs->GetName() : "") << (costs->GetName() ? "'" : "")
+                  << " are empty: at least one slab is needed.");
+    return false;
+  }
   values.resize(static_cast<std::size_t>(costs->GetNumberOfTuples()));
   for (std::size_t i = 0; i < values.size(); ++i)
   {

@@ -144,7 +144,7 @@ void TestFromCubeFilter()
 void TestBadInput()
 {
   vtkNew<vtkTest::ErrorObserver> errors;
-  auto expectError = [&](vtkSlabBalancer* b, const char* what)
+  auto expectError = [&](vtkSlabBalancer* b, const char* what, const char* names = nullptr)
   {
     errors->Clear();
     b->AddObserver(vtkCommand::ErrorEvent, errors);
@@ -157,6 +157,8 @@ void TestBadInput()
     {
       // Print the message line only: ctest treats a line starting "ERROR: " as a failure.
       const std::string msg = errors->GetErrorMessage();
+      PARC_CHECK(!names || msg.find(names) != std::string::npos,
+        "the error for %s does not say '%s': %s", what, names, msg.c_str());
       const std::size_t eol = msg.find('\n');
       std::printf("expected error for %s: %s\n", what,
         msg.substr(eol == std::string::npos ? 0 : eol + 1, msg.find('\n', eol + 1) - eol - 1)
@@ -183,6 +185,38 @@ void TestBadInput()
   two->InsertNextTuple2(1, 2);
   b->SetSlabCosts(two);
   expectError(b, "two-component costs");
+  // An empty cost array is no costs at all, not four zero-cost pieces.
+  vtkNew<vtkDoubleArray> none;
+  b->SetSlabCosts(none);
+  b->SetNumberOfPieces(4);
+  expectError(b, "empty cost array", "empty");
+  // Finite costs whose total overflows: an error, not inf/NaN piece costs.
+  vtkNew<vtkDoubleArray> huge;
+  for (int i = 0; i < 4; ++i)
+  {
+    huge->InsertNextValue(1e308);
+  }
+  b->SetSlabCosts(huge);
+  expectError(b, "costs of 1e308", "not finite");
+  b->SetMethodToMinSquaredDeviation();
+  expectError(b, "costs of 1e308, squared deviation", "not finite");
+  // Large but finite totals balance exactly, also where squared deviations would overflow.
+  vtkNew<vtkDoubleArray> large;
+  for (double c : { 1e300, 1e300, 1e300, 3e300 })
+  {
+    large->InsertNextValue(c);
+  }
+  b->SetSlabCosts(large);
+  b->SetNumberOfPieces(2);
+  errors->Clear();
+  b->Update();
+  int range[2] = { -1, -1 };
+  b->GetPieceSlabRange(1, range);
+  PARC_CHECK(
+    !errors->GetError() && range[0] == 3 && range[1] == 4 && b->GetMaximumPieceCost() == 3e300,
+    "1e300 costs, squared deviation: piece 1 slabs [%d, %d), max %g", range[0], range[1],
+    b->GetMaximumPieceCost());
+  b->SetMethodToMinMax();
   vtkNew<vtkSlabBalancer> wrongInput;
   vtkNew<vtkRTAnalyticSource> src;
   wrongInput->SetInputConnection(src->GetOutputPort());
