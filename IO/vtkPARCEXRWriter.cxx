@@ -14,10 +14,16 @@
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 vtkStandardNewMacro(vtkPARCEXRWriter);
 
@@ -102,7 +108,27 @@ void vtkPARCEXRWriter::WriteData()
     }
   }
   const std::string target = this->FileName;
-  const std::string temporary = target + ".part";
+  // A temporary of our own, unique, with a short name, in the target's directory (so that the
+  // rename is atomic and a name as long as the file system allows still works): never a
+  // name another file or another writer could hold.
+  const std::size_t slash = target.rfind('/');
+  std::string pattern = (slash == std::string::npos ? std::string() : target.substr(0, slash + 1)) +
+    "." + std::to_string(static_cast<long>(getpid())) + "-XXXXXX.tmp";
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = mkstemps(name.data(), 4);
+  if (fd < 0)
+  {
+    vtkErrorMacro(<< "Cannot write " << target << ": cannot create a temporary file in its "
+                  << "directory (" << std::strerror(errno) << ").");
+    return;
+  }
+  const std::string temporary(name.data());
+  // mkstemps makes the file private (0600); give it the mode a new file would get.
+  const mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0666 & ~mask);
+  close(fd);
   try
   {
     Imf::Header header(w, h);
@@ -129,8 +155,10 @@ void vtkPARCEXRWriter::WriteData()
     }
     if (std::rename(temporary.c_str(), target.c_str()) != 0)
     {
+      const int error = errno;
       std::remove(temporary.c_str());
-      vtkErrorMacro(<< "Cannot move the written file to " << target << ".");
+      vtkErrorMacro(<< "Cannot move the written file to " << target << " (" << std::strerror(error)
+                    << ").");
     }
   }
   catch (const std::exception& e)

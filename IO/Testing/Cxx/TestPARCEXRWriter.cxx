@@ -17,8 +17,41 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <dirent.h>
+#include <sys/stat.h>
+
+namespace
+{
+std::string Contents(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return in ? os.str() : std::string("(missing)");
+}
+
+// Files in `dir` whose names start with "." and end with ".tmp" (the writer's temporaries).
+int Temporaries(const std::string& dir)
+{
+  int n = 0;
+  if (DIR* d = opendir(dir.c_str()))
+  {
+    while (dirent* e = readdir(d))
+    {
+      const std::string name = e->d_name;
+      n += name.size() > 4 && name[0] == '.' && name.compare(name.size() - 4, 4, ".tmp") == 0;
+    }
+    closedir(d);
+  }
+  return n;
+}
+} // anonymous namespace
 
 int TestPARCEXRWriter(int argc, char* argv[])
 {
@@ -118,6 +151,103 @@ int TestPARCEXRWriter(int argc, char* argv[])
   if (f)
   {
     std::fclose(f);
+  }
+
+  // The temporary: a legal 255-byte name works (no suffix appended to it), a user's own
+  // "X.exr.part" is left alone, two writers to one target do not collide, and no temporary
+  // is left behind, also after a failure.
+  vtkNew<vtkTest::ErrorObserver> fileErrors;
+  auto writeTo = [&](vtkPARCEXRWriter* wr, const std::string& target)
+  {
+    wr->SetInputData(image);
+    wr->SetFileName(target.c_str());
+    wr->Write();
+  };
+  vtkNew<vtkPARCEXRWriter> named;
+  named->AddObserver(vtkCommand::ErrorEvent, fileErrors);
+  const std::string longName = dir + "/" + std::string(251, 'n') + ".exr"; // 255 bytes
+  std::remove(longName.c_str());
+  writeTo(named, longName);
+  struct stat st;
+  if (fileErrors->GetError() || stat(longName.c_str(), &st) != 0 || st.st_size == 0)
+  {
+    std::printf("FAIL a 255-byte file name: error %d, %s\n", fileErrors->GetError(),
+      fileErrors->GetErrorMessage().c_str());
+    ++failures;
+  }
+  std::remove(longName.c_str());
+  const std::string part = path + ".part";
+  {
+    std::ofstream mine(part, std::ios::binary);
+    mine << "the user's own file";
+  }
+  fileErrors->Clear();
+  writeTo(named, path);
+  if (fileErrors->GetError() || Contents(part) != "the user's own file")
+  {
+    std::printf("FAIL the user's %s was overwritten or removed (now: %s)\n", part.c_str(),
+      Contents(part).c_str());
+    ++failures;
+  }
+  std::remove(part.c_str());
+  // Two writers, two threads, one target: every write succeeds and the file stays whole.
+  vtkNew<vtkImageData> copy;
+  copy->DeepCopy(image);
+  vtkNew<vtkPARCEXRWriter> first, second;
+  vtkNew<vtkTest::ErrorObserver> firstErrors, secondErrors;
+  first->AddObserver(vtkCommand::ErrorEvent, firstErrors);
+  second->AddObserver(vtkCommand::ErrorEvent, secondErrors);
+  first->SetInputData(image);
+  second->SetInputData(copy);
+  first->SetFileName(path.c_str());
+  second->SetFileName(path.c_str());
+  first->Update();
+  second->Update();
+  auto repeat = [](vtkPARCEXRWriter* wr)
+  {
+    for (int k = 0; k < 40; ++k)
+    {
+      wr->Write();
+    }
+  };
+  std::thread a(repeat, first.GetPointer()), b(repeat, second.GetPointer());
+  a.join();
+  b.join();
+  if (firstErrors->GetError() || secondErrors->GetError())
+  {
+    std::printf("FAIL two writers to one target: %s%s\n", firstErrors->GetErrorMessage().c_str(),
+      secondErrors->GetErrorMessage().c_str());
+    ++failures;
+  }
+  try
+  {
+    Imf::InputFile check(path.c_str());
+    if (check.header().dataWindow().max.x != w - 1)
+    {
+      std::printf("FAIL two writers to one target: a broken file\n");
+      ++failures;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    std::printf("FAIL two writers to one target: cannot read the file back: %s\n", e.what());
+    ++failures;
+  }
+  // A target that cannot be replaced (a directory): an error, and only our temporary goes.
+  const std::string directoryTarget = dir + "/TestPARCEXRWriterDirectory.exr";
+  mkdir(directoryTarget.c_str(), 0755);
+  fileErrors->Clear();
+  writeTo(named, directoryTarget);
+  if (!fileErrors->GetError())
+  {
+    std::printf("FAIL writing over a directory raised no error\n");
+    ++failures;
+  }
+  rmdir(directoryTarget.c_str());
+  if (Temporaries(dir) != 0)
+  {
+    std::printf("FAIL %d temporary file(s) left in %s\n", Temporaries(dir), dir.c_str());
+    ++failures;
   }
   std::printf("%d mismatches\n", failures);
   return failures == 0 ? 0 : 1;
