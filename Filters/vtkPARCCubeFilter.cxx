@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <exception>
 #include <vector>
 
@@ -343,6 +344,14 @@ int vtkPARCCubeFilter::RequestData(
   for (auto& counts : internals.SlabCounts)
   {
     counts = nullptr;
+  }
+  if (!this->UseOpacityFunction &&
+    (std::isnan(this->LowThreshold) || std::isnan(this->HighThreshold)))
+  {
+    vtkErrorMacro(<< "The thresholds [" << this->LowThreshold << ", " << this->HighThreshold
+                  << "] are not numbers (NaN): no sample could meet them; set LowThreshold and "
+                  << "HighThreshold to numbers.");
+    return 0;
   }
   if (!input || !output)
   {

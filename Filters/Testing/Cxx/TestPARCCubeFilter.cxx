@@ -373,6 +373,23 @@ void TestBadInput()
     expectError(f, "partial cube size");
   }
   {
+    // NaN thresholds: an error naming them, not zero cubes without a word.
+    vtkNew<vtkImageData> ok;
+    ok->SetDimensions(4, 4, 4);
+    ok->AllocateScalars(VTK_FLOAT, 1);
+    ok->GetPointData()->GetScalars()->Fill(1);
+    vtkNew<vtkPARCCubeFilter> f;
+    f->SetInputData(ok);
+    for (int which = 0; which < 2; ++which)
+    {
+      f->SetLowThreshold(which == 0 ? std::nan("") : 0.0);
+      f->SetHighThreshold(which == 1 ? std::nan("") : 2.0);
+      expectError(f, which == 0 ? "NaN low threshold" : "NaN high threshold");
+      PARC_CHECK(errors->GetErrorMessage().find("NaN") != std::string::npos,
+        "the error for a NaN threshold does not say NaN: %s", errors->GetErrorMessage().c_str());
+    }
+  }
+  {
     vtkNew<vtkImageData> empty;
     vtkNew<vtkPARCCubeFilter> f;
     f->SetInputData(empty);
