@@ -28,7 +28,9 @@ struct ControllerTransport::vtkInternals
 
   vtkMPIController* MPI = nullptr;
   std::list<PendingSend> Pending; // stable addresses for MPI
+  // The exchange in flight: a send and a receive per peer (this rank's own entry unused).
   std::vector<vtkMPICommunicator::Request> ExchangeSends, ExchangeReceives;
+  std::vector<int> ExchangePeers;
 
   vtkMPIController& RequireMPI(const char* what) const
   {
@@ -170,10 +172,12 @@ void ControllerTransport::BeginExchange(const int* mine, int count, int tag, std
   all.resize(static_cast<std::size_t>(count) * ranks);
   this->Internals->ExchangeSends.assign(ranks, vtkMPICommunicator::Request());
   this->Internals->ExchangeReceives.assign(ranks, vtkMPICommunicator::Request());
+  this->Internals->ExchangePeers.clear();
   for (int r = 0; r < ranks; ++r)
   {
     if (r != rank)
     {
+      this->Internals->ExchangePeers.push_back(r);
       // A const buffer MPI only reads from.
       mpi.NoBlockSend(const_cast<int*>(mine), count, r, tag, this->Internals->ExchangeSends[r]);
       mpi.NoBlockReceive(&all[static_cast<std::size_t>(count) * r], count, r, tag,
@@ -185,17 +189,16 @@ void ControllerTransport::BeginExchange(const int* mine, int count, int tag, std
 
 void ControllerTransport::EndExchange()
 {
-  const int rank = this->GetRank();
+  // Touches only the requests, not the controller: it runs from the destructor too, when the
+  // controller may be gone.
   auto& sends = this->Internals->ExchangeSends;
   auto& receives = this->Internals->ExchangeReceives;
-  for (std::size_t r = 0; r < receives.size(); ++r)
+  for (int r : this->Internals->ExchangePeers)
   {
-    if (static_cast<int>(r) != rank)
-    {
-      receives[r].Wait();
-      sends[r].Wait();
-    }
+    receives[r].Wait();
+    sends[r].Wait();
   }
+  this->Internals->ExchangePeers.clear();
   sends.clear();
   receives.clear();
 }

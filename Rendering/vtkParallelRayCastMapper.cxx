@@ -234,8 +234,9 @@ vtkParallelRayCastMapper::vtkParallelRayCastMapper()
 //------------------------------------------------------------------------------
 vtkParallelRayCastMapper::~vtkParallelRayCastMapper()
 {
-  this->SetController(nullptr);
+  // The transport in the internals finishes its messages first, while the controller lives.
   delete this->Internals;
+  this->SetController(nullptr);
 }
 
 //------------------------------------------------------------------------------

@@ -109,3 +109,15 @@ add_test(NAME PARC::Stress-list
   COMMAND "${CMAKE_COMMAND}" "-DPYTHON=${Python3_EXECUTABLE}" "-DSUITE=${_py}/stress_suite.py"
     "-DREADME=${CMAKE_CURRENT_SOURCE_DIR}/README.md" -P "${CMAKE_CURRENT_SOURCE_DIR}/StressList.cmake")
 set_tests_properties(PARC::Stress-list PROPERTIES ENVIRONMENT "${_env}" LABELS PARC)
+
+# A pass pattern makes ctest ignore the exit code: a rank that crashes after printing OK (at
+# exit, in a destructor) must still fail the test.
+get_property(_tests DIRECTORY PROPERTY TESTS)
+foreach (_test IN LISTS _tests)
+  get_test_property(${_test} FAIL_REGULAR_EXPRESSION _fail)
+  if (NOT _fail)
+    set(_fail "")
+  endif ()
+  list(APPEND _fail "exited on signal" "Segmentation fault" "core dumped" "Abort(ed)? \\(" "AddressSanitizer")
+  set_tests_properties(${_test} PROPERTIES FAIL_REGULAR_EXPRESSION "${_fail}")
+endforeach ()
