@@ -230,7 +230,9 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
             t0 = std::max(t0, static_cast<double>(bounds->Front[p]) - hair);
             t1 = std::min(t1, static_cast<double>(bounds->Back[p]) + hair);
           }
-          if (!ClipToBox(od, dd, lo, hi, t0, t1))
+          if (!ClipToBox(od, dd, lo, hi, t0, t1) ||
+            (!options.ClippingPlanes.empty() &&
+              !ClipToPlanes(od, dd, options.ClippingPlanes, t0, t1)))
           {
             continue;
           }

@@ -39,6 +39,11 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * so every sample on the plane is taken by exactly one of them.
    */
   const std::int64_t* SampleWindow = nullptr;
+  /**
+   * Clipping planes (and cropping), in index space: only samples inside every plane are
+   * taken. Each ray's interval is clipped against them once, before its samples.
+   */
+  std::vector<ClipPlane> ClippingPlanes;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics

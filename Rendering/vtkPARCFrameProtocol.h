@@ -5,12 +5,13 @@
  * @brief  How the ranks agree on a parallel frame, and when a frame may be pipelined.
  *
  * Every parallel frame under MPI starts with each rank posting a small key to every other
- * rank: a hash of what all ranks must agree on (image size, camera, volume matrix, settings)
- * and whether this rank is ready to pipeline (nothing but the camera changed since the last
- * synchronized frame). The keys are posted before a ready rank casts and checked after, so a
- * rank near the back of the pipeline casts frame k + 1 while frame k still travels forward.
- * Ranks whose keys differ all see the same difference and stop with the same error; if any
- * rank is not ready, every rank takes the synchronous path.
+ * rank: a hash of what all ranks must agree on (image size, camera, volume matrix, settings),
+ * a digest of the picture (the transfer functions and the volume property), and whether this rank
+ * is ready to pipeline (nothing but the camera changed since the last synchronized frame). The keys
+ * are posted before a ready rank casts and checked after, so a rank near the back of the pipeline
+ * casts frame k + 1 while frame k still travels forward. Ranks whose keys differ all see the same
+ * difference and stop with the same error; if any rank is not ready, every rank takes the
+ * synchronous path.
  */
 #ifndef vtkPARCFrameProtocol_h
 #define vtkPARCFrameProtocol_h
@@ -51,13 +52,16 @@ public:
 class VTKPARCRENDERING_EXPORT FrameProtocol
 {
 public:
-  /// Post this rank's key and readiness to every other rank (needs non-blocking messages).
-  void Post(ControllerTransport& transport, const FrameKey& key, bool ready);
+  /// Post this rank's key, picture digest (optional) and readiness to every other rank (needs
+  /// non-blocking messages).
+  void Post(ControllerTransport& transport, const FrameKey& key, bool ready,
+    const FrameKey* picture = nullptr);
 
   struct Agreement
   {
-    bool Agree = false;    ///< every rank posted the same key
-    bool AllReady = false; ///< and every rank is ready to pipeline
+    bool Agree = false;       ///< every rank posted the same key and picture digest
+    bool PictureAgree = true; ///< every rank posted the same picture digest
+    bool AllReady = false;    ///< and every rank is ready to pipeline
   };
   /// Wait for every other rank's key.
   Agreement Wait(ControllerTransport& transport);

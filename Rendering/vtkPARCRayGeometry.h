@@ -61,6 +61,39 @@ inline bool ClipToBox(const double o[3], const double d[3], const double lo[3], 
   return t0 <= t1;
 }
 
+/// A half-space n . x + c >= 0 (index space; the normal points into the kept side).
+using ClipPlane = std::array<double, 4>;
+
+/// Narrow [t0, t1] of the ray o + t d to the samples inside every plane (exact for planes:
+/// no per-sample test); returns whether anything is left. Inline: called once per ray.
+inline bool ClipToPlanes(const double o[3], const double d[3], const std::vector<ClipPlane>& planes,
+  double& t0, double& t1)
+{
+  for (const ClipPlane& q : planes)
+  {
+    const double s0 = q[0] * o[0] + q[1] * o[1] + q[2] * o[2] + q[3]; // at t = 0
+    const double ds = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
+    if (ds == 0)
+    {
+      if (!(s0 >= 0))
+      {
+        return false;
+      }
+      continue;
+    }
+    const double t = -s0 / ds;
+    if (ds > 0)
+    {
+      t0 = std::max(t0, t);
+    }
+    else
+    {
+      t1 = std::min(t1, t);
+    }
+  }
+  return t0 <= t1;
+}
+
 /**
  * How pixels become rays. Pixel (i, j) of a Width x Height image is the ray through normalized
  * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1)

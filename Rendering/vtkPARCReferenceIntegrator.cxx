@@ -20,7 +20,7 @@ constexpr double Inf = std::numeric_limits<double>::infinity();
 template <typename T>
 void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
   const ShadingParameters& shading, const RayGeometry& g, double step, const float* maxDistance,
-  std::vector<float>& rgba)
+  std::vector<float>& rgba, const std::vector<ClipPlane>& clippingPlanes)
 {
   const int W = g.Width, H = g.Height;
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
@@ -63,7 +63,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
           {
             t1 = maxDistance[p];
           }
-          if (!ClipToBox(o, d, lo, hi, t0, t1))
+          if (!ClipToBox(o, d, lo, hi, t0, t1) || !ClipToPlanes(o, d, clippingPlanes, t0, t1))
           {
             continue;
           }
@@ -181,7 +181,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCRENDERING_EXPORT void ReferenceCast<T>(const VolumeSamples<T>&,                  \
     const ReferenceFunctions&, const ShadingParameters&, const RayGeometry&, double, const float*, \
-    std::vector<float>&);
+    std::vector<float>&, const std::vector<ClipPlane>&);
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

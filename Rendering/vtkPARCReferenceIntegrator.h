@@ -34,10 +34,12 @@ struct ReferenceFunctions
   double OpacityUnitDistance = 1;
 };
 
+/// `clippingPlanes` (index space, see CastOptions::ClippingPlanes): only samples inside all.
 template <typename T>
 void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& functions,
   const ShadingParameters& shading, const RayGeometry& geometry, double step,
-  const float* maxDistance, std::vector<float>& rgba);
+  const float* maxDistance, std::vector<float>& rgba,
+  const std::vector<ClipPlane>& clippingPlanes = std::vector<ClipPlane>());
 
 } // namespace vtkparc
 

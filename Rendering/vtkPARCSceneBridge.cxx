@@ -68,7 +68,8 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
   fn.OpacityUnitDistance = scene.Property->GetScalarOpacityUnitDistance();
   const double minSpacing =
     std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
-  ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba);
+  ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba,
+    options.ClippingPlanes);
   depth.assign(rgba.size() / 4, std::numeric_limits<float>::infinity());
   stats = CastStatistics();
 }
@@ -345,6 +346,14 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
     std::ostringstream os;
     os << "The input's spacing (" << scene.Spacing[0] << ", " << scene.Spacing[1] << ", "
        << scene.Spacing[2] << ") must be positive.";
+    return os.str();
+  }
+  const double det = scene.Input->GetDirectionMatrix()->Determinant();
+  if (!(std::fabs(det) > 1e-12) || !std::isfinite(det))
+  {
+    std::ostringstream os;
+    os << "The input's direction matrix is singular (determinant " << det
+       << "); it must be invertible.";
     return os.str();
   }
   return std::string();

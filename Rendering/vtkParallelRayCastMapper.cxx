@@ -19,6 +19,7 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
@@ -32,6 +33,8 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
@@ -48,6 +51,7 @@
 #include <exception>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -86,6 +90,94 @@ void RequestExtentOf(
     const int a = layout.Axis;
     request[2 * a] = request[2 * a + 1] = layout.WholeExtent[2 * a];
   }
+}
+
+// Digests of what shapes the picture, for the frame key: every node of the transfer
+// functions (with midpoint and sharpness), their ranges and options, and the property.
+void AddFunction(vtkparc::FrameKey& key, vtkPiecewiseFunction* f)
+{
+  key.Add(f ? f->GetSize() : -1);
+  if (!f)
+  {
+    return;
+  }
+  double node[4];
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    f->GetNodeValue(i, node);
+    key.Add(node, 4);
+  }
+  key.Add(f->GetRange(), 2);
+  key.Add(static_cast<int>(f->GetClamping()));
+  key.Add(static_cast<int>(f->GetUseLogScale()));
+}
+
+void AddFunction(vtkparc::FrameKey& key, vtkColorTransferFunction* f)
+{
+  key.Add(f ? f->GetSize() : -1);
+  if (!f)
+  {
+    return;
+  }
+  double node[6];
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    f->GetNodeValue(i, node);
+    key.Add(node, 6);
+  }
+  key.Add(f->GetRange(), 2);
+  const int options[6] = { static_cast<int>(f->GetClamping()), f->GetColorSpace(),
+    static_cast<int>(f->GetHSVWrap()), f->GetScale(), static_cast<int>(f->GetUseBelowRangeColor()),
+    static_cast<int>(f->GetUseAboveRangeColor()) };
+  key.Add(options, 6);
+  key.Add(f->GetBelowRangeColor(), 3);
+  key.Add(f->GetAboveRangeColor(), 3);
+}
+
+void AddProperty(vtkparc::FrameKey& key, vtkVolumeProperty* p)
+{
+  key.Add(p ? 1 : 0);
+  if (!p)
+  {
+    return;
+  }
+  const int flags[5] = { p->GetColorChannels(), p->GetShade(), p->GetInterpolationType(),
+    p->GetDisableGradientOpacity(), p->HasGradientOpacity() ? 1 : 0 };
+  key.Add(flags, 5);
+  const double values[5] = { p->GetScalarOpacityUnitDistance(), p->GetAmbient(), p->GetDiffuse(),
+    p->GetSpecular(), p->GetSpecularPower() };
+  key.Add(values, 5);
+  AddFunction(key, p->GetScalarOpacity());
+  if (p->GetColorChannels() == 3)
+  {
+    AddFunction(key, p->GetRGBTransferFunction());
+  }
+  else
+  {
+    AddFunction(key, p->GetGrayTransferFunction());
+  }
+  if (!p->GetDisableGradientOpacity() && p->HasGradientOpacity())
+  {
+    AddFunction(key, p->GetGradientOpacity());
+  }
+}
+
+// A plane n . x + c >= 0 in frame A, in frame B where x_A = M x_B.
+vtkparc::ClipPlane PlaneIn(const vtkparc::ClipPlane& q, vtkMatrix4x4* m)
+{
+  vtkparc::ClipPlane r{ { 0, 0, 0, q[3] } };
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      r[c] += q[k] * m->GetElement(k, c);
+    }
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    r[3] += q[k] * m->GetElement(k, 3);
+  }
+  return r;
 }
 
 vtkparc::CompositeMethod CompositeMethodOf(int method)
@@ -213,6 +305,12 @@ public:
   std::vector<bool> LowerInFront() const;
   std::vector<bool> EmptyPieces() const;
   std::vector<vtkMTimeType> PipelineStamp(vtkVolume* vol) const;
+  void BuildFrameKeys(
+    vtkRenderer* ren, vtkVolume* vol, vtkparc::FrameKey& view, vtkparc::FrameKey& picture);
+  std::vector<vtkparc::ClipPlane> IndexClippingPlanes(vtkVolume* vol);
+  std::string CheckSampling(double step, double minSpacing, double length);
+  double WarnedSampleDistance = -1; // the sample distance last warned about
+  std::array<int, 6> WarnedFlatExtent{ { 0, -1, 0, -1, 0, -1 } }; // the flat extent warned about
   bool PipelineReady(vtkRenderer* ren, vtkVolume* vol);
   void FinishPipelinedFrame(vtkRenderer* ren, vtkVolume* vol, const std::string& castProblem);
   vtkparc::RankStatistics Statistics() const;
@@ -453,34 +551,54 @@ vtkParallelRayCastMapper::vtkInternals::Sync
 vtkParallelRayCastMapper::vtkInternals::SynchronizeFrame(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
-  if (!this->Parallel || !this->TransportFor(self->Controller).IsNonBlocking())
+  if (!this->Parallel)
   {
     this->Protocol.Invalidate();
     return Sync::Synchronous;
   }
+  vtkparc::FrameKey key, picture;
+  this->BuildFrameKeys(ren, vol, key, picture);
+  const char* viewProblem =
+    "The ranks disagree on the camera, image size, volume matrix or mapper settings (sample "
+    "distance, skipping, termination, clipping planes, cropping, integrator; every rank must "
+    "render the same view); nothing drawn.";
+  const char* pictureProblem =
+    "The ranks disagree on the transfer function or the volume property (colour, scalar and "
+    "gradient opacity nodes and ranges, shading, interpolation, unit distance; every rank must "
+    "render the same picture); nothing drawn.";
+  if (!this->TransportFor(self->Controller).IsNonBlocking())
+  {
+    // Not MPI: no key to post, so compare the keys in a collective (never pipelined).
+    this->Protocol.Invalidate();
+    const std::uint64_t hashes[2] = { key.Hash, picture.Hash };
+    int mine[8], lo[8];
+    for (int h = 0; h < 2; ++h)
+    {
+      const int low = static_cast<int>(hashes[h] & 0xffffffffu);
+      const int high = static_cast<int>(hashes[h] >> 32);
+      const int part[4] = { low, high, -1 - low, -1 - high }; // min of both: min and max
+      std::copy(part, part + 4, mine + 4 * h);
+    }
+    self->Controller->AllReduce(mine, lo, 8, vtkCommunicator::MIN_OP);
+    for (int h = 1; h >= 0; --h)
+    {
+      if (lo[4 * h] != -1 - lo[4 * h + 2] || lo[4 * h + 1] != -1 - lo[4 * h + 3])
+      {
+        vtkErrorWithObjectMacro(self, << (h == 1 ? pictureProblem : viewProblem));
+        return Sync::Failed;
+      }
+    }
+    return Sync::Synchronous;
+  }
   vtkparc::ControllerTransport& transport = this->TransportFor(self->Controller);
-  vtkparc::FrameKey key;
-  key.Add(this->Width);
-  key.Add(this->Height);
-  key.Add(self->CompositeMethod);
-  key.Add(self->PartitionMethod);
-  key.Add(self->SlabAxis);
-  key.Add(self->PARCLevel);
-  key.Add(self->DisplayOnAllRanks);
-  vtkMatrix4x4* projection = ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
-    ren->GetTiledAspectRatio(), -1, 1);
-  key.Add(projection->GetData(), 16);
-  key.Add(vol->GetMatrix()->GetData(), 16);
   const bool ready = self->CompositeMethod == PIPELINE && this->PipelineReady(ren, vol);
-  this->Protocol.Post(transport, key, ready);
+  this->Protocol.Post(transport, key, ready, &picture);
   const std::string castProblem = ready ? this->CastImage(ren, vol) : std::string();
   const vtkparc::FrameProtocol::Agreement agreement = this->Protocol.Wait(transport);
   if (!agreement.Agree)
   {
     this->Protocol.Invalidate();
-    vtkErrorWithObjectMacro(
-      self, << "The ranks disagree on the camera, image size, volume matrix or mapper "
-               "settings (every rank must render the same view); nothing drawn.");
+    vtkErrorWithObjectMacro(self, << (agreement.PictureAgree ? viewProblem : pictureProblem));
     return Sync::Failed;
   }
   if (agreement.AllReady)
@@ -493,6 +611,85 @@ vtkParallelRayCastMapper::vtkInternals::SynchronizeFrame(vtkRenderer* ren, vtkVo
   this->Protocol.Invalidate();
   this->Scene = vtkparc::Scene();
   return Sync::Synchronous;
+}
+
+//------------------------------------------------------------------------------
+// What every rank must agree on: the view and the mapper's settings (`view`), and the
+// property with its transfer functions (`picture`). Local and cheap (a hash of the nodes),
+// so the pipelined path still opens no collective.
+void vtkParallelRayCastMapper::vtkInternals::BuildFrameKeys(
+  vtkRenderer* ren, vtkVolume* vol, vtkparc::FrameKey& key, vtkparc::FrameKey& picture)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  key.Add(this->Width);
+  key.Add(this->Height);
+  key.Add(self->CompositeMethod);
+  key.Add(self->PartitionMethod);
+  key.Add(self->SlabAxis);
+  key.Add(self->PARCLevel);
+  key.Add(self->DisplayOnAllRanks);
+  vtkMatrix4x4* projection = ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+    ren->GetTiledAspectRatio(), -1, 1);
+  key.Add(projection->GetData(), 16);
+  key.Add(vol->GetMatrix()->GetData(), 16);
+  const double sampling[4] = { self->SampleDistance, self->EarlyTerminationOpacity,
+    self->ReferenceStep, self->ImageSampleDistance };
+  key.Add(sampling, 4);
+  const int flags[7] = { self->LockSampleDistanceToInputSpacing ? 1 : 0,
+    self->SkipEmptySpace ? 1 : 0, self->EarlyRayTermination ? 1 : 0,
+    self->UseReferenceIntegrator ? 1 : 0, self->BlendMode, static_cast<int>(self->Cropping),
+    self->CroppingRegionFlags };
+  key.Add(flags, 7);
+  if (self->Cropping)
+  {
+    key.Add(self->CroppingRegionPlanes, 6);
+  }
+  const int planes = self->ClippingPlanes ? self->ClippingPlanes->GetNumberOfItems() : 0;
+  key.Add(planes);
+  for (int i = 0; i < planes; ++i)
+  {
+    vtkPlane* plane = self->ClippingPlanes->GetItem(i);
+    key.Add(plane->GetNormal(), 3);
+    key.Add(plane->GetOrigin(), 3);
+  }
+  AddProperty(picture, vol->GetProperty());
+}
+
+//------------------------------------------------------------------------------
+// The clipping planes (world) and the cropping subvolume (data coordinates) as half-spaces
+// in the input's index space.
+std::vector<vtkparc::ClipPlane> vtkParallelRayCastMapper::vtkInternals::IndexClippingPlanes(
+  vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  std::vector<vtkparc::ClipPlane> planes;
+  const int count = self->ClippingPlanes ? self->ClippingPlanes->GetNumberOfItems() : 0;
+  for (int i = 0; i < count; ++i)
+  {
+    vtkPlane* plane = self->ClippingPlanes->GetItem(i);
+    const double* n = plane->GetNormal();
+    const double* o = plane->GetOrigin();
+    const vtkparc::ClipPlane world{ { n[0], n[1], n[2],
+      -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]) } };
+    planes.push_back(PlaneIn(world, this->WorldFromIndex));
+  }
+  if (self->Cropping)
+  {
+    // Data coordinates = the volume's matrix undone: data <- index = V^-1 world <- index.
+    vtkNew<vtkMatrix4x4> dataFromWorld, dataFromIndex;
+    vtkMatrix4x4::Invert(vol->GetMatrix(), dataFromWorld);
+    vtkMatrix4x4::Multiply4x4(dataFromWorld, this->WorldFromIndex, dataFromIndex);
+    const double* b = self->CroppingRegionPlanes;
+    for (int a = 0; a < 3; ++a)
+    {
+      vtkparc::ClipPlane lower{ { 0, 0, 0, -b[2 * a] } }, upper{ { 0, 0, 0, b[2 * a + 1] } };
+      lower[a] = 1;
+      upper[a] = -1;
+      planes.push_back(PlaneIn(lower, dataFromIndex));
+      planes.push_back(PlaneIn(upper, dataFromIndex));
+    }
+  }
+  return planes;
 }
 
 //------------------------------------------------------------------------------
@@ -545,6 +742,33 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
     this->Scene.Input->GetExtent(this->PieceExtent);
     std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
     this->LastPiece = true;
+  }
+
+  // A volume one sample thick along an axis has no thickness: no ray spends any distance in it.
+  std::array<int, 6> whole;
+  std::copy(this->Parallel ? this->Layout.WholeExtent.data() : this->PieceExtent,
+    (this->Parallel ? this->Layout.WholeExtent.data() : this->PieceExtent) + 6, whole.begin());
+  std::string flatAxes;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (whole[2 * a] == whole[2 * a + 1])
+    {
+      flatAxes += std::string(flatAxes.empty() ? "" : ", ") + "xyz"[a];
+    }
+  }
+  if (flatAxes.empty())
+  {
+    this->WarnedFlatExtent = { { 0, -1, 0, -1, 0, -1 } };
+  }
+  else if (whole != this->WarnedFlatExtent)
+  {
+    this->WarnedFlatExtent = whole;
+    vtkWarningWithObjectMacro(self, << "The volume is one sample thick along " << flatAxes
+                                    << " (extent " << whole[0] << " " << whole[1] << " " << whole[2]
+                                    << " " << whole[3] << " " << whole[4] << " " << whole[5]
+                                    << "): a slab of zero thickness, which no ray "
+                                    << "crosses over any distance, so it draws nothing. Give "
+                                    << "the volume at least two samples along every axis.");
   }
 
   const auto stageStart = Clock::now();
@@ -618,6 +842,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   options.SkipEmptySpace = self->SkipEmptySpace;
   options.EarlyTermination = self->EarlyRayTermination;
   options.EarlyTerminationOpacity = self->EarlyTerminationOpacity;
+  options.ClippingPlanes = this->IndexClippingPlanes(vol);
   for (int a = 0; a < 6; ++a)
   {
     options.Bounds[a] = this->LocalBounds[a] - scene.Input->GetExtent()[2 * (a / 2)];
@@ -764,7 +989,35 @@ void vtkParallelRayCastMapper::vtkInternals::DisplayRenderedImage(vtkRenderer* r
 //------------------------------------------------------------------------------
 std::string vtkParallelRayCastMapper::vtkInternals::GatherProperty(vtkVolume* vol)
 {
-  std::string problem = vtkparc::GatherProperty(vol, this->Self->BlendMode, this->Scene);
+  vtkParallelRayCastMapper* self = this->Self;
+  std::string problem = vtkparc::GatherProperty(vol, self->BlendMode, this->Scene);
+  vtkMatrix4x4* matrix = vol->GetMatrix();
+  const double det = matrix->Determinant();
+  if (problem.empty() && (!(std::fabs(det) > 1e-12) || !std::isfinite(det)))
+  {
+    std::ostringstream os;
+    os << "The volume's matrix is singular (determinant " << det
+       << "): it maps the volume onto a plane, a line or a point; nothing drawn.";
+    problem = os.str();
+  }
+  if (problem.empty() && self->Cropping && self->CroppingRegionFlags != VTK_CROP_SUBVOLUME)
+  {
+    std::ostringstream os;
+    os << "Cropping supports only the single subvolume (CroppingRegionFlags VTK_CROP_SUBVOLUME, "
+          "0x2000), not region flags 0x"
+       << std::hex << self->CroppingRegionFlags << "; nothing drawn.";
+    problem = os.str();
+  }
+  const double* crop = self->CroppingRegionPlanes;
+  if (problem.empty() && self->Cropping &&
+    !(crop[0] <= crop[1] && crop[2] <= crop[3] && crop[4] <= crop[5]))
+  {
+    std::ostringstream os;
+    os << "The CroppingRegionPlanes (" << crop[0] << ", " << crop[1] << ", " << crop[2] << ", "
+       << crop[3] << ", " << crop[4] << ", " << crop[5]
+       << ") are not a box (each minimum must not exceed its maximum); nothing drawn.";
+    problem = os.str();
+  }
   if (problem.empty() && !this->Image.CanDisplay())
   {
     problem = "No vtkRayCastImageDisplayHelper override is registered; link or import "
@@ -1072,14 +1325,33 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   }
   const std::vector<double> range = this->GlobalScalarRange();
   double gradientMax = emptyPiece ? 0.0 : this->GradientMax;
+  // The longest a ray can run through the whole volume: the sum of its edges in world units.
+  double spacing = minSpacing, length = 0;
+  if (!emptyPiece)
+  {
+    const int* e = this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent();
+    for (int a = 0; a < 3; ++a)
+    {
+      length += (e[2 * a + 1] - e[2 * a]) * scene.WorldSpacing[a];
+    }
+  }
   if (this->Parallel)
   {
-    double mine[2] = { step, -gradientMax }, all[2];
-    self->Controller->AllReduce(mine, all, 2, vtkCommunicator::MIN_OP);
+    double mine[4] = { step, -gradientMax, spacing, -length }, all[4];
+    self->Controller->AllReduce(mine, all, 4, vtkCommunicator::MIN_OP);
     step = all[0];
     gradientMax = -all[1];
+    spacing = all[2];
+    length = -all[3];
   }
   self->SampleDistanceInUse = step;
+  // The same values on every rank: every rank reports alike.
+  problem = this->CheckSampling(step, spacing, length);
+  if (!problem.empty())
+  {
+    vtkErrorWithObjectMacro(self, << problem);
+    return false;
+  }
 
   const vtkMTimeType tfTime = vtkparc::TransferFunctionTime(scene);
   if (tfTime != this->ClassifiedTime || step != this->ClassifiedStep || !this->ClassifiedRanges ||
@@ -1116,6 +1388,42 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     this->ClassifiedRange[1] = range[1];
   }
   return true;
+}
+
+//------------------------------------------------------------------------------
+// A sample distance that would take more than a bounded number of samples per ray is refused;
+// one far below the voxel spacing (set by the user) is taken, with a warning.
+std::string vtkParallelRayCastMapper::vtkInternals::CheckSampling(
+  double step, double minSpacing, double length)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  constexpr double MaximumSamplesPerRay = 1 << 22;
+  std::ostringstream os;
+  if (!(step > 0) || !std::isfinite(step))
+  {
+    os << "The sample distance in use (" << step << ") is not a positive finite number; nothing "
+       << "drawn.";
+    return os.str();
+  }
+  if (length / step > MaximumSamplesPerRay)
+  {
+    os << "SampleDistance " << step << " would take up to " << length / step
+       << " samples per ray through this volume (longest path " << length << "), more than "
+       << MaximumSamplesPerRay << "; choose a larger SampleDistance (e.g. " << 0.5 * minSpacing
+       << ", half the smallest voxel spacing). Nothing drawn.";
+    return os.str();
+  }
+  const bool userSet = self->SampleDistance > 0 && !self->LockSampleDistanceToInputSpacing;
+  if (userSet && std::isfinite(minSpacing) && step < 0.01 * minSpacing &&
+    step != this->WarnedSampleDistance)
+  {
+    this->WarnedSampleDistance = step;
+    vtkWarningWithObjectMacro(self, << "SampleDistance " << step << " is " << minSpacing / step
+                                    << " times finer than the smallest voxel "
+                                    << "spacing (" << minSpacing << "): up to " << length / step
+                                    << " samples per ray, slow and no more accurate.");
+  }
+  return std::string();
 }
 
 //------------------------------------------------------------------------------
@@ -1437,6 +1745,53 @@ void vtkParallelRayCastMapper::vtkInternals::SetRankStatistics(
   // Only rank 0 holds the rows; elsewhere the table is empty.
   this->RankStatistics =
     this->Rank == 0 ? vtkparc::RankStatistics::MakeTable(ranks) : vtkSmartPointer<vtkTable>::New();
+}
+
+//------------------------------------------------------------------------------
+// The image sample distances are clamped to [0.1, 100], with a warning when a value is.
+namespace
+{
+double ClampImageSampleDistance(vtkObject* self, const char* name, double value)
+{
+  const double clamped = std::min(std::max(value, 0.1), 100.0);
+  if (!(clamped == value))
+  {
+    vtkWarningWithObjectMacro(self, << name << " " << value << " is outside [0.1, 100]; using "
+                                    << clamped
+                                    << (value < 0.1 ? " (at most 100 rays per pixel)." : "."));
+  }
+  return clamped;
+}
+} // anonymous namespace
+
+void vtkParallelRayCastMapper::SetImageSampleDistance(double value)
+{
+  value = ClampImageSampleDistance(this, "ImageSampleDistance", value);
+  if (this->ImageSampleDistance != value)
+  {
+    this->ImageSampleDistance = value;
+    this->Modified();
+  }
+}
+
+void vtkParallelRayCastMapper::SetMinimumImageSampleDistance(double value)
+{
+  value = ClampImageSampleDistance(this, "MinimumImageSampleDistance", value);
+  if (this->MinimumImageSampleDistance != value)
+  {
+    this->MinimumImageSampleDistance = value;
+    this->Modified();
+  }
+}
+
+void vtkParallelRayCastMapper::SetMaximumImageSampleDistance(double value)
+{
+  value = ClampImageSampleDistance(this, "MaximumImageSampleDistance", value);
+  if (this->MaximumImageSampleDistance != value)
+  {
+    this->MaximumImageSampleDistance = value;
+    this->Modified();
+  }
 }
 
 //------------------------------------------------------------------------------

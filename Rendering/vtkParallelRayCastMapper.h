@@ -23,6 +23,11 @@
  * classification only when the transfer function does, and nothing but the scan conversion
  * and the casting when only the camera moves.
  *
+ * Clipping planes (AddClippingPlane, world coordinates; the side a normal points to is kept)
+ * and cropping (CroppingOn with CroppingRegionPlanes in data coordinates) are honoured: each
+ * ray's interval is clipped against them, exactly, before it is sampled. Cropping supports the
+ * single subvolume (VTK_CROP_SUBVOLUME); other CroppingRegionFlags are refused with an error.
+ *
  * Samples lie at t = k SampleDistance along each ray from its origin (the eye, or the eye's
  * plane for parallel projection): a lattice fixed in world space. See vtkPARCRayCaster.h for
  * the shading model.
@@ -35,7 +40,9 @@
  * sample of ghost overlap when gradients are needed), so a reader upstream reads only those
  * slices. The partial images are composited in visibility order (BinarySwap for any N,
  * DirectSend, or Pipeline, which overlaps frames of an orbit) onto rank 0, which draws the
- * result; the other ranks draw nothing. All ranks must render the same view (checked). All ranks
+ * result; the other ranks draw nothing. All ranks must render the same view and the same
+ * picture (checked: camera, image size, volume matrix, mapper settings, clipping and cropping,
+ * and a digest of the property and its transfer functions' nodes). All ranks
  * must agree on the input's whole extent; if any rank fails (bad input), all report an error
  * and none waits for the others.
  *
@@ -75,19 +82,22 @@ public:
    * Screen pixels per ray-cast pixel along each axis (1 = full resolution, 2 = a quarter of
    * the rays). Default 1.
    */
-  vtkSetClampMacro(ImageSampleDistance, double, 0.1, 100.0);
+  /// Clamped to [0.1, 100], with a warning when the value is outside.
+  virtual void SetImageSampleDistance(double value);
   vtkGetMacro(ImageSampleDistance, double);
   ///@}
 
   ///@{
   /// The smallest ImageSampleDistance AutoAdjustSampleDistances may choose. Default 1.
-  vtkSetClampMacro(MinimumImageSampleDistance, double, 0.1, 100.0);
+  /// Clamped to [0.1, 100], with a warning when the value is outside.
+  virtual void SetMinimumImageSampleDistance(double value);
   vtkGetMacro(MinimumImageSampleDistance, double);
   ///@}
 
   ///@{
   /// The largest ImageSampleDistance AutoAdjustSampleDistances may choose. Default 10.
-  vtkSetClampMacro(MaximumImageSampleDistance, double, 0.1, 100.0);
+  /// Clamped to [0.1, 100], with a warning when the value is outside.
+  virtual void SetMaximumImageSampleDistance(double value);
   vtkGetMacro(MaximumImageSampleDistance, double);
   ///@}
 

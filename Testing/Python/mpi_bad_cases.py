@@ -12,13 +12,22 @@ in a hang (ctest's timeout would catch one):
 - the pipeline with more ranks than slabs over two frames: the empty rank is left out of the
   chain, and the second frame runs without collectives;
 - the composited image shown on every rank (DisplayOnAllRanks);
-- a controller that is not MPI (vtkDummyController): renders serially.
+- a controller that is not MPI (vtkDummyController): renders serially;
+- ranks that disagree on the transfer function (binary swap, direct send, pipeline), also when
+  one rank changes it in the middle of a pipelined orbit: every rank reports the same error,
+  naming the transfer function, and draws nothing;
+- a clipping plane and a cropping subvolume: N ranks equal serial, and differ from unclipped.
+Every case runs under an alarm: a hang kills the run instead of waiting for ctest.
 Prints OK on rank 0."""
+import signal
+
 from mpi4py import MPI
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction, vtkPlane
 from vtkmodules.vtkParallelCore import vtkDummyController
 from vtkmodules.vtkParallelMPI import vtkMPIController
 from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
@@ -43,7 +52,13 @@ def blob(n, scalars=True):
     return image
 
 
-def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=False):
+def case_timeout(seconds=40):
+    """A case that hangs ends the run (SIGALRM's default action) instead of waiting forever."""
+    signal.alarm(seconds)
+
+
+def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=False, setup=None,
+           before_frame=None):
     color = vtkColorTransferFunction()
     color.AddRGBPoint(0, 1, 1, 1)
     opacity = vtkPiecewiseFunction()
@@ -60,15 +75,26 @@ def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=F
     mapper.EarlyRayTerminationOff()
     mapper.SetInputData(data)
     errors = []
-    mapper.AddObserver(vtkCommand.ErrorEvent, lambda o, e: errors.append(e))
+
+    @calldata_type(VTK_STRING)
+    def on_error(obj, event, message):
+        errors.append(message)
+
+    mapper.AddObserver(vtkCommand.ErrorEvent, on_error)
+    if setup:
+        setup(mapper, prop, opacity)
     ren, rw = offscreen_scene(mapper, prop, 48, 48)
     cam = ren.GetActiveCamera()
     n = data.GetDimensions()[0]
     cam.SetFocalPoint(n / 2, n / 2, n / 2)
     cam.SetClippingRange(0.1, 100 * n)
+    render.pipelined_frames = []
     for f in range(frames):
+        if before_frame:
+            before_frame(f, mapper, prop, opacity)
         cam.SetPosition((eye[0] + f) * n, eye[1] * n, eye[2] * n)
         rw.Render()
+        render.pipelined_frames.append(mapper.GetLastFramePipelined())
     render.pipelined = mapper.GetLastFramePipelined()
     image = mapper.GetLastImage()
     rgba = vtk_to_numpy(image.GetPointData().GetArray("RGBA")).copy() if image else None
@@ -118,6 +144,95 @@ ok &= same and not errors
 # A controller that is not MPI: serial.
 image, errors = render(blob(9), vtkDummyController())
 ok &= image is not None and not errors and image[:, 3].max() > 0
+
+
+def tf_errors(errors):
+    """Exactly one error, and it names the transfer function."""
+    return len(errors) == 1 and "disagree on the transfer function" in errors[0]
+
+
+# Ranks that disagree on the transfer function: rank 1 has another opacity node (binary swap,
+# direct send, pipeline), or another colour, or another midpoint.
+def other_opacity(mapper, prop, opacity):
+    opacity.AddPoint(100, 0.2)
+
+
+def other_midpoint(mapper, prop, opacity):
+    opacity.RemoveAllPoints()
+    opacity.AddPoint(10, 0, 0.3, 0)
+    opacity.AddPoint(200, 0.8)
+
+
+def other_color(mapper, prop, opacity):
+    prop.GetRGBTransferFunction().AddRGBPoint(150, 1, 0, 0)
+
+
+for method in (0, 1, 2):
+    for name, change in (("opacity node", other_opacity), ("midpoint", other_midpoint),
+                         ("colour", other_color)):
+        case_timeout()
+        image, errors = render(blob(9), controller, method=method, setup=change if rank == 1 else None)
+        print(f"rank {rank} disagreeing transfer function ({name}), method {method}: "
+              f"{len(errors)} error(s)", flush=True)
+        ok &= tf_errors(errors)
+# The same, mid-orbit under the pipeline: frames 0 and 1 agree (frame 1 pipelined), then rank 1
+# changes its transfer function before frame 2: every rank stops at frame 2 with the error.
+for method in (2, 0):
+    case_timeout()
+
+    def mid_orbit(f, mapper, prop, opacity):
+        if f == 2 and rank == 1:
+            opacity.AddPoint(100, 0.2)
+
+    image, errors = render(blob(9), controller, method=method, frames=3, before_frame=mid_orbit)
+    pipelined = render.pipelined_frames
+    print(f"rank {rank} transfer function changed mid-orbit on rank 1, method {method}: "
+          f"{len(errors)} error(s), pipelined frames {pipelined}", flush=True)
+    ok &= tf_errors(errors) and (method != 2 or pipelined[1])
+# An agreeing change mid-orbit (every rank) is no error: that frame goes synchronously.
+case_timeout()
+
+
+def all_change(f, mapper, prop, opacity):
+    if f == 2:
+        opacity.AddPoint(100, 0.2)
+
+
+image, errors = render(blob(9), controller, method=2, frames=4, before_frame=all_change)
+pipelined = render.pipelined_frames
+print(f"rank {rank} transfer function changed mid-orbit on every rank: {len(errors)} error(s), "
+      f"pipelined frames {pipelined}", flush=True)
+ok &= not errors and pipelined[1] and not pipelined[2] and pipelined[3]
+
+
+# A clipping plane and a cropping subvolume: N ranks equal serial; the picture changes.
+def clip(mapper, prop, opacity):
+    plane = vtkPlane()
+    plane.SetOrigin(0, 0, 5.3)
+    plane.SetNormal(0.2, 0.1, -1)
+    mapper.AddClippingPlane(plane)
+
+
+def crop(mapper, prop, opacity):
+    mapper.CroppingOn()
+    mapper.SetCroppingRegionPlanes(1.5, 7, 0, 8, 2.2, 8)
+    mapper.SetCroppingRegionFlagsToSubVolume()
+
+
+for method in (0, 2):
+    for name, setup in (("clipping plane", clip), ("cropping", crop)):
+        case_timeout()
+        parallel, errors = render(blob(9), controller, method=method, frames=2, setup=setup)
+        if rank == 0:
+            serial, _ = render(blob(9), vtkDummyController(), frames=2, setup=setup)
+            unclipped, _ = render(blob(9), vtkDummyController(), frames=2)
+            err = float(np.abs(parallel - serial).max())
+            change = float(np.abs(unclipped - serial).max())
+            print(f"{name}, method {method}: max |parallel - serial| = {err:.2e}, "
+                  f"|clipped - unclipped| = {change:.2e}, errors {len(errors)}", flush=True)
+            ok &= err <= 1e-5 and change > 1e-2 and serial[:, 3].max() > 0
+        ok &= not errors
+signal.alarm(0)
 allok = MPI.COMM_WORLD.allreduce(bool(ok), op=MPI.LAND)
 if rank == 0:
     print("OK" if allok else "MISMATCH", flush=True)

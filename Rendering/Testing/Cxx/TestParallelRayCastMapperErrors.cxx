@@ -3,6 +3,8 @@
 // Bad input gives a clear error and draws nothing; no crash, no hang.
 #include "vtkParallelRayCastMapper.h"
 
+#include "PARCTestCheck.h"
+
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkExecutive.h"
@@ -190,6 +192,127 @@ int TestParallelRayCastMapperErrors(int, char*[])
       m->SetInputData(image);
     },
     false);
-  std::printf("%d failures\n", Failures);
-  return Failures == 0 ? 0 : 1;
+
+  // Messages that name the problem: errors (nothing drawn) and warnings (drawn or not).
+  auto expect = [&](const char* what,
+                  const std::function<void(vtkParallelRayCastMapper*, vtkVolume*)>& setup,
+                  const char* error, const char* warning)
+  {
+    vtkNew<vtkParallelRayCastMapper> mapper;
+    vtkNew<vtkVolume> volume;
+    vtkNew<vtkVolumeProperty> property;
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(0, 0);
+    opacity->AddPoint(255, 1);
+    vtkNew<vtkColorTransferFunction> color;
+    color->AddRGBPoint(0, 1, 1, 1);
+    property->SetScalarOpacity(opacity);
+    property->SetColor(color);
+    volume->SetProperty(property);
+    volume->SetMapper(mapper);
+    mapper->SetInputData(good());
+    vtkNew<vtkTest::ErrorObserver> messages;
+    mapper->AddObserver(vtkCommand::ErrorEvent, messages);
+    mapper->AddObserver(vtkCommand::WarningEvent, messages);
+    setup(mapper, volume);
+    ren->RemoveAllViewProps();
+    ren->AddVolume(volume);
+    ren->ResetCamera();
+    rw->Render();
+    // A volume the renderer culls (no bounds) still reaches the mapper this way.
+    mapper->Render(ren, volume);
+    const std::string e = messages->GetError() ? messages->GetErrorMessage() : "";
+    const std::string w = messages->GetWarning() ? messages->GetWarningMessage() : "";
+    const bool errorOk = error ? e.find(error) != std::string::npos : e.empty();
+    const bool warningOk = warning ? w.find(warning) != std::string::npos : w.empty();
+    const bool drewOk = !error || mapper->GetNumberOfRays() == 0;
+    if (!errorOk || !warningOk || !drewOk)
+    {
+      std::printf("FAIL %s: error '%s' (expected '%s'), warning '%s' (expected '%s'), rays %lld\n",
+        what, e.c_str(), error ? error : "", w.c_str(), warning ? warning : "",
+        static_cast<long long>(mapper->GetNumberOfRays()));
+      ++Failures;
+    }
+    else
+    {
+      std::printf("expected message for %s: %s%s\n", what, error ? "error naming " : "",
+        error ? error : (warning ? warning : "none"));
+    }
+  };
+  expect(
+    "singular volume matrix", [](vtkParallelRayCastMapper*, vtkVolume* v) { v->SetScale(1, 0, 1); },
+    "volume's matrix is singular", nullptr);
+  expect(
+    "singular direction matrix",
+    [&](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      auto image = good();
+      image->SetDirectionMatrix(1, 0, 0, 0, 0, 0, 0, 0, 1);
+      m->SetInputData(image);
+    },
+    "direction matrix is singular", nullptr);
+  expect(
+    "flat volume 1 x 8 x 8",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      auto image = vtkSmartPointer<vtkImageData>::New();
+      image->SetDimensions(1, 8, 8);
+      image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+      image->GetPointData()->GetScalars()->Fill(150);
+      m->SetInputData(image);
+    },
+    nullptr, "one sample thick along x");
+  expect(
+    "flat volume 8 x 1 x 1",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      auto image = vtkSmartPointer<vtkImageData>::New();
+      image->SetDimensions(8, 1, 1);
+      image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+      image->GetPointData()->GetScalars()->Fill(150);
+      m->SetInputData(image);
+    },
+    nullptr, "one sample thick along y, z");
+  expect(
+    "ImageSampleDistance 0",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      m->SetImageSampleDistance(0);
+      PARC_CHECK(m->GetImageSampleDistance() == 0.1, "ImageSampleDistance 0 gives %g",
+        m->GetImageSampleDistance());
+      m->SetImageSampleDistance(2); // back to a cheap render
+    },
+    nullptr, "ImageSampleDistance 0 is outside");
+  expect(
+    "SampleDistance 1e-3 voxel",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      m->SetSampleDistance(1e-3);
+      m->SetImageSampleDistance(8); // few rays
+    },
+    nullptr, "SampleDistance 0.001 is 1000 times finer");
+  expect(
+    "SampleDistance 1e-6 voxel",
+    [](vtkParallelRayCastMapper* m, vtkVolume*) { m->SetSampleDistance(1e-6); },
+    "SampleDistance 1e-06 would take", nullptr);
+  expect(
+    "cropping fence",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      m->CroppingOn();
+      m->SetCroppingRegionPlanes(2, 5, 2, 5, 2, 5);
+      m->SetCroppingRegionFlagsToFence();
+    },
+    "Cropping supports only the single subvolume", nullptr);
+  expect(
+    "cropping planes not a box",
+    [](vtkParallelRayCastMapper* m, vtkVolume*)
+    {
+      m->CroppingOn();
+      m->SetCroppingRegionPlanes(5, 2, 2, 5, 2, 5);
+      m->SetCroppingRegionFlagsToSubVolume();
+    },
+    "CroppingRegionPlanes (5, 2, 2, 5, 2, 5) are not a box", nullptr);
+  std::printf("%d failures\n", Failures + parctest::Failures());
+  return Failures + parctest::Failures() == 0 ? 0 : 1;
 }
