@@ -32,12 +32,40 @@ Matrix4 Invert(const Matrix4& m)
   return r;
 }
 
+// The direction of the perspective ray through NDC (x, y) of the projection m (row major, to
+// clip space): the ray lies on the planes (row0 - x row3) . p = 0 and (row1 - y row3) . p = 0,
+// so it runs along the cross product of their normals, oriented to where w = row3 . p grows
+// (in front of the eye). Rows 0, 1 and 3 do not involve the near and far planes.
+void PerspectiveDirection(const Matrix4& m, double x, double y, double d[3])
+{
+  double a[3], b[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    a[k] = m[k] - x * m[12 + k];
+    b[k] = m[4 + k] - y * m[12 + k];
+  }
+  d[0] = a[1] * b[2] - a[2] * b[1];
+  d[1] = a[2] * b[0] - a[0] * b[2];
+  d[2] = a[0] * b[1] - a[1] * b[0];
+  if (d[0] * m[12] + d[1] * m[13] + d[2] * m[14] < 0)
+  {
+    d[0] = -d[0];
+    d[1] = -d[1];
+    d[2] = -d[2];
+  }
+}
+
+bool IsZero(const Matrix4& m)
+{
+  return std::all_of(m.begin(), m.end(), [](double v) { return v == 0; });
+}
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
 void RayGeometry::Prepare()
 {
-  const Matrix4 ndcFromWorld = Invert(this->WorldFromNDC);
+  this->Projection = IsZero(this->NDCFromWorld) ? Invert(this->WorldFromNDC) : this->NDCFromWorld;
+  const Matrix4& ndcFromWorld = this->Projection;
   const Matrix4 worldFromIndex = Invert(this->IndexFromWorld);
   this->NDCFromIndex = Multiply(ndcFromWorld, worldFromIndex);
   // Near and far points of a pixel's ray are linear in its NDC (x, y) in homogeneous index
@@ -63,6 +91,11 @@ void RayGeometry::Prepare()
           this->PixelToNDC(i, static_cast<double>(j), x, y);
           double nearI[3], farI[3], d[3];
           double nw = 0, fw = 0;
+          if (this->Perspective)
+          {
+            PerspectiveDirection(this->NDCFromIndex, x, y, d);
+          }
+          else
           {
             double nh[4], fh[4];
             for (int r = 0; r < 4; ++r)
@@ -156,6 +189,18 @@ void RayGeometry::WorldRay(int i, int j, double origin[3], double direction[3]) 
 {
   double x, y;
   this->PixelToNDC(i, j, x, y);
+  if (this->Perspective && !IsZero(this->Projection))
+  {
+    PerspectiveDirection(this->Projection, x, y, direction);
+    const double len = std::sqrt(
+      direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+    for (int a = 0; a < 3; ++a)
+    {
+      direction[a] /= len;
+    }
+    std::copy(this->Eye.begin(), this->Eye.end(), origin);
+    return;
+  }
   const double nearNDC[4] = { x, y, -1, 1 }, farNDC[4] = { x, y, 1, 1 };
   double n[4], f[4];
   Transform(this->WorldFromNDC, nearNDC, n);

@@ -104,7 +104,14 @@ inline bool ClipToPlanes(const double o[3], const double d[3], const std::vector
  */
 struct VTKPARCRENDERING_EXPORT RayGeometry
 {
-  Matrix4 WorldFromNDC{};   ///< inverse of the camera's composite projection
+  Matrix4 WorldFromNDC{}; ///< inverse of the camera's composite projection
+  /**
+   * The camera's composite projection itself (world -> clip). Perspective rays are taken from
+   * its rows 0, 1 and 3, which do not depend on the near and far planes, so they are exact for
+   * any near/far (the inverse loses the far plane's w to cancellation when near/far is tiny).
+   * Left all zero, the inverse of WorldFromNDC is used.
+   */
+  Matrix4 NDCFromWorld{};
   Matrix4 IndexFromWorld{}; ///< world -> continuous sample index (affine)
   std::array<double, 3> Eye{ { 0, 0, 0 } };
   std::array<double, 3> ViewDirection{ { 0, 0, -1 } };
@@ -125,8 +132,10 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   /// Project a continuous index point to image pixel coordinates; false if behind the eye.
   bool ProjectIndexPoint(const double p[3], double& x, double& y) const;
 
-  /// Derived by Prepare(): the projection of index space, and every pixel's index-space ray
-  /// (origin and direction, 3 floats each), which scan conversion and casting share.
+  /// Derived by Prepare(): the projection in use (NDCFromWorld, or the inverse of
+  /// WorldFromNDC), the projection of index space, and every pixel's index-space ray (origin
+  /// and direction, 3 floats each), which scan conversion and casting share.
+  Matrix4 Projection{};
   Matrix4 NDCFromIndex{};
   std::vector<float> Origins, Directions;
   void Prepare();

@@ -1438,6 +1438,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
   vtkparc::WorldFromIndex(vol, this->Scene.Input, this->WorldFromIndex);
   vtkMatrix4x4::Invert(this->WorldFromIndex, indexFromWorld);
   g.WorldFromNDC = ToMatrix4(worldFromNDC);
+  g.NDCFromWorld = ToMatrix4(projection); // rays from the forward projection: exact for any near
   g.IndexFromWorld = ToMatrix4(indexFromWorld);
   camera->GetPosition(g.Eye.data());
   camera->GetDirectionOfProjection(g.ViewDirection.data());
