@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace vtkparc
 {
@@ -27,14 +28,16 @@ namespace
 template <typename T>
 struct RayIntegrator
 {
+  // Integer samples are never NaN: their lookups skip the NaN guard.
+  static constexpr bool MayBeNaN = std::is_floating_point<T>::value;
   const Sampler<T>& S;
   const ClassificationTables& Tables;
   const ShadingParameters& Shading;
   const Shader& Lighting;
   const VolumeSamples<T>& Volume;
   bool NeedGradient;
-  float Scale, Shift; // table coordinate u = v * Scale + Shift
-  float GradientScale;
+  TableCoordinate<T> Coordinate; // a sample value's table coordinate
+  float GradientScale;           // gradient opacity table coordinate per stored gradient unit
   float Terminate;
 
   // Accumulators of one ray.
@@ -79,7 +82,8 @@ struct RayIntegrator
     const float* gradientOpacity = this->Tables.GradientOpacity.data();
     const int gradientSize = static_cast<int>(this->Tables.GradientOpacity.size());
     const int size = this->Tables.Size;
-    const float scale = this->Scale, shift = this->Shift, gradientScale = this->GradientScale;
+    const TableCoordinate<T> coordinate = this->Coordinate;
+    const float gradientScale = this->GradientScale;
     const float stop = terminate ? this->Terminate : 2.0f;
     const bool needGradient = this->NeedGradient, shade = this->Shading.Enabled;
     const float o0 = o[0], o1 = o[1], o2 = o[2], d0 = d[0], d1 = d[1], d2 = d[2];
@@ -93,14 +97,15 @@ struct RayIntegrator
       const float t = static_cast<float>(static_cast<double>(k) * step);
       const float p[3] = { o0 + t * d0, o1 + t * d1, o2 + t * d2 };
       const Cell cell = this->S.Locate(p);
-      const float u = this->S.Value(cell) * scale + shift;
-      float a = Lookup(opacity, size, u);
+      // NaN (a NaN voxel, or an infinite one in a trilinear cell) gives a = NaN: dropped here.
+      const float u = coordinate(this->S.Value(cell));
+      float a = Lookup<MayBeNaN>(opacity, size, u);
       if (!(a > 0))
       {
         continue;
       }
       float rgb[3];
-      LookupColor(color, size, u, rgb);
+      LookupColor<false>(color, size, u, rgb); // a > 0: u is not NaN
       if (needGradient)
       {
         float g[3];
@@ -108,7 +113,7 @@ struct RayIntegrator
         if (gradientSize > 1)
         {
           const float m = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-          a *= Lookup(gradientOpacity, gradientSize, m * gradientScale);
+          a = std::min(a * Lookup(gradientOpacity, gradientSize, m * gradientScale), 1.0f);
           if (!(a > 0))
           {
             continue;
@@ -180,13 +185,13 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
     hi[a] = set ? options.Bounds[2 * a + 1] : volume.Dims[a] - 1.0;
   }
   const double step = options.SampleDistance;
-  const double range = tables.ScalarMax - tables.ScalarMin;
-  const float scale = static_cast<float>(range > 0 ? (tables.Size - 1) / range : 0.0);
-  const float shift = static_cast<float>(-tables.ScalarMin * scale);
+  const TableCoordinate<T> coordinate(tables);
   const bool needGradient = volume.Gradient && (shading.Enabled || !tables.GradientOpacity.empty());
+  // Stored gradients are in units of volume.GradientUnit (a power of two: exact); dividing
+  // GradientMax by it first keeps the scale finite for any finite data (1e-310 doubles).
   const float gradientScale =
     static_cast<float>(tables.GradientOpacity.size() > 1 && tables.GradientMax > 0
-        ? (tables.GradientOpacity.size() - 1) / tables.GradientMax
+        ? (tables.GradientOpacity.size() - 1) / (tables.GradientMax / volume.GradientUnit)
         : 0.0);
   const CubeLattice& L = occupancy.Lattice;
   const bool walk = skip && !occupancy.NonEmpty.empty();
@@ -195,12 +200,16 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
   std::vector<std::array<std::int64_t, 4>> rowStats(
     static_cast<std::size_t>(H), { { 0, 0, 0, 0 } });
-  const Shader lighting(shading);
+  Shader shader(shading);
+  shader.MinLength =
+    static_cast<float>(MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing) /
+      volume.GradientUnit);
+  const Shader& lighting = shader;
 
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
-      RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, scale, shift,
+      RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, coordinate,
         gradientScale, static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, {}, 0, 0 };
       for (vtkIdType j = j0; j < j1; ++j)
       {

@@ -43,6 +43,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
       hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
       const double span = (hi[a] - lo[a]) * volume.Spacing[a];
       out[a] = span > 0 ? (at(hi[0], hi[1], hi[2]) - at(lo[0], lo[1], lo[2])) / span : 0.0;
+      out[a] = std::isfinite(out[a]) ? out[a] : 0.0;
     }
   };
   const double exponent = fn.OpacityUnitDistance > 0 ? step / fn.OpacityUnitDistance : 1.0;
@@ -90,6 +91,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
             }
             double value = 0, grad[3] = { 0, 0, 0 };
             const bool needGradient = shading.Enabled || fn.GradientOpacity;
+            bool hasValue = true;
             for (int corner = 0; corner < 8; ++corner)
             {
               const int cx = b[0] + (corner & 1), cy = b[1] + ((corner >> 1) & 1),
@@ -104,11 +106,17 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
                   ? 1.0
                   : 0.0;
               }
+              // (A flat axis repeats its sample: that corner is the same voxel.)
+              const double v = at(cx, cy, cz);
+              if (!std::isfinite(v) && (volume.Linear || w > 0))
+              {
+                hasValue = volume.Linear ? false : hasValue && !std::isnan(v);
+              }
               if (w == 0)
               {
                 continue;
               }
-              value += w * at(cx, cy, cz);
+              value += w * v;
               if (needGradient)
               {
                 double gv[3];
@@ -119,11 +127,22 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
                 }
               }
             }
+            if (!hasValue)
+            {
+              continue;
+            }
+            value = std::min(std::max(value, fn.ScalarMin), fn.ScalarMax);
+            // |grad| without overflow or underflow: scaled by its largest component.
+            const double gm =
+              std::max({ std::fabs(grad[0]), std::fabs(grad[1]), std::fabs(grad[2]) });
+            const double len = gm > 0 ? gm *
+                std::sqrt((grad[0] / gm) * (grad[0] / gm) + (grad[1] / gm) * (grad[1] / gm) +
+                  (grad[2] / gm) * (grad[2] / gm))
+                                      : 0.0;
             double alpha = std::min(std::max(fn.Opacity(value), 0.0), 1.0);
             if (fn.GradientOpacity)
             {
-              alpha *= fn.GradientOpacity(
-                std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]));
+              alpha *= std::min(std::max(fn.GradientOpacity(len), 0.0), 1.0);
             }
             if (!(alpha > 0))
             {
@@ -132,11 +151,13 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
             alpha = 1 - std::pow(1 - alpha, exponent);
             double c[3];
             fn.Color(value, c);
+            for (double& v : c)
+            {
+              v = std::min(std::max(v, 0.0), 1.0);
+            }
             if (shading.Enabled)
             {
-              const double len =
-                std::sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
-              if (len > 1e-12)
+              if (len > fn.MinimumNormalGradient)
               {
                 const double* L = shading.LightDirection.data();
                 double h[3] = { L[0] + view[0], L[1] + view[1], L[2] + view[2] };
@@ -161,6 +182,11 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
                 {
                   v *= shading.Ambient + shading.Diffuse;
                 }
+              }
+              // Clamped before it is premultiplied: colour never exceeds alpha.
+              for (double& v : c)
+              {
+                v = std::isnan(v) ? 0.0 : std::min(std::max(v, 0.0), 1.0);
               }
             }
             const double w = (1 - C[3]) * alpha;

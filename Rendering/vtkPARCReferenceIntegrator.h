@@ -15,6 +15,7 @@
 #include "vtkPARCRayGeometry.h" // for RayGeometry
 #include "vtkPARCSampling.h"    // for VolumeSamples, ShadingParameters
 
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -25,6 +26,11 @@ namespace vtkparc
  * `step` world units from each ray's origin, exact transfer functions (the callbacks evaluate
  * the user's functions themselves), trilinear interpolation of samples and of central
  * difference gradients, no skipping and no early termination. Slow and plain on purpose.
+ *
+ * Non-finite voxels, as the fast path treats them: a trilinear sample of a cell with a NaN or
+ * infinite corner, or a nearest sample of a NaN voxel, has no value and is transparent; a
+ * nearest sample of an infinite voxel is clamped into [ScalarMin, ScalarMax]. A gradient
+ * component that is not finite is 0. Shaded colour is clamped to [0, 1].
  */
 struct ReferenceFunctions
 {
@@ -32,6 +38,11 @@ struct ReferenceFunctions
   std::function<void(double, double[3])> Color;
   std::function<double(double)> GradientOpacity; ///< empty: off
   double OpacityUnitDistance = 1;
+  /// Sample values are clamped into [ScalarMin, ScalarMax] before the functions see them (the
+  /// fast path's table range: only an infinite sample lies outside it).
+  double ScalarMin = -HUGE_VAL, ScalarMax = HUGE_VAL;
+  /// Gradients no longer than this (world units) have no normal (see MinimumNormalGradient).
+  double MinimumNormalGradient = 0;
 };
 
 /// `clippingPlanes` (index space, see CastOptions::ClippingPlanes): only samples inside all.

@@ -6,7 +6,9 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace vtkparc
 {
@@ -25,10 +27,58 @@ void ClassificationTables::CorrectForStep(double step, double unit)
 //------------------------------------------------------------------------------
 template <typename T>
 void ComputeGradients(
-  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude)
+  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude, double& unit)
 {
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
-  gradient.resize(3 * static_cast<std::size_t>(nx) * ny * nz);
+  const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
+  gradient.resize(3 * n);
+  // The finite range bounds every finite gradient component by range / spacing: the unit is
+  // the power of two at or above that bound over all axes (stored magnitudes are at most 1).
+  std::vector<std::array<double, 2>> sliceRange(
+    nz, { { std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() } });
+  vtkSMPTools::For(0, nz,
+    [&](vtkIdType z0, vtkIdType z1)
+    {
+      for (vtkIdType z = z0; z < z1; ++z)
+      {
+        const T* d = volume.Data + static_cast<std::size_t>(nx) * ny * z;
+        double lo = sliceRange[z][0], hi = sliceRange[z][1];
+        for (std::size_t i = 0; i < static_cast<std::size_t>(nx) * ny; ++i)
+        {
+          const double v = static_cast<double>(d[i]);
+          if (std::isfinite(v))
+          {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+          }
+        }
+        sliceRange[z] = { { lo, hi } };
+      }
+    });
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& r : sliceRange)
+  {
+    lo = std::min(lo, r[0]);
+    hi = std::max(hi, r[1]);
+  }
+  double inverseSpacing = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (volume.Dims[a] > 1 && volume.Spacing[a] > 0)
+    {
+      inverseSpacing = std::max(inverseSpacing, 1.0 / volume.Spacing[a]);
+    }
+  }
+  // Half the range, so that the range of data near the ends of double's range is finite.
+  const double bound = (0.5 * hi - 0.5 * lo) * inverseSpacing * std::sqrt(3.0);
+  unit = 1;
+  if (bound > 0 && std::isfinite(bound))
+  {
+    int e = 0;
+    std::frexp(bound, &e);
+    unit = std::ldexp(1.0, e + 1); // >= 2 * bound
+  }
+  const double perUnit = 1.0 / unit; // a power of two: exact
   std::vector<double> rowMax(nz, 0.0);
   vtkSMPTools::For(0, nz,
     [&](vtkIdType z0, vtkIdType z1)
@@ -43,22 +93,23 @@ void ComputeGradients(
             float g[3];
             for (int a = 0; a < 3; ++a)
             {
-              int lo[3] = { c[0], c[1], c[2] }, hi[3] = { c[0], c[1], c[2] };
-              lo[a] = std::max(c[a] - 1, 0);
-              hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
-              const double span = (hi[a] - lo[a]) * volume.Spacing[a];
+              int lo3[3] = { c[0], c[1], c[2] }, hi3[3] = { c[0], c[1], c[2] };
+              lo3[a] = std::max(c[a] - 1, 0);
+              hi3[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
+              const double span = (hi3[a] - lo3[a]) * volume.Spacing[a];
               const double vl = static_cast<double>(
-                volume.Data[lo[0] + nx * (lo[1] + static_cast<std::int64_t>(ny) * lo[2])]);
+                volume.Data[lo3[0] + nx * (lo3[1] + static_cast<std::int64_t>(ny) * lo3[2])]);
               const double vh = static_cast<double>(
-                volume.Data[hi[0] + nx * (hi[1] + static_cast<std::int64_t>(ny) * hi[2])]);
-              g[a] = span > 0 ? static_cast<float>((vh - vl) / span) : 0.0f;
+                volume.Data[hi3[0] + nx * (hi3[1] + static_cast<std::int64_t>(ny) * hi3[2])]);
+              const double ga = span > 0 ? (vh - vl) / span * perUnit : 0.0;
+              g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
             }
             const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
             gradient[p] = g[0];
             gradient[p + 1] = g[1];
             gradient[p + 2] = g[2];
-            rowMax[z] = std::max(
-              rowMax[z], std::sqrt(static_cast<double>(g[0]) * g[0] + g[1] * g[1] + g[2] * g[2]));
+            const double g0 = g[0], g1 = g[1], g2 = g[2];
+            rowMax[z] = std::max(rowMax[z], std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
           }
         }
       }
@@ -68,11 +119,12 @@ void ComputeGradients(
   {
     maxMagnitude = std::max(maxMagnitude, m);
   }
+  maxMagnitude *= unit;
 }
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCRENDERING_EXPORT void ComputeGradients<T>(                                       \
-    const VolumeSamples<T>&, std::vector<float>&, double&)
+    const VolumeSamples<T>&, std::vector<float>&, double&, double&)
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

@@ -42,8 +42,10 @@ struct VTKPARCRENDERING_EXPORT ClassificationTables
  * Phong shading of the gradient normal, two-sided: colour * (ambient + diffuse |N.L|) +
  * specular |N.H|^power, with N the normalised gradient, L the direction to the (first)
  * light and H the half vector between L and the direction to the eye, all in the data frame
- * (index axes scaled by the spacing). Where the gradient vanishes there is no normal and the
- * sample gets colour * (ambient + diffuse), no highlight.
+ * (index axes scaled by the spacing). Where the gradient is shorter than
+ * MinimumNormalGradient (relative to the data's range, so the picture does not depend on the
+ * data's magnitude) there is no normal and the sample gets colour * (ambient + diffuse), no
+ * highlight. The shaded colour is clamped to [0, 1] before it is premultiplied by opacity.
  */
 struct VTKPARCRENDERING_EXPORT ShadingParameters
 {
@@ -60,31 +62,55 @@ struct VolumeSamples
   const T* Data = nullptr;
   std::array<int, 3> Dims{ { 1, 1, 1 } };
   std::array<double, 3> Spacing{ { 1, 1, 1 } };
-  /// Per-voxel gradient in the data frame (3 floats, world units), or null: needed for
-  /// shading and gradient opacity.
+  /// Per-voxel gradient in the data frame (3 floats, in units of GradientUnit world
+  /// gradients), or null: needed for shading and gradient opacity.
   const float* Gradient = nullptr;
+  /// World gradient of one stored gradient unit: a power of two (ComputeGradients picks it so
+  /// that stored gradients of any finite data neither overflow nor underflow float; scaling by
+  /// a power of two changes no rounding, so the picture does not depend on it).
+  double GradientUnit = 1;
   bool Linear = true; ///< trilinear, else nearest
 };
 
-/// Per-voxel gradient in the data frame (central differences, one-sided at the border).
+/**
+ * Per-voxel gradient in the data frame (central differences, one-sided at the border), stored
+ * in units of `unit` (a power of two at least the largest gradient the finite range of the
+ * data allows). A component that is not finite (a NaN or infinite neighbour) is stored as 0.
+ * `maxMagnitude` is the largest magnitude in world units.
+ */
 template <typename T>
 void ComputeGradients(
-  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude);
+  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude, double& unit);
+
+/// Shorter gradients (world units) have no normal: 2^-40 of the table's scalar range over the
+/// smallest spacing, so the rule scales with the data (the fast and reference paths share it).
+inline double MinimumNormalGradient(
+  double scalarMin, double scalarMax, const std::array<double, 3>& spacing)
+{
+  const double range = scalarMax - scalarMin;
+  const double s = std::min({ spacing[0], spacing[1], spacing[2] });
+  return range > 0 && range < HUGE_VAL && s > 0 ? std::ldexp(range / s, -40) : 0.0;
+}
 
 // Linear table lookup, clamped at the ends (the convention OpacitySupport::FromTable assumes).
+// A NaN coordinate reads entry 0 and returns NaN, which the integrators' `a > 0` test drops:
+// a NaN sample is transparent. (max(0, x) is 0 for NaN x, so the index is always in range.)
+// MayBeNaN = false, for coordinates that cannot be NaN (integer data), skips that max.
+template <bool MayBeNaN = true>
 inline float Lookup(const float* table, int size, float u)
 {
-  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1));
-  int i = static_cast<int>(u);
+  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1)); // NaN stays NaN
+  int i = static_cast<int>(MayBeNaN ? std::max(0.0f, u) : u);
   i = std::min(i, size - 2);
   const float f = u - static_cast<float>(i);
   return table[i] + f * (table[i + 1] - table[i]);
 }
 
+template <bool MayBeNaN = true>
 inline void LookupColor(const float* table, int size, float u, float c[3])
 {
-  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1));
-  int i = static_cast<int>(u);
+  u = std::min(std::max(u, 0.0f), static_cast<float>(size - 1)); // NaN stays NaN
+  int i = static_cast<int>(MayBeNaN ? std::max(0.0f, u) : u);
   i = std::min(i, size - 2);
   const float f = u - static_cast<float>(i);
   const float* a = table + 3 * i;
@@ -101,10 +127,70 @@ struct Cell
   float F[3];
 };
 
+/// The type samples of T are interpolated in: float, but double for double data (values beyond
+/// float's range would overflow).
+template <typename T>
+struct SampleValue
+{
+  using Type = float;
+};
+template <>
+struct SampleValue<double>
+{
+  using Type = double;
+};
+
+/**
+ * A sample value's table coordinate u = (v - ScalarMin) (Size - 1) / (ScalarMax - ScalarMin).
+ * Integer data: in float, as v * Scale + Shift. Float and double data: in double, so that any
+ * finite range maps at full precision (a range of 1e-38 or of 1e45 overflows a float scale).
+ * NaN stays NaN, ±Inf stays ±Inf (the lookups clamp it to the table ends).
+ */
+template <typename T>
+struct TableCoordinate
+{
+  float Scale = 0, Shift = 0;
+  explicit TableCoordinate(const ClassificationTables& t)
+  {
+    const double range = t.ScalarMax - t.ScalarMin;
+    this->Scale = static_cast<float>(range > 0 ? (t.Size - 1) / range : 0.0);
+    this->Shift = static_cast<float>(-t.ScalarMin * this->Scale);
+  }
+  inline float operator()(float v) const { return v * this->Scale + this->Shift; }
+};
+
+template <typename T>
+struct FloatingTableCoordinate
+{
+  double Min = 0, Scale = 0;
+  explicit FloatingTableCoordinate(const ClassificationTables& t)
+  {
+    const double range = t.ScalarMax - t.ScalarMin;
+    this->Min = t.ScalarMin;
+    this->Scale = range > 0 && range < HUGE_VAL ? (t.Size - 1) / range : 0.0;
+  }
+  inline float operator()(typename SampleValue<T>::Type v) const
+  {
+    return static_cast<float>((static_cast<double>(v) - this->Min) * this->Scale);
+  }
+};
+template <>
+struct TableCoordinate<float> : FloatingTableCoordinate<float>
+{
+  using FloatingTableCoordinate<float>::FloatingTableCoordinate;
+};
+template <>
+struct TableCoordinate<double> : FloatingTableCoordinate<double>
+{
+  using FloatingTableCoordinate<double>::FloatingTableCoordinate;
+};
+
 template <typename T>
 class Sampler
 {
 public:
+  using ValueType = typename SampleValue<T>::Type;
+
   explicit Sampler(const VolumeSamples<T>& v)
     : V(v)
     , Sx(1)
@@ -135,7 +221,7 @@ public:
     return c;
   }
 
-  inline float Value(const Cell& c) const
+  inline ValueType Value(const Cell& c) const
   {
     const T* d = this->V.Data + c.Base;
     if (!this->V.Linear)
@@ -143,17 +229,18 @@ public:
       const std::int64_t o = (c.F[0] >= 0.5f ? this->Sx * this->Step[0] : 0) +
         (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) +
         (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
-      return static_cast<float>(d[o]);
+      return static_cast<ValueType>(d[o]);
     }
     const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
                        dz = this->Sz * this->Step[2];
-    const float v000 = static_cast<float>(d[0]), v100 = static_cast<float>(d[dx]);
-    const float v010 = static_cast<float>(d[dy]), v110 = static_cast<float>(d[dx + dy]);
-    const float v001 = static_cast<float>(d[dz]), v101 = static_cast<float>(d[dx + dz]);
-    const float v011 = static_cast<float>(d[dy + dz]), v111 = static_cast<float>(d[dx + dy + dz]);
-    const float x00 = v000 + c.F[0] * (v100 - v000), x10 = v010 + c.F[0] * (v110 - v010);
-    const float x01 = v001 + c.F[0] * (v101 - v001), x11 = v011 + c.F[0] * (v111 - v011);
-    const float y0 = x00 + c.F[1] * (x10 - x00), y1 = x01 + c.F[1] * (x11 - x01);
+    const ValueType v000 = static_cast<ValueType>(d[0]), v100 = static_cast<ValueType>(d[dx]);
+    const ValueType v010 = static_cast<ValueType>(d[dy]), v110 = static_cast<ValueType>(d[dx + dy]);
+    const ValueType v001 = static_cast<ValueType>(d[dz]), v101 = static_cast<ValueType>(d[dx + dz]);
+    const ValueType v011 = static_cast<ValueType>(d[dy + dz]),
+                    v111 = static_cast<ValueType>(d[dx + dy + dz]);
+    const ValueType x00 = v000 + c.F[0] * (v100 - v000), x10 = v010 + c.F[0] * (v110 - v010);
+    const ValueType x01 = v001 + c.F[0] * (v101 - v001), x11 = v011 + c.F[0] * (v111 - v011);
+    const ValueType y0 = x00 + c.F[1] * (x10 - x00), y1 = x01 + c.F[1] * (x11 - x01);
     return y0 + c.F[2] * (y1 - y0);
   }
 
@@ -199,6 +286,9 @@ private:
 struct Shader
 {
   float L[3], Ambient, Diffuse, Specular, LightColor[3];
+  /// Gradients no longer than this (in the stored gradient's units) have no normal; set it
+  /// from MinimumNormalGradient (over VolumeSamples::GradientUnit).
+  float MinLength = 1e-12f;
   std::vector<float> Power; // |N.H|^p sampled on [0, 1]
   int PowerLast = 0;
 
@@ -238,12 +328,13 @@ struct Shader
   inline void Shade(const float g[3], const float H[3], float c[3]) const
   {
     const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (!(len > 1e-12f))
+    if (!(len > this->MinLength))
     {
       const float k = this->Ambient + this->Diffuse;
-      c[0] *= k;
-      c[1] *= k;
-      c[2] *= k;
+      for (int a = 0; a < 3; ++a)
+      {
+        c[a] = std::min(1.0f, std::max(0.0f, c[a] * k));
+      }
       return;
     }
     const float inv = 1.0f / len;
@@ -255,9 +346,10 @@ struct Shader
     const float power = this->Power[i] + f * (this->Power[i + 1] - this->Power[i]);
     const float diffuse = this->Ambient + this->Diffuse * nl;
     const float specular = this->Specular * power;
+    // Clamped to [0, 1] (NaN to 0) before it is premultiplied: colour never exceeds alpha.
     for (int a = 0; a < 3; ++a)
     {
-      c[a] = c[a] * diffuse + specular * this->LightColor[a];
+      c[a] = std::min(1.0f, std::max(0.0f, c[a] * diffuse + specular * this->LightColor[a]));
     }
   }
 };

@@ -32,14 +32,15 @@ template <typename T>
 void CastTyped(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
-  std::vector<float>& depth, CastStatistics& stats)
+  const float* gradient, double gradientUnit, bool reference, double referenceStep,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
   volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
   volume.Spacing = { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } };
   volume.Gradient = gradient;
+  volume.GradientUnit = gradientUnit;
   volume.Linear = scene.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
   if (!reference)
   {
@@ -66,6 +67,10 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
     fn.GradientOpacity = [go](double m) { return go->GetValue(m); };
   }
   fn.OpacityUnitDistance = scene.Property->GetScalarOpacityUnitDistance();
+  fn.ScalarMin = tables.ScalarMin;
+  fn.ScalarMax = tables.ScalarMax;
+  fn.MinimumNormalGradient =
+    MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing);
   const double minSpacing =
     std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
   ReferenceCast(volume, fn, shading, geometry, referenceStep * minSpacing, maxDistance, rgba,
@@ -103,13 +108,13 @@ void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6]
 
 template <typename T>
 void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
-  std::vector<float>& g, double& gmax)
+  std::vector<float>& g, double& gmax, double& unit)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
-  ComputeGradients(volume, g, gmax);
+  ComputeGradients(volume, g, gmax, unit);
 }
 } // anonymous namespace
 
@@ -231,13 +236,13 @@ ShadingParameters MakeShading(
 void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
-  std::vector<float>& depth, CastStatistics& stats)
+  const float* gradient, double gradientUnit, bool reference, double referenceStep,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
 {
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options,
-      maxDistance, gradient, reference, referenceStep, rgba, depth, stats));
+      maxDistance, gradient, gradientUnit, reference, referenceStep, rgba, depth, stats));
   }
 }
 
@@ -260,12 +265,13 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   }
 }
 
-void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude)
+void ComputeSceneGradients(
+  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude, double& unit)
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(
-      GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude));
+    vtkTemplateMacro(GradientsTyped<VTK_TT>(
+      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit));
   }
 }
 
@@ -371,10 +377,11 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
   t.Size = integral && range >= 1 && range < 65536 ? static_cast<int>(range) + 1 : 4096;
   if (!(t.ScalarMax > t.ScalarMin))
   {
-    t.ScalarMax = t.ScalarMin + 1; // constant volume (or no data)
+    // Constant volume (or no data); a step that 1e45 + 1 would not make.
+    t.ScalarMax = t.ScalarMin + std::max(1.0, std::ldexp(std::fabs(t.ScalarMin), -20));
     t.Size = 2;
   }
-  if (!std::isfinite(t.ScalarMin))
+  if (!std::isfinite(t.ScalarMin) || !std::isfinite(t.ScalarMax))
   {
     t.ScalarMin = 0;
     t.ScalarMax = 1;
@@ -394,6 +401,11 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
     {
       t.Color[3 * i] = t.Color[3 * i + 1] = t.Color[3 * i + 2] = gray[i];
     }
+  }
+  // Colour in [0, 1] (NaN to 0): premultiplied, it never exceeds the opacity.
+  for (float& c : t.Color)
+  {
+    c = std::min(1.0f, std::max(0.0f, c));
   }
 }
 

@@ -68,12 +68,13 @@ VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(vtkRenderer* renderer, con
 VTKPARCRENDERING_EXPORT void BuildTables(
   const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& tables);
 
-/// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars.
+/// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars;
+/// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit).
 VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, bool reference, double referenceStep, std::vector<float>& rgba,
-  std::vector<float>& depth, CastStatistics& statistics);
+  const float* gradient, double gradientUnit, bool reference, double referenceStep,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
 /**
  * Ranges of every cube of `ranges.Lattice`, a lattice whose sample 0 is the input's sample
  * `origin` (index space: the input's first sample is 0).
@@ -83,9 +84,9 @@ VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(
 /// Ranges of the whole-extent lattice's cubes [begin, end) from the scene's input block.
 VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);
-/// Per-voxel gradients of the scene's scalars (see ComputeGradients).
+/// Per-voxel gradients of the scene's scalars, in units of `unit` (see ComputeGradients).
 VTKPARCRENDERING_EXPORT void ComputeSceneGradients(
-  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude);
+  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude, double& unit);
 
 } // namespace vtkparc
 

@@ -225,6 +225,7 @@ public:
   std::array<int, 3> RangesOrigin{ { 0, 0, 0 } }; // the lattice's sample 0 in the input
   std::vector<float> Gradient;
   double GradientMax = 0;
+  double GradientUnit = 1; // world gradient of one stored unit (a power of two)
   bool HaveGradient = false;
 
   // ---- classification, rebuilt when the transfer functions, the step or the range change
@@ -887,8 +888,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     {
       vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy,
         skip ? &this->Bounds : nullptr, g, options, this->MaxDistance,
-        this->HaveGradient ? this->Gradient.data() : nullptr, self->UseReferenceIntegrator,
-        self->ReferenceStep, image.RGBA, image.Depth, stats);
+        this->HaveGradient ? this->Gradient.data() : nullptr, this->GradientUnit,
+        self->UseReferenceIntegrator, self->ReferenceStep, image.RGBA, image.Depth, stats);
     }
     catch (const std::exception& e)
     {
@@ -1220,7 +1221,8 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
     -std::numeric_limits<double>::infinity() };
   if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
   {
-    this->Scene.Scalars->GetRange(range, 0);
+    // Finite values only: one NaN or infinite voxel must not collapse the tables' range.
+    this->Scene.Scalars->GetFiniteRange(range, 0);
   }
   if (this->Parallel)
   {
@@ -1290,7 +1292,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       }
       if (needGradient && !this->HaveGradient)
       {
-        vtkparc::ComputeSceneGradients(scene, this->Gradient, this->GradientMax);
+        vtkparc::ComputeSceneGradients(
+          scene, this->Gradient, this->GradientMax, this->GradientUnit);
         this->HaveGradient = true;
       }
     }
