@@ -109,6 +109,10 @@ add_test(NAME PARC::Stress-list
   COMMAND "${CMAKE_COMMAND}" "-DPYTHON=${Python3_EXECUTABLE}" "-DSUITE=${_py}/stress_suite.py"
     "-DREADME=${CMAKE_CURRENT_SOURCE_DIR}/README.md" -P "${CMAKE_CURRENT_SOURCE_DIR}/StressList.cmake")
 set_tests_properties(PARC::Stress-list PROPERTIES ENVIRONMENT "${_env}" LABELS PARC)
+add_test(NAME PARC::Stress
+  COMMAND "${Python3_EXECUTABLE}" "${_py}/stress_suite.py" --jobs 2 --timeout 120)
+set_tests_properties(PARC::Stress PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
 
 # A pass pattern makes ctest ignore the exit code: a rank that crashes after printing OK (at
 # exit, in a destructor) must still fail the test.
