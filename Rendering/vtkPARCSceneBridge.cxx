@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -28,6 +29,142 @@ namespace vtkparc
 {
 namespace
 {
+// A transfer function sampled at x0 + i dx, each entry equal to the function's own evaluation
+// there (GetColor / GetValue). VTK 9.2's GetTable is not: vtkColorTransferFunction::GetTable
+// gives black for an entry exactly on the first node unless it is the table's first entry (the
+// "at the first node" case compares x with the table's start), and both GetTable compute an
+// entry's scalar as x0 + (i / (n - 1)) (x1 - x0), an ulp away from the scalar the lookup maps
+// to the entry, which moves the entry across a step (clamping off at the last node, duplicate
+// scalars, sharpness > 0.99). Evaluating the function per entry is exact but scans the nodes
+// each time (entries x nodes); so an entry strictly between two nodes is evaluated on a copy of
+// those two nodes alone (the same arithmetic on the same numbers: inside a segment the function
+// depends on its two nodes only), an entry on a node on the function itself, and the entries
+// beyond the first or the last node once per side (constant there: the end node's value with
+// clamping, else 0). Functions whose evaluation might depend on more (a subclass, indexed
+// lookup, a log scale) are evaluated per entry.
+template <typename Function>
+struct Segments;
+
+template <>
+struct Segments<vtkColorTransferFunction>
+{
+  static constexpr int Components = 3;
+  static constexpr int NodeSize = 6;
+  static bool Splittable(vtkColorTransferFunction* f)
+  {
+    return std::strcmp(f->GetClassName(), "vtkColorTransferFunction") == 0 &&
+      !f->GetIndexedLookup() && f->GetScale() == VTK_CTF_LINEAR;
+  }
+  static void Evaluate(vtkColorTransferFunction* f, double x, double* out) { f->GetColor(x, out); }
+  static void Copy(
+    vtkColorTransferFunction* from, vtkColorTransferFunction* to, double a[6], double b[6])
+  {
+    to->RemoveAllPoints();
+    to->SetColorSpace(from->GetColorSpace());
+    to->SetHSVWrap(from->GetHSVWrap());
+    to->SetClamping(from->GetClamping());
+    to->AddRGBPoint(a[0], a[1], a[2], a[3]);
+    to->AddRGBPoint(b[0], b[1], b[2], b[3]);
+    to->SetNodeValue(0, a); // midpoint and sharpness as they are, unchecked
+    to->SetNodeValue(1, b);
+  }
+};
+
+template <>
+struct Segments<vtkPiecewiseFunction>
+{
+  static constexpr int Components = 1;
+  static constexpr int NodeSize = 4;
+  static bool Splittable(vtkPiecewiseFunction* f)
+  {
+    return std::strcmp(f->GetClassName(), "vtkPiecewiseFunction") == 0 && !f->GetUseLogScale();
+  }
+  static void Evaluate(vtkPiecewiseFunction* f, double x, double* out) { out[0] = f->GetValue(x); }
+  static void Copy(vtkPiecewiseFunction* from, vtkPiecewiseFunction* to, double a[4], double b[4])
+  {
+    to->RemoveAllPoints();
+    to->SetClamping(from->GetClamping());
+    to->AddPoint(a[0], a[1]);
+    to->AddPoint(b[0], b[1]);
+    to->SetNodeValue(0, a);
+    to->SetNodeValue(1, b);
+  }
+};
+
+template <typename Function>
+void SampleExactly(Function* f, double x0, double dx, int size, float* table)
+{
+  using S = Segments<Function>;
+  constexpr int C = S::Components;
+  const int n = f->GetSize();
+  std::vector<std::array<double, S::NodeSize>> nodes(static_cast<std::size_t>(std::max(n, 0)));
+  for (int k = 0; k < n; ++k)
+  {
+    f->GetNodeValue(k, nodes[k].data());
+  }
+  const bool split = S::Splittable(f) && n >= 2 &&
+    std::is_sorted(nodes.begin(), nodes.end(),
+      [](const std::array<double, S::NodeSize>& a, const std::array<double, S::NodeSize>& b)
+      { return a[0] < b[0]; });
+  vtkNew<Function> segment;
+  int copied = -1; // the segment `segment` holds
+  double below[C], above[C], v[C];
+  bool haveBelow = false, haveAbove = false;
+  int k = 0; // the first node at or above x
+  for (int i = 0; i < size; ++i)
+  {
+    const double x = x0 + i * dx;
+    float* out = table + static_cast<std::size_t>(C) * i;
+    const double* value = v;
+    if (!split || !std::isfinite(x))
+    {
+      S::Evaluate(f, x, v);
+    }
+    else
+    {
+      while (k < n && nodes[k][0] < x)
+      {
+        ++k;
+      }
+      if (k == 0 && x < nodes[0][0])
+      {
+        if (!haveBelow)
+        {
+          S::Evaluate(f, x, below);
+          haveBelow = true;
+        }
+        value = below;
+      }
+      else if (k == n)
+      {
+        if (!haveAbove)
+        {
+          S::Evaluate(f, x, above);
+          haveAbove = true;
+        }
+        value = above;
+      }
+      else if (nodes[k][0] == x)
+      {
+        S::Evaluate(f, x, v);
+      }
+      else
+      {
+        if (copied != k - 1)
+        {
+          S::Copy(f, segment, nodes[k - 1].data(), nodes[k].data());
+          copied = k - 1;
+        }
+        S::Evaluate(segment, x, v);
+      }
+    }
+    for (int c = 0; c < C; ++c)
+    {
+      out[c] = static_cast<float>(value[c]);
+    }
+  }
+}
+
 template <typename T>
 void CastTyped(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
@@ -388,15 +525,18 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
   }
   t.Opacity.resize(t.Size);
   t.Color.resize(3 * static_cast<std::size_t>(t.Size));
-  scene.Opacity->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Opacity.data());
+  // Entry i at ScalarMin + i * dx, the scalar the lookup maps to it (and OpacitySupport::FromTable
+  // gives it), equal to GetValue / GetColor there (see SampleExactly).
+  const double dx = (t.ScalarMax - t.ScalarMin) / (t.Size - 1);
+  SampleFunction(scene.Opacity, t.ScalarMin, dx, t.Size, t.Opacity.data());
   if (scene.Color)
   {
-    scene.Color->GetTable(t.ScalarMin, t.ScalarMax, t.Size, t.Color.data());
+    SampleColors(scene.Color, t.ScalarMin, dx, t.Size, t.Color.data());
   }
   else
   {
     std::vector<float> gray(t.Size);
-    scene.Gray->GetTable(t.ScalarMin, t.ScalarMax, t.Size, gray.data());
+    SampleFunction(scene.Gray, t.ScalarMin, dx, t.Size, gray.data());
     for (int i = 0; i < t.Size; ++i)
     {
       t.Color[3 * i] = t.Color[3 * i + 1] = t.Color[3 * i + 2] = gray[i];
@@ -407,6 +547,29 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
   {
     c = std::min(1.0f, std::max(0.0f, c));
   }
+}
+
+void BuildGradientOpacityTable(const Scene& scene, double gradientMax, ClassificationTables& t)
+{
+  t.GradientOpacity.clear();
+  if (!scene.GradientOpacity)
+  {
+    return;
+  }
+  // Entry j at j * GradientMax / 1023, the magnitude the lookup maps to it.
+  t.GradientMax = gradientMax > 0 ? gradientMax : 1;
+  t.GradientOpacity.resize(1024);
+  SampleFunction(scene.GradientOpacity, 0.0, t.GradientMax / 1023, 1024, t.GradientOpacity.data());
+}
+
+void SampleFunction(vtkPiecewiseFunction* function, double x0, double dx, int size, float* table)
+{
+  SampleExactly(function, x0, dx, size, table);
+}
+
+void SampleColors(vtkColorTransferFunction* function, double x0, double dx, int size, float* table)
+{
+  SampleExactly(function, x0, dx, size, table);
 }
 
 } // namespace vtkparc

@@ -67,6 +67,18 @@ VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(vtkRenderer* renderer, con
 /// The transfer functions as tables over [scalarMin, scalarMax] (see ClassificationTables).
 VTKPARCRENDERING_EXPORT void BuildTables(
   const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& tables);
+/// The gradient opacity table over [0, gradientMax] (1024 entries; cleared without one).
+VTKPARCRENDERING_EXPORT void BuildGradientOpacityTable(
+  const Scene& scene, double gradientMax, ClassificationTables& tables);
+/**
+ * `function` at x0 + i dx for i in [0, size): every entry equals GetValue (SampleFunction) or
+ * GetColor (SampleColors, RGB per entry) there, unlike VTK 9.2's GetTable (see the .cxx); a
+ * plain linear-scale function is sampled segment by segment, not with a node scan per entry.
+ */
+VTKPARCRENDERING_EXPORT void SampleFunction(
+  vtkPiecewiseFunction* function, double x0, double dx, int size, float* table);
+VTKPARCRENDERING_EXPORT void SampleColors(
+  vtkColorTransferFunction* function, double x0, double dx, int size, float* table);
 
 /// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars;
 /// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit).

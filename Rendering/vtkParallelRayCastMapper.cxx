@@ -1363,13 +1363,7 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     vtkparc::ClassificationTables& t = this->Tables;
     vtkparc::BuildTables(scene, range[0], range[1], t);
     t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
-    t.GradientOpacity.clear();
-    if (scene.GradientOpacity)
-    {
-      t.GradientMax = gradientMax > 0 ? gradientMax : 1;
-      t.GradientOpacity.resize(1024);
-      scene.GradientOpacity->GetTable(0, t.GradientMax, 1024, t.GradientOpacity.data());
-    }
+    vtkparc::BuildGradientOpacityTable(scene, gradientMax, t);
     if (!emptyPiece)
     {
       const auto support = vtkparc::OpacitySupport::FromTable(

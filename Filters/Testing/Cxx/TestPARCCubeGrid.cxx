@@ -381,6 +381,115 @@ void TestSupport()
     !tab.Overlaps(0, 10) && tab.Overlaps(10, 10.001) && !tab.Overlaps(30, 50) && tab.Contains(29.9),
     "table support");
 }
+
+// The set against GetValue sampled densely (issue "Fast on any scene": the tables' fault class,
+// a value at a node or a step that the function and its summary disagree on): random nodes
+// anywhere (duplicates allowed, steep ramps, end nodes at zero), clamping on and off, midpoint
+// and sharpness including their extremes; sampled at every node, one ulp either side of it,
+// at every step's switch point and one ulp either side, and on a fine grid. A visible x must be
+// in the set; an x in the set that GetValue gives 0 must be a node (a closed point) or lie in a
+// segment that is visible somewhere (GetValue's own underflow next to a zero node).
+void TestSupportDense()
+{
+  using vtkparc::OpacitySupport;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double specialMid[] = { 0, 1e-9, 0.5, 1 - 1e-9, 1 };
+  const double specialSharp[] = { 0, 0.0099, 0.01, 0.5, 0.99, 0.9901, 1 };
+  long long samples = 0, extra = 0, missed = 0;
+  for (int trial = 0; trial < 400; ++trial)
+  {
+    vtkNew<vtkPiecewiseFunction> f;
+    f->SetClamping(trial % 2);
+    f->SetAllowDuplicateScalars(trial % 3 == 0);
+    const int n = 2 + static_cast<int>(rng() % 9);
+    double x = 0;
+    for (int i = 0; i < n; ++i)
+    {
+      const int kind = static_cast<int>(rng() % 6);
+      x = kind == 0 ? x + std::pow(10.0, -3 - 6 * u01(rng)) // steep
+        : kind == 1 ? x                                     // duplicate (if allowed)
+                    : std::floor(200 * u01(rng)) - 50 + (kind == 2 ? 0.5 : 0);
+      const double y = rng() % 3 == 0 ? 0.0 : u01(rng);
+      const double mid = rng() % 2 ? u01(rng) : specialMid[rng() % 5];
+      const double sharp = rng() % 2 ? u01(rng) : specialSharp[rng() % 7];
+      f->AddPoint(x, y, mid, sharp);
+    }
+    std::vector<vtkparc::OpacityNode> nodes(f->GetSize());
+    std::vector<double> xs;
+    for (int i = 0; i < f->GetSize(); ++i)
+    {
+      double v[4];
+      f->GetNodeValue(i, v);
+      nodes[i] = { v[0], v[1], v[2], v[3] };
+      for (double q : { v[0], std::nextafter(v[0], -HUGE_VAL), std::nextafter(v[0], HUGE_VAL) })
+      {
+        xs.push_back(q);
+      }
+      if (i + 1 < f->GetSize())
+      {
+        double w[4];
+        f->GetNodeValue(i + 1, w);
+        const double m = std::min(std::max(v[2], 0.00001), 0.99999);
+        const double xm = v[0] + m * (w[0] - v[0]);
+        for (double q : { xm, std::nextafter(xm, -HUGE_VAL), std::nextafter(xm, HUGE_VAL) })
+        {
+          xs.push_back(q);
+        }
+        for (int k = 1; k < 64; ++k)
+        {
+          xs.push_back(v[0] + (w[0] - v[0]) * k / 64.0);
+        }
+      }
+    }
+    for (int k = 0; k <= 4000; ++k)
+    {
+      xs.push_back(-80 + 300.0 * k / 4000);
+    }
+    const auto s = OpacitySupport::FromPiecewiseFunction(nodes, f->GetClamping() != 0);
+    for (double q : xs)
+    {
+      ++samples;
+      const double value = f->GetValue(q);
+      const bool contained = s.Contains(q);
+      if (value > 0 && !contained)
+      {
+        if (missed++ < 10)
+        {
+          PARC_CHECK(false, "trial %d: GetValue(%.17g) = %g but not in the set", trial, q, value);
+        }
+        continue;
+      }
+      if (!contained || value > 0)
+      {
+        continue;
+      }
+      ++extra;
+      bool onNode = false, segmentVisible = false;
+      double lo = -HUGE_VAL, hi = HUGE_VAL;
+      for (const auto& node : nodes)
+      {
+        onNode = onNode || node.X == q;
+        lo = node.X <= q ? node.X : lo;
+        hi = node.X >= q && hi == HUGE_VAL ? node.X : hi;
+      }
+      lo = std::max(lo, q - 400.0);
+      hi = std::min(hi, q + 400.0);
+      for (int k = 0; k <= 2000 && !onNode && !segmentVisible; ++k)
+      {
+        segmentVisible = f->GetValue(lo + (hi - lo) * k / 2000.0) > 0;
+      }
+      PARC_CHECK(onNode || segmentVisible,
+        "trial %d: %.17g in the set, GetValue 0 there and in its segment [%g, %g]", trial, q, lo,
+        hi);
+    }
+  }
+  PARC_CHECK(missed == 0, "%lld visible samples missing from the set", missed);
+  std::printf("opacity support against GetValue: %lld samples, %lld visible ones missed, %lld "
+              "invisible ones in the set (nodes or underflow)\n",
+    samples, missed, extra);
+}
+
 // The boundary-face rule against a brute-force count of the interfaces between a non-empty
 // cube and empty space (or the outside), on random occupancy: the same faces, in the order
 // of the contract (cube index, then face), and BoundaryFaceMask agreeing cube by cube.
@@ -475,6 +584,7 @@ int TestPARCCubeGrid(int, char*[])
   TestRanges();
   TestBlocksAndThreads();
   TestSupport();
+  TestSupportDense();
   TestBoundaryFaces();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
