@@ -3,7 +3,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 #
 #   Scripts/run.sh main [main-job options]   install what is missing, build, run the main job
-#   Scripts/run.sh test [ctest options]      install what is missing, build, run every test
+#   Scripts/run.sh test [ctest options]      install what is missing, build, run every test, then
+#                                            the sanitizer stage (Scripts/sanitizer_stage.sh)
 #
 # Debian 12, as root or with sudo. The build goes to $VTKPARC_BUILD_DIR (default ./build).
 set -euo pipefail
@@ -47,13 +48,17 @@ pythonpath="$build/$pydest"
 xvfb=(xvfb-run -a -s "-noreset -screen 0 1280x1024x24")
 # ---- 3. the job
 if [ "$mode" = main ]; then
-  # A balanced parallel render of neghip on 4 ranks (binary swap), then the cube-balance report.
+  # A balanced parallel render of neghip on 4 ranks (binary swap), then its balance report.
   out=${VTKPARC_OUTPUT_DIR:-$root/parc-output}
   mpi=(mpirun --oversubscribe -np "${VTKPARC_RANKS:-4}")
   [ "$(id -u)" -eq 0 ] && mpi=(mpirun --allow-run-as-root --oversubscribe -np "${VTKPARC_RANKS:-4}")
   "${xvfb[@]}" "${mpi[@]}" env PYTHONPATH="$pythonpath" /usr/bin/python3 "$root/Scripts/parc_render.py" --out "$out" "$@"
   PYTHONPATH="$pythonpath" /usr/bin/python3 "$root/Scripts/parc_report.py" --out "$out"
 else
-  cd "$build"
-  "${xvfb[@]}" ctest --output-on-failure -j2 "$@"
+  (cd "$build" && "${xvfb[@]}" ctest --output-on-failure -j2 "$@")
+  # The sanitizer stage: ASan + UBSan build of its own, C++ tests and the stress suite.
+  # (VTKPARC_SKIP_SANITIZERS=1 leaves it out of a quick local run; CI always runs it.)
+  if [ "${VTKPARC_SKIP_SANITIZERS:-0}" != 1 ] || [ "${CI:-}" = true ]; then
+    bash "$root/Scripts/sanitizer_stage.sh"
+  fi
 fi

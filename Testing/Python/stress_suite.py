@@ -1030,7 +1030,9 @@ def _():
         r.rw.Render()
     grown = rss_kb() - before
     no_errors(r)
-    require(grown < 20000, f"resident memory grew by {grown} kB over 200 frames")
+    # Under AddressSanitizer freed memory sits in its quarantine: resident memory says nothing.
+    if "ASAN_OPTIONS" not in os.environ:
+        require(grown < 20000, f"resident memory grew by {grown} kB over 200 frames")
 
 
 @case("repeat-settings-toggled", "50 frames toggling skipping, shading, interpolation, termination, level",
