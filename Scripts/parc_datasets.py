@@ -81,6 +81,49 @@ def volume_property(name):
     return prop
 
 
+def random_transfer_function(seed, scalar_range):
+    """A seeded random transfer function over `scalar_range` (lo, hi), as plain numbers:
+    {"opacity": [(x, a)...], "color": [(x, r, g, b)...], "shade": bool}. 2-6 opacity nodes with
+    the first transparent (a background stays empty, as in most scripts), colour nodes that need
+    not span the range (the usual way a colour map is written), 40% shaded. The benchmarks'
+    "random scenes" are these, so a figure is not only a figure of the curated functions."""
+    import random
+    rng = random.Random(seed)
+    lo, hi = float(scalar_range[0]), float(scalar_range[1])
+    span = hi - lo
+    n = rng.randint(2, 6)
+    xs = sorted(rng.uniform(0.05, 1.0) for _ in range(n - 1))
+    start = rng.uniform(0.0, 0.6) * xs[0]
+    opacity = [(lo + start * span, 0.0)] + [(lo + x * span, rng.uniform(0.02, 0.9) ** 1.5) for x in xs]
+    m = rng.randint(2, 5)
+    color = [(lo + rng.uniform(0.0, 1.0) * span, rng.random(), rng.random(), rng.random()) for _ in range(m)]
+    color.sort()
+    return {"opacity": opacity, "color": color, "shade": rng.random() < 0.4}
+
+
+def volume_property_from(tf):
+    """The vtkVolumeProperty of a transfer function given as random_transfer_function returns it."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+    from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
+    color = vtkColorTransferFunction()
+    for x, r, g, b in tf["color"]:
+        color.AddRGBPoint(x, r, g, b)
+    opacity = vtkPiecewiseFunction()
+    for x, a in tf["opacity"]:
+        opacity.AddPoint(x, a)
+    prop = vtkVolumeProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+    prop.SetInterpolationTypeToLinear()
+    if tf["shade"]:
+        prop.ShadeOn()
+        prop.SetAmbient(0.2)
+        prop.SetDiffuse(0.8)
+        prop.SetSpecular(0.3)
+        prop.SetSpecularPower(20)
+    return prop
+
+
 def raw_reader(name, path):
     """A vtkImageReader2 over the uncompressed raw file `path` of dataset `name`; it reads only
     the slices a request asks for."""
