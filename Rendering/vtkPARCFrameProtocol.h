@@ -24,6 +24,8 @@
 #include <cstdint>
 #include <vector>
 
+class vtkVolumeProperty;
+
 namespace vtkparc
 {
 class ControllerTransport;
@@ -46,6 +48,12 @@ public:
   {
     this->Add(&value, 1);
   }
+  /**
+   * A digest of what in `property` shapes the picture: every node of its transfer functions
+   * (with midpoint and sharpness), their ranges and options, shading, interpolation and unit
+   * distance. Computed locally, so a frame that only moves the camera still opens no collective.
+   */
+  void AddVolumeProperty(vtkVolumeProperty* property);
   std::uint64_t Hash = 14695981039346656037ULL;
 };
 

@@ -92,76 +92,6 @@ void RequestExtentOf(
   }
 }
 
-// Digests of what shapes the picture, for the frame key: every node of the transfer
-// functions (with midpoint and sharpness), their ranges and options, and the property.
-void AddFunction(vtkparc::FrameKey& key, vtkPiecewiseFunction* f)
-{
-  key.Add(f ? f->GetSize() : -1);
-  if (!f)
-  {
-    return;
-  }
-  double node[4];
-  for (int i = 0; i < f->GetSize(); ++i)
-  {
-    f->GetNodeValue(i, node);
-    key.Add(node, 4);
-  }
-  key.Add(f->GetRange(), 2);
-  key.Add(static_cast<int>(f->GetClamping()));
-  key.Add(static_cast<int>(f->GetUseLogScale()));
-}
-
-void AddFunction(vtkparc::FrameKey& key, vtkColorTransferFunction* f)
-{
-  key.Add(f ? f->GetSize() : -1);
-  if (!f)
-  {
-    return;
-  }
-  double node[6];
-  for (int i = 0; i < f->GetSize(); ++i)
-  {
-    f->GetNodeValue(i, node);
-    key.Add(node, 6);
-  }
-  key.Add(f->GetRange(), 2);
-  const int options[6] = { static_cast<int>(f->GetClamping()), f->GetColorSpace(),
-    static_cast<int>(f->GetHSVWrap()), f->GetScale(), static_cast<int>(f->GetUseBelowRangeColor()),
-    static_cast<int>(f->GetUseAboveRangeColor()) };
-  key.Add(options, 6);
-  key.Add(f->GetBelowRangeColor(), 3);
-  key.Add(f->GetAboveRangeColor(), 3);
-}
-
-void AddProperty(vtkparc::FrameKey& key, vtkVolumeProperty* p)
-{
-  key.Add(p ? 1 : 0);
-  if (!p)
-  {
-    return;
-  }
-  const int flags[5] = { p->GetColorChannels(), p->GetShade(), p->GetInterpolationType(),
-    p->GetDisableGradientOpacity(), p->HasGradientOpacity() ? 1 : 0 };
-  key.Add(flags, 5);
-  const double values[5] = { p->GetScalarOpacityUnitDistance(), p->GetAmbient(), p->GetDiffuse(),
-    p->GetSpecular(), p->GetSpecularPower() };
-  key.Add(values, 5);
-  AddFunction(key, p->GetScalarOpacity());
-  if (p->GetColorChannels() == 3)
-  {
-    AddFunction(key, p->GetRGBTransferFunction());
-  }
-  else
-  {
-    AddFunction(key, p->GetGrayTransferFunction());
-  }
-  if (!p->GetDisableGradientOpacity() && p->HasGradientOpacity())
-  {
-    AddFunction(key, p->GetGradientOpacity());
-  }
-}
-
 // A plane n . x + c >= 0 in frame A, in frame B where x_A = M x_B.
 vtkparc::ClipPlane PlaneIn(const vtkparc::ClipPlane& q, vtkMatrix4x4* m)
 {
@@ -653,7 +583,7 @@ void vtkParallelRayCastMapper::vtkInternals::BuildFrameKeys(
     key.Add(plane->GetNormal(), 3);
     key.Add(plane->GetOrigin(), 3);
   }
-  AddProperty(picture, vol->GetProperty());
+  picture.AddVolumeProperty(vol->GetProperty());
 }
 
 //------------------------------------------------------------------------------
