@@ -28,6 +28,7 @@ set(compositing_headers
 
 # The mapper's own concerns, each in one file.
 set(mapper_classes
+  vtkPARCSampleWindow
   vtkPARCControllerTransport
   vtkPARCFrameProtocol
   vtkPARCRankStatistics
