@@ -25,12 +25,12 @@ constexpr float InfF = std::numeric_limits<float>::infinity();
 namespace
 {
 // Front-to-back integration of one ray over the sample indices [kBegin, kEnd).
-template <typename T>
+template <typename T, bool Offset>
 struct RayIntegrator
 {
   // Integer samples are never NaN: their lookups skip the NaN guard.
   static constexpr bool MayBeNaN = std::is_floating_point<T>::value;
-  const Sampler<T>& S;
+  const Sampler<T, Offset>& S;
   const ClassificationTables& Tables;
   const ShadingParameters& Shading;
   const Shader& Lighting;
@@ -154,29 +154,18 @@ inline std::int64_t FirstSampleAt(double t, double step)
 {
   return static_cast<std::int64_t>(std::ceil(t / step));
 }
-} // anonymous namespace
 
-template <typename T>
-void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+// CastRays with integer samples taken relative to `offset` (Offset) or as they are.
+template <typename T, bool Offset>
+void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& g, const CastOptions& options, const float* maxDistance,
-  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics,
+  const SampleOffset& offset)
 {
   const int W = g.Width, H = g.Height;
-  rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
-  depth.assign(static_cast<std::size_t>(W) * H, InfF);
-  statistics = CastStatistics();
-  if (tables.Size < 2 || tables.CorrectedOpacity.size() != static_cast<std::size_t>(tables.Size) ||
-    tables.Color.size() != 3 * static_cast<std::size_t>(tables.Size))
-  {
-    throw std::invalid_argument("vtkparc: classification tables are not prepared");
-  }
-  if (!(options.SampleDistance > 0))
-  {
-    throw std::invalid_argument("vtkparc: the sample distance must be positive");
-  }
   const bool skip = options.SkipEmptySpace && bounds && bounds->Width == W && bounds->Height == H;
-  const Sampler<T> sampler(volume);
+  const Sampler<T, Offset> sampler(volume, offset.Bits);
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a)
   {
@@ -185,7 +174,7 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
     hi[a] = set ? options.Bounds[2 * a + 1] : volume.Dims[a] - 1.0;
   }
   const double step = options.SampleDistance;
-  const TableCoordinate<T> coordinate(tables);
+  const TableCoordinate<T> coordinate(tables, offset.Value);
   const bool needGradient = volume.Gradient && (shading.Enabled || !tables.GradientOpacity.empty());
   // Stored gradients are in units of volume.GradientUnit (a power of two: exact); dividing
   // GradientMax by it first keeps the scale finite for any finite data (1e-310 doubles).
@@ -209,8 +198,9 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
-      RayIntegrator<T> ray{ sampler, tables, shading, lighting, volume, needGradient, coordinate,
-        gradientScale, static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {}, {}, 0, 0 };
+      RayIntegrator<T, Offset> ray{ sampler, tables, shading, lighting, volume, needGradient,
+        coordinate, gradientScale, static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {},
+        {}, 0, 0 };
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -324,6 +314,40 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
     statistics.Samples += r[1];
     statistics.VisibleSamples += r[2];
     statistics.EarlyTerminated += r[3];
+  }
+}
+} // anonymous namespace
+
+template <typename T>
+void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& g, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
+{
+  const int W = g.Width, H = g.Height;
+  rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
+  depth.assign(static_cast<std::size_t>(W) * H, InfF);
+  statistics = CastStatistics();
+  if (tables.Size < 2 || tables.CorrectedOpacity.size() != static_cast<std::size_t>(tables.Size) ||
+    tables.Color.size() != 3 * static_cast<std::size_t>(tables.Size))
+  {
+    throw std::invalid_argument("vtkparc: classification tables are not prepared");
+  }
+  if (!(options.SampleDistance > 0))
+  {
+    throw std::invalid_argument("vtkparc: the sample distance must be positive");
+  }
+  constexpr bool integral = std::is_integral<T>::value;
+  const SampleOffset offset = ChooseSampleOffset<T>(tables);
+  if (integral && offset.Bits != 0)
+  {
+    CastRaysWith<T, integral>(volume, tables, shading, occupancy, bounds, g, options, maxDistance,
+      rgba, depth, statistics, offset);
+  }
+  else
+  {
+    CastRaysWith<T, false>(volume, tables, shading, occupancy, bounds, g, options, maxDistance,
+      rgba, depth, statistics, SampleOffset());
   }
 }
 

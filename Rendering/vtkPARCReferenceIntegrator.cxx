@@ -25,13 +25,18 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
   const int W = g.Width, H = g.Height;
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
-  auto at = [&](int x, int y, int z)
+  auto voxel = [&](int x, int y, int z)
   {
     x = std::min(std::max(x, 0), nx - 1);
     y = std::min(std::max(y, 0), ny - 1);
     z = std::min(std::max(z, 0), nz - 1);
-    return static_cast<double>(volume.Data[x + nx * (y + static_cast<std::int64_t>(ny) * z)]);
+    return volume.Data[x + nx * (y + static_cast<std::int64_t>(ny) * z)];
   };
+  // Integer data far from zero is interpolated as differences to an integer offset (exact in
+  // 64 bits, then rounded once to double), so that 64-bit values keep their digits.
+  const SampleOffset offset = ChooseSampleOffset<T>(fn.ScalarMin, fn.ScalarMax);
+  const T offsetValue = static_cast<T>(offset.Value);
+  auto at = [&](int x, int y, int z) { return Difference(voxel(x, y, z), offsetValue); };
   // Central-difference gradient at a voxel, one-sided at the border, in the data frame.
   auto voxelGradient = [&](int x, int y, int z, double out[3])
   {
@@ -42,7 +47,8 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
       lo[a] = std::max(c[a] - 1, 0);
       hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
       const double span = (hi[a] - lo[a]) * volume.Spacing[a];
-      out[a] = span > 0 ? (at(hi[0], hi[1], hi[2]) - at(lo[0], lo[1], lo[2])) / span : 0.0;
+      out[a] =
+        span > 0 ? Difference(voxel(hi[0], hi[1], hi[2]), voxel(lo[0], lo[1], lo[2])) / span : 0.0;
       out[a] = std::isfinite(out[a]) ? out[a] : 0.0;
     }
   };
@@ -131,7 +137,7 @@ void ReferenceCast(const VolumeSamples<T>& volume, const ReferenceFunctions& fn,
             {
               continue;
             }
-            value = std::min(std::max(value, fn.ScalarMin), fn.ScalarMax);
+            value = std::min(std::max(value + offset.Value, fn.ScalarMin), fn.ScalarMax);
             // |grad| without overflow or underflow: scaled by its largest component.
             const double gm =
               std::max({ std::fabs(grad[0]), std::fabs(grad[1]), std::fabs(grad[2]) });

@@ -97,11 +97,11 @@ void ComputeGradients(
               lo3[a] = std::max(c[a] - 1, 0);
               hi3[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
               const double span = (hi3[a] - lo3[a]) * volume.Spacing[a];
-              const double vl = static_cast<double>(
-                volume.Data[lo3[0] + nx * (lo3[1] + static_cast<std::int64_t>(ny) * lo3[2])]);
-              const double vh = static_cast<double>(
-                volume.Data[hi3[0] + nx * (hi3[1] + static_cast<std::int64_t>(ny) * hi3[2])]);
-              const double ga = span > 0 ? (vh - vl) / span * perUnit : 0.0;
+              const T vl =
+                volume.Data[lo3[0] + nx * (lo3[1] + static_cast<std::int64_t>(ny) * lo3[2])];
+              const T vh =
+                volume.Data[hi3[0] + nx * (hi3[1] + static_cast<std::int64_t>(ny) * hi3[2])];
+              const double ga = span > 0 ? Difference(vh, vl) / span * perUnit : 0.0;
               g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
             }
             const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));

@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace vtkparc
@@ -141,20 +142,78 @@ struct SampleValue<double>
 };
 
 /**
+ * The integer that integer samples are taken relative to: voxel values far from zero against
+ * the table's range (int32 in [1420008249, 1420008260], uint16 in [64220, 64705]) would lose
+ * their digits as floats, so the sampler subtracts this offset exactly, in 64-bit integers,
+ * before a value becomes float (Sampler<T, true>), and interpolates differences to it, which
+ * for data within the table's range are at most the range (exact below 2^24). Zero (the plain
+ * float path, unchanged) where the table's ScalarMin is within its range of zero, and for float
+ * and double data. Bits is the offset as T converted to 64 bits (modular), Value the offset.
+ */
+struct SampleOffset
+{
+  double Value = 0;
+  std::uint64_t Bits = 0;
+};
+
+template <typename T>
+SampleOffset ChooseSampleOffset(double scalarMin, double scalarMax)
+{
+  SampleOffset o;
+  const double range = scalarMax - scalarMin;
+  if (!std::numeric_limits<T>::is_integer || !(std::fabs(scalarMin) > range) ||
+    !std::isfinite(scalarMin))
+  {
+    return o;
+  }
+  // Within T (ScalarMin is at or below the data, which T holds; double's rounding of a 64-bit
+  // minimum may land one step outside).
+  const double lowest = static_cast<double>(std::numeric_limits<T>::lowest());
+  const double beyond = 2.0 * (static_cast<double>(std::numeric_limits<T>::max() / 2) + 1);
+  const double m = std::floor(scalarMin);
+  const T v = m <= lowest ? std::numeric_limits<T>::lowest()
+                          : (m >= beyond ? std::numeric_limits<T>::max() : static_cast<T>(m));
+  o.Value = static_cast<double>(v);
+  o.Bits = static_cast<std::uint64_t>(v);
+  return o;
+}
+
+template <typename T>
+SampleOffset ChooseSampleOffset(const ClassificationTables& t)
+{
+  return ChooseSampleOffset<T>(t.ScalarMin, t.ScalarMax);
+}
+
+/// a - b in double, rounded once: exact in 64-bit integers for integer T (converting each to
+/// double first would round 64-bit values far from zero, and their gradients with them).
+template <typename T>
+inline double Difference(T a, T b)
+{
+  if (!std::numeric_limits<T>::is_integer)
+  {
+    return static_cast<double>(a) - static_cast<double>(b);
+  }
+  const std::uint64_t ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b);
+  return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
+}
+
+/**
  * A sample value's table coordinate u = (v - ScalarMin) (Size - 1) / (ScalarMax - ScalarMin).
- * Integer data: in float, as v * Scale + Shift. Float and double data: in double, so that any
- * finite range maps at full precision (a range of 1e-38 or of 1e45 overflows a float scale).
- * NaN stays NaN, ±Inf stays ±Inf (the lookups clamp it to the table ends).
+ * Integer data: in float, as w * Scale + Shift of the sampled w = v - offset (see SampleOffset;
+ * offset 0: v * Scale + Shift). Float and double data: in double, so that any finite range maps
+ * at full precision (a range of 1e-38 or of 1e45 overflows a float scale). NaN stays NaN, ±Inf
+ * stays ±Inf (the lookups clamp it to the table ends).
  */
 template <typename T>
 struct TableCoordinate
 {
   float Scale = 0, Shift = 0;
-  explicit TableCoordinate(const ClassificationTables& t)
+  explicit TableCoordinate(const ClassificationTables& t, double offset = 0)
   {
     const double range = t.ScalarMax - t.ScalarMin;
     this->Scale = static_cast<float>(range > 0 ? (t.Size - 1) / range : 0.0);
-    this->Shift = static_cast<float>(-t.ScalarMin * this->Scale);
+    this->Shift = static_cast<float>(
+      offset == 0 ? -t.ScalarMin * this->Scale : (offset - t.ScalarMin) * this->Scale);
   }
   inline float operator()(float v) const { return v * this->Scale + this->Shift; }
 };
@@ -163,7 +222,7 @@ template <typename T>
 struct FloatingTableCoordinate
 {
   double Min = 0, Scale = 0;
-  explicit FloatingTableCoordinate(const ClassificationTables& t)
+  explicit FloatingTableCoordinate(const ClassificationTables& t, double = 0)
   {
     const double range = t.ScalarMax - t.ScalarMin;
     this->Min = t.ScalarMin;
@@ -185,17 +244,19 @@ struct TableCoordinate<double> : FloatingTableCoordinate<double>
   using FloatingTableCoordinate<double>::FloatingTableCoordinate;
 };
 
-template <typename T>
+/// Offset = true (integer T only): values are sampled relative to `offsetBits` (SampleOffset).
+template <typename T, bool Offset = false>
 class Sampler
 {
 public:
   using ValueType = typename SampleValue<T>::Type;
 
-  explicit Sampler(const VolumeSamples<T>& v)
+  explicit Sampler(const VolumeSamples<T>& v, std::uint64_t offsetBits = 0)
     : V(v)
     , Sx(1)
     , Sy(v.Dims[0])
     , Sz(static_cast<std::int64_t>(v.Dims[0]) * v.Dims[1])
+    , OffsetBits(offsetBits)
   {
     for (int a = 0; a < 3; ++a)
     {
@@ -229,15 +290,14 @@ public:
       const std::int64_t o = (c.F[0] >= 0.5f ? this->Sx * this->Step[0] : 0) +
         (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) +
         (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
-      return static_cast<ValueType>(d[o]);
+      return this->Load(d[o]);
     }
     const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
                        dz = this->Sz * this->Step[2];
-    const ValueType v000 = static_cast<ValueType>(d[0]), v100 = static_cast<ValueType>(d[dx]);
-    const ValueType v010 = static_cast<ValueType>(d[dy]), v110 = static_cast<ValueType>(d[dx + dy]);
-    const ValueType v001 = static_cast<ValueType>(d[dz]), v101 = static_cast<ValueType>(d[dx + dz]);
-    const ValueType v011 = static_cast<ValueType>(d[dy + dz]),
-                    v111 = static_cast<ValueType>(d[dx + dy + dz]);
+    const ValueType v000 = this->Load(d[0]), v100 = this->Load(d[dx]);
+    const ValueType v010 = this->Load(d[dy]), v110 = this->Load(d[dx + dy]);
+    const ValueType v001 = this->Load(d[dz]), v101 = this->Load(d[dx + dz]);
+    const ValueType v011 = this->Load(d[dy + dz]), v111 = this->Load(d[dx + dy + dz]);
     const ValueType x00 = v000 + c.F[0] * (v100 - v000), x10 = v010 + c.F[0] * (v110 - v010);
     const ValueType x01 = v001 + c.F[0] * (v101 - v001), x11 = v011 + c.F[0] * (v111 - v011);
     const ValueType y0 = x00 + c.F[1] * (x10 - x00), y1 = x01 + c.F[1] * (x11 - x01);
@@ -274,10 +334,20 @@ public:
   }
 
 private:
+  // One voxel value: as is, or its difference to the offset, exact in 64-bit modular
+  // arithmetic (the difference of data within the table's range fits in int64).
+  inline ValueType Load(T v) const
+  {
+    return Offset ? static_cast<ValueType>(
+                      static_cast<std::int64_t>(static_cast<std::uint64_t>(v) - this->OffsetBits))
+                  : static_cast<ValueType>(v);
+  }
+
   const VolumeSamples<T>& V;
   std::int64_t Sx, Sy, Sz;
   float Max[3];
   int Step[3];
+  std::uint64_t OffsetBits;
 };
 
 // The shading model of ShadingParameters in float, with what is constant along a ray (the

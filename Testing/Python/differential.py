@@ -603,17 +603,6 @@ def steepness(s, r):
 # its own line and in the summary, never as a pass; --strict counts it as a failure. Remove an
 # entry when its bug is fixed (then --strict and the plain run agree).
 
-def _integer_float_precision(s, values, lo, hi):
-    # Integer samples are interpolated and mapped to table coordinates in float32
-    # (TableCoordinate<T>: v * Scale + Shift): with values far from zero against their range the
-    # coordinate loses its digits (float's 24 bits: an error of |v| (Size - 1) / span 2^-23 table
-    # entries). At a quarter of an entry it shows.
-    if s["dtype"].startswith("float"):
-        return False
-    n = table_size(s, lo, hi)
-    return max(abs(lo), abs(hi)) * (n - 1) / (hi - lo) > 2.0 ** 21
-
-
 def _gradient_opacity(s, values, lo, hi):
     # The fast integrator multiplies the step-corrected scalar opacity by the gradient opacity
     # (vtkPARCFastIntegrator.cxx), the reference corrects the product (1 - (1 - a g)^(h/unit),
@@ -622,9 +611,6 @@ def _gradient_opacity(s, values, lo, hi):
 
 
 KNOWN = [
-    ("integer-float-precision", "abc", _integer_float_precision,
-     "integer data far from zero against its range: float32 sample interpolation and table "
-     "coordinates lose the values (skipping changes the picture, the fast image is wrong)"),
     ("gradient-opacity-correction", "c", _gradient_opacity,
      "gradient opacity is applied after the opacity correction by the fast integrator and "
      "before it by the reference: the fast image does not converge to the reference"),

@@ -471,6 +471,60 @@ void TestAgainstReference()
     }
   }
 }
+
+// Integer data far from zero against its range (the randomised differential test's finding:
+// int32 in [1420008249, 1420008260] lost its values in float): the volume plus a large integer,
+// with the tables moved by the same amount, renders the same picture, bit for bit.
+template <typename T>
+void CheckIntegerOffset(const Setup& s, const std::vector<float>& base, const RayBounds& bounds,
+  const RayGeometry& g, const CastOptions& o, T offset, const char* name)
+{
+  std::vector<T> samples(s.Samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i)
+  {
+    samples[i] = static_cast<T>(offset + static_cast<T>(s.Samples[i]));
+  }
+  VolumeSamples<T> volume;
+  volume.Data = samples.data();
+  volume.Dims = s.Volume.Dims;
+  ClassificationTables tables = s.Tables;
+  tables.ScalarMin = static_cast<double>(offset); // exact: the offsets below are doubles,
+  // and so is ScalarMax
+  tables.ScalarMax = tables.ScalarMin + 1300;
+  std::vector<float> img, d;
+  CastStatistics stats;
+  CastRays(volume, tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, stats);
+  const double diff = MaxDifference(base, img);
+  std::printf("%s offset by %.17g: max difference %g\n", name, static_cast<double>(offset), diff);
+  PARC_CHECK(diff == 0, "%s offset by %.17g: the picture changed by %g", name,
+    static_cast<double>(offset), diff);
+}
+
+void TestIntegerOffsets()
+{
+  Setup s(3, 0.5);
+  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 40);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  CastOptions o;
+  o.SampleDistance = 0.5;
+  std::vector<float> base, d;
+  CastStatistics stats;
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, base, d, stats);
+  PARC_CHECK(stats.VisibleSamples > 500, "only %lld visible samples",
+    static_cast<long long>(stats.VisibleSamples));
+  CheckIntegerOffset<unsigned short>(s, base, bounds, g, o, 64000, "uint16");
+  CheckIntegerOffset<int>(s, base, bounds, g, o, 1420008249, "int32");
+  CheckIntegerOffset<int>(s, base, bounds, g, o, -2147480000, "int32");
+  CheckIntegerOffset<unsigned int>(s, base, bounds, g, o, 4294960000u, "uint32");
+  // 64 bits: offsets whose ends (offset + 1300) doubles hold exactly (the tables' range is in
+  // double), far beyond float's 24 bits.
+  CheckIntegerOffset<long long>(s, base, bounds, g, o, (1LL << 54) + 4 * 12345LL, "int64");
+  CheckIntegerOffset<long long>(s, base, bounds, g, o, -(1LL << 54) - 4000, "int64");
+  CheckIntegerOffset<unsigned long long>(
+    s, base, bounds, g, o, (1ULL << 54) + 4 * 777ULL, "uint64");
+}
 } // anonymous namespace
 
 int TestPARCRayCaster(int, char*[])
@@ -481,6 +535,7 @@ int TestPARCRayCaster(int, char*[])
   TestThreadsAndTermination();
   TestWorldFixedLattice();
   TestAgainstReference();
+  TestIntegerOffsets();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }
