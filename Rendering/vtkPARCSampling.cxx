@@ -26,10 +26,15 @@ void ClassificationTables::CorrectForStep(double step, double unit)
 
 //------------------------------------------------------------------------------
 template <typename T>
-void ComputeGradients(
-  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude, double& unit)
+void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
+  double& maxMagnitude, double& unit, const int* maxBox)
 {
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
+  int box[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
+  if (maxBox)
+  {
+    std::copy(maxBox, maxBox + 6, box);
+  }
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   gradient.resize(3 * n);
   // The finite range bounds every finite gradient component by range / spacing: the unit is
@@ -109,7 +114,11 @@ void ComputeGradients(
             gradient[p + 1] = g[1];
             gradient[p + 2] = g[2];
             const double g0 = g[0], g1 = g[1], g2 = g[2];
-            rowMax[z] = std::max(rowMax[z], std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
+            if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
+              z <= box[5])
+            {
+              rowMax[z] = std::max(rowMax[z], std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
+            }
           }
         }
       }
@@ -124,7 +133,7 @@ void ComputeGradients(
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCRENDERING_EXPORT void ComputeGradients<T>(                                       \
-    const VolumeSamples<T>&, std::vector<float>&, double&, double&)
+    const VolumeSamples<T>&, std::vector<float>&, double&, double&, const int*)
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

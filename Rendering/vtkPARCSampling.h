@@ -77,11 +77,14 @@ struct VolumeSamples
  * Per-voxel gradient in the data frame (central differences, one-sided at the border), stored
  * in units of `unit` (a power of two at least the largest gradient the finite range of the
  * data allows). A component that is not finite (a NaN or infinite neighbour) is stored as 0.
- * `maxMagnitude` is the largest magnitude in world units.
+ * `maxMagnitude` is the largest magnitude in world units, over the samples of `maxBox`
+ * (inclusive index ranges x0 x1 y0 y1 z0 z1) or all: a piece of a volume measures it over the
+ * samples it owns, not over its ghost layers, whose one-sided differences the whole volume
+ * does not have (so every rank's gradient opacity table is the serial one).
  */
 template <typename T>
-void ComputeGradients(
-  const VolumeSamples<T>& volume, std::vector<float>& gradient, double& maxMagnitude, double& unit);
+void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
+  double& maxMagnitude, double& unit, const int* maxBox = nullptr);
 
 /// Shorter gradients (world units) have no normal: 2^-40 of the table's scalar range over the
 /// smallest spacing, so the rule scales with the data (the fast and reference paths share it).

@@ -245,13 +245,13 @@ void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6]
 
 template <typename T>
 void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
-  std::vector<float>& g, double& gmax, double& unit)
+  std::vector<float>& g, double& gmax, double& unit, const int* maxBox)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
-  ComputeGradients(volume, g, gmax, unit);
+  ComputeGradients(volume, g, gmax, unit, maxBox);
 }
 } // anonymous namespace
 
@@ -402,13 +402,13 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   }
 }
 
-void ComputeSceneGradients(
-  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude, double& unit)
+void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude,
+  double& unit, const int* maxBox)
 {
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(GradientsTyped<VTK_TT>(
-      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit));
+      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit, maxBox));
   }
 }
 

@@ -96,9 +96,10 @@ VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(
 /// Ranges of the whole-extent lattice's cubes [begin, end) from the scene's input block.
 VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);
-/// Per-voxel gradients of the scene's scalars, in units of `unit` (see ComputeGradients).
-VTKPARCRENDERING_EXPORT void ComputeSceneGradients(
-  const Scene& scene, std::vector<float>& gradient, double& maxMagnitude, double& unit);
+/// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
+/// over `maxBox` (the samples a piece owns; null: all; see ComputeGradients).
+VTKPARCRENDERING_EXPORT void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient,
+  double& maxMagnitude, double& unit, const int* maxBox = nullptr);
 
 } // namespace vtkparc
 

@@ -1223,8 +1223,17 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       }
       if (needGradient && !this->HaveGradient)
       {
-        vtkparc::ComputeSceneGradients(
-          scene, this->Gradient, this->GradientMax, this->GradientUnit);
+        // Parallel: the largest gradient over the samples this rank owns (its piece extent),
+        // not its ghost layers, whose one-sided differences the serial volume does not have:
+        // reduced over the ranks it is the serial GradientMax, and so are the tables.
+        int owned[6];
+        const int* ext = scene.Input->GetExtent();
+        for (int a = 0; a < 6; ++a)
+        {
+          owned[a] = this->PieceExtent[a] - ext[2 * (a / 2)];
+        }
+        vtkparc::ComputeSceneGradients(scene, this->Gradient, this->GradientMax, this->GradientUnit,
+          this->Parallel ? owned : nullptr);
         this->HaveGradient = true;
       }
     }

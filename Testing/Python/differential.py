@@ -627,9 +627,6 @@ def _steepest_ramp(s):
 # Known differences of N ranks from serial (the MPI rule): (name, applies(scene, max RGBA
 # difference), what). Only "ranks vs serial" problems are explained by them.
 KNOWN_MPI = [
-    ("parallel-gradient-opacity", lambda s, d: bool(s["gradient_opacity"]),
-     "with gradient opacity, N ranks differ from serial by up to ~1e-3 (each rank's gradient "
-     "opacity table and gradient scale come from its own ghosted piece, probably; not confirmed)"),
     ("parallel-steep-ramp-rounding", lambda s, d: _steepest_ramp(s) < 1e-3 and d <= 1e-4,
      "on an opacity ramp narrower than 1e-3 of the range, N ranks differ from serial by up to "
      "1e-4 (rounding amplified by the ramp's slope, probably sample positions in each piece's frame)"),
