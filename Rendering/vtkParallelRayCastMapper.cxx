@@ -19,6 +19,7 @@
 #include "vtkPARCSlabPartition.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
@@ -44,9 +45,11 @@
 #include "vtkTable.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -110,6 +113,94 @@ vtkparc::ClipPlane PlaneIn(const vtkparc::ClipPlane& q, vtkMatrix4x4* m)
   }
   return r;
 }
+
+// The errors the input's producer reported in its latest execution. A reader that cannot read
+// its file reports an error and still hands on an image of the right extent (uninitialised
+// samples); without this, such a rank would render garbage, silently. The producer may have
+// executed before Render() (the renderer asks for bounds first), so the watch is kept on it:
+// StartEvent clears the record, ErrorEvent keeps the first message (an observer keeps VTK from
+// printing it; the mapper's error relays it).
+class ProducerWatch
+{
+public:
+  ProducerWatch()
+  {
+    this->OnStart->SetClientData(this);
+    this->OnStart->SetCallback(&ProducerWatch::Started);
+    this->OnError->SetClientData(this);
+    this->OnError->SetCallback(&ProducerWatch::Failed);
+  }
+  ~ProducerWatch() { this->Watch(nullptr); }
+  ProducerWatch(const ProducerWatch&) = delete;
+  ProducerWatch& operator=(const ProducerWatch&) = delete;
+
+  /**
+   * Watch `producer` from now on. A producer not watched before is marked modified, so that
+   * its next update (the one about to be asked for) runs under the watch.
+   */
+  void Watch(vtkAlgorithm* producer)
+  {
+    if (producer == this->Producer.GetPointer())
+    {
+      return;
+    }
+    if (this->Producer)
+    {
+      this->Producer->RemoveObserver(this->StartTag);
+      this->Producer->RemoveObserver(this->ErrorTag);
+    }
+    this->Producer = producer;
+    this->Message.clear();
+    if (producer)
+    {
+      this->StartTag = producer->AddObserver(vtkCommand::StartEvent, this->OnStart);
+      this->ErrorTag = producer->AddObserver(vtkCommand::ErrorEvent, this->OnError);
+      producer->Modified();
+    }
+  }
+
+  /// An empty string, or how the producer's latest execution failed.
+  std::string Problem() const
+  {
+    if (this->Message.empty() || !this->Producer)
+    {
+      return std::string();
+    }
+    return std::string("The input's producer (") + this->Producer->GetClassName() +
+      ") failed: " + this->Message;
+  }
+
+private:
+  static void Started(vtkObject*, unsigned long, void* self, void*)
+  {
+    static_cast<ProducerWatch*>(self)->Message.clear();
+  }
+  static void Failed(vtkObject*, unsigned long, void* self, void* message)
+  {
+    auto* watch = static_cast<ProducerWatch*>(self);
+    if (!watch->Message.empty())
+    {
+      return;
+    }
+    watch->Message = message ? static_cast<const char*>(message) : "(no message)";
+    // The message starts with VTK's "ERROR: In file, line N\nclass (address): ".
+    const std::size_t at = watch->Message.find("): ");
+    if (at != std::string::npos)
+    {
+      watch->Message = watch->Message.substr(at + 3);
+    }
+    while (
+      !watch->Message.empty() && std::isspace(static_cast<unsigned char>(watch->Message.back())))
+    {
+      watch->Message.pop_back();
+    }
+  }
+
+  vtkWeakPointer<vtkAlgorithm> Producer;
+  vtkNew<vtkCallbackCommand> OnStart, OnError;
+  unsigned long StartTag = 0, ErrorTag = 0;
+  std::string Message;
+};
 
 vtkparc::CompositeMethod CompositeMethodOf(int method)
 {
@@ -196,6 +287,7 @@ public:
   // ---- messages: the transport whose sends outlive a frame, the frame-key protocol
   std::unique_ptr<vtkparc::ControllerTransport> Transport;
   vtkparc::FrameProtocol Protocol;
+  ProducerWatch Producer; // whether the input's producer failed in its latest execution
   vtkparc::CompositeBuffers CompositeScratch; // reused from frame to frame
 
   vtkparc::ControllerTransport& TransportFor(vtkMultiProcessController* controller)
@@ -663,9 +755,14 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
   {
     if (vtkAlgorithm* producer = self->GetInputAlgorithm())
     {
+      this->Producer.Watch(producer);
       producer->Update();
+      problem = this->Producer.Problem();
     }
-    problem = this->GatherInput();
+    if (problem.empty())
+    {
+      problem = this->GatherInput();
+    }
     if (!problem.empty())
     {
       vtkErrorWithObjectMacro(self, << problem);
@@ -1063,9 +1160,14 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
       {
         producer->Modified();
       }
+      this->Producer.Watch(producer);
       producer->UpdateExtent(request);
+      problem = this->Producer.Problem();
     }
-    problem = this->GatherInput();
+    if (problem.empty())
+    {
+      problem = this->GatherInput();
+    }
     if (!this->EveryRank(problem.empty()))
     {
       return false;
@@ -1514,7 +1616,12 @@ bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtk
     return false;
   }
   // An upstream change re-executes here, and then the stamp differs.
+  this->Producer.Watch(producer);
   producer->UpdateExtent(this->RequestExtent);
+  if (!this->Producer.Problem().empty())
+  {
+    return false; // the synchronous path reads again, and every rank hears of the failure
+  }
   int whole[6] = { 0, -1, 0, -1, 0, -1 };
   vtkInformation* info = self->GetInputInformation();
   if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))

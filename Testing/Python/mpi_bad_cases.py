@@ -7,6 +7,8 @@ in a hang (ctest's timeout would catch one):
 - more ranks than slabs: a volume of 2 cube slabs on 3 ranks renders, equal to serial;
 - ranks that disagree on the input's whole extent: every rank reports an error, none waits;
 - a rank whose input has no scalars: every rank reports an error;
+- a rank whose reader fails (its file is missing): every rank reports an error, the failing
+  rank's naming the reader (it would otherwise render the reader's uninitialised image);
 - ranks that disagree on the camera, or on the compositing method: every rank reports an
   error (the frame key every rank posts first), for binary swap and the pipeline;
 - the pipeline with more ranks than slabs over two frames: the empty rank is left out of the
@@ -19,7 +21,9 @@ in a hang (ctest's timeout would catch one):
 - a clipping plane and a cropping subvolume: N ranks equal serial, and differ from unclipped.
 Every case runs under an alarm: a hang kills the run instead of waiting for ctest.
 Prints OK on rank 0."""
+import os
 import signal
+import tempfile
 
 from mpi4py import MPI
 import numpy as np
@@ -28,6 +32,7 @@ from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction, vtkPlane
+from vtkmodules.vtkIOImage import vtkImageReader2
 from vtkmodules.vtkParallelCore import vtkDummyController
 from vtkmodules.vtkParallelMPI import vtkMPIController
 from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
@@ -73,7 +78,10 @@ def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=F
     mapper.SetCompositeMethod(method)
     mapper.SetDisplayOnAllRanks(everywhere)
     mapper.EarlyRayTerminationOff()
-    mapper.SetInputData(data)
+    if hasattr(data, "GetOutputPort"):
+        mapper.SetInputConnection(data.GetOutputPort())  # a reader: each rank reads its slab
+    else:
+        mapper.SetInputData(data)
     errors = []
 
     @calldata_type(VTK_STRING)
@@ -85,7 +93,7 @@ def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=F
         setup(mapper, prop, opacity)
     ren, rw = offscreen_scene(mapper, prop, 48, 48)
     cam = ren.GetActiveCamera()
-    n = data.GetDimensions()[0]
+    n = data.GetDataExtent()[1] + 1 if hasattr(data, "GetOutputPort") else data.GetDimensions()[0]
     cam.SetFocalPoint(n / 2, n / 2, n / 2)
     cam.SetClippingRange(0.1, 100 * n)
     render.pipelined_frames = []
@@ -117,6 +125,28 @@ ok &= len(errors) == 1
 _, errors = render(blob(9, scalars=rank != 2), controller)
 print(f"rank {rank} missing scalars: {len(errors)} error(s)", flush=True)
 ok &= len(errors) == 1
+# A rank whose reader fails (its file is missing): the reader reports an error yet hands on an
+# image of the right extent; every rank must stop with an error, not render garbage.
+raw = os.path.join(tempfile.gettempdir(), f"parc-bad-cases-{os.getppid()}.raw")
+if rank == 0:
+    blob(9).GetPointData().GetScalars()  # the same blob, as a raw file
+    with open(raw, "wb") as f:
+        f.write(vtk_to_numpy(blob(9).GetPointData().GetScalars()).tobytes())
+controller.Barrier()
+reader = vtkImageReader2()
+reader.SetFileName(raw if rank != 1 else raw + ".missing")
+reader.SetFileDimensionality(3)
+reader.SetDataScalarTypeToUnsignedChar()
+reader.SetDataExtent(0, 8, 0, 8, 0, 8)
+reader.AddObserver(vtkCommand.ErrorEvent, lambda o, e: None)  # its own message: relayed by the mapper
+_, errors = render(reader, controller)
+named = bool(errors) and "vtkImageReader2" in errors[0]
+print(f"rank {rank} failing reader on rank 1: {len(errors)} error(s){' naming the reader' if named else ''}",
+      flush=True)
+ok &= len(errors) == 1 and (named if rank == 1 else True)
+controller.Barrier()
+if rank == 0:
+    os.remove(raw)
 # Disagreeing cameras, then disagreeing compositing methods.
 for method in (0, 2):
     _, errors = render(blob(9), controller, method=method, eye=(3, 2, 5) if rank == 1 else (3, 2, 4))

@@ -684,6 +684,25 @@ def _():
     error_named(r, "input")
 
 
+@case("mapper-reader-fails", "a vtkImageReader2 whose file is missing (it still hands on an image)",
+      "an error naming the reader, not an image of uninitialised samples")
+def _():
+    V = vtk()
+    from vtkmodules.vtkIOImage import vtkImageReader2
+    reader = vtkImageReader2()
+    reader.SetFileName("/nonexistent-dir/missing.raw")
+    reader.SetFileDimensionality(3)
+    reader.SetDataScalarTypeToUnsignedChar()
+    reader.SetDataExtent(0, 15, 0, 15, 0, 15)
+    reader.AddObserver(V.vtkCommand.ErrorEvent, lambda o, e: None)
+    mapper = V.parc.vtkParallelRayCastMapper()
+    mapper.SetInputConnection(reader.GetOutputPort())
+    r = Render(None, prop(0, 255), mapper=mapper)
+    r.camera(position=(40, 30, 50), focal=(7.5, 7.5, 7.5), reset=False, near=1, far=200)
+    r.frame()
+    error_named(r, "vtkImageReader2")
+
+
 @case("mapper-no-scalars", "an image without point scalars", "an error naming the scalars")
 def _():
     V = vtk()
