@@ -77,10 +77,16 @@ struct RayIntegrator
   {
     // Everything the loop touches in locals: stores to the accumulators could otherwise alias
     // the float tables and members, and the compiler would reload them on every sample.
-    const float* opacity = this->Tables.CorrectedOpacity.data();
-    const float* color = this->Tables.Color.data();
     const float* gradientOpacity = this->Tables.GradientOpacity.data();
     const int gradientSize = static_cast<int>(this->Tables.GradientOpacity.size());
+    // With gradient opacity the step correction is for the sample's whole opacity (scalar
+    // times gradient opacity, as the reference integrator does): the raw table, corrected per
+    // sample below. Without it, the table corrected once.
+    const float* opacity = gradientSize > 1 && this->NeedGradient
+      ? this->Tables.Opacity.data()
+      : this->Tables.CorrectedOpacity.data();
+    const float exponent = static_cast<float>(this->Tables.CorrectionExponent);
+    const float* color = this->Tables.Color.data();
     const int size = this->Tables.Size;
     const TableCoordinate<T> coordinate = this->Coordinate;
     const float gradientScale = this->GradientScale;
@@ -118,6 +124,7 @@ struct RayIntegrator
           {
             continue;
           }
+          a = a < 1.0f ? 1.0f - std::pow(1.0f - a, exponent) : 1.0f;
         }
         if (shade)
         {

@@ -17,6 +17,7 @@ void ClassificationTables::CorrectForStep(double step, double unit)
 {
   this->CorrectedOpacity.resize(this->Opacity.size());
   const double exponent = unit > 0 ? step / unit : 1.0;
+  this->CorrectionExponent = exponent;
   for (std::size_t i = 0; i < this->Opacity.size(); ++i)
   {
     const double a = std::min(std::max(static_cast<double>(this->Opacity[i]), 0.0), 1.0);

@@ -30,6 +30,7 @@ struct VTKPARCRENDERING_EXPORT ClassificationTables
   int Size = 0;
   std::vector<float> Opacity;          ///< raw scalar opacity, Size entries
   std::vector<float> CorrectedOpacity; ///< 1 - (1 - a)^(dt / unit), for the current step
+  double CorrectionExponent = 1;       ///< dt / unit of CorrectedOpacity
   std::vector<float> Color;            ///< RGB, 3 * Size entries
   // Gradient opacity over [0, GradientMax]; empty = off.
   std::vector<float> GradientOpacity;

@@ -603,18 +603,7 @@ def steepness(s, r):
 # its own line and in the summary, never as a pass; --strict counts it as a failure. Remove an
 # entry when its bug is fixed (then --strict and the plain run agree).
 
-def _gradient_opacity(s, values, lo, hi):
-    # The fast integrator multiplies the step-corrected scalar opacity by the gradient opacity
-    # (vtkPARCFastIntegrator.cxx), the reference corrects the product (1 - (1 - a g)^(h/unit),
-    # vtkPARCReferenceIntegrator.cxx): different integrals unless h equals the unit distance.
-    return bool(s["gradient_opacity"])
-
-
-KNOWN = [
-    ("gradient-opacity-correction", "c", _gradient_opacity,
-     "gradient opacity is applied after the opacity correction by the fast integrator and "
-     "before it by the reference: the fast image does not converge to the reference"),
-]
+KNOWN = []
 
 
 def _steepest_ramp(s):
