@@ -59,26 +59,8 @@ DATASETS = {
 def volume_property(name):
     """The vtkVolumeProperty dataset `name` is shown with (linear interpolation; shading where
     the table says so)."""
-    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-    from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
     ds = DATASETS[name]
-    color = vtkColorTransferFunction()
-    for x, r, g, b in ds.color:
-        color.AddRGBPoint(x, r, g, b)
-    opacity = vtkPiecewiseFunction()
-    for x, a in ds.opacity:
-        opacity.AddPoint(x, a)
-    prop = vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetInterpolationTypeToLinear()
-    if ds.shade:
-        prop.ShadeOn()
-        prop.SetAmbient(0.2)
-        prop.SetDiffuse(0.8)
-        prop.SetSpecular(0.3)
-        prop.SetSpecularPower(20)
-    return prop
+    return volume_property_from({"opacity": ds.opacity, "color": ds.color, "shade": ds.shade})
 
 
 def random_transfer_function(seed, scalar_range):
@@ -102,7 +84,8 @@ def random_transfer_function(seed, scalar_range):
 
 
 def volume_property_from(tf):
-    """The vtkVolumeProperty of a transfer function given as random_transfer_function returns it."""
+    """The vtkVolumeProperty of a transfer function given as plain numbers (as
+    random_transfer_function returns it): linear interpolation, shading where "shade" says so."""
     from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
     from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
     color = vtkColorTransferFunction()
