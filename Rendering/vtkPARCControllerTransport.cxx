@@ -204,11 +204,6 @@ void ControllerTransport::EndExchange()
 }
 
 //------------------------------------------------------------------------------
-bool ControllerTransport::AllOk(bool ok)
-{
-  return AllRanksOk(this->Controller, ok);
-}
-
 bool AllRanksOk(vtkMultiProcessController* c, bool ok)
 {
   int local = ok ? 1 : 0, global = 0;

@@ -58,9 +58,6 @@ public:
   void BeginExchange(const int* mine, int count, int tag, std::vector<int>& all);
   void EndExchange();
 
-  /// Every rank learns whether all ranks are ok (a logical and; a collective).
-  bool AllOk(bool ok);
-
 private:
   void SendTo(int to, const std::vector<float>& out, int tag);
   void ReceiveFrom(int from, std::vector<float>& in, int tag);

@@ -399,16 +399,9 @@ class Render:
 
     def frame(self):
         """Render; the float RGBA (H, W, 4) and depth (H, W), or (None, None)."""
-        V = vtk()
+        from parc_test_scene import last_image
         self.rw.Render()
-        out = self.mapper.GetLastImage()
-        if out is None:
-            return None, None
-        w, h, _ = out.GetDimensions()
-        pd = out.GetPointData()
-        rgba = V.vtk_to_numpy(pd.GetArray("RGBA")).reshape(h, w, 4).copy()
-        depth = V.vtk_to_numpy(pd.GetArray("Depth")).reshape(h, w).copy()
-        return rgba, depth
+        return last_image(self.mapper)
 
 
 def valid(rgba, what):

@@ -17,6 +17,20 @@ def neghip_reader(raw):
     return raw_reader("neghip", raw)
 
 
+def last_image(mapper):
+    """The mapper's last float image as numpy arrays: RGBA (H, W, 4) and depth (H, W), or
+    (None, None) before the first one."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    out = mapper.GetLastImage()
+    if out is None:
+        return None, None
+    w, h, _ = out.GetDimensions()
+    pd = out.GetPointData()
+    rgba = vtk_to_numpy(pd.GetArray("RGBA")).reshape(h, w, 4).copy()
+    depth = vtk_to_numpy(pd.GetArray("Depth")).reshape(h, w).copy()
+    return rgba, depth
+
+
 def offscreen_scene(mapper, prop, width, height):
     """(renderer, window) with one volume of `mapper` and `prop`, rendering off screen."""
     volume = vtkVolume()

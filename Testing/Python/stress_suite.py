@@ -181,15 +181,9 @@ class Render:
 
     def frame(self):
         """Render; the float RGBA (H, W, 4) and depth (H, W), or (None, None) if none."""
+        from parc_test_scene import last_image
         self.rw.Render()
-        out = self.mapper.GetLastImage()
-        if out is None:
-            return None, None
-        w, h, _ = out.GetDimensions()
-        pd = out.GetPointData()
-        rgba = self.V.vtk_to_numpy(pd.GetArray("RGBA")).reshape(h, w, 4).copy()
-        depth = self.V.vtk_to_numpy(pd.GetArray("Depth")).reshape(h, w).copy()
-        return rgba, depth
+        return last_image(self.mapper)
 
 
 def valid(rgba, what="image"):
