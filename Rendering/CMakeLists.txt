@@ -6,6 +6,7 @@ set(classes
 set(raycaster_classes
   vtkPARCRayGeometry
   vtkPARCScanConversion
+  vtkPARCCellMask
   vtkPARCSampling
   vtkPARCFastIntegrator
   vtkPARCReferenceIntegrator)

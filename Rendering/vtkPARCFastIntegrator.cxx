@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCFastIntegrator.h"
 
+#include "vtkPARCCellMask.h"
 #include "vtkPARCCubeWalk.h"
 #include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
@@ -24,12 +25,44 @@ constexpr float InfF = std::numeric_limits<float>::infinity();
 //------------------------------------------------------------------------------
 namespace
 {
-// Front-to-back integration of one ray over the sample indices [kBegin, kEnd).
+// Front-to-back integration of one ray. The walk hands it the runs of sample indices to take
+// (Add); it takes them a chunk at a time, in passes over arrays: where the samples are
+// (independent per sample, so the compiler vectorises it), which of them the cell mask keeps,
+// their corner values, their interpolation and opacity (vectorised again), and last, in order,
+// the compositing, which alone carries a dependence from sample to sample and stops the ray.
+// Chunks fill across runs, so short runs between empty cubes cost no more than long ones; they
+// are short enough that little is computed past the sample that makes a ray opaque.
+//
+// The arithmetic is the Sampler's and the lookups', operation for operation (Sampler::Locate,
+// Sampler::Value, Lookup, LookupColor), so the picture is the same bit for bit as sampling one
+// by one, whatever the chunking.
 template <typename T, bool Offset>
 struct RayIntegrator
 {
   // Integer samples are never NaN: their lookups skip the NaN guard.
   static constexpr bool MayBeNaN = std::is_floating_point<T>::value;
+  static constexpr int Chunk = 32;
+  using ValueType = typename SampleValue<T>::Type;
+
+  RayIntegrator(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
+    const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
+    bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
+    std::uint64_t offsetBits, const CellMask* cells)
+    : S(sampler)
+    , Tables(tables)
+    , Shading(shading)
+    , Lighting(lighting)
+    , Volume(volume)
+    , NeedGradient(needGradient)
+    , Coordinate(coordinate)
+    , GradientScale(gradientScale)
+    , Terminate(terminate)
+    , OffsetBits(offsetBits)
+    , Cells(cells)
+  {
+  }
+
+  // Per cast.
   const Sampler<T, Offset>& S;
   const ClassificationTables& Tables;
   const ShadingParameters& Shading;
@@ -39,19 +72,38 @@ struct RayIntegrator
   TableCoordinate<T> Coordinate; // a sample value's table coordinate
   float GradientScale;           // gradient opacity table coordinate per stored gradient unit
   float Terminate;
+  std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
+  const CellMask* Cells;    // the second skipping level, or null
 
-  // Accumulators of one ray.
+  // Per ray.
+  float O[3], D[3];
+  double Step = 1;
+  float Stop = 2;
   float C[4];
   float Depth;
   float View[3];
   float Half[3];
-  std::int64_t Samples, Visible;
+  std::int64_t Positions, Samples, Visible;
+  bool Done;
+  int Pending;
+  // The sample indices queued, as doubles (exact below 2^53; converted once, where they are
+  // queued, so that the pass over positions has no 64-bit conversion to hold it scalar).
+  double K[Chunk];
 
-  void Begin(const float* d)
+  void Begin(const float* o, const float* d, double step, bool terminate)
   {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->O[a] = o[a];
+      this->D[a] = d[a];
+    }
+    this->Step = step;
+    this->Stop = terminate ? this->Terminate : 2.0f;
     this->C[0] = this->C[1] = this->C[2] = this->C[3] = 0;
     this->Depth = InfF;
-    this->Samples = this->Visible = 0;
+    this->Positions = this->Samples = this->Visible = 0;
+    this->Done = false;
+    this->Pending = 0;
     if (this->Shading.Enabled)
     {
       // Towards the eye, in the data frame.
@@ -71,49 +123,224 @@ struct RayIntegrator
     }
   }
 
-  // Returns true when the ray is opaque enough to stop.
-  bool Run(const float* o, const float* d, double step, std::int64_t kBegin, std::int64_t kEnd,
-    bool terminate)
+  // Queue the samples [k0, k1); true once the ray is opaque enough to stop.
+  bool Add(std::int64_t k0, std::int64_t k1)
   {
-    // Everything the loop touches in locals: stores to the accumulators could otherwise alias
-    // the float tables and members, and the compiler would reload them on every sample.
+    while (k0 < k1 && !this->Done)
+    {
+      const int n = static_cast<int>(std::min<std::int64_t>(Chunk - this->Pending, k1 - k0));
+      for (int i = 0; i < n; ++i)
+      {
+        this->K[this->Pending + i] = static_cast<double>(k0 + i);
+      }
+      this->Pending += n;
+      k0 += n;
+      if (this->Pending == Chunk)
+      {
+        this->Take();
+      }
+    }
+    return this->Done;
+  }
+
+  // Take what is queued; true when the ray is opaque enough to stop.
+  bool Finish()
+  {
+    if (this->Pending > 0 && !this->Done)
+    {
+      this->Take();
+    }
+    return this->Done;
+  }
+
+private:
+  void Take()
+  {
+    if (this->NeedGradient)
+    {
+      this->Cells ? this->TakeChunk<true, true>() : this->TakeChunk<true, false>();
+    }
+    else
+    {
+      this->Cells ? this->TakeChunk<false, true>() : this->TakeChunk<false, false>();
+    }
+    this->Pending = 0;
+  }
+
+  // One copy per (gradient needed, cell mask present), so that neither test is in a loop.
+  // Everything the loops read is in locals: stores to the arrays and accumulators could
+  // otherwise alias the tables and members, and the compiler would reload them every sample.
+  template <bool Gradient, bool Masked>
+  void TakeChunk()
+  {
+    const int n = this->Pending;
     const float* gradientOpacity = this->Tables.GradientOpacity.data();
     const int gradientSize = static_cast<int>(this->Tables.GradientOpacity.size());
     // With gradient opacity the step correction is for the sample's whole opacity (scalar
     // times gradient opacity, as the reference integrator does): the raw table, corrected per
     // sample below. Without it, the table corrected once.
-    const float* opacity = gradientSize > 1 && this->NeedGradient
-      ? this->Tables.Opacity.data()
-      : this->Tables.CorrectedOpacity.data();
+    const float* opacity = gradientSize > 1 && Gradient ? this->Tables.Opacity.data()
+                                                        : this->Tables.CorrectedOpacity.data();
     const float exponent = static_cast<float>(this->Tables.CorrectionExponent);
     const float* color = this->Tables.Color.data();
     const int size = this->Tables.Size;
+    const float sizeLast = static_cast<float>(size - 1);
     const TableCoordinate<T> coordinate = this->Coordinate;
     const float gradientScale = this->GradientScale;
-    const float stop = terminate ? this->Terminate : 2.0f;
-    const bool needGradient = this->NeedGradient, shade = this->Shading.Enabled;
-    const float o0 = o[0], o1 = o[1], o2 = o[2], d0 = d[0], d1 = d[1], d2 = d[2];
+    const float stop = this->Stop;
+    const bool shade = this->Shading.Enabled;
+    const double step = this->Step;
+    const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
+    const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
+    // The sampler's geometry (Sampler::Locate): clamp into the volume, the cell below the
+    // last sample, neighbour steps of 0 along a flat axis.
+    const VolumeSamples<T>& V = this->Volume;
+    const T* data = V.Data;
+    const bool linear = V.Linear;
+    const std::int64_t sy = V.Dims[0], sz = static_cast<std::int64_t>(V.Dims[0]) * V.Dims[1];
+    const std::int64_t dx = V.Dims[0] > 1 ? 1 : 0, dy = V.Dims[1] > 1 ? sy : 0,
+                       dz = V.Dims[2] > 1 ? sz : 0;
+    const float max0 = static_cast<float>(V.Dims[0] - 1), max1 = static_cast<float>(V.Dims[1] - 1),
+                max2 = static_cast<float>(V.Dims[2] - 1);
+    const int last0 = std::max(V.Dims[0] - 2, 0), last1 = std::max(V.Dims[1] - 2, 0),
+              last2 = std::max(V.Dims[2] - 2, 0);
+    const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
+    const std::int64_t maskRow = Masked ? this->Cells->WordsPerRow : 0;
+    const std::int64_t maskPlane = Masked ? maskRow * V.Dims[1] : 0;
+    const std::uint64_t offsetBits = this->OffsetBits;
+    const auto load = [offsetBits](T v) { return LoadSample<T, Offset>(v, offsetBits); };
+
+    float X[Chunk], Y[Chunk], Z[Chunk], Tk[Chunk]; // positions, then fractions
+    int Xi[Chunk], Yi[Chunk], Zi[Chunk], Kept[Chunk];
+    float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
+    int Entry[Chunk];
+    std::int64_t Base[Chunk];
+    T Raw[8][Chunk];
+
+    // Where: positions, clamped into the volume (Sampler::Locate).
+    for (int i = 0; i < n; ++i)
+    {
+      const float t = static_cast<float>(this->K[i] * step);
+      Tk[i] = t;
+      X[i] = std::min(std::max(o0 + t * d0, 0.0f), max0);
+      Y[i] = std::min(std::max(o1 + t * d1, 0.0f), max1);
+      Z[i] = std::min(std::max(o2 + t * d2, 0.0f), max2);
+    }
+    for (int i = 0; i < n; ++i)
+    {
+      // int(x) is the cell's low corner; at the last sample, the cell below (f = 1).
+      Xi[i] = std::min(static_cast<int>(X[i]), last0);
+      Yi[i] = std::min(static_cast<int>(Y[i]), last1);
+      Zi[i] = std::min(static_cast<int>(Z[i]), last2);
+      X[i] -= static_cast<float>(Xi[i]); // now the fraction past the corner
+      Y[i] -= static_cast<float>(Yi[i]);
+      Z[i] -= static_cast<float>(Zi[i]);
+    }
+    // Which: a clear bit means every value of the cell is transparent (the kept indices are
+    // written unconditionally and advanced when kept: no branch).
+    int kept = 0;
+    for (int i = 0; i < n; ++i)
+    {
+      const bool keep = !Masked ||
+        ((maskWords[Zi[i] * maskPlane + Yi[i] * maskRow + (Xi[i] >> 6)] >> (Xi[i] & 63)) & 1u);
+      Kept[kept] = i;
+      kept += keep ? 1 : 0;
+    }
+    // The kept samples packed to the front: their cells and fractions.
+    for (int j = 0; j < kept; ++j)
+    {
+      const int i = Kept[j];
+      Fx[j] = X[i];
+      Fy[j] = Y[i];
+      Fz[j] = Z[i];
+      Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+    }
+    if (linear)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const T* q = data + Base[j];
+        Raw[0][j] = q[0];
+        Raw[1][j] = q[dx];
+        Raw[2][j] = q[dy];
+        Raw[3][j] = q[dx + dy];
+        Raw[4][j] = q[dz];
+        Raw[5][j] = q[dx + dz];
+        Raw[6][j] = q[dy + dz];
+        Raw[7][j] = q[dx + dy + dz];
+      }
+    }
+    else
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        Raw[0][j] = data[Base[j] + (Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
+          (Fz[j] >= 0.5f ? dz : 0)];
+      }
+    }
+    // What: the value, its table entry and the fraction past it (Lookup's). NaN (a NaN voxel,
+    // or an infinite one in a trilinear cell) stays NaN: entry 0, and a = NaN, dropped below.
+    const auto entry = [&](int j, ValueType value)
+    {
+      const float u = std::min(std::max(coordinate(value), 0.0f), sizeLast);
+      const int e = std::min(static_cast<int>(MayBeNaN ? std::max(0.0f, u) : u), size - 2);
+      Entry[j] = e;
+      Fr[j] = u - static_cast<float>(e);
+    };
+    if (linear)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const ValueType v000 = load(Raw[0][j]), v100 = load(Raw[1][j]);
+        const ValueType v010 = load(Raw[2][j]), v110 = load(Raw[3][j]);
+        const ValueType v001 = load(Raw[4][j]), v101 = load(Raw[5][j]);
+        const ValueType v011 = load(Raw[6][j]), v111 = load(Raw[7][j]);
+        const ValueType x00 = v000 + Fx[j] * (v100 - v000), x10 = v010 + Fx[j] * (v110 - v010);
+        const ValueType x01 = v001 + Fx[j] * (v101 - v001), x11 = v011 + Fx[j] * (v111 - v011);
+        const ValueType y0 = x00 + Fy[j] * (x10 - x00), y1 = x01 + Fy[j] * (x11 - x01);
+        entry(j, y0 + Fz[j] * (y1 - y0));
+      }
+    }
+    else
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        entry(j, load(Raw[0][j]));
+      }
+    }
+    for (int j = 0; j < kept; ++j)
+    {
+      const float* a = opacity + Entry[j];
+      A[j] = a[0] + Fr[j] * (a[1] - a[0]);
+    }
+    // In order: shading, compositing, termination.
     float c0 = this->C[0], c1 = this->C[1], c2 = this->C[2], c3 = this->C[3];
     float depth = this->Depth;
     std::int64_t visible = 0;
     bool done = false;
-    std::int64_t k = kBegin;
-    for (; k < kEnd; ++k)
+    int j = 0;
+    for (; j < kept; ++j)
     {
-      const float t = static_cast<float>(static_cast<double>(k) * step);
-      const float p[3] = { o0 + t * d0, o1 + t * d1, o2 + t * d2 };
-      const Cell cell = this->S.Locate(p);
-      // NaN (a NaN voxel, or an infinite one in a trilinear cell) gives a = NaN: dropped here.
-      const float u = coordinate(this->S.Value(cell));
-      float a = Lookup<MayBeNaN>(opacity, size, u);
+      float a = A[j];
       if (!(a > 0))
       {
         continue;
       }
-      float rgb[3];
-      LookupColor<false>(color, size, u, rgb); // a > 0: u is not NaN
-      if (needGradient)
+      // LookupColor at the same entry and fraction (a > 0: the value is not NaN).
+      const float* e = color + 3 * Entry[j];
+      const float f = Fr[j];
+      float rgb[3] = { e[0] + f * (e[3] - e[0]), e[1] + f * (e[4] - e[1]),
+        e[2] + f * (e[5] - e[2]) };
+      if (Gradient)
       {
+        Cell cell;
+        cell.Base = Base[j];
+        cell.F[0] = Fx[j];
+        cell.F[1] = Fy[j];
+        cell.F[2] = Fz[j];
+        cell.Corner[0] = Xi[Kept[j]];
+        cell.Corner[1] = Yi[Kept[j]];
+        cell.Corner[2] = Zi[Kept[j]];
         float g[3];
         this->S.Gradient(cell, g);
         if (gradientSize > 1)
@@ -132,7 +359,7 @@ struct RayIntegrator
         }
       }
       ++visible;
-      depth = depth == InfF ? t : depth;
+      depth = depth == InfF ? Tk[Kept[j]] : depth;
       const float w = (1.0f - c3) * a;
       c0 += w * rgb[0];
       c1 += w * rgb[1];
@@ -141,7 +368,6 @@ struct RayIntegrator
       if (c3 >= stop)
       {
         done = true;
-        ++k;
         break;
       }
     }
@@ -150,9 +376,11 @@ struct RayIntegrator
     this->C[2] = c2;
     this->C[3] = c3;
     this->Depth = depth;
-    this->Samples += k - kBegin;
+    this->Done = done;
+    // Counted up to the sample that stopped the ray, as if the samples were taken one by one.
+    this->Positions += done ? Kept[j] + 1 : n;
+    this->Samples += done ? j + 1 : kept;
     this->Visible += visible;
-    return done;
   }
 };
 
@@ -182,7 +410,8 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   }
   const double step = options.SampleDistance;
   const TableCoordinate<T> coordinate(tables, offset.Value);
-  const bool needGradient = volume.Gradient && (shading.Enabled || !tables.GradientOpacity.empty());
+  const bool needGradient = (volume.Gradient || volume.GradientAtSamples) &&
+    (shading.Enabled || !tables.GradientOpacity.empty());
   // Stored gradients are in units of volume.GradientUnit (a power of two: exact); dividing
   // GradientMax by it first keeps the scale finite for any finite data (1e-310 doubles).
   const float gradientScale =
@@ -191,11 +420,13 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         : 0.0);
   const CubeLattice& L = occupancy.Lattice;
   const bool walk = skip && !occupancy.NonEmpty.empty();
+  // The second level, where it was built for this volume (see vtkPARCCellMask.h).
+  const CellMask* cells = walk && occupancy.Cells.Fits(volume.Dims) ? &occupancy.Cells : nullptr;
 
   const int rx0 = skip ? bounds->X0 : 0, rx1 = skip ? bounds->X1 : W;
   const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
-  std::vector<std::array<std::int64_t, 4>> rowStats(
-    static_cast<std::size_t>(H), { { 0, 0, 0, 0 } });
+  std::vector<std::array<std::int64_t, 5>> rowStats(
+    static_cast<std::size_t>(H), { { 0, 0, 0, 0, 0 } });
   Shader shader(shading);
   shader.MinLength =
     static_cast<float>(MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing) /
@@ -205,9 +436,9 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
-      RayIntegrator<T, Offset> ray{ sampler, tables, shading, lighting, volume, needGradient,
-        coordinate, gradientScale, static_cast<float>(options.EarlyTerminationOpacity), {}, 0, {},
-        {}, 0, 0 };
+      RayIntegrator<T, Offset> ray(sampler, tables, shading, lighting, volume, needGradient,
+        coordinate, gradientScale, static_cast<float>(options.EarlyTerminationOpacity), offset.Bits,
+        cells);
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -255,12 +486,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             }
           }
           ++stats[0];
-          ray.Begin(d);
+          ray.Begin(o, d, step, options.EarlyTermination);
           bool done = false;
           if (!walk)
           {
-            ray.Run(o, d, step, kLo, kHi, options.EarlyTermination);
-            done = ray.C[3] >= ray.Terminate && options.EarlyTermination;
+            ray.Add(kLo, kHi);
+            done = ray.Finish();
           }
           else
           {
@@ -291,7 +522,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                   lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
                 if (k0 < k1)
                 {
-                  done = ray.Run(o, d, step, k0, k1, options.EarlyTermination);
+                  done = ray.Add(k0, k1);
                   nextK = k1;
                 }
                 runStart = -1;
@@ -302,10 +533,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               }
               cubes.Advance();
             }
+            done = ray.Finish();
           }
           stats[1] += ray.Samples;
           stats[2] += ray.Visible;
           stats[3] += done ? 1 : 0;
+          stats[4] += ray.Positions;
           float* out = &rgba[4 * p];
           for (int c = 0; c < 4; ++c)
           {
@@ -321,6 +554,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     statistics.Samples += r[1];
     statistics.VisibleSamples += r[2];
     statistics.EarlyTerminated += r[3];
+    statistics.SamplePositions += r[4];
   }
 }
 } // anonymous namespace

@@ -49,9 +49,11 @@ struct VTKPARCRENDERING_EXPORT CastOptions
 struct VTKPARCRENDERING_EXPORT CastStatistics
 {
   std::int64_t Rays = 0;           ///< rays that reached the volume
-  std::int64_t Samples = 0;        ///< samples interpolated
+  std::int64_t Samples = 0;        ///< samples interpolated (and classified)
   std::int64_t VisibleSamples = 0; ///< samples with opacity > 0
   std::int64_t EarlyTerminated = 0;
+  /// Sample positions the rays visited: Samples plus those the cell mask dropped unread.
+  std::int64_t SamplePositions = 0;
 };
 
 /**

@@ -28,7 +28,7 @@ void ClassificationTables::CorrectForStep(double step, double unit)
 //------------------------------------------------------------------------------
 template <typename T>
 void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
-  double& maxMagnitude, double& unit, const int* maxBox)
+  double& maxMagnitude, double& unit, const int* maxBox, bool store)
 {
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   int box[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
@@ -37,7 +37,14 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
     std::copy(maxBox, maxBox + 6, box);
   }
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
-  gradient.resize(3 * n);
+  if (store)
+  {
+    gradient.resize(3 * n);
+  }
+  else
+  {
+    gradient = std::vector<float>();
+  }
   // The finite range bounds every finite gradient component by range / spacing: the unit is
   // the power of two at or above that bound over all axes (stored magnitudes are at most 1).
   std::vector<std::array<double, 2>> sliceRange(
@@ -95,25 +102,15 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
         {
           for (int x = 0; x < nx; ++x)
           {
-            const int c[3] = { x, y, static_cast<int>(z) };
             float g[3];
-            for (int a = 0; a < 3; ++a)
+            VoxelGradient(volume, x, y, static_cast<int>(z), perUnit, g);
+            if (store)
             {
-              int lo3[3] = { c[0], c[1], c[2] }, hi3[3] = { c[0], c[1], c[2] };
-              lo3[a] = std::max(c[a] - 1, 0);
-              hi3[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
-              const double span = (hi3[a] - lo3[a]) * volume.Spacing[a];
-              const T vl =
-                volume.Data[lo3[0] + nx * (lo3[1] + static_cast<std::int64_t>(ny) * lo3[2])];
-              const T vh =
-                volume.Data[hi3[0] + nx * (hi3[1] + static_cast<std::int64_t>(ny) * hi3[2])];
-              const double ga = span > 0 ? Difference(vh, vl) / span * perUnit : 0.0;
-              g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+              const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
+              gradient[p] = g[0];
+              gradient[p + 1] = g[1];
+              gradient[p + 2] = g[2];
             }
-            const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
-            gradient[p] = g[0];
-            gradient[p + 1] = g[1];
-            gradient[p + 2] = g[2];
             const double g0 = g[0], g1 = g[1], g2 = g[2];
             if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
               z <= box[5])
@@ -134,7 +131,7 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCRENDERING_EXPORT void ComputeGradients<T>(                                       \
-    const VolumeSamples<T>&, std::vector<float>&, double&, double&, const int*)
+    const VolumeSamples<T>&, std::vector<float>&, double&, double&, const int*, bool)
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

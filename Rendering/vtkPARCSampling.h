@@ -67,6 +67,12 @@ struct VolumeSamples
   /// Per-voxel gradient in the data frame (3 floats, in units of GradientUnit world
   /// gradients), or null: needed for shading and gradient opacity.
   const float* Gradient = nullptr;
+  /**
+   * Without stored gradients, whether the samplers compute them where they are needed, from
+   * the voxels, by the same rule (VoxelGradient) and so to the same bits: no memory per voxel,
+   * some arithmetic per shaded sample.
+   */
+  bool GradientAtSamples = false;
   /// World gradient of one stored gradient unit: a power of two (ComputeGradients picks it so
   /// that stored gradients of any finite data neither overflow nor underflow float; scaling by
   /// a power of two changes no rounding, so the picture does not depend on it).
@@ -75,17 +81,29 @@ struct VolumeSamples
 };
 
 /**
+ * The gradient rule, the one place it is computed: the gradient at voxel (x, y, z) in the data
+ * frame by central differences (one-sided at the border), in units of 1 / perUnit world
+ * gradients (perUnit a power of two: see VolumeSamples::GradientUnit), each component
+ * rounded once to float; a component that is not finite (a NaN or infinite neighbour) is 0.
+ */
+template <typename T>
+inline void VoxelGradient(
+  const VolumeSamples<T>& volume, int x, int y, int z, double perUnit, float g[3]);
+
+/**
  * Per-voxel gradient in the data frame (central differences, one-sided at the border), stored
  * in units of `unit` (a power of two at least the largest gradient the finite range of the
  * data allows). A component that is not finite (a NaN or infinite neighbour) is stored as 0.
  * `maxMagnitude` is the largest magnitude in world units, over the samples of `maxBox`
  * (inclusive index ranges x0 x1 y0 y1 z0 z1) or all: a piece of a volume measures it over the
  * samples it owns, not over its ghost layers, whose one-sided differences the whole volume
- * does not have (so every rank's gradient opacity table is the serial one).
+ * does not have (so every rank's gradient opacity table is the serial one). Without `store`,
+ * only `maxMagnitude` and `unit` are computed and `gradient` is left empty (the samplers then
+ * compute gradients at the samples: VolumeSamples::GradientAtSamples).
  */
 template <typename T>
 void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
-  double& maxMagnitude, double& unit, const int* maxBox = nullptr);
+  double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true);
 
 /// Shorter gradients (world units) have no normal: 2^-40 of the table's scalar range over the
 /// smallest spacing, so the rule scales with the data (the fast and reference paths share it).
@@ -130,6 +148,7 @@ struct Cell
 {
   std::int64_t Base;
   float F[3];
+  int Corner[3]; ///< the low corner's voxel indices (Base = Corner . strides)
 };
 
 /// The type samples of T are interpolated in: float, but double for double data (values beyond
@@ -201,6 +220,25 @@ inline double Difference(T a, T b)
   return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
 }
 
+template <typename T>
+inline void VoxelGradient(
+  const VolumeSamples<T>& volume, int x, int y, int z, double perUnit, float g[3])
+{
+  const int c[3] = { x, y, z };
+  const std::int64_t nx = volume.Dims[0], ny = volume.Dims[1];
+  for (int a = 0; a < 3; ++a)
+  {
+    int lo[3] = { x, y, z }, hi[3] = { x, y, z };
+    lo[a] = std::max(c[a] - 1, 0);
+    hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
+    const double span = (hi[a] - lo[a]) * volume.Spacing[a];
+    const T vl = volume.Data[lo[0] + nx * (lo[1] + ny * lo[2])];
+    const T vh = volume.Data[hi[0] + nx * (hi[1] + ny * hi[2])];
+    const double ga = span > 0 ? Difference(vh, vl) / span * perUnit : 0.0;
+    g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+  }
+}
+
 /**
  * A sample value's table coordinate u = (v - ScalarMin) (Size - 1) / (ScalarMax - ScalarMin).
  * Integer data: in float, as w * Scale + Shift of the sampled w = v - offset (see SampleOffset;
@@ -248,6 +286,18 @@ struct TableCoordinate<double> : FloatingTableCoordinate<double>
   using FloatingTableCoordinate<double>::FloatingTableCoordinate;
 };
 
+/// One voxel value as the sampler interpolates it: as is, or (Offset, integer T only) its
+/// difference to the offset, exact in 64-bit modular arithmetic (the difference of data within
+/// the table's range fits in int64).
+template <typename T, bool Offset>
+inline typename SampleValue<T>::Type LoadSample(T v, std::uint64_t offsetBits)
+{
+  using ValueType = typename SampleValue<T>::Type;
+  return Offset
+    ? static_cast<ValueType>(static_cast<std::int64_t>(static_cast<std::uint64_t>(v) - offsetBits))
+    : static_cast<ValueType>(v);
+}
+
 /// Offset = true (integer T only): values are sampled relative to `offsetBits` (SampleOffset).
 template <typename T, bool Offset = false>
 class Sampler
@@ -280,6 +330,7 @@ public:
       int xi = static_cast<int>(x);
       xi -= (xi == this->V.Dims[a] - 1 && xi > 0); // the last sample: use the cell below, f = 1
       i[a] = xi;
+      c.Corner[a] = xi;
       c.F[a] = x - static_cast<float>(xi);
     }
     c.Base = i[0] + this->Sy * i[1] + this->Sz * i[2];
@@ -310,6 +361,11 @@ public:
 
   inline void Gradient(const Cell& c, float g[3]) const
   {
+    if (!this->V.Gradient)
+    {
+      this->GradientAtSample(c, g);
+      return;
+    }
     const float* G = this->V.Gradient;
     const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
                        dz = this->Sz * this->Step[2];
@@ -338,14 +394,36 @@ public:
   }
 
 private:
-  // One voxel value: as is, or its difference to the offset, exact in 64-bit modular
-  // arithmetic (the difference of data within the table's range fits in int64).
-  inline ValueType Load(T v) const
+  // Gradient() without stored gradients: the corners' gradients by the stored rule, weighted
+  // and summed in the stored path's order, so both give the same bits.
+  inline void GradientAtSample(const Cell& c, float g[3]) const
   {
-    return Offset ? static_cast<ValueType>(
-                      static_cast<std::int64_t>(static_cast<std::uint64_t>(v) - this->OffsetBits))
-                  : static_cast<ValueType>(v);
+    const double perUnit = 1.0 / this->V.GradientUnit; // a power of two: exact
+    const int* b = c.Corner;
+    if (!this->V.Linear)
+    {
+      VoxelGradient(this->V, b[0] + (c.F[0] >= 0.5f ? this->Step[0] : 0),
+        b[1] + (c.F[1] >= 0.5f ? this->Step[1] : 0), b[2] + (c.F[2] >= 0.5f ? this->Step[2] : 0),
+        perUnit, g);
+      return;
+    }
+    const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]),
+      c.F[0] * (1 - c.F[1]) * (1 - c.F[2]), (1 - c.F[0]) * c.F[1] * (1 - c.F[2]),
+      c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
+      c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
+    g[0] = g[1] = g[2] = 0;
+    for (int k = 0; k < 8; ++k)
+    {
+      float gk[3];
+      VoxelGradient(this->V, b[0] + (k & 1) * this->Step[0], b[1] + ((k >> 1) & 1) * this->Step[1],
+        b[2] + ((k >> 2) & 1) * this->Step[2], perUnit, gk);
+      g[0] += w[k] * gk[0];
+      g[1] += w[k] * gk[1];
+      g[2] += w[k] * gk[2];
+    }
   }
+
+  inline ValueType Load(T v) const { return LoadSample<T, Offset>(v, this->OffsetBits); }
 
   const VolumeSamples<T>& V;
   std::int64_t Sx, Sy, Sz;

@@ -15,6 +15,7 @@
 
 #include "vtkPARCRenderingModule.h" // for export macro
 
+#include "vtkPARCCellMask.h"    // for CellMask
 #include "vtkPARCCubeGrid.h"    // for CubeLattice
 #include "vtkPARCRayGeometry.h" // for RayGeometry
 
@@ -46,6 +47,12 @@ struct VTKPARCRENDERING_EXPORT Occupancy
   std::vector<std::uint8_t> NonEmpty;
   /// Boundary faces of the non-empty cubes: (cube index, face 0..5 as -x,+x,-y,+y,-z,+z).
   std::vector<std::pair<std::int64_t, int>> Faces;
+  /**
+   * The second level, inside the non-empty cubes (see vtkPARCCellMask.h): one bit per
+   * interpolation cell of the caster's input. Empty: no second level (every sample of a
+   * non-empty cube is interpolated).
+   */
+  CellMask Cells;
   /// Recompute Faces from NonEmpty with vtkparc::BoundaryFaces, the rule the cube filter's
   /// box output (BoundaryFacesOnly) shares.
   void BuildFaces();

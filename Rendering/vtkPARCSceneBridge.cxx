@@ -177,7 +177,9 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
   volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
   volume.Spacing = { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } };
   volume.Gradient = gradient;
-  volume.GradientUnit = gradientUnit;
+  // No stored gradients but a unit: computed at the samples (see VolumeSamples).
+  volume.GradientAtSamples = !gradient && gradientUnit > 0;
+  volume.GradientUnit = gradientUnit > 0 ? gradientUnit : 1.0;
   volume.Linear = scene.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
   if (!reference)
   {
@@ -244,14 +246,24 @@ void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6]
 }
 
 template <typename T>
+std::int64_t CellMaskTyped(
+  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy)
+{
+  VolumeSamples<T> volume;
+  volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
+  volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+  return BuildCellMask(volume, tables, occupancy, occupancy.Cells);
+}
+
+template <typename T>
 void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
-  std::vector<float>& g, double& gmax, double& unit, const int* maxBox)
+  std::vector<float>& g, double& gmax, double& unit, const int* maxBox, bool store)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
-  ComputeGradients(volume, g, gmax, unit, maxBox);
+  ComputeGradients(volume, g, gmax, unit, maxBox, store);
 }
 } // anonymous namespace
 
@@ -402,13 +414,23 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   }
 }
 
+std::int64_t BuildSceneCellMask(
+  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(return CellMaskTyped<VTK_TT>(scene, tables, occupancy));
+  }
+  return 0;
+}
+
 void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude,
-  double& unit, const int* maxBox)
+  double& unit, const int* maxBox, bool store)
 {
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(GradientsTyped<VTK_TT>(
-      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit, maxBox));
+      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit, maxBox, store));
   }
 }
 

@@ -81,7 +81,8 @@ VTKPARCRENDERING_EXPORT void SampleColors(
   vtkColorTransferFunction* function, double x0, double dx, int size, float* table);
 
 /// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars;
-/// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit).
+/// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit); null
+/// with a unit > 0: gradients computed at the samples; a unit of 0: no gradients.
 VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
@@ -96,10 +97,15 @@ VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(
 /// Ranges of the whole-extent lattice's cubes [begin, end) from the scene's input block.
 VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);
+/// The cell mask (vtkPARCCellMask.h) of the scene's scalars for `tables` inside the non-empty
+/// cubes of `occupancy`, into occupancy.Cells; returns the cells set.
+VTKPARCRENDERING_EXPORT std::int64_t BuildSceneCellMask(
+  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy);
 /// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
-/// over `maxBox` (the samples a piece owns; null: all; see ComputeGradients).
+/// over `maxBox` (the samples a piece owns; null: all); without `store` only the magnitude and
+/// the unit (see ComputeGradients).
 VTKPARCRENDERING_EXPORT void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient,
-  double& maxMagnitude, double& unit, const int* maxBox = nullptr);
+  double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true);
 
 } // namespace vtkparc
 

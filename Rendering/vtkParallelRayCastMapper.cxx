@@ -527,6 +527,7 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
   vtkParallelRayCastMapper* self = this->Self;
   this->FrameStart = Clock::now();
   self->NumberOfRays = self->NumberOfSamples = self->NumberOfVisibleSamples = 0;
+  self->NumberOfSamplePositions = 0;
   self->NumberOfEarlyTerminatedRays = 0;
   self->ClassificationTime = self->ScanConversionTime = self->CastingTime = self->DisplayTime = 0;
   self->CompositeTime = self->CompositeWaitTime = 0;
@@ -916,8 +917,9 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     {
       vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy,
         skip ? &this->Bounds : nullptr, g, options, this->MaxDistance,
-        this->HaveGradient ? this->Gradient.data() : nullptr, this->GradientUnit,
-        self->UseReferenceIntegrator, self->ReferenceStep, image.RGBA, image.Depth, stats);
+        this->Gradient.empty() ? nullptr : this->Gradient.data(),
+        this->HaveGradient ? this->GradientUnit : 0.0, self->UseReferenceIntegrator,
+        self->ReferenceStep, image.RGBA, image.Depth, stats);
     }
     catch (const std::exception& e)
     {
@@ -929,6 +931,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   self->NumberOfRays = stats.Rays;
   self->NumberOfSamples = stats.Samples;
   self->NumberOfVisibleSamples = stats.VisibleSamples;
+  self->NumberOfSamplePositions = stats.SamplePositions;
   self->NumberOfEarlyTerminatedRays = stats.EarlyTerminated;
   image.Modified();
   if (self->ReportProgress)
@@ -1334,8 +1337,10 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
         {
           owned[a] = this->PieceExtent[a] - ext[2 * (a / 2)];
         }
+        // Not stored: the caster computes gradients at the shaded samples by the same rule
+        // (12 bytes per voxel saved, the same picture; see VolumeSamples::GradientAtSamples).
         vtkparc::ComputeSceneGradients(scene, this->Gradient, this->GradientMax, this->GradientUnit,
-          this->Parallel ? owned : nullptr);
+          this->Parallel ? owned : nullptr, /*store=*/false);
         this->HaveGradient = true;
       }
     }
@@ -1415,6 +1420,7 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       self->NumberOfNonEmptyCubes =
         vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
       this->Occupancy.BuildFaces();
+      vtkparc::BuildSceneCellMask(scene, t, this->Occupancy);
     }
     else
     {

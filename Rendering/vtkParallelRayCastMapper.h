@@ -288,6 +288,12 @@ public:
   vtkGetMacro(NumberOfRays, vtkIdType);
   /// Samples the last render interpolated.
   vtkGetMacro(NumberOfSamples, vtkIdType);
+  /**
+   * Sample positions the last render's rays visited inside non-empty PARC cubes: the samples
+   * it interpolated plus those the cell mask (the second skipping level, inside each
+   * non-empty cube) dropped without reading the volume.
+   */
+  vtkGetMacro(NumberOfSamplePositions, vtkIdType);
   /// Samples of the last render with opacity > 0.
   vtkGetMacro(NumberOfVisibleSamples, vtkIdType);
   /// Rays of the last render stopped by EarlyRayTermination.
@@ -354,6 +360,7 @@ protected:
   vtkIdType NumberOfRays = 0;
   vtkIdType NumberOfSamples = 0;
   vtkIdType NumberOfVisibleSamples = 0;
+  vtkIdType NumberOfSamplePositions = 0;
   vtkIdType NumberOfEarlyTerminatedRays = 0;
   vtkIdType NumberOfNonEmptyCubes = 0;
   double ClassificationTime = 0;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -525,6 +526,151 @@ void TestIntegerOffsets()
   CheckIntegerOffset<unsigned long long>(
     s, base, bounds, g, o, (1ULL << 54) + 4 * 777ULL, "uint64");
 }
+// The cell mask (the second skipping level) on random volumes and tables of several types: a
+// clear cell never holds a sample with opacity > 0 (checked at random points in it, in the
+// sampler's own arithmetic), and casting with the mask gives the image of casting without it,
+// bit for bit, with fewer samples interpolated.
+template <typename T, bool Offset>
+int CountOpaqueInClearCells(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const CellMask& mask, const SampleOffset& offset, std::mt19937& rng)
+{
+  const Sampler<T, Offset> sampler(volume, offset.Bits);
+  const TableCoordinate<T> coordinate(tables, offset.Value);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  int wrong = 0;
+  const int* d = volume.Dims.data();
+  for (int z = 0; z < std::max(d[2] - 1, 1); ++z)
+  {
+    for (int y = 0; y < std::max(d[1] - 1, 1); ++y)
+    {
+      for (int x = 0; x < std::max(d[0] - 1, 1); ++x)
+      {
+        if (mask.Get(x, y, z))
+        {
+          continue;
+        }
+        for (int k = 0; k < 12; ++k)
+        {
+          // Corners and faces too: fractions 0 and 1 are where rounding bites.
+          const float f[3] = { k < 2 ? float(k) : unit(rng), k < 4 ? float(k & 1) : unit(rng),
+            unit(rng) };
+          const float p[3] = { x + f[0], y + f[1], z + f[2] };
+          const float u = coordinate(sampler.Value(sampler.Locate(p)));
+          wrong += Lookup(tables.Opacity.data(), tables.Size, u) > 0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  return wrong;
+}
+
+template <typename T>
+void CheckCellMask(const char* name, const std::vector<T>& samples, const int dims[3], double lo,
+  double hi, std::mt19937& rng)
+{
+  VolumeSamples<T> volume;
+  volume.Data = samples.data();
+  volume.Dims = { { dims[0], dims[1], dims[2] } };
+  ClassificationTables tables;
+  tables.ScalarMin = lo;
+  tables.ScalarMax = hi;
+  tables.Size = 64 + static_cast<int>(rng() % 400);
+  tables.Opacity.assign(tables.Size, 0.0f);
+  tables.Color.assign(3 * tables.Size, 0.5f);
+  // A few random bands of opacity, some one entry wide, over a transparent table.
+  std::uniform_int_distribution<int> at(0, tables.Size - 1);
+  const int bands = 1 + static_cast<int>(rng() % 3);
+  for (int b = 0; b < bands; ++b)
+  {
+    const int e0 = at(rng), width = static_cast<int>(rng() % 6);
+    for (int e = e0; e <= std::min(e0 + width, tables.Size - 1); ++e)
+    {
+      tables.Opacity[e] = 0.05f + 0.9f * static_cast<float>(rng() % 100) / 100;
+    }
+  }
+  tables.CorrectForStep(0.7, 1.0);
+  Occupancy occ;
+  occ.Lattice = CubeLattice::FromLevel(dims, 2);
+  occ.NonEmpty.assign(static_cast<std::size_t>(occ.Lattice.GetNumberOfCubes()), 1);
+  occ.BuildFaces();
+  const std::int64_t set = BuildCellMask(volume, tables, occ, occ.Cells);
+  const SampleOffset offset = ChooseSampleOffset<T>(tables);
+  const int wrong = std::is_integral<T>::value && offset.Bits != 0
+    ? CountOpaqueInClearCells<T, std::is_integral<T>::value>(volume, tables, occ.Cells, offset, rng)
+    : CountOpaqueInClearCells<T, false>(volume, tables, occ.Cells, SampleOffset(), rng);
+  PARC_CHECK(wrong == 0, "%s: %d samples with opacity > 0 in cells the mask clears", name, wrong);
+  PARC_CHECK(set == occ.Cells.CountSet(), "%s: %lld cells reported set, %lld are", name,
+    static_cast<long long>(set), static_cast<long long>(occ.Cells.CountSet()));
+
+  const double eye[3] = { dims[0] * 0.5 + 7, dims[1] * 0.5 - 40, dims[2] * 0.5 - 60 };
+  const double target[3] = { dims[0] * 0.5, dims[1] * 0.5, dims[2] * 0.5 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 64);
+  RayBounds bounds;
+  ScanConvert(occ, g, bounds);
+  CastOptions options;
+  options.SampleDistance = 0.7;
+  std::vector<float> a, b, da, db;
+  CastStatistics sa, sb;
+  ShadingParameters shading;
+  CastRays(volume, tables, shading, occ, &bounds, g, options, nullptr, a, da, sa);
+  Occupancy noMask = occ;
+  noMask.Cells = CellMask();
+  CastRays(volume, tables, shading, noMask, &bounds, g, options, nullptr, b, db, sb);
+  PARC_CHECK(
+    a == b && da == db, "%s: the cell mask changed the image (max %g)", name, MaxDifference(a, b));
+  PARC_CHECK(sa.VisibleSamples == sb.VisibleSamples && sa.Samples <= sb.Samples &&
+      sa.SamplePositions == sb.SamplePositions,
+    "%s: visible %lld vs %lld, interpolated %lld vs %lld", name,
+    static_cast<long long>(sa.VisibleSamples), static_cast<long long>(sb.VisibleSamples),
+    static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples));
+}
+
+void TestCellMask()
+{
+  std::mt19937 rng(2026);
+  const int dims[3] = { 23, 17, 19 };
+  const std::size_t n = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  for (int round = 0; round < 6; ++round)
+  {
+    // Smooth blobs plus noise, so that cells hold both narrow and wide value ranges.
+    std::vector<double> field(n);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    const double cx = rng() % dims[0], cy = rng() % dims[1], cz = rng() % dims[2];
+    for (int z = 0; z < dims[2]; ++z)
+    {
+      for (int y = 0; y < dims[1]; ++y)
+      {
+        for (int x = 0; x < dims[0]; ++x)
+        {
+          const double r2 = (x - cx) * (x - cx) + (y - cy) * (y - cy) + (z - cz) * (z - cz);
+          field[x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z)] =
+            std::min(1.0, std::max(0.0, std::exp(-r2 / 60.0) + noise(rng)));
+        }
+      }
+    }
+    std::vector<unsigned char> u8(n);
+    std::vector<short> i16(n); // far from zero against its range: the offset path
+    std::vector<float> f32(n);
+    std::vector<double> f64(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      u8[i] = static_cast<unsigned char>(255 * field[i]);
+      i16[i] = static_cast<short>(30000 + 300 * field[i]);
+      f32[i] = static_cast<float>(1e6 + 3 * field[i]); // float far from zero, rounded
+      f64[i] = -2e-3 * field[i];
+    }
+    // NaN and infinite voxels in the float volume.
+    for (int k = 0; k < 12; ++k)
+    {
+      f32[rng() % n] = k % 3 == 0 ? NAN : (k % 3 == 1 ? INFINITY : -INFINITY);
+    }
+    CheckCellMask("uint8", u8, dims, 0, 255, rng);
+    CheckCellMask("int16 offset", i16, dims, 30000, 30300, rng);
+    CheckCellMask("float far from zero", f32, dims, 1e6, 1e6 + 3, rng);
+    CheckCellMask("double", f64, dims, -2e-3, 0, rng);
+  }
+}
+
 } // anonymous namespace
 
 int TestPARCRayCaster(int, char*[])
@@ -536,6 +682,7 @@ int TestPARCRayCaster(int, char*[])
   TestWorldFixedLattice();
   TestAgainstReference();
   TestIntegerOffsets();
+  TestCellMask();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }

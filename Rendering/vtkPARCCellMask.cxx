@@ -1,0 +1,218 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkPARCCellMask.h"
+
+#include "vtkPARCScalarTypes.h"
+#include "vtkPARCScanConversion.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace vtkparc
+{
+//------------------------------------------------------------------------------
+std::int64_t CellMask::CountSet() const
+{
+  std::int64_t n = 0;
+  for (const std::uint64_t w : this->Words)
+  {
+    std::uint64_t b = w;
+    for (; b; b &= b - 1)
+    {
+      ++n;
+    }
+  }
+  return n;
+}
+
+namespace
+{
+// A box of cell low corners, inclusive on every axis.
+struct CellBox
+{
+  int X0, X1, Y0, Y1, Z0, Z1;
+};
+
+template <typename T, bool Offset>
+std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const Occupancy& cubes, CellMask& mask, const SampleOffset& offset)
+{
+  using V = typename SampleValue<T>::Type;
+  const std::array<int, 3>& dims = volume.Dims;
+  int last[3]; // the last cell low corner per axis (a flat axis has the one "cell" at 0)
+  for (int a = 0; a < 3; ++a)
+  {
+    last[a] = std::max(dims[a] - 2, 0);
+  }
+  mask.Dims = dims;
+  mask.WordsPerRow = (last[0] + 1 + 63) / 64;
+  mask.Words.assign(
+    static_cast<std::size_t>(dims[1]) * dims[2] * static_cast<std::size_t>(mask.WordsPerRow), 0);
+
+  // Table entries with opacity > 0 before entry j: an interval of entries is visible when
+  // the count grows over it.
+  const int size = tables.Size;
+  std::vector<int> before(static_cast<std::size_t>(size) + 1, 0);
+  for (int j = 0; j < size; ++j)
+  {
+    before[j + 1] = before[j] + (tables.Opacity[j] > 0 ? 1 : 0);
+  }
+  if (before[size] == 0)
+  {
+    return 0; // nothing is visible anywhere
+  }
+  const TableCoordinate<T> coordinate(tables, offset.Value);
+  // Interpolation in the sampler's arithmetic stays inside the hull of the corners when every
+  // difference is exact: integer samples below 2^24 (in float). Otherwise (float and double
+  // data, wide integers) each of the seven lerps may round past the hull by about an ulp:
+  // the hull is widened by eight ulps of the largest corner and one table entry.
+  constexpr bool integral = std::is_integral<T>::value;
+  const double exactLimit = std::is_same<V, float>::value ? 16777216.0 : 9007199254740992.0;
+  const double ulps = 8.0 * std::numeric_limits<V>::epsilon() * std::fabs(coordinate.Scale);
+
+  // The boxes of cells to examine, one per non-empty cube: its cells and one more on every
+  // side (a sample within rounding of a cube face may locate into the neighbouring cell).
+  const CubeLattice& L = cubes.Lattice;
+  std::vector<CellBox> boxes;
+  for (int kc = 0; kc < L.CubeDims[2]; ++kc)
+  {
+    for (int jc = 0; jc < L.CubeDims[1]; ++jc)
+    {
+      for (int ic = 0; ic < L.CubeDims[0]; ++ic)
+      {
+        if (!cubes.NonEmpty[L.CubeIndex(ic, jc, kc)])
+        {
+          continue;
+        }
+        const int c[3] = { ic, jc, kc };
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::max(L.FirstSample(a, c[a]) + cubes.Origin[a] - 1, 0);
+          hi[a] = std::min(L.LastSample(a, c[a]) + cubes.Origin[a], last[a]);
+        }
+        if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2])
+        {
+          boxes.push_back({ lo[0], hi[0], lo[1], hi[1], lo[2], hi[2] });
+        }
+      }
+    }
+  }
+
+  const std::int64_t sy = dims[0], sz = static_cast<std::int64_t>(dims[0]) * dims[1];
+  const std::int64_t dx = dims[0] > 1 ? 1 : 0, dy = dims[1] > 1 ? sy : 0, dz = dims[2] > 1 ? sz : 0;
+  const std::uint64_t bits = offset.Bits;
+  std::vector<std::int64_t> setPerPlane(static_cast<std::size_t>(last[2]) + 1, 0);
+  // Each plane z of cell corners is one thread's: its rows, and so its words, are its own.
+  vtkSMPTools::For(0, last[2] + 1, 1,
+    [&](vtkIdType z0, vtkIdType z1)
+    {
+      std::vector<V> lowest, highest; // per column of the row: min and max of its 4 corners
+      for (vtkIdType z = z0; z < z1; ++z)
+      {
+        std::int64_t set = 0;
+        for (const CellBox& b : boxes)
+        {
+          if (z < b.Z0 || z > b.Z1)
+          {
+            continue;
+          }
+          const int columns = b.X1 - b.X0 + 2;
+          lowest.resize(columns);
+          highest.resize(columns);
+          for (int y = b.Y0; y <= b.Y1; ++y)
+          {
+            const T* r = volume.Data + y * sy + z * sz;
+            for (int i = 0; i < columns; ++i)
+            {
+              const std::int64_t x = std::min<std::int64_t>(b.X0 + i, dims[0] - 1);
+              const V v[4] = { LoadSample<T, Offset>(r[x], bits),
+                LoadSample<T, Offset>(r[x + dy], bits), LoadSample<T, Offset>(r[x + dz], bits),
+                LoadSample<T, Offset>(r[x + dy + dz], bits) };
+              // NaN corners are left out (comparisons with NaN are false): conservative, as
+              // a NaN corner makes a trilinear sample NaN and so transparent anyway.
+              V mn = std::numeric_limits<V>::infinity(), mx = -mn;
+              for (const V w : v)
+              {
+                mn = w < mn ? w : mn;
+                mx = w > mx ? w : mx;
+              }
+              lowest[i] = mn;
+              highest[i] = mx;
+            }
+            std::uint64_t* row =
+              &mask.Words[(y + static_cast<std::size_t>(dims[1]) * z) * mask.WordsPerRow];
+            for (int x = b.X0; x <= b.X1; ++x)
+            {
+              const int i = x - b.X0;
+              const V mn = std::min(lowest[i], lowest[i + dx]);
+              const V mx = std::max(highest[i], highest[i + dx]);
+              if (!(mn <= mx))
+              {
+                continue; // every corner NaN
+              }
+              const double extent =
+                std::max(std::fabs(static_cast<double>(mn)), std::fabs(static_cast<double>(mx)));
+              const double widen = integral && extent < exactLimit ? 0.0 : 1.0 + ulps * extent;
+              const double u0 = static_cast<double>(coordinate(mn)) - widen;
+              const double u1 = static_cast<double>(coordinate(mx)) + widen;
+              bool visible = true; // NaN coordinates: kept
+              if (u0 == u0 && u1 == u1)
+              {
+                const int e0 =
+                  static_cast<int>(std::floor(std::min(std::max(u0, 0.0), size - 1.0)));
+                const int e1 = static_cast<int>(std::ceil(std::min(std::max(u1, 0.0), size - 1.0)));
+                visible = before[e1 + 1] > before[e0];
+              }
+              if (visible)
+              {
+                std::uint64_t& w = row[x >> 6];
+                const std::uint64_t bit = std::uint64_t(1) << (x & 63);
+                set += (w & bit) ? 0 : 1;
+                w |= bit;
+              }
+            }
+          }
+        }
+        setPerPlane[z] = set;
+      }
+    });
+  std::int64_t total = 0;
+  for (const std::int64_t n : setPerPlane)
+  {
+    total += n;
+  }
+  return total;
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+template <typename T>
+std::int64_t BuildCellMask(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const Occupancy& cubes, CellMask& mask)
+{
+  mask = CellMask();
+  if (!volume.Data || tables.Size < 2 ||
+    tables.Opacity.size() != static_cast<std::size_t>(tables.Size) ||
+    cubes.NonEmpty.size() != static_cast<std::size_t>(cubes.Lattice.GetNumberOfCubes()))
+  {
+    return 0;
+  }
+  const SampleOffset offset = ChooseSampleOffset<T>(tables);
+  if (std::is_integral<T>::value && offset.Bits != 0)
+  {
+    return Build<T, std::is_integral<T>::value>(volume, tables, cubes, mask, offset);
+  }
+  return Build<T, false>(volume, tables, cubes, mask, SampleOffset());
+}
+
+#define VTKPARC_INSTANTIATE(T)                                                                     \
+  template VTKPARCRENDERING_EXPORT std::int64_t BuildCellMask<T>(                                  \
+    const VolumeSamples<T>&, const ClassificationTables&, const Occupancy&, CellMask&);
+VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
+#undef VTKPARC_INSTANTIATE
+
+} // namespace vtkparc
