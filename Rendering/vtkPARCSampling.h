@@ -411,15 +411,49 @@ private:
       c.F[0] * (1 - c.F[1]) * (1 - c.F[2]), (1 - c.F[0]) * c.F[1] * (1 - c.F[2]),
       c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
       c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
+    float gk[8][3];
+    // Away from the border (every corner has both neighbours along every axis of more than
+    // one sample) the rule is two loads and one difference per axis: VoxelGradient written out
+    // for that case, with the same operations.
+    bool interior = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      interior =
+        interior && (this->V.Dims[a] == 1 || (b[a] >= 1 && b[a] + 2 <= this->V.Dims[a] - 1));
+    }
+    if (interior)
+    {
+      const std::int64_t s[3] = { this->Sx * this->Step[0], this->Sy * this->Step[1],
+        this->Sz * this->Step[2] };
+      const double span[3] = { 2 * this->V.Spacing[0], 2 * this->V.Spacing[1],
+        2 * this->V.Spacing[2] };
+      for (int k = 0; k < 8; ++k)
+      {
+        const T* d = this->V.Data + c.Base + ((k & 1) ? s[0] : 0) + (((k >> 1) & 1) ? s[1] : 0) +
+          (((k >> 2) & 1) ? s[2] : 0);
+        for (int a = 0; a < 3; ++a)
+        {
+          // A flat axis: the neighbours are the voxel itself, span 0, component 0.
+          const double ga = s[a] != 0 ? Difference(d[s[a]], d[-s[a]]) / span[a] * perUnit : 0.0;
+          gk[k][a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+        }
+      }
+    }
+    else
+    {
+      for (int k = 0; k < 8; ++k)
+      {
+        VoxelGradient(this->V, b[0] + (k & 1) * this->Step[0],
+          b[1] + ((k >> 1) & 1) * this->Step[1], b[2] + ((k >> 2) & 1) * this->Step[2], perUnit,
+          gk[k]);
+      }
+    }
     g[0] = g[1] = g[2] = 0;
     for (int k = 0; k < 8; ++k)
     {
-      float gk[3];
-      VoxelGradient(this->V, b[0] + (k & 1) * this->Step[0], b[1] + ((k >> 1) & 1) * this->Step[1],
-        b[2] + ((k >> 2) & 1) * this->Step[2], perUnit, gk);
-      g[0] += w[k] * gk[0];
-      g[1] += w[k] * gk[1];
-      g[2] += w[k] * gk[2];
+      g[0] += w[k] * gk[k][0];
+      g[1] += w[k] * gk[k][1];
+      g[2] += w[k] * gk[k][2];
     }
   }
 

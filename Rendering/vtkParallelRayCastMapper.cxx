@@ -1323,10 +1323,15 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       if (inputChanged)
       {
         this->HaveGradient = false;
-        this->Gradient.clear();
+        this->Gradient = std::vector<float>();
+        self->GradientMemory = 0;
         this->ClassifiedTime = 0;
       }
-      if (needGradient && !this->HaveGradient)
+      // Stored within the memory limit; beyond it the caster computes them at the shaded
+      // samples by the same rule (the same picture; see VolumeSamples::GradientAtSamples).
+      const double bytes = 3.0 * sizeof(float) * scene.Dims[0] * scene.Dims[1] * scene.Dims[2];
+      const bool store = bytes <= self->MaximumGradientMemory * 1024 * 1024;
+      if (needGradient && (!this->HaveGradient || store != !this->Gradient.empty()))
       {
         // Parallel: the largest gradient over the samples this rank owns (its piece extent),
         // not its ghost layers, whose one-sided differences the serial volume does not have:
@@ -1337,11 +1342,10 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
         {
           owned[a] = this->PieceExtent[a] - ext[2 * (a / 2)];
         }
-        // Not stored: the caster computes gradients at the shaded samples by the same rule
-        // (12 bytes per voxel saved, the same picture; see VolumeSamples::GradientAtSamples).
         vtkparc::ComputeSceneGradients(scene, this->Gradient, this->GradientMax, this->GradientUnit,
-          this->Parallel ? owned : nullptr, /*store=*/false);
+          this->Parallel ? owned : nullptr, store);
         this->HaveGradient = true;
+        self->GradientMemory = static_cast<vtkIdType>(this->Gradient.size() * sizeof(float));
       }
     }
     catch (const std::exception& e)
@@ -1811,6 +1815,8 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipEmptySpace: " << this->SkipEmptySpace << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
+  os << indent << "MaximumGradientMemory: " << this->MaximumGradientMemory << " MB (in use "
+     << this->GradientMemory << " bytes)\n";
   os << indent << "UseReferenceIntegrator: " << this->UseReferenceIntegrator << "\n";
   os << indent << "ReferenceStep: " << this->ReferenceStep << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

@@ -164,6 +164,21 @@ public:
 
   ///@{
   /**
+   * Shading and gradient opacity need the gradient at each visible sample. Up to this many
+   * megabytes (per rank) the mapper keeps a per-voxel gradient table (12 bytes per voxel of
+   * the input piece), beyond it (and at 0) it computes the gradients at the samples from the
+   * voxels, by the same rule and to the same bits: no memory per voxel, about 2.3 times the
+   * casting work per shaded sample (CT head, 512^2). Default 1024.
+   */
+  vtkSetClampMacro(MaximumGradientMemory, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MaximumGradientMemory, double);
+  ///@}
+
+  /// Bytes of per-voxel gradients the last render kept (0: computed at the samples, or none).
+  vtkGetMacro(GradientMemory, vtkIdType);
+
+  ///@{
+  /**
    * Render with the reference integrator instead (double precision, steps of ReferenceStep
    * voxels, exact transfer functions, no skipping or termination): for accuracy studies;
    * orders of magnitude slower. Default off.
@@ -350,6 +365,8 @@ protected:
   bool SkipEmptySpace = true;
   bool EarlyRayTermination = true;
   double EarlyTerminationOpacity = 0.999;
+  double MaximumGradientMemory = 1024;
+  vtkIdType GradientMemory = 0;
   bool UseReferenceIntegrator = false;
   double ReferenceStep = 1.0 / 16;
   vtkMultiProcessController* Controller = nullptr;

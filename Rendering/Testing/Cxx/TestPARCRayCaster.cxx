@@ -671,6 +671,56 @@ void TestCellMask()
   }
 }
 
+// Gradients computed at the samples are the stored ones, bit for bit: shaded and with gradient
+// opacity, trilinear and nearest, on the blobs (whose shell reaches the border planes) with
+// flat and anisotropic spacing.
+void TestGradientsAtSamples()
+{
+  for (bool linear : { true, false })
+  {
+    for (int variant = 0; variant < 2; ++variant)
+    {
+      Setup s(3, 0.5, true);
+      s.Volume.Linear = linear;
+      s.Volume.Spacing =
+        variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
+      s.Shading.Enabled = true;
+      s.Tables.GradientOpacity.assign(64, 0.0f);
+      for (int i = 0; i < 64; ++i)
+      {
+        s.Tables.GradientOpacity[i] = std::min(1.0f, 0.2f + i / 40.0f);
+      }
+      std::vector<float> stored;
+      double maxMagnitude = 0, unit = 1;
+      ComputeGradients(s.Volume, stored, maxMagnitude, unit);
+      s.Tables.GradientMax = maxMagnitude;
+      s.Volume.GradientUnit = unit;
+      std::vector<float> none;
+      double maxWithout = 0, unitWithout = 1;
+      ComputeGradients(s.Volume, none, maxWithout, unitWithout, nullptr, false);
+      PARC_CHECK(none.empty() && maxWithout == maxMagnitude && unitWithout == unit,
+        "without storing: %zu gradients kept, max %g vs %g, unit %g vs %g", none.size(), maxWithout,
+        maxMagnitude, unitWithout, unit);
+      const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
+      const RayGeometry g = MakeGeometry(true, eye, target, 72);
+      RayBounds bounds;
+      ScanConvert(s.Occ, g, bounds);
+      CastOptions o;
+      o.SampleDistance = 0.5;
+      std::vector<float> a, b, da, db;
+      CastStatistics sa, sb;
+      s.Volume.Gradient = stored.data();
+      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, a, da, sa);
+      s.Volume.Gradient = nullptr;
+      s.Volume.GradientAtSamples = true;
+      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, b, db, sb);
+      PARC_CHECK(a == b && da == db && sa.VisibleSamples > 0,
+        "%s spacing %d: gradients at the samples differ from the stored ones (max %g)",
+        linear ? "trilinear" : "nearest", variant, MaxDifference(a, b));
+    }
+  }
+}
+
 } // anonymous namespace
 
 int TestPARCRayCaster(int, char*[])
@@ -683,6 +733,7 @@ int TestPARCRayCaster(int, char*[])
   TestAgainstReference();
   TestIntegerOffsets();
   TestCellMask();
+  TestGradientsAtSamples();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }
