@@ -205,13 +205,15 @@ private:
     const int last0 = std::max(V.Dims[0] - 2, 0), last1 = std::max(V.Dims[1] - 2, 0),
               last2 = std::max(V.Dims[2] - 2, 0);
     const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
-    const std::int64_t maskRow = Masked ? this->Cells->WordsPerRow : 0;
-    const std::int64_t maskPlane = Masked ? maskRow * V.Dims[1] : 0;
+    // 32-bit word indices (CastRaysWith uses the mask only below 2^31 words), so that the
+    // pass over positions computes them in vector registers.
+    const int maskRow = Masked ? this->Cells->WordsPerRow : 0;
+    const int maskPlane = Masked ? maskRow * V.Dims[1] : 0;
     const std::uint64_t offsetBits = this->OffsetBits;
     const auto load = [offsetBits](T v) { return LoadSample<T, Offset>(v, offsetBits); };
 
     float X[Chunk], Y[Chunk], Z[Chunk], Tk[Chunk]; // positions, then fractions
-    int Xi[Chunk], Yi[Chunk], Zi[Chunk], Kept[Chunk];
+    int Xi[Chunk], Yi[Chunk], Zi[Chunk], Kept[Chunk], Word[Chunk];
     float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
     int Entry[Chunk];
     std::int64_t Base[Chunk];
@@ -235,14 +237,17 @@ private:
       X[i] -= static_cast<float>(Xi[i]); // now the fraction past the corner
       Y[i] -= static_cast<float>(Yi[i]);
       Z[i] -= static_cast<float>(Zi[i]);
+      if (Masked)
+      {
+        Word[i] = Zi[i] * maskPlane + Yi[i] * maskRow + (Xi[i] >> 6);
+      }
     }
     // Which: a clear bit means every value of the cell is transparent (the kept indices are
     // written unconditionally and advanced when kept: no branch).
     int kept = 0;
     for (int i = 0; i < n; ++i)
     {
-      const bool keep = !Masked ||
-        ((maskWords[Zi[i] * maskPlane + Yi[i] * maskRow + (Xi[i] >> 6)] >> (Xi[i] & 63)) & 1u);
+      const bool keep = !Masked || ((maskWords[Word[i]] >> (Xi[i] & 63)) & 1u);
       Kept[kept] = i;
       kept += keep ? 1 : 0;
     }
@@ -421,7 +426,11 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   const CubeLattice& L = occupancy.Lattice;
   const bool walk = skip && !occupancy.NonEmpty.empty();
   // The second level, where it was built for this volume (see vtkPARCCellMask.h).
-  const CellMask* cells = walk && occupancy.Cells.Fits(volume.Dims) ? &occupancy.Cells : nullptr;
+  // (below 2^31 words: the sample loop indexes it with ints)
+  const CellMask* cells = walk && occupancy.Cells.Fits(volume.Dims) &&
+      occupancy.Cells.Words.size() < static_cast<std::size_t>(std::numeric_limits<int>::max())
+    ? &occupancy.Cells
+    : nullptr;
 
   const int rx0 = skip ? bounds->X0 : 0, rx1 = skip ? bounds->X1 : W;
   const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
