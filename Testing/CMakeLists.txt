@@ -20,6 +20,11 @@ if (VTKPARC_BUILD_PLUGIN)
     COMMAND ${_mpi} ${_pvbatch} --symmetric "${_py}/pv_parc_render.py" "${_neghip}")
   set_tests_properties(PARC::PV-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 180
     PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+  # The "PARC Ray Cast" representation: bad input through pvbatch ends in a clear error.
+  add_test(NAME PARC::PV-representation-bad-input
+    COMMAND ${_pvbatch} "${_py}/pv_parc_bad_input.py" "${VTKPARC_PLUGIN}")
+  set_tests_properties(PARC::PV-representation-bad-input PROPERTIES ENVIRONMENT "${_env}" TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
 endif ()
 
 # The package works after `cmake --install`, not only from the build tree.
