@@ -20,6 +20,25 @@ if (VTKPARC_BUILD_PLUGIN)
     COMMAND ${_mpi} ${_pvbatch} --symmetric "${_py}/pv_parc_render.py" "${_neghip}")
   set_tests_properties(PARC::PV-render-MPI2 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 180
     PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+  # The "PARC Ray Cast" representation in pvbatch: the same picture serially and on 2 and 4
+  # ranks (baseline PNG, the standalone mapper's window, its float image), and a transfer
+  # function edit the picture follows. vti: each rank reads its balanced slab (PARC Slabs);
+  # raw: ParaView's collective ImageReader, so ParaView's own pieces and compositing.
+  set(_rep "${_py}/pv_parc_representation.py" "${VTKPARC_PLUGIN}" "${_neghip}"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Data/pv_parc_ray_cast.png")
+  add_test(NAME PARC::PV-representation-serial COMMAND ${_pvbatch} ${_rep} --source raw)
+  add_test(NAME PARC::PV-representation-MPI2-slabs
+    COMMAND ${_mpi} ${_pvbatch} ${_rep} --source vti)
+  add_test(NAME PARC::PV-representation-MPI4-slabs
+    COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 4 ${MPIEXEC_PREFLAGS} ${_pvbatch} ${_rep} --source vti)
+  add_test(NAME PARC::PV-representation-MPI4-pieces
+    COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 4 ${MPIEXEC_PREFLAGS} ${_pvbatch} ${_rep} --source raw)
+  set_tests_properties(PARC::PV-representation-serial PARC::PV-representation-MPI2-slabs
+    PARC::PV-representation-MPI4-slabs PARC::PV-representation-MPI4-pieces PROPERTIES
+    ENVIRONMENT "${_env}" TIMEOUT 180 PASS_REGULAR_EXPRESSION "(^|\n)OK"
+    FAIL_REGULAR_EXPRESSION "MISMATCH" LABELS PARC)
+  set_tests_properties(PARC::PV-representation-MPI2-slabs PARC::PV-representation-MPI4-slabs
+    PARC::PV-representation-MPI4-pieces PROPERTIES PROCESSORS 2)
   # The "PARC Ray Cast" representation: bad input through pvbatch ends in a clear error.
   add_test(NAME PARC::PV-representation-bad-input
     COMMAND ${_pvbatch} "${_py}/pv_parc_bad_input.py" "${VTKPARC_PLUGIN}")

@@ -7,12 +7,50 @@
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMetaReader.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVView.h"
 #include "vtkParallelRayCastMapper.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+
+namespace
+{
+// Whether `algorithm` or anything upstream of it executes collectively: vtkMPIImageReader
+// (ParaView's raw image reader under MPI, inside a vtkFileSeriesReader) splits the controller
+// and opens the file with MPI-IO on every rank together. The mapper's slab reads happen inside
+// the render, rank by rank, where such a reader would wait for ranks that never come.
+bool ExecutesCollectively(vtkAlgorithm* algorithm, int depth = 0)
+{
+  if (!algorithm || depth > 64)
+  {
+    return false;
+  }
+  if (algorithm->IsA("vtkMPIImageReader"))
+  {
+    return true;
+  }
+  if (vtkMetaReader* meta = vtkMetaReader::SafeDownCast(algorithm))
+  {
+    if (ExecutesCollectively(meta->GetReader(), depth + 1))
+    {
+      return true;
+    }
+  }
+  for (int port = 0; port < algorithm->GetNumberOfInputPorts(); ++port)
+  {
+    for (int c = 0; c < algorithm->GetNumberOfInputConnections(port); ++c)
+    {
+      if (ExecutesCollectively(algorithm->GetInputAlgorithm(port, c), depth + 1))
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+}
 
 vtkStandardNewMacro(vtkPARCVolumeRepresentation);
 
@@ -45,8 +83,28 @@ int vtkPARCVolumeRepresentation::FillInputPortInformation(int port, vtkInformati
 bool vtkPARCVolumeRepresentation::UseSlabs()
 {
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  return this->ParallelMode == PARC_SLABS && controller && controller->GetNumberOfProcesses() > 1 &&
-    this->GetNumberOfInputConnections(0) > 0;
+  if (this->ParallelMode != PARC_SLABS || !controller || controller->GetNumberOfProcesses() < 2 ||
+    this->GetNumberOfInputConnections(0) == 0)
+  {
+    this->WarnedCollective = false;
+    return false;
+  }
+  if (ExecutesCollectively(this->GetInputAlgorithm(0, 0)))
+  {
+    if (!this->WarnedCollective)
+    {
+      this->WarnedCollective = true;
+      vtkWarningMacro("PARC Slabs: the input comes from a collective reader (vtkMPIImageReader, "
+                      "ParaView's raw image reader under MPI), which cannot read each rank's "
+                      "slab on its own inside a render. Rendering the pieces ParaView "
+                      "distributed instead (ParallelMode 'ParaView Pieces'), composited in "
+                      "visibility order by ParaView; for balanced slabs read the volume with a "
+                      "reader that is not collective, e.g. XML image data (.vti).");
+    }
+    return false;
+  }
+  this->WarnedCollective = false;
+  return true;
 }
 
 //------------------------------------------------------------------------------

@@ -20,6 +20,9 @@
  *   filters that pass extents through). If it does not (its output does not hold the slab the
  *   mapper asked for, e.g. after a filter that redistributes the data), every rank stops with
  *   the mapper's error ("The input does not hold this rank's slabs") and nothing is drawn.
+ *   An upstream that executes collectively (vtkMPIImageReader, ParaView's raw image reader
+ *   under MPI) cannot be asked for slabs from inside a render rank by rank: then the
+ *   representation warns once and renders as PARAVIEW_PIECES.
  * - PARAVIEW_PIECES: each rank renders, serially, the piece ParaView delivered to it, and
  *   ParaView's ordered compositing blends the pieces in visibility order, as it does for its
  *   own volume representation. Works with any distribution of image pieces that ParaView can
@@ -92,6 +95,7 @@ protected:
 
   int ParallelMode = PARC_SLABS;
   bool ValidInput = true;
+  bool WarnedCollective = false;
 
 private:
   vtkPARCVolumeRepresentation(const vtkPARCVolumeRepresentation&) = delete;
