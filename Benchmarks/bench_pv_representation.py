@@ -19,7 +19,9 @@ the mapper composites) and with "ParaView Pieces" (ParaView's pieces and composi
 Error: RMSE (1/255, RGB) of each screenshot against the reference integrator's float image
 (vtkParallelRayCastMapper.UseReferenceIntegrator: double precision, exact transfer functions,
 1/16-voxel steps) of the same view composited over the background in floating point, i.e. the
-picture before any 8-bit display path; serial, in this process.
+picture before any 8-bit display path; serial, in this process. For PARC Ray Cast where rank 0
+holds the whole float image (1 rank, PARC Slabs) also the RMSE of that image composited the same
+way ("ray" RMSE: the rays, before VTK's ray-cast image display and ParaView's compositing).
 
 Writes results/pv_representation.csv (one row per representation and rank count) and
 results/pv_representation.png (time per frame and RMSE against ranks). The speed-up in the
@@ -110,7 +112,24 @@ def child(args):
         path = os.path.join(args.shots, f"{args.tag}_view{k}.png")
         pvs.SaveScreenshot(path, view, ImageResolution=[args.size, args.size], TransparentBackground=0)
         shots[k] = path
+        if args.representation == "PARC Ray Cast" and (ranks == 1 or args.mode == "PARC Slabs"):
+            # Rank 0's mapper holds the whole float picture: the rays before the display path.
+            import numpy as np
+            from vtkmodules.util.numpy_support import vtk_to_numpy
+            import vtkparc  # noqa: F401  wraps the mapper
+            mapper = display.GetClientSideObject().GetActiveRepresentation().GetActor().GetMapper()
+            out = mapper.GetLastImage()
+            w, h, _ = out.GetDimensions()
+            rgba = vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4)
+            np.save(path + ".npy", over_background(rgba))
     print("RESULT " + json.dumps(dict(ranks=ranks, ms=times, shots=shots)), flush=True)
+
+
+def over_background(rgba):
+    """Premultiplied float RGBA (H, W, 4) over the background, in floating point, 0..255 RGB."""
+    import numpy as np
+    rgba = rgba.astype(float)
+    return np.clip(255.0 * (rgba[:, :, :3] + (1.0 - rgba[:, :, 3:4]) * np.array(BACKGROUND)), 0, 255)
 
 
 def error_views(frames, count):
@@ -151,8 +170,7 @@ def reference(args, image, k):
     rw.Render()
     out = mapper.GetLastImage()
     w, h, _ = out.GetDimensions()
-    rgba = vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4).astype(float)
-    return np.clip(255.0 * (rgba[:, :, :3] + (1.0 - rgba[:, :, 3:4]) * np.array(BACKGROUND)), 0, 255)
+    return over_background(vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4))
 
 
 def load_png(path):
@@ -229,10 +247,14 @@ def main():
         rows = []
         for r in runs:
             rmse = [math.sqrt(float(np.mean((load_png(path) - refs[int(k)]) ** 2))) for k, path in r["shots"].items()]
+            rays = [math.sqrt(float(np.mean((np.load(path + ".npy") - refs[int(k)]) ** 2)))
+                    for k, path in r["shots"].items() if os.path.exists(path + ".npy")]
             rows.append(dict(dataset=args.dataset, size=args.size, representation=r["representation"], mode=r["mode"],
                              ranks=r["ranks"], median_ms=statistics.median(r["ms"]), min_ms=min(r["ms"]),
                              max_ms=max(r["ms"]), frames=len(r["ms"]), median_rmse_255=statistics.median(rmse),
-                             max_rmse_255=max(rmse), ms_per_frame=" ".join(f"{t:.1f}" for t in r["ms"])))
+                             max_rmse_255=max(rmse),
+                             median_ray_rmse_255=statistics.median(rays) if rays else "",
+                             ms_per_frame=" ".join(f"{t:.1f}" for t in r["ms"])))
     base = {row["ranks"]: row["median_ms"] for row in rows if row["representation"] == "Volume"}
     for row in rows:
         row["speedup_vs_volume"] = base[row["ranks"]] / row["median_ms"]
@@ -244,7 +266,8 @@ def main():
     for row in rows:
         print(f"{row['representation']:14s} {row['mode']:16s} N={row['ranks']}: {row['median_ms']:8.1f} ms/frame "
               f"(x{row['speedup_vs_volume']:.2f} vs Volume)  RMSE {row['median_rmse_255']:.2f}/255 "
-              f"(max {row['max_rmse_255']:.2f})")
+              f"(max {row['max_rmse_255']:.2f})" +
+              (f", rays {row['median_ray_rmse_255']:.3f}/255" if row["median_ray_rmse_255"] != "" else ""))
     try:
         import matplotlib
         matplotlib.use("Agg")
