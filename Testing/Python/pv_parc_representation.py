@@ -199,6 +199,19 @@ else:
     second = render_and_check(edited, f"edited (random seed {args.seed}, shade {edited['shade']})")
     change = float(np.abs(first - second).mean())
     check(change > 2.0, f"the transfer function edit changed the picture (mean |diff| {change:.1f} > 2)")
+    if ranks == 1:
+        # The float render through the plugin's EXR writer proxy: a source holding the
+        # representation's last image, saved by extension, read back by its header.
+        exr = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"pv_parc_rep_{os.getpid()}.exr")
+        holder = PVTrivialProducer()
+        holder.GetClientSideObject().SetOutput(
+            display.GetClientSideObject().GetActiveRepresentation().GetActor().GetMapper().GetLastImage())
+        SaveData(exr, proxy=holder)
+        with open(exr, "rb") as fh:
+            header = fh.read(4096)
+        os.remove(exr)
+        check(header[:4] == b"\x76\x2f\x31\x01" and all(c in header for c in (b"R\0", b"A\0", b"Z\0")),
+              "SaveData(.exr) through the PARC EXR writer proxy: an OpenEXR file with R, G, B, A, Z")
     if args.source == "vti":
         os.remove(vti)
     print("OK" if not failures else "MISMATCH " + "; ".join(failures), flush=True)
