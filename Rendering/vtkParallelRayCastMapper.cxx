@@ -1151,18 +1151,12 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
     problem.clear();
     std::copy(request, request + 6, this->RequestExtent);
     this->HaveRequest = true;
-    vtkAlgorithm* producer = self->GetInputAlgorithm();
-    // A producer whose data already holds the new piece would not re-execute, and this rank
-    // would keep more slices than it needs: when the piece moved, read again. On every rank
-    // if on any: a collective reader (ParaView's ImageReader under MPI is a vtkMPIImageReader,
-    // whose MPI-IO opens the file on all ranks together) must execute everywhere or nowhere.
-    vtkImageData* current = vtkImageData::SafeDownCast(self->GetInput());
-    int mineChanged = current && !std::equal(request, request + 6, current->GetExtent()) ? 1 : 0;
-    int anyChanged = 0;
-    controller->AllReduce(&mineChanged, &anyChanged, 1, vtkCommunicator::MAX_OP);
-    if (producer)
+    if (vtkAlgorithm* producer = self->GetInputAlgorithm())
     {
-      if (anyChanged)
+      // A producer whose data already holds the new piece would not re-execute, and this rank
+      // would keep more slices than it needs: only when the piece moved, read again.
+      vtkImageData* current = vtkImageData::SafeDownCast(self->GetInput());
+      if (current && !std::equal(request, request + 6, current->GetExtent()))
       {
         producer->Modified();
       }
