@@ -29,6 +29,7 @@ import paraview.simple
 from paraview import servermanager as sm
 from paraview.simple import *  # noqa: F401,F403
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 from vtkmodules.vtkIOImage import vtkPNGReader
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
@@ -171,7 +172,19 @@ def representation_image():
 
 def render_and_check(tf, label, baseline=None):
     apply(tf)
+    fallback = args.source == "raw" and args.mode == "PARC Slabs" and ranks > 1 and baseline is not None
+    if fallback:
+        # ParaView's raw reader is collective under MPI: the representation must say it renders
+        # ParaView's pieces instead (rank 0's representation says it here, in this process).
+        original = vtkOutputWindow.GetInstance()
+        original.Register(None)
+        captured = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(captured)
     Render(view)
+    if fallback:
+        vtkOutputWindow.SetInstance(original)
+        check("Rendering the pieces ParaView distributed instead" in captured.GetOutput(),
+              "the collective raw reader made PARC Slabs fall back to ParaView's pieces, with a warning")
     shot = load_png(screenshot(label))
     reference, picture = standalone(tf)
     png_close(shot, picture, f"{label}: screenshot vs standalone mapper's window")
