@@ -196,6 +196,16 @@ void BenchPartitions(std::vector<Row>& rows)
         detail, sizeof(detail), "n=%d P=%d max/mean %.4f", n, pieces, result.GetImbalance());
       rows.push_back({ std::string("partition-") + names[static_cast<int>(method)], input.first,
         detail, 1, t, 0 });
+      if (method == vtkparc::PartitionMethod::MinSquaredDeviation)
+      {
+        // The dense DP the pruned one replaced: same cuts, and how much slower.
+        std::vector<int> dense;
+        const double td = MedianSeconds(
+          7, [&] { dense = vtkparc::DenseMinSquaredDeviationCuts(*input.second, pieces); });
+        std::snprintf(detail, sizeof(detail), "n=%d P=%d dense DP, cuts %s", n, pieces,
+          dense == result.Cuts ? "equal" : "DIFFER");
+        rows.push_back({ "partition-minsqdev-dense", input.first, detail, 1, td, 0 });
+      }
     }
   }
 }

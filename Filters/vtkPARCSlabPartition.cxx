@@ -63,6 +63,25 @@ int FirstWithin(const std::vector<double>& S, int b, double bound)
   return lo;
 }
 
+// Largest i in [0, b] with S[b] - S[i] >= bound, or -1 (S[b] - S[i] is non-increasing in i).
+int LastBefore(const std::vector<double>& S, int b, double bound)
+{
+  int lo = -1, hi = b;
+  while (lo < hi)
+  {
+    const int mid = lo + (hi - lo + 1) / 2;
+    if (S[b] - S[mid] >= bound)
+    {
+      lo = mid;
+    }
+    else
+    {
+      hi = mid - 1;
+    }
+  }
+  return lo;
+}
+
 struct Probe
 {
   bool Feasible;
@@ -171,7 +190,7 @@ std::vector<int> MinMaxCuts(const std::vector<double>& S, int pieces)
   return cuts;
 }
 
-std::vector<int> MinSquaredDeviationCuts(const std::vector<double>& S, int pieces)
+std::vector<int> DenseCuts(const std::vector<double>& S, int pieces)
 {
   const int n = static_cast<int>(S.size()) - 1;
   const double mean = S[n] / pieces;
@@ -219,6 +238,188 @@ std::vector<int> MinSquaredDeviationCuts(const std::vector<double>& S, int piece
     cuts[p] = opt[static_cast<std::size_t>(p) * (n + 1) + cuts[p + 1]];
   }
   return cuts;
+}
+
+double SquaredDeviationOf(const std::vector<double>& S, const std::vector<int>& cuts, double mean)
+{
+  double s = 0.0;
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
+  {
+    const double d = (S[cuts[p + 1]] - S[cuts[p]]) - mean;
+    s += d * d;
+  }
+  return s;
+}
+
+// The same DP, value for value and tie for tie, restricted to the states that can lie on an
+// optimal path. A state (p, j) -- p + 1 pieces covering [0, j) -- costs F(p, j) exactly; the
+// m = P - p - 1 pieces left must sum to T - S[j], so by Cauchy-Schwarz they add at least
+// L(p, j) = ((T - S[j]) - m mean)^2 / m. With U the squared deviation of any real partition
+// (the MinMax one, which is near-optimal), a state with F + L > U cannot be on an optimal path
+// and is dropped; the same bound, with F >= ((S[j] - (p+1) mean)^2 / (p+1)), gives each layer
+// a window of j found by binary search before anything is computed. L is consistent
+// (L(p-1, i) <= cost(i, j) + L(p, j), Cauchy-Schwarz again), so the smallest argmin of a kept
+// state is itself kept: the kept states get the values and argmins the dense DP gives them.
+// A small slack on U keeps ties and rounding on the safe side; if rounding ever drops the
+// optimum the caller falls back to the dense DP.
+bool PrunedMinSquaredDeviationCuts(
+  const std::vector<double>& S, int pieces, const std::vector<int>& start, std::vector<int>& cuts)
+{
+  const int n = static_cast<int>(S.size()) - 1;
+  const double total = S[n];
+  const double mean = total / pieces;
+  auto cost = [&](int i, int j)
+  {
+    const double d = (S[j] - S[i]) - mean;
+    return d * d;
+  };
+  const double found = SquaredDeviationOf(S, start, mean);
+  const double bound = found + 1e-9 * found + 1e-12 * mean * mean;
+
+  // Per layer: F and the argmin for j from base[p] on (F = Inf: dropped), and the range
+  // [lo, hi] of the kept states, the only candidates of the next layer.
+  std::vector<int> base(pieces), lo(pieces), hi(pieces);
+  std::vector<std::size_t> offset(pieces + 1, 0);
+  std::vector<double> values;
+  std::vector<int> args;
+  // The windows first (they depend on S only), to allocate once.
+  std::vector<int> windowLo(pieces, n), windowHi(pieces, n);
+  std::size_t states = 0;
+  for (int p = 0; p + 1 < pieces; ++p)
+  {
+    const int m = pieces - p - 1;
+    const double r =
+      std::sqrt(bound / (1.0 / (p + 1) + 1.0 / m)) * (1 + 1e-9) + 1e-12 * std::fabs(mean);
+    const double centre = (p + 1) * mean;
+    windowLo[p] = static_cast<int>(std::lower_bound(S.begin(), S.end(), centre - r) - S.begin());
+    windowHi[p] =
+      static_cast<int>(std::upper_bound(S.begin(), S.end(), centre + r) - S.begin()) - 1;
+    states += static_cast<std::size_t>(std::max(0, windowHi[p] - windowLo[p] + 1));
+  }
+  values.reserve(states + 1);
+  args.reserve(states + 1);
+  for (int p = 0; p < pieces; ++p)
+  {
+    const int a = p > 0 ? std::max(windowLo[p], lo[p - 1]) : windowLo[p];
+    const int b = windowHi[p];
+    if (a > b)
+    {
+      return false;
+    }
+    base[p] = a;
+    offset[p + 1] = offset[p] + static_cast<std::size_t>(b - a + 1);
+    values.resize(offset[p + 1]);
+    args.resize(offset[p + 1]);
+    double* F = values.data() + offset[p];
+    int* opt = args.data() + offset[p];
+    const int m = pieces - p - 1;
+    const double perRest = m > 0 ? 1.0 / m : 0.0;
+    const double restMean = m * mean;
+    auto dropped = [&](int j, double f) // F + L(p, j) > bound
+    {
+      const double d = (total - S[j]) - restMean;
+      return m > 0 && f + d * d * perRest > bound;
+    };
+    int keptLo = b + 1, keptHi = a - 1;
+    auto keep = [&](int j, double f, int arg)
+    {
+      if (f < Inf && dropped(j, f))
+      {
+        f = Inf;
+      }
+      F[j - a] = f;
+      opt[j - a] = arg;
+      if (f < Inf)
+      {
+        keptLo = std::min(keptLo, j);
+        keptHi = std::max(keptHi, j);
+      }
+    };
+    if (p == 0)
+    {
+      for (int j = a; j <= b; ++j)
+      {
+        keep(j, cost(0, j), 0);
+      }
+      lo[p] = keptLo;
+      hi[p] = keptHi;
+      if (keptLo > keptHi)
+      {
+        return false;
+      }
+      continue;
+    }
+    const int pa = lo[p - 1], pb = hi[p - 1];
+    const double* G = values.data() + offset[p - 1] + (pa - base[p - 1]);
+    const int* optPrev = args.data() + offset[p - 1] + (pa - base[p - 1]);
+    // Knuth's bounds. Below: the argmin of the nearest kept state at or before j in the layer
+    // before (kept states have the true smallest argmins, and those are monotone). Above: the
+    // argmin found for j + 1, kept or not. The smallest argmin over the kept candidates is
+    // monotone in j for any values G (the quadrangle inequality), and what the search finds
+    // for j + 1 is never below it, so it bounds j's from above even where j + 1 was dropped;
+    // where the chain is never broken, each state costs O(1) amortized, as in the dense DP.
+    int keptBelow = pb; // scans down with j: the largest kept state <= j of layer p - 1
+    int aboveArg = pb;  // the argmin found for j + 1
+    for (int j = b; j >= a; --j)
+    {
+      while (keptBelow >= pa && (keptBelow > j || !(G[keptBelow - pa] < Inf)))
+      {
+        --keptBelow;
+      }
+      int first = keptBelow >= pa ? optPrev[keptBelow - pa] : pa;
+      int last = std::min(j, pb);
+      if (j < b)
+      {
+        last = std::min(last, aboveArg);
+      }
+      first = std::max(first, pa);
+      double best = Inf;
+      int arg = first;
+      for (int i = first; i <= last; ++i)
+      {
+        const double g = G[i - pa];
+        if (g < Inf)
+        {
+          const double v = g + cost(i, j);
+          if (v < best)
+          {
+            best = v;
+            arg = i;
+          }
+        }
+      }
+      keep(j, best, arg);
+      aboveArg = arg;
+    }
+    lo[p] = keptLo;
+    hi[p] = keptHi;
+    if (keptLo > keptHi)
+    {
+      return false;
+    }
+  }
+  cuts.assign(pieces + 1, 0);
+  cuts[pieces] = n;
+  for (int p = pieces - 1; p >= 1; --p)
+  {
+    const int j = cuts[p + 1];
+    if (j < lo[p] || j > hi[p] || !(values[offset[p] + (j - base[p])] < Inf))
+    {
+      return false;
+    }
+    cuts[p] = args[offset[p] + (j - base[p])];
+  }
+  return true;
+}
+
+std::vector<int> MinSquaredDeviationCuts(const std::vector<double>& S, int pieces)
+{
+  std::vector<int> cuts;
+  if (PrunedMinSquaredDeviationCuts(S, pieces, MinMaxCuts(S, pieces), cuts))
+  {
+    return cuts;
+  }
+  return DenseCuts(S, pieces);
 }
 } // anonymous namespace
 
@@ -278,6 +479,17 @@ std::vector<double> PieceCostsOf(const std::vector<double>& costs, const std::ve
     pieceCosts.push_back(S[cuts[p + 1]] - S[cuts[p]]);
   }
   return pieceCosts;
+}
+
+//------------------------------------------------------------------------------
+std::vector<int> DenseMinSquaredDeviationCuts(const std::vector<double>& costs, int pieces)
+{
+  const std::vector<double> S = PrefixSums(costs);
+  if (costs.empty() || S.back() == 0.0)
+  {
+    return NaiveCuts(static_cast<int>(costs.size()), pieces);
+  }
+  return DenseCuts(S, pieces);
 }
 
 //------------------------------------------------------------------------------

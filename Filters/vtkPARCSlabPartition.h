@@ -20,7 +20,11 @@
  * - MinSquaredDeviation: the least sum over pieces of (cost - T / P)^2, by dynamic
  *   programming with Knuth's monotone cut positions (the cost is a convex function of a
  *   range sum, so it satisfies the quadrangle inequality). Among equal optima the DP keeps,
- *   from the last cut backwards, the smallest cut position.
+ *   from the last cut backwards, the smallest cut position. The DP only visits the states that
+ *   can lie on an optimal path: the squared deviation U of the MinMax partition bounds the
+ *   optimum, and a state whose exact prefix cost plus a lower bound on what its remaining
+ *   pieces must add (Cauchy-Schwarz) exceeds U is dropped; the bound is consistent, so the
+ *   states kept get the same values and argmins as in the dense DP (same optimum, same ties).
  * When every cost is zero all partitions are optimal and every method returns the naive one.
  */
 #ifndef vtkPARCSlabPartition_h
@@ -63,6 +67,13 @@ VTKPARCFILTERS_EXPORT SlabPartition PartitionSlabs(
 /// Costs of the pieces that `cuts` defines, by the prefix-sum rule above.
 VTKPARCFILTERS_EXPORT std::vector<double> PieceCostsOf(
   const std::vector<double>& costs, const std::vector<int>& cuts);
+
+/**
+ * The dense Knuth DP for MinSquaredDeviation, without the pruning: the reference the pruned
+ * one must equal cut for cut (tests and benchmarks only; O(n^2)).
+ */
+VTKPARCFILTERS_EXPORT std::vector<int> DenseMinSquaredDeviationCuts(
+  const std::vector<double>& costs, int pieces);
 
 } // namespace vtkparc
 

@@ -249,6 +249,73 @@ void TestBruteForce()
     sq.GetSquaredDeviation(), mm.GetSquaredDeviation());
 }
 
+// The pruned MinSquaredDeviation DP against the dense one on lists too long to enumerate:
+// integer costs (exact in double) must give the same cuts, real costs the same optimum.
+void TestPrunedAgainstDense()
+{
+  std::mt19937 rng(20261216);
+  int cases = 0;
+  for (int t = 0; t < 160; ++t)
+  {
+    const int n = 1 + static_cast<int>(rng() % 300);
+    const int pieces = 1 + static_cast<int>(rng() % (t % 4 == 0 ? 2 * n : std::min(n, 96)));
+    std::vector<double> costs(n);
+    const int shape = t % 5;
+    for (int i = 0; i < n; ++i)
+    {
+      const double x = (i + 0.5) / n;
+      switch (shape)
+      {
+        case 0: // uniform random, many zeros
+          costs[i] = static_cast<double>(rng() % 4) == 0 ? 0 : static_cast<double>(rng() % 50);
+          break;
+        case 1: // two lobes with empty borders, like a volume's slab profile
+          costs[i] = std::floor(500 *
+            (std::exp(-std::pow((x - 0.35) / 0.08, 2)) + std::exp(-std::pow((x - 0.7) / 0.1, 2))));
+          break;
+        case 2: // rare spikes on a flat floor: the optimum is far from the ideal shares
+          costs[i] = (rng() % 17 == 0) ? 1000 + static_cast<double>(rng() % 1000) : rng() % 3;
+          break;
+        case 3: // a constant run: many exact ties
+          costs[i] = 7;
+          break;
+        default: // one heavy block
+          costs[i] = (x > 0.4 && x < 0.5) ? 300 : static_cast<double>(rng() % 5);
+          break;
+      }
+    }
+    // P divides the total: every value exact in double, so ties are real ties.
+    double total = 0;
+    for (double c : costs)
+    {
+      total += c;
+    }
+    costs.back() += std::fmod(pieces - std::fmod(total, pieces), pieces);
+    const auto fast = PartitionSlabs(costs, pieces, PartitionMethod::MinSquaredDeviation);
+    const auto dense = vtkparc::DenseMinSquaredDeviationCuts(costs, pieces);
+    PARC_CHECK(
+      fast.Cuts == dense, "pruned and dense cuts differ (shape %d n=%d P=%d)", shape, n, pieces);
+    std::vector<double> real(costs);
+    std::uniform_real_distribution<double> jitter(0.0, 1.0);
+    for (auto& c : real)
+    {
+      c = c * jitter(rng) + jitter(rng);
+    }
+    const std::vector<double> S = Prefix(real);
+    const double a =
+      SquaredDeviation(S, PartitionSlabs(real, pieces, PartitionMethod::MinSquaredDeviation).Cuts);
+    const double b = SquaredDeviation(S, vtkparc::DenseMinSquaredDeviationCuts(real, pieces));
+    PARC_CHECK(std::fabs(a - b) <= 1e-9 * std::max(1.0, b),
+      "pruned optimum %.17g, dense %.17g (shape %d n=%d P=%d)", a, b, shape, n, pieces);
+    cases += 2;
+    if (parctest::Failures())
+    {
+      return;
+    }
+  }
+  std::printf("pruned against dense: %d cases\n", cases);
+}
+
 void TestNaiveAndEdges()
 {
   const std::vector<double> ten(10, 1.0);
@@ -307,6 +374,7 @@ void TestNaiveAndEdges()
 int TestPARCSlabPartition(int, char*[])
 {
   TestBruteForce();
+  TestPrunedAgainstDense();
   TestNaiveAndEdges();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
