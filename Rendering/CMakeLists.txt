@@ -33,7 +33,8 @@ set(mapper_classes
   vtkPARCFrameProtocol
   vtkPARCRankStatistics
   vtkPARCRayCastImage
-  vtkPARCSceneBridge)
+  vtkPARCSceneBridge
+  vtkPARCViewCost)
 
 vtk_module_add_module(PARC::Rendering
   CLASSES ${classes}

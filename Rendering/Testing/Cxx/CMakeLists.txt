@@ -5,6 +5,7 @@ vtk_add_test_cxx(vtkPARCRenderingCxxTests tests
   TestParallelRayCastMapperNumerics.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestParallelRayCastMapperClipping.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCTransferTables.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestPARCViewCost.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestParallelRayCastMapperNeghip.cxx
   TestParallelRayCastMapperCTHead.cxx
   TestParallelRayCastMapperInside.cxx

@@ -1,0 +1,343 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+// The view cost estimate against the samples the kernel's rule takes (every pixel's ray
+// sampled at t = k SampleDistance inside the non-empty cubes, counted per slab), on seeded
+// random occupancies and views from outside, inside, along and across the slab axis, and with
+// part of the volume off screen; and the partition the estimate gives against the best one.
+#include "PARCTestCheck.h"
+#include "PARCTestGeometry.h"
+#include "vtkPARCSlabPartition.h"
+#include "vtkPARCViewCost.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace
+{
+using namespace vtkparc;
+
+// Blobs of non-empty cubes (a few spheres in cube space), seeded.
+Occupancy RandomOccupancy(std::mt19937& rng, const int cubeDims[3], int cubeSize)
+{
+  Occupancy occ;
+  int samples[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    samples[a] = cubeDims[a] * cubeSize + 1;
+  }
+  const int size[3] = { cubeSize, cubeSize, cubeSize };
+  occ.Lattice = CubeLattice::FromCubeSize(samples, size);
+  occ.NonEmpty.assign(static_cast<std::size_t>(occ.Lattice.GetNumberOfCubes()), 0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int blobs = 2 + static_cast<int>(rng() % 3);
+  for (int b = 0; b < blobs; ++b)
+  {
+    const double c[3] = { u(rng) * cubeDims[0], u(rng) * cubeDims[1], u(rng) * cubeDims[2] };
+    const double r = 1.5 + u(rng) * 0.3 * cubeDims[2];
+    for (int k = 0; k < cubeDims[2]; ++k)
+    {
+      for (int j = 0; j < cubeDims[1]; ++j)
+      {
+        for (int i = 0; i < cubeDims[0]; ++i)
+        {
+          const double d = std::hypot(i + 0.5 - c[0], j + 0.5 - c[1], k + 0.5 - c[2]);
+          if (d < r)
+          {
+            occ.NonEmpty[occ.Lattice.CubeIndex(i, j, k)] = 1;
+          }
+        }
+      }
+    }
+  }
+  return occ;
+}
+
+// Every pixel's samples at t = k step inside the lattice box and a non-empty cube, per slab.
+std::vector<double> CountSamples(
+  const Occupancy& occ, const RayGeometry& g, double step, int axis, int first, int slabs)
+{
+  const CubeLattice& L = occ.Lattice;
+  std::vector<double> out(slabs, 0.0);
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = occ.Origin[a];
+    hi[a] = occ.Origin[a] + L.SampleDims[a] - 1;
+  }
+  for (int p = 0; p < g.Width * g.Height; ++p)
+  {
+    const double o[3] = { g.Origins[3 * p], g.Origins[3 * p + 1], g.Origins[3 * p + 2] };
+    const double d[3] = { g.Directions[3 * p], g.Directions[3 * p + 1], g.Directions[3 * p + 2] };
+    double t0 = 0, t1 = 1e300;
+    if (!ClipToBox(o, d, lo, hi, t0, t1))
+    {
+      continue;
+    }
+    for (double k = std::ceil(t0 / step); k * step <= t1; k += 1)
+    {
+      int c[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x = o[a] + k * step * d[a] - occ.Origin[a];
+        c[a] =
+          std::min(std::max(static_cast<int>(std::floor(x / L.CubeSize[a])), 0), L.CubeDims[a] - 1);
+      }
+      if (occ.NonEmpty[L.CubeIndex(c[0], c[1], c[2])])
+      {
+        out[first + c[axis]] += 1;
+      }
+    }
+  }
+  return out;
+}
+
+double Sum(const std::vector<double>& v)
+{
+  double s = 0;
+  for (double x : v)
+  {
+    s += x;
+  }
+  return s;
+}
+
+// The largest piece of `cuts` under `truth`, over the mean.
+double TrueImbalance(const std::vector<double>& truth, const std::vector<int>& cuts)
+{
+  const std::vector<double> pieces = PieceCostsOf(truth, cuts);
+  const double mean = Sum(pieces) / pieces.size();
+  return mean > 0 ? *std::max_element(pieces.begin(), pieces.end()) / mean : 1.0;
+}
+
+void TestAgainstCounts()
+{
+  std::mt19937 rng(20261216);
+  int cases = 0;
+  double worstTotal = 0, worstSlabs = 0, worstBalance = 0;
+  for (int t = 0; t < 12; ++t)
+  {
+    const int cubeDims[3] = { 10 + static_cast<int>(rng() % 6), 8 + static_cast<int>(rng() % 6),
+      14 + static_cast<int>(rng() % 8) };
+    const int axis = static_cast<int>(rng() % 3);
+    Occupancy occ = RandomOccupancy(rng, cubeDims, 3);
+    if (t % 4 == 3)
+    {
+      // Inside: scattered cubes everywhere too, so that some are in front of the eye.
+      for (auto& c : occ.NonEmpty)
+      {
+        c = c || rng() % 3 == 0;
+      }
+    }
+    const double centre[3] = { 1.5 * cubeDims[0], 1.5 * cubeDims[1], 1.5 * cubeDims[2] };
+    // Outside (oblique, perspective or parallel), along and across the axis, and inside.
+    const int view = t % 4;
+    double eye[3];
+    const double dist = view == 3 ? 0.0 : 90.0;
+    const double angle = 0.7 + 0.4 * t;
+    const double dirs[4][3] = { { std::cos(angle), 0.4, std::sin(angle) }, { 0, 0, 1 },
+      { 1, 0.05, 0 }, { 0.3, 0.2, 1 } };
+    double dir[3] = { dirs[view][0], dirs[view][1], dirs[view][2] };
+    if (view == 1 || view == 2)
+    {
+      // Along the slab axis, then across it.
+      dir[0] = dir[1] = dir[2] = 0;
+      dir[view == 1 ? axis : (axis + 1) % 3] = 1;
+      dir[(axis + 2) % 3] = 0.05;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      eye[a] = centre[a] + dist * dir[a];
+    }
+    const bool perspective = view == 3 || view != 2 || t % 8 < 4;
+    // Inside: the eye at the centre, looking away along `dir`.
+    double target[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      target[a] = view == 3 ? centre[a] + 10 * dir[a] : centre[a];
+    }
+    const RayGeometry g = parctest::MakeGeometry(perspective, eye, target, 128);
+    const double step = 0.5;
+    const int slabs = cubeDims[axis];
+    ViewCostOptions options;
+    options.SampleDistance = step;
+    options.Axis = axis;
+    options.NumberOfSlabs = slabs;
+    const std::vector<double> estimate = EstimateSlabSamples(occ, g, options);
+    const std::vector<double> truth = CountSamples(occ, g, step, axis, 0, slabs);
+    const double total = Sum(truth);
+    double slabError = 0;
+    for (int s = 0; s < slabs; ++s)
+    {
+      slabError += std::fabs(estimate[s] - truth[s]);
+    }
+    const double totalError = std::fabs(Sum(estimate) - total) / total;
+    slabError /= total;
+    // The partition from the estimate, judged by the true samples, against the best one.
+    const int pieces = 4;
+    const auto fromEstimate = PartitionSlabs(estimate, pieces, PartitionMethod::MinMax);
+    const auto best = PartitionSlabs(truth, pieces, PartitionMethod::MinMax);
+    const double balance =
+      TrueImbalance(truth, fromEstimate.Cuts) / TrueImbalance(truth, best.Cuts) - 1;
+    worstTotal = std::max(worstTotal, totalError);
+    worstSlabs = std::max(worstSlabs, slabError);
+    worstBalance = std::max(worstBalance, balance);
+    // The centre of each cube stands for it: a few percent near the silhouette and the eye.
+    PARC_CHECK(totalError < 0.06 && slabError < 0.1 && balance < 0.02,
+      "case %d (view %d, axis %d): total off by %.4f, per-slab L1 %.4f, partition %.4f worse", t,
+      view, axis, totalError, slabError, balance);
+    ++cases;
+  }
+  std::printf("view cost: %d cases; worst total error %.4f, per-slab L1 %.4f, MinMax partition "
+              "%.4f above the best\n",
+    cases, worstTotal, worstSlabs, worstBalance);
+}
+
+void TestOffScreenAndOffsets()
+{
+  std::mt19937 rng(7);
+  const int cubeDims[3] = { 12, 12, 16 };
+  Occupancy occ = RandomOccupancy(rng, cubeDims, 3);
+  std::fill(occ.NonEmpty.begin(), occ.NonEmpty.end(), 1);
+  // Orthographic (60 x 60 window) along x, centred low in z: slabs above z = 30 + 24 are off
+  // screen; with 48 samples along z... move the centre so that the upper slabs are outside.
+  const double centre[3] = { 18, 18, 0 };
+  const double eye[3] = { 118, 18, 0 };
+  const RayGeometry g = parctest::MakeGeometry(false, eye, centre, 96);
+  ViewCostOptions options;
+  options.SampleDistance = 0.5;
+  options.Axis = 2;
+  options.NumberOfSlabs = 16;
+  const std::vector<double> estimate = EstimateSlabSamples(occ, g, options);
+  const std::vector<double> truth = CountSamples(occ, g, 0.5, 2, 0, 16);
+  int offScreen = 0;
+  for (int s = 0; s < 16; ++s)
+  {
+    if (truth[s] == 0)
+    {
+      ++offScreen;
+      PARC_CHECK(estimate[s] == 0, "slab %d is off screen but costs %g", s, estimate[s]);
+    }
+  }
+  PARC_CHECK(offScreen >= 4, "expected slabs off screen, got %d", offScreen);
+
+  // A rank's occupancy of slabs [5, 11) of 16, its lattice shifted by a ghost sample.
+  Occupancy part;
+  const int samples[3] = { 37, 37, 6 * 3 + 1 }, size[3] = { 3, 3, 3 };
+  part.Lattice = CubeLattice::FromCubeSize(samples, size);
+  part.Origin = { { 0, 0, 1 } };
+  part.NonEmpty.assign(static_cast<std::size_t>(part.Lattice.GetNumberOfCubes()), 1);
+  options.FirstSlab = 5;
+  const double c2[3] = { 18, 18, 10 }, e2[3] = { 80, 60, 40 };
+  const RayGeometry g2 = parctest::MakeGeometry(true, e2, c2, 64);
+  const std::vector<double> mine = EstimateSlabSamples(part, g2, options);
+  const std::vector<double> own = CountSamples(part, g2, 0.5, 2, 5, 16);
+  for (int s = 0; s < 16; ++s)
+  {
+    PARC_CHECK((s >= 5 && s < 11) == (mine[s] > 0), "slab %d: estimate %g", s, mine[s]);
+    PARC_CHECK((s >= 5 && s < 11) || own[s] == 0, "slab %d counted outside the piece", s);
+  }
+  PARC_CHECK(std::fabs(Sum(mine) - Sum(own)) < 0.03 * Sum(own), "offset piece: %g vs %g", Sum(mine),
+    Sum(own));
+
+  // Bad input.
+  bool threw = false;
+  try
+  {
+    options.FirstSlab = 12; // 6 slabs from 12 do not fit in 16
+    EstimateSlabSamples(part, g2, options);
+  }
+  catch (const std::invalid_argument&)
+  {
+    threw = true;
+  }
+  PARC_CHECK(threw, "slabs outside the lattice accepted");
+  threw = false;
+  try
+  {
+    options.FirstSlab = 5;
+    options.SampleDistance = 0;
+    EstimateSlabSamples(part, g2, options);
+  }
+  catch (const std::invalid_argument&)
+  {
+    threw = true;
+  }
+  PARC_CHECK(threw, "sample distance 0 accepted");
+}
+
+void TestScaleToMeasured()
+{
+  const std::vector<double> estimate = { 0, 2, 6, 0, 9 };
+  const std::vector<double> scaled = ScaleToMeasured(estimate, 1, 3, 100);
+  PARC_CHECK(scaled[0] == 0 && scaled[3] == 0 && scaled[4] == 0, "outside the piece");
+  PARC_CHECK(std::fabs(scaled[1] - 25) < 1e-12 && std::fabs(scaled[2] - 75) < 1e-12, "scaled %g %g",
+    scaled[1], scaled[2]);
+  const std::vector<double> spread = ScaleToMeasured({ 0, 0, 0 }, 0, 3, 30);
+  PARC_CHECK(spread[0] == 10 && spread[1] == 10 && spread[2] == 10, "spread evenly");
+  const std::vector<double> none = ScaleToMeasured(estimate, 2, 2, 30);
+  PARC_CHECK(Sum(none) == 0, "an empty piece");
+}
+// Hysteresis: move only for a real gain that pays for the slabs read.
+void TestPlanRebalance()
+{
+  const std::vector<double> flat(16, 10.0);
+  const std::vector<int> even = { 0, 4, 8, 12, 16 };
+  PARC_CHECK(!PlanRebalance(flat, even, PartitionMethod::MinMax, 0.05, 0, 0, 4).Rebalance,
+    "balanced costs moved");
+  std::vector<double> skew(flat);
+  for (int s = 0; s < 4; ++s)
+  {
+    skew[s] = 40; // piece 0 costs 160 of 280
+  }
+  const RebalancePlan cheap = PlanRebalance(skew, even, PartitionMethod::MinMax, 0.05, 0.1, 1, 4);
+  PARC_CHECK(cheap.Rebalance && cheap.NewMax < cheap.CurrentMax && cheap.MostNewSlabs > 0,
+    "a large gain, cheap to move: rebalance %d, max %g -> %g", cheap.Rebalance, cheap.CurrentMax,
+    cheap.NewMax);
+  const RebalancePlan dear = PlanRebalance(skew, even, PartitionMethod::MinMax, 0.05, 0.1, 1e3, 4);
+  PARC_CHECK(!dear.Rebalance, "a move that costs more than it saves was taken");
+  const RebalancePlan high = PlanRebalance(skew, even, PartitionMethod::MinMax, 0.9, 0, 0, 4);
+  PARC_CHECK(!high.Rebalance, "a gain under the threshold was taken");
+  PARC_CHECK((NewSlabsPerPiece({ 0, 4, 8 }, { 0, 6, 8 }) == std::vector<int>{ 2, 0 }),
+    "new slabs per piece");
+
+  std::mt19937 rng(99);
+  for (int t = 0; t < 200; ++t)
+  {
+    const int n = 1 + static_cast<int>(rng() % 40), pieces = 1 + static_cast<int>(rng() % 6);
+    std::vector<double> costs(n);
+    for (auto& c : costs)
+    {
+      c = static_cast<double>(rng() % 20);
+    }
+    std::vector<int> cuts(pieces + 1, 0);
+    for (int p = 1; p < pieces; ++p)
+    {
+      cuts[p] = static_cast<int>(rng() % (n + 1));
+    }
+    cuts[pieces] = n;
+    std::sort(cuts.begin(), cuts.end());
+    const double threshold = 0.02 * (rng() % 10);
+    const RebalancePlan plan =
+      PlanRebalance(costs, cuts, PartitionMethod::MinMax, threshold, 0, 0, 1);
+    PARC_CHECK(!plan.Rebalance || plan.NewMax < plan.CurrentMax * (1 - threshold) + 1e-12,
+      "case %d moved for %g -> %g (threshold %g)", t, plan.CurrentMax, plan.NewMax, threshold);
+    PARC_CHECK(plan.Rebalance || plan.Cuts == cuts ||
+        plan.NewMax >= plan.CurrentMax * (1 - threshold) - 1e-12,
+      "case %d stayed despite %g -> %g", t, plan.CurrentMax, plan.NewMax);
+  }
+}
+} // anonymous namespace
+
+int TestPARCViewCost(int, char*[])
+{
+  TestAgainstCounts();
+  TestOffScreenAndOffsets();
+  TestScaleToMeasured();
+  TestPlanRebalance();
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
+}
