@@ -13,7 +13,8 @@ std::array<double, RankStatistics::RowSize> RankStatistics::ToRow() const
 {
   return { { static_cast<double>(this->FirstSlab), static_cast<double>(this->EndSlab), this->Cubes,
     this->Rays, this->Samples, this->RenderMs, this->CompositeMs, this->BytesSent,
-    this->CompositeWaitMs, this->Failed ? 1.0 : 0.0 } };
+    this->CompositeWaitMs, this->Failed ? 1.0 : 0.0, this->PredictedCost,
+    this->Rebalanced ? 1.0 : 0.0, this->SlicesRead, this->BytesRead, this->RebalanceMs } };
 }
 
 RankStatistics RankStatistics::FromRow(const double* row)
@@ -29,6 +30,11 @@ RankStatistics RankStatistics::FromRow(const double* row)
   s.BytesSent = row[7];
   s.CompositeWaitMs = row[8];
   s.Failed = row[9] != 0;
+  s.PredictedCost = row[10];
+  s.Rebalanced = row[11] != 0;
+  s.SlicesRead = row[12];
+  s.BytesRead = row[13];
+  s.RebalanceMs = row[14];
   return s;
 }
 
@@ -42,11 +48,16 @@ vtkSmartPointer<vtkTable> RankStatistics::MakeTable(const std::vector<RankStatis
     rankColumn->InsertNextValue(static_cast<int>(r));
   }
   table->AddColumn(rankColumn);
-  // The row's first nine values, in the order of ToRow().
-  const char* names[9] = { "FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs",
-    "CompositeMs", "BytesSent", "CompositeWaitMs" };
-  for (int k = 0; k < 9; ++k)
+  // The row's values in the order of ToRow(), but for "Failed" (index 9).
+  const char* names[RowSize] = { "FirstSlab", "EndSlab", "Cubes", "Rays", "Samples", "RenderMs",
+    "CompositeMs", "BytesSent", "CompositeWaitMs", nullptr, "PredictedCost", "Rebalanced",
+    "SlicesRead", "BytesRead", "RebalanceMs" };
+  for (int k = 0; k < RowSize; ++k)
   {
+    if (!names[k])
+    {
+      continue;
+    }
     vtkNew<vtkDoubleArray> column;
     column->SetName(names[k]);
     for (const RankStatistics& s : ranks)

@@ -31,16 +31,21 @@ struct VTKPARCRENDERING_EXPORT RankStatistics
   double BytesSent = 0;           ///< by the compositing schedule
   double CompositeWaitMs = 0;     ///< the part of CompositeMs inside message exchanges
   bool Failed = false;            ///< the rank could not cast or composite (pipelined frames)
+  double PredictedCost = 0;       ///< its slabs' cost under the mapper's cost model
+  bool Rebalanced = false;        ///< the frame moved slabs for its view cost
+  double SlicesRead = 0;          ///< slices the rank read for that move
+  double BytesRead = 0;           ///< their bytes
+  double RebalanceMs = 0;         ///< view cost, decision and data movement
 
   /// The flat row sent between ranks.
-  static constexpr int RowSize = 10;
+  static constexpr int RowSize = 15;
   std::array<double, RowSize> ToRow() const;
   static RankStatistics FromRow(const double* row);
 
   /**
    * The table GetRankStatistics() returns: one row per rank, columns "Rank", "FirstSlab",
    * "EndSlab", "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent",
-   * "CompositeWaitMs".
+   * "CompositeWaitMs", "PredictedCost", "Rebalanced", "SlicesRead", "BytesRead", "RebalanceMs".
    */
   static vtkSmartPointer<vtkTable> MakeTable(const std::vector<RankStatistics>& ranks);
 };

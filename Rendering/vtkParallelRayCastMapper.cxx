@@ -17,6 +17,7 @@
 #include "vtkPARCSceneBridge.h"
 #include "vtkPARCSlabLayout.h"
 #include "vtkPARCSlabPartition.h"
+#include "vtkPARCViewCost.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkCallbackCommand.h"
@@ -280,7 +281,16 @@ public:
   std::vector<int> Cuts;
   vtkMTimeType BalancedTime = 0;
   int BalancedMethod = -1;
-  std::vector<double> SlabCounts;
+  std::vector<double> SlabCounts; // non-empty cubes per slab (what EmptyPieces trusts)
+
+  // ---- the view-dependent balance (CostModel VIEW or MEASURED): this rank's estimate for its
+  // slabs and the cuts of the last frame, what its cast took, the rates the hysteresis weighs
+  // (ms per sample cast, ms per slab read), and the summed costs last partitioned
+  std::vector<double> ViewEstimate;
+  std::vector<int> EstimateCuts;
+  double LastCastSamples = -1;
+  double MsPerSample = 0, MsPerSlab = 0;
+  std::vector<double> ViewCosts;
   vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
@@ -314,6 +324,9 @@ public:
   std::string CastImage(vtkRenderer* ren, vtkVolume* vol);
   bool CompositePieces(vtkVolume* vol);
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol);
+  bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
+  std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
+  void RecordCast();
 
   // Parts of the stages.
   std::string GatherProperty(vtkVolume* vol);
@@ -466,12 +479,14 @@ vtkTable* vtkParallelRayCastMapper::GetRankStatistics()
 vtkDoubleArray* vtkParallelRayCastMapper::GetSlabCosts()
 {
   vtkInternals& in = *this->Internals;
-  const vtkIdType n = in.Parallel ? static_cast<vtkIdType>(in.SlabCounts.size()) : 0;
+  const std::vector<double>& costs =
+    this->CostModel != CUBES && !in.ViewCosts.empty() ? in.ViewCosts : in.SlabCounts;
+  const vtkIdType n = in.Parallel ? static_cast<vtkIdType>(costs.size()) : 0;
   in.SlabCostArray->SetName("SlabCosts");
   in.SlabCostArray->SetNumberOfTuples(n);
   for (vtkIdType s = 0; s < n; ++s)
   {
-    in.SlabCostArray->SetValue(s, in.SlabCounts[s]);
+    in.SlabCostArray->SetValue(s, costs[s]);
   }
   return in.SlabCostArray;
 }
@@ -509,10 +524,15 @@ void vtkParallelRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
+  if (!in.RebalanceForView(ren, vol))
+  {
+    return;
+  }
   if (!in.CastPiece(ren, vol) || aborted())
   {
     return;
   }
+  in.RecordCast();
   if (!in.CompositePieces(vol))
   {
     return; // on ranks that do not draw, too
@@ -532,6 +552,9 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
   self->CompositeTime = self->CompositeWaitTime = 0;
   self->BytesSent = 0;
   self->LastFramePipelined = false;
+  self->LastFrameRebalanced = false;
+  self->RebalanceSlicesRead = self->RebalanceBytesRead = 0;
+  self->RebalanceTime = self->PredictedCost = 0;
   if (!ren || !vol)
   {
     vtkErrorWithObjectMacro(self, << "Render needs a renderer and a volume.");
@@ -649,6 +672,9 @@ void vtkParallelRayCastMapper::vtkInternals::BuildFrameKeys(
   key.Add(this->Height);
   key.Add(self->CompositeMethod);
   key.Add(self->PartitionMethod);
+  key.Add(self->CostModel);
+  const double rebalance[2] = { self->RebalanceThreshold, self->RebalanceHorizon };
+  key.Add(rebalance, 2);
   key.Add(self->SlabAxis);
   key.Add(self->PARCLevel);
   key.Add(self->DisplayOnAllRanks);
@@ -937,6 +963,151 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     self->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &progress);
   }
   return problem;
+}
+
+//------------------------------------------------------------------------------
+// (Parallel, CostModel VIEW or MEASURED) The costs of this view, summed over the ranks; move
+// the slabs when PlanRebalance finds it worth it, reading the new piece and preparing it and
+// the view again. Collective: every rank decides from the same sums and agreed rates.
+bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  if (!this->Parallel)
+  {
+    return true;
+  }
+  const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
+  if (self->CostModel == CUBES)
+  {
+    for (int s = first; s < end && s < static_cast<int>(this->SlabCounts.size()); ++s)
+    {
+      self->PredictedCost += this->SlabCounts[s];
+    }
+    return true;
+  }
+  const auto start = Clock::now();
+  vtkMultiProcessController* controller = self->Controller;
+  std::string problem;
+  std::vector<double> estimate;
+  try
+  {
+    estimate = this->EstimateOwnSlabs(vol);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot estimate the view's cost: ") + e.what();
+  }
+  std::vector<double> costs = estimate;
+  if (self->CostModel == MEASURED && this->LastCastSamples >= 0 &&
+    this->EstimateCuts == this->Cuts && this->ViewEstimate.size() == estimate.size())
+  {
+    // The last frame's work as the kernel counted it (early termination included), carried to
+    // this view by the estimate: this rank's slabs scaled by measured over estimated.
+    double lastSum = 0, nowSum = 0;
+    for (int s = first; s < end; ++s)
+    {
+      lastSum += this->ViewEstimate[s];
+      nowSum += estimate[s];
+    }
+    costs = vtkparc::ScaleToMeasured(estimate, first, end,
+      lastSum > 0 ? this->LastCastSamples * (nowSum / lastSum) : this->LastCastSamples);
+  }
+  // The rates each rank measured, the largest everywhere: every rank weighs alike.
+  double rates[2] = { this->MsPerSample, this->MsPerSlab }, agreed[2] = { 0, 0 };
+  controller->AllReduce(rates, agreed, 2, vtkCommunicator::MAX_OP);
+  const auto method = static_cast<vtkparc::PartitionMethod>(self->PartitionMethod);
+  vtkparc::SlabPartition partition;
+  std::string balanceProblem;
+  if (!vtkparc::PartitionSlabsOverRanks(
+        controller, problem.empty(), costs, this->Ranks, method, partition, balanceProblem))
+  {
+    vtkErrorWithObjectMacro(self, << (problem.empty() ? balanceProblem : problem));
+    return false;
+  }
+  const vtkparc::RebalancePlan plan = vtkparc::PlanRebalance(costs, this->Cuts, method,
+    self->RebalanceThreshold, agreed[0], agreed[1], self->RebalanceHorizon);
+  this->ViewCosts = costs;
+  if (plan.Rebalance)
+  {
+    const std::vector<int> before = this->Cuts;
+    this->Cuts = plan.Cuts;
+    const auto moveStart = Clock::now();
+    // The new piece (UpdatePiece reads what Cuts says; no cube balance: nothing it depends on
+    // changed), its classification, and the view in its index space.
+    if (!this->PerVolumeInitialization(vol) || !this->PerImageInitialization(ren, vol))
+    {
+      return false;
+    }
+    const int newSlabs = vtkparc::NewSlabsPerPiece(before, this->Cuts)[this->Rank];
+    if (newSlabs > 0)
+    {
+      this->MsPerSlab = Milliseconds(moveStart) / newSlabs;
+    }
+    const int a = this->Layout.Axis;
+    const int* whole = this->Layout.WholeExtent.data();
+    const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
+      (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
+    const vtkIdType slices = static_cast<vtkIdType>(newSlabs) * this->Layout.GetSlabWidth();
+    self->RebalanceSlicesRead = slices;
+    self->RebalanceBytesRead = static_cast<vtkIdType>(
+      slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
+    self->LastFrameRebalanced = true;
+    try
+    {
+      estimate = this->EstimateOwnSlabs(vol);
+    }
+    catch (const std::exception&)
+    {
+      estimate.assign(costs.size(), 0.0); // reported next frame, by every rank alike
+    }
+  }
+  this->ViewEstimate = estimate;
+  this->EstimateCuts = this->Cuts;
+  for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
+  {
+    self->PredictedCost += costs[s];
+  }
+  self->RebalanceTime = Milliseconds(start);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// This rank's slabs' samples for the prepared view (zero elsewhere, and for an empty piece).
+std::vector<double> vtkParallelRayCastMapper::vtkInternals::EstimateOwnSlabs(vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
+  if (first >= end || this->Occupancy.Lattice.CubeDims[this->Layout.Axis] != end - first)
+  {
+    return std::vector<double>(slabs, 0.0);
+  }
+  vtkparc::ViewCostOptions options;
+  options.SampleDistance = self->SampleDistanceInUse;
+  options.Axis = this->Layout.Axis;
+  options.FirstSlab = first;
+  options.NumberOfSlabs = slabs;
+  options.ClippingPlanes = this->IndexClippingPlanes(vol);
+  if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+  {
+    // Every cube is sampled then.
+    vtkparc::Occupancy all = this->Occupancy;
+    std::fill(all.NonEmpty.begin(), all.NonEmpty.end(), 1);
+    return vtkparc::EstimateSlabSamples(all, this->Geometry, options);
+  }
+  return vtkparc::EstimateSlabSamples(this->Occupancy, this->Geometry, options);
+}
+
+//------------------------------------------------------------------------------
+// What the cast took, for MEASURED and the hysteresis's rate.
+void vtkParallelRayCastMapper::vtkInternals::RecordCast()
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  this->LastCastSamples = static_cast<double>(self->NumberOfSamples);
+  if (self->NumberOfSamples > 0)
+  {
+    this->MsPerSample = self->CastingTime / static_cast<double>(self->NumberOfSamples);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -1600,7 +1771,8 @@ std::vector<vtkMTimeType> vtkParallelRayCastMapper::vtkInternals::PipelineStamp(
 bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
-  if (!this->Protocol.IsSynchronized() || self->DisplayOnAllRanks ||
+  // A view-dependent cost model checks every frame whether to move slabs: a collective.
+  if (!this->Protocol.IsSynchronized() || self->DisplayOnAllRanks || self->CostModel != CUBES ||
     !this->GatherProperty(vol).empty())
   {
     return false;
@@ -1731,6 +1903,11 @@ vtkparc::RankStatistics vtkParallelRayCastMapper::vtkInternals::Statistics() con
   s.CompositeMs = self->CompositeTime;
   s.BytesSent = static_cast<double>(self->BytesSent);
   s.CompositeWaitMs = self->CompositeWaitTime;
+  s.PredictedCost = self->PredictedCost;
+  s.Rebalanced = self->LastFrameRebalanced;
+  s.SlicesRead = static_cast<double>(self->RebalanceSlicesRead);
+  s.BytesRead = static_cast<double>(self->RebalanceBytesRead);
+  s.RebalanceMs = self->RebalanceTime;
   return s;
 }
 
@@ -1810,6 +1987,9 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Controller: " << this->Controller << "\n";
   os << indent << "CompositeMethod: " << this->GetCompositeMethodAsString() << "\n";
   os << indent << "PartitionMethod: " << this->GetPartitionMethodAsString() << "\n";
+  os << indent << "CostModel: " << this->GetCostModelAsString() << "\n";
+  os << indent << "RebalanceThreshold: " << this->RebalanceThreshold << "\n";
+  os << indent << "RebalanceHorizon: " << this->RebalanceHorizon << "\n";
   os << indent << "SlabAxis: " << this->SlabAxis << "\n";
   os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";
   os << indent << "LastFramePipelined: " << this->LastFramePipelined << "\n";
@@ -1846,5 +2026,18 @@ const char* vtkParallelRayCastMapper::GetPartitionMethodAsString() const
       return "MinSquaredDeviation";
     default:
       return "MinMax";
+  }
+}
+
+const char* vtkParallelRayCastMapper::GetCostModelAsString() const
+{
+  switch (this->CostModel)
+  {
+    case VIEW:
+      return "View";
+    case MEASURED:
+      return "Measured";
+    default:
+      return "Cubes";
   }
 }

@@ -251,6 +251,59 @@ public:
   const char* GetPartitionMethodAsString() const;
   ///@}
 
+  /// What a slab costs when the slabs are balanced over the ranks.
+  enum CostModels
+  {
+    CUBES = 0,
+    VIEW = 1,
+    MEASURED = 2
+  };
+
+  ///@{
+  /**
+   * The per-slab cost the partition balances. CUBES (default): non-empty PARC cubes, balanced
+   * when the data, transfer function or partition method change. VIEW: the samples the
+   * current view takes in each slab, estimated before casting from the projected area and
+   * depth of each rank's non-empty cubes (vtkPARCViewCost.h), summed over the ranks. MEASURED: the
+   * samples each rank really took in the last frame (early termination included), carried to
+   * the current view by the estimate (each rank's slabs scaled by its measured over its
+   * estimated samples); the first frame uses VIEW. VIEW and MEASURED
+   * are evaluated every frame (after a cube balance), and the slabs move only as RebalanceThreshold
+   * and RebalanceHorizon allow; such frames are never pipelined (the check is a collective).
+   */
+  vtkSetClampMacro(CostModel, int, CUBES, MEASURED);
+  vtkGetMacro(CostModel, int);
+  void SetCostModelToCubes() { this->SetCostModel(CUBES); }
+  void SetCostModelToView() { this->SetCostModel(VIEW); }
+  void SetCostModelToMeasured() { this->SetCostModel(MEASURED); }
+  const char* GetCostModelAsString() const;
+  ///@}
+
+  ///@{
+  /**
+   * With VIEW or MEASURED, hysteresis: re-partition only when the largest piece cost would
+   * drop by more than this fraction (default 0.05), and when the casting time that saves over
+   * RebalanceHorizon frames (default 4) exceeds the time of reading the new slices (both
+   * rates measured on earlier frames, the largest over the ranks; before they are known the
+   * threshold alone decides).
+   */
+  vtkSetClampMacro(RebalanceThreshold, double, 0.0, 1.0);
+  vtkGetMacro(RebalanceThreshold, double);
+  vtkSetClampMacro(RebalanceHorizon, double, 0.0, 1e6);
+  vtkGetMacro(RebalanceHorizon, double);
+  ///@}
+
+  /// Whether the last parallel frame moved slabs for its view cost (VIEW or MEASURED).
+  vtkGetMacro(LastFrameRebalanced, bool);
+  /// Slices (sample planes along SlabAxis) this rank read in the last frame's re-balance.
+  vtkGetMacro(RebalanceSlicesRead, vtkIdType);
+  /// Bytes of those slices.
+  vtkGetMacro(RebalanceBytesRead, vtkIdType);
+  /// Milliseconds of the last frame's view-cost stage: estimate, decision and data movement.
+  vtkGetMacro(RebalanceTime, double);
+  /// This rank's predicted cost (its slabs' summed cost under CostModel) in the last frame.
+  vtkGetMacro(PredictedCost, double);
+
   ///@{
   /// Axis the volume is cut into slabs along (0, 1, 2). Default 2 (z).
   vtkSetClampMacro(SlabAxis, int, 0, 2);
@@ -263,16 +316,19 @@ public:
   /**
    * On rank 0 after a parallel render: one row per rank with "Rank", "FirstSlab", "EndSlab",
    * "Cubes", "Rays", "Samples", "RenderMs", "CompositeMs", "BytesSent", "CompositeWaitMs"
-   * (the part of CompositeMs spent waiting for other ranks' messages). Empty elsewhere.
+   * (the part of CompositeMs spent waiting for other ranks' messages), "PredictedCost" (its
+   * slabs' cost under CostModel: cubes, or estimated samples, to set against "Samples"),
+   * "Rebalanced", "SlicesRead", "BytesRead", "RebalanceMs". Empty elsewhere.
    */
   vtkTable* GetRankStatistics();
 
   /**
    * After a parallel render, on every rank: the cost of each slab along SlabAxis that the
    * last balance partitioned (non-empty PARC cubes of the whole-extent lattice, summed over
-   * the ranks), one value per slab. Each rank's "Cubes" in GetRankStatistics() is the sum
-   * over its slabs [FirstSlab, EndSlab): the cubes it skips with are the cubes it was balanced
-   * on. Empty before the first balance and serially.
+   * the ranks; with VIEW or MEASURED the last frame's view costs), one value per slab; a
+   * vtkSlabBalancer given them (SetSlabCosts) computes the same partition. Each rank's "Cubes" in
+   * GetRankStatistics() is the sum over its slabs [FirstSlab, EndSlab): the cubes it skips with are
+   * the cubes it was balanced on. Empty before the first balance and serially.
    */
   vtkDoubleArray* GetSlabCosts();
 
@@ -349,6 +405,14 @@ protected:
   vtkMultiProcessController* Controller = nullptr;
   int CompositeMethod = BINARY_SWAP;
   int PartitionMethod = MIN_MAX;
+  int CostModel = CUBES;
+  double RebalanceThreshold = 0.05;
+  double RebalanceHorizon = 4;
+  bool LastFrameRebalanced = false;
+  vtkIdType RebalanceSlicesRead = 0;
+  vtkIdType RebalanceBytesRead = 0;
+  double RebalanceTime = 0;
+  double PredictedCost = 0;
   int SlabAxis = 2;
 
   vtkIdType NumberOfRays = 0;

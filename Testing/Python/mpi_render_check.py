@@ -9,7 +9,9 @@ per channel for parallel and perspective cameras, views along the slab axis (bot
 across it, oblique, and with shading (ghost layers); then over an orbit in which only the
 camera moves, where the pipeline must run every frame after the first without collectives,
 and the depth must match too. Each rank's non-empty cubes must be the balanced slab costs of
-its slabs (the lattice it skips with is the one it was balanced on). Prints OK on rank 0."""
+its slabs (the lattice it skips with is the one it was balanced on). Then with the VIEW and
+MEASURED cost models over views far apart, re-balancing between frames: the same image, and
+one partition of all the slabs. Prints OK on rank 0."""
 import sys
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
@@ -120,6 +122,33 @@ for k in range(7):
               f"{'ok' if depth_ok else 'MISMATCH'}, pipelined {pipelined[-1]}", flush=True)
 if method == "pipeline" and not all(pipelined[1:]):
     print(f"MISMATCH rank {rank}: orbit frames pipelined {pipelined} (expected all but the first)", flush=True)
+
+# View-dependent costs (issue 10): VIEW, then MEASURED, over views far apart, with a hysteresis
+# that lets every gain through, so the slabs move between frames; the image must still be the
+# serial one, and every rank must hold its part of one partition of all the slabs.
+moves = 0
+for model, label in ((1, "view"), (2, "measured")):
+    parallel_mapper.SetCostModel(model)
+    parallel_mapper.SetRebalanceThreshold(0.0)
+    parallel_mapper.SetRebalanceHorizon(1e6)
+    for k, offset in enumerate([(150, 0, 0), (0, 0, 150), (90, 70, 110), (0, 150, 10)]):
+        images = render_both(offset, (0, 0, 1) if k != 1 else (0, 1, 0), False, 30)
+        if rank == 0:
+            err = float(np.abs(images[0][0] - images[1][0]).max())
+            stats = parallel_mapper.GetRankStatistics()
+            cuts = [(int(stats.GetValueByName(r, "FirstSlab").ToDouble()),
+                     int(stats.GetValueByName(r, "EndSlab").ToDouble())) for r in range(size)]
+            slabs = len(vtk_to_numpy(parallel_mapper.GetSlabCosts()))
+            chained = cuts[0][0] == 0 and cuts[-1][1] == slabs and all(
+                cuts[r][1] == cuts[r + 1][0] for r in range(size - 1))
+            moved = int(max(stats.GetValueByName(r, "Rebalanced").ToDouble() for r in range(size)))
+            moves += moved
+            worst = max(worst, err if chained else 1.0)
+            print(f"N={size} {method} {label} {k}: max |parallel - serial| = {err:.2e}, slabs {cuts}"
+                  f"{' (re-balanced)' if moved else ''}{'' if chained else ' MISMATCH: not one partition'}",
+                  flush=True)
+if rank == 0 and moves == 0:
+    print("MISMATCH: no frame re-balanced for its view", flush=True)
 
 if rank == 0:
     print("OK" if worst <= 1e-5 else f"MISMATCH {worst}", flush=True)

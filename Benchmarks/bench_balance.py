@@ -1,0 +1,229 @@
+# SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""Load balance of the cost models over an orbit (issue 10).
+
+    python3 Benchmarks/bench_balance.py [--build build] [--out Benchmarks/results]
+        [--datasets neghip,cthead,engine] [--ranks 4,8] [--frames 16] [--size 256]
+
+For each dataset and number of ranks N (one mpirun, one thread per rank, binary swap, early
+termination on): an orbit of --frames views rendered with each cost model, naive (equal slab
+counts), CUBES (MinMax of the non-empty cubes, the seed's), VIEW and MEASURED (MinMax of the
+view's estimated or measured samples, re-balanced across frames with the mapper's hysteresis),
+and both re-balanced for any predicted gain ("-every-frame": what they give when moving is
+allowed whatever it costs, and what moving costs). Per frame: per-rank samples max/mean (deterministic), per-rank casting time max/mean (noisy on a
+shared machine), the predicted against the actual samples, whether the frame re-balanced, the
+slices and bytes it read and the milliseconds that took, and the frame's time on rank 0.
+Writes balance.csv (one row per frame, model, N, dataset), balance_summary.csv (median and worst
+over the orbit) and balance_<dataset>.png (samples max/mean per frame, per model and N)."""
+import csv
+import lzma
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import bench_common
+
+MODELS = [("naive", 0, 0, None), ("cubes", 1, 0, None), ("view", 1, 1, None), ("measured", 1, 2, None),
+          ("view-every-frame", 1, 1, (0.0, 1e6)), ("measured-every-frame", 1, 2, (0.0, 1e6))]
+"""(name, PartitionMethod, CostModel, (RebalanceThreshold, RebalanceHorizon) or None for the
+mapper's defaults). The "every-frame" variants move the slabs for any predicted gain: what the
+cost model could give if moving slabs were free, and what moving them costs now."""
+
+FIELDS = ["dataset", "ranks", "model", "frame", "samples_max_over_mean", "time_max_over_mean",
+          "predicted_max_over_mean", "prediction_error", "rebalanced", "slices_read", "bytes_read",
+          "rebalance_ms", "frame_ms", "samples_max", "samples_total"]
+
+
+def worker(args):
+    from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
+    from vtkmodules.vtkParallelMPI import vtkMPIController
+    from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+    import vtkparc
+    from parc_datasets import DATASETS, raw_reader, volume_property
+
+    controller = vtkMPIController()
+    controller.Initialize()
+    rank, ranks = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
+    ds = DATASETS[args.dataset]
+    path = os.path.join(bench_common.DATA, ds.file)
+    if path.endswith(".xz"):
+        # Decompress once (rank 0) so the reader can read single slices from a raw file.
+        raw = os.path.join(args.scratch, os.path.basename(path)[:-3])
+        if rank == 0 and not os.path.exists(raw):
+            os.makedirs(args.scratch, exist_ok=True)
+            with lzma.open(path) as src, open(raw + ".part", "wb") as dst:
+                dst.write(src.read())
+            os.replace(raw + ".part", raw)
+        controller.Barrier()
+        path = raw
+    rows = []
+    centre = [0.5 * (d - 1) * s for d, s in zip(ds.dims, ds.spacing)]
+    radius = 1.2 * max((d - 1) * s for d, s in zip(ds.dims, ds.spacing))
+    for name, method, model, hysteresis in MODELS:
+        # A fresh mapper per model: each orbit starts from the same state (the naive split).
+        reader = raw_reader(args.dataset, path)
+        mapper = vtkparc.vtkParallelRayCastMapper()
+        mapper.SetController(controller)
+        mapper.SetInputConnection(reader.GetOutputPort())
+        mapper.SetCompositeMethodToBinarySwap()
+        mapper.SetPartitionMethod(method)
+        mapper.SetCostModel(model)
+        if hysteresis:
+            mapper.SetRebalanceThreshold(hysteresis[0])
+            mapper.SetRebalanceHorizon(hysteresis[1])
+        volume = vtkVolume()
+        volume.SetMapper(mapper)
+        volume.SetProperty(volume_property(args.dataset))
+        ren = vtkRenderer()
+        ren.AddVolume(volume)
+        rw = vtkRenderWindow()
+        rw.SetSize(args.size, args.size)
+        rw.SetOffScreenRendering(1)
+        rw.AddRenderer(ren)
+        cam = ren.GetActiveCamera()
+        for k in range(args.frames):
+            cam.SetFocalPoint(*centre)
+            cam.SetViewUp(0, 0, 1)
+            cam.SetPosition(centre[0], centre[1] - 2.5 * radius, centre[2])
+            cam.Azimuth(360.0 * k / args.frames + 10)
+            cam.Elevation(35 * math.sin(2 * math.pi * k / args.frames))
+            cam.OrthogonalizeViewUp()
+            cam.SetViewAngle(30)
+            ren.ResetCameraClippingRange()
+            t = time.perf_counter()
+            rw.Render()
+            frame_ms = 1e3 * (time.perf_counter() - t)
+            if rank == 0:
+                st = mapper.GetRankStatistics()
+
+                def col(c):
+                    return [st.GetValueByName(r, c).ToDouble() for r in range(ranks)]
+                samples, render, predicted = col("Samples"), col("RenderMs"), col("PredictedCost")
+                mean = statistics.mean(samples)
+                pmean = statistics.mean(predicted)
+                total_p = sum(predicted)
+                # How far the prediction is from the work done, as a share of the frame's work.
+                err = sum(abs(p * (sum(samples) / total_p) - s) for p, s in zip(predicted, samples)) / sum(samples) \
+                    if total_p > 0 and sum(samples) > 0 else float("nan")
+                rows.append({
+                    "dataset": args.dataset, "ranks": ranks, "model": name, "frame": k,
+                    "samples_max_over_mean": max(samples) / mean if mean > 0 else 1.0,
+                    "time_max_over_mean": max(render) / statistics.mean(render) if statistics.mean(render) > 0 else 1,
+                    "predicted_max_over_mean": max(predicted) / pmean if pmean > 0 else 1.0,
+                    "prediction_error": err,
+                    "rebalanced": int(max(col("Rebalanced"))), "slices_read": int(sum(col("SlicesRead"))),
+                    "bytes_read": int(sum(col("BytesRead"))), "rebalance_ms": max(col("RebalanceMs")),
+                    "frame_ms": frame_ms, "samples_max": max(samples), "samples_total": sum(samples)})
+    if rank == 0:
+        with open(args.rows, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=FIELDS)
+            w.writeheader()
+            w.writerows(rows)
+    controller.Finalize(1)
+
+
+def plot(rows, datasets, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    for dataset in datasets:
+        mine = [r for r in rows if r["dataset"] == dataset]
+        ranks = sorted({int(r["ranks"]) for r in mine})
+        fig, axes = plt.subplots(1, len(ranks), figsize=(5.5 * len(ranks), 3.8), squeeze=False)
+        for ax, n in zip(axes[0], ranks):
+            for name, _, _, _ in MODELS:
+                fr = [r for r in mine if int(r["ranks"]) == n and r["model"] == name]
+                ax.plot([int(r["frame"]) for r in fr], [float(r["samples_max_over_mean"]) for r in fr],
+                        marker="o", ms=3, label=name)
+                moved = [r for r in fr if int(r["rebalanced"])]
+                if moved:
+                    ax.plot([int(r["frame"]) for r in moved], [float(r["samples_max_over_mean"]) for r in moved],
+                            "k^", ms=4, label="re-balanced" if name == "view" else None)
+            ax.axhline(1.10, color="r", ls=":", lw=1)
+            ax.set_title(f"{dataset}, N = {n}")
+            ax.set_xlabel("orbit frame")
+            ax.set_ylabel("per-rank samples max/mean")
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"balance_{dataset}.png"), dpi=100)
+        plt.close(fig)
+
+
+def main():
+    p = bench_common.parser(__doc__)
+    p.add_argument("--datasets", default="neghip,cthead,engine")
+    p.add_argument("--ranks", default="4,8")
+    p.add_argument("--frames", type=int, default=16)
+    p.add_argument("--size", type=int, default=256)
+    p.add_argument("--worker", action="store_true", help=argparse_hidden())
+    p.add_argument("--dataset", default="neghip", help=argparse_hidden())
+    p.add_argument("--rows", default="", help=argparse_hidden())
+    p.add_argument("--scratch", default="", help=argparse_hidden())
+    args = p.parse_args()
+    if args.worker:
+        bench_common.setup_sys_path(args.build)
+        return worker(args)
+    os.makedirs(args.out, exist_ok=True)
+    env = bench_common.environment(args.build, threads=1)
+    scratch = os.path.join(args.build, "bench-balance")
+    os.makedirs(scratch, exist_ok=True)
+    rows = []
+    datasets = [d for d in args.datasets.split(",") if d]
+    for dataset in datasets:
+        for n in [int(x) for x in args.ranks.split(",") if x]:
+            part = os.path.join(scratch, f"{dataset}-{n}.csv")
+            cmd = bench_common.XVFB + bench_common.mpirun(n) + [
+                sys.executable, os.path.abspath(__file__), "--worker", "--build", args.build, "--dataset", dataset,
+                "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size)]
+            t = time.perf_counter()
+            subprocess.run(cmd, env=env, check=True)
+            print(f"{dataset} N={n}: {time.perf_counter() - t:.0f} s", flush=True)
+            with open(part) as fh:
+                rows += list(csv.DictReader(fh))
+    with open(os.path.join(args.out, "balance.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS)
+        w.writeheader()
+        w.writerows(rows)
+    summary = []
+    for dataset in datasets:
+        for n in sorted({int(r["ranks"]) for r in rows if r["dataset"] == dataset}):
+            for name, _, _, _ in MODELS:
+                fr = [r for r in rows if r["dataset"] == dataset and int(r["ranks"]) == n and r["model"] == name]
+                s = [float(r["samples_max_over_mean"]) for r in fr]
+                tm = [float(r["time_max_over_mean"]) for r in fr]
+                err = [float(r["prediction_error"]) for r in fr if r["prediction_error"] not in ("nan", "")]
+                frame = [float(r["frame_ms"]) for r in fr]
+                summary.append({
+                    "dataset": dataset, "ranks": n, "model": name,
+                    "samples_max_over_mean_median": round(statistics.median(s), 4),
+                    "samples_max_over_mean_worst": round(max(s), 4),
+                    "time_max_over_mean_median": round(statistics.median(tm), 4),
+                    "prediction_error_median": round(statistics.median(err), 4) if err else "",
+                    "rebalanced_frames": sum(int(r["rebalanced"]) for r in fr),
+                    "slices_read": sum(int(r["slices_read"]) for r in fr),
+                    "bytes_read": sum(int(r["bytes_read"]) for r in fr),
+                    "rebalance_ms_total": round(sum(float(r["rebalance_ms"]) for r in fr), 1),
+                    "orbit_ms": round(sum(frame), 1),
+                    "rebalance_share_of_orbit": round(sum(float(r["rebalance_ms"]) for r in fr) / sum(frame), 4),
+                    "samples_max_sum": int(sum(float(r["samples_max"]) for r in fr))})
+    with open(os.path.join(args.out, "balance_summary.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(summary[0]))
+        w.writeheader()
+        w.writerows(summary)
+    for r in summary:
+        print(r)
+    plot(rows, datasets, args.out)
+    return 0
+
+
+def argparse_hidden():
+    import argparse
+    return argparse.SUPPRESS
+
+
+if __name__ == "__main__":
+    sys.exit(main())
