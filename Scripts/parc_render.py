@@ -4,8 +4,8 @@
 """The main job: a balanced parallel PARC render of a real volume, with a load report.
 
     mpirun -np 4 python3 Scripts/parc_render.py [--dataset neghip|hydrogen|cthead|engine]
-        [--method minmax|minsqdev|naive] [--compositor binary-swap|direct-send|pipeline]
-        [--size 512] [--frames 8] [--repeats 1] [--out parc-output]
+        [--method minmax|minsqdev|naive] [--cost-model cubes|view|measured]
+        [--compositor binary-swap|direct-send|pipeline] [--size 512] [--frames 8] [--repeats 1] [--out parc-output]
 
 Every rank reads only its slab of the volume (a vtkImageReader2 over the raw file, which reads
 just the requested slices), renders it with vtkParallelRayCastMapper and the images are
@@ -15,7 +15,8 @@ with no barrier between frames, so that the pipeline compositor can overlap them
 wall time over its frames is the throughput), and rank 0 writes
   <out>/parc_render.png           the first frame, balanced
   <out>/parc_render.exr           the same as float premultiplied RGBA + depth (OpenEXR)
-  <out>/parc_render_report.txt    per-rank cubes, rays, samples, times and bytes; max/mean
+  <out>/parc_render_report.txt    per-rank cubes, rays, samples (predicted and actual), times
+                                  and bytes; max/mean
   <out>/parc_render_report.csv    the same, one row per method, frame and rank
   <out>/parc_render_slabs.csv     the per-slab costs each balance used (for parc_report.py)
 and prints where they are."""
@@ -41,12 +42,15 @@ DATA = os.path.join(HERE, "..", "Data")
 from parc_datasets import DATASETS, raw_reader, volume_property  # noqa: E402  (next to this script)
 
 METHODS = {"naive": 0, "minmax": 1, "minsqdev": 2}
+COST_MODELS = {"cubes": 0, "view": 1, "measured": 2}
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--dataset", choices=sorted(DATASETS), default="neghip")
     p.add_argument("--method", choices=["minmax", "minsqdev", "naive"], default="minmax")
+    p.add_argument("--cost-model", choices=sorted(COST_MODELS), default="cubes",
+                   help="what a slab costs for the balanced method (naive ignores it)")
     p.add_argument("--compositor", choices=["binary-swap", "direct-send", "pipeline"], default="binary-swap")
     p.add_argument("--repeats", type=int, default=1, help="orbits per method (the throughput is their median)")
     p.add_argument("--size", type=int, default=512)
@@ -113,6 +117,7 @@ def main():
     throughput = {}
     for method in methods:
         mapper.SetPartitionMethod(METHODS[method])
+        mapper.SetCostModel(COST_MODELS[args.cost_model] if method != "naive" else 0)
         camera(0)
         rw.Render()  # warm-up: reads the piece, balances, classifies
         costs = mapper.GetSlabCosts()
@@ -134,12 +139,13 @@ def main():
                                 "BytesSent", "CompositeWaitMs"]
                         for r in range(ranks):
                             rows.append([method, k, r] + [stats.GetValueByName(r, c).ToDouble() for c in cols] +
-                                        [frame_ms[-1]])
+                                        [frame_ms[-1]] + [stats.GetValueByName(r, c).ToDouble()
+                                                          for c in ("PredictedCost", "Rebalanced")])
                     else:
                         rows.append([method, k, 0, 0, 2 ** max(args.level, 0), mapper.GetNumberOfNonEmptyCubes(),
                                      mapper.GetNumberOfRays(), mapper.GetNumberOfSamples(),
                                      mapper.GetScanConversionTime() + mapper.GetCastingTime(), 0.0, 0, 0.0,
-                                     frame_ms[-1]])
+                                     frame_ms[-1], 0.0, 0.0])
                 if k == 0 and repeat == 0 and method == methods[-1] and rank == 0:
                     grab = vtkWindowToImageFilter()
                     grab.SetInput(rw)
@@ -162,17 +168,23 @@ def main():
 
     if rank == 0:
         lines = [f"vtkPARC parallel render: {args.dataset} {dims[0]}x{dims[1]}x{dims[2]}, {ranks} ranks, "
-                 f"{args.compositor}, {args.size}x{args.size}, orbit of {args.frames} frames", ""]
+                 f"{args.compositor}, {args.size}x{args.size}, orbit of {args.frames} frames, cost model "
+                 f"{args.cost_model}", ""]
         for method in methods:
             mine = [r for r in rows if r[0] == method]
             first = [r for r in mine if r[1] == 0]
             lines.append(f"{method}: median frame {statistics.median(summary[method]):.1f} ms on rank 0; orbit "
                          f"throughput {throughput[method]:.1f} ms per frame (median of {args.repeats})")
-            lines.append(f"  {'rank':>4} {'slabs':>9} {'cubes':>7} {'rays':>8} {'samples':>10} {'render ms':>9} "
-                         f"{'compos. ms':>10} {'(waiting)':>9} {'bytes':>9}   (frame 0)")
+            # The cost the balance predicted for each rank (cubes, or estimated samples with the
+            # view and measured cost models) next to the samples it took.
+            unit = "cubes" if method == "naive" or args.cost_model == "cubes" else "samples"
+            lines.append(f"  {'rank':>4} {'slabs':>9} {'cubes':>7} {'rays':>8} {'samples':>10} "
+                         f"{'predicted':>10} {'render ms':>9} {'compos. ms':>10} {'(waiting)':>9} {'bytes':>9}"
+                         f"   (frame 0; predicted in {unit})")
             for r in first:
                 lines.append(f"  {r[2]:>4} {f'[{int(r[3])},{int(r[4])})':>9} {int(r[5]):>7} {int(r[6]):>8} "
-                             f"{int(r[7]):>10} {r[8]:>9.1f} {r[9]:>10.1f} {r[11]:>9.1f} {int(r[10]):>9}")
+                             f"{int(r[7]):>10} {int(r[13]):>10} {r[8]:>9.1f} {r[9]:>10.1f} {r[11]:>9.1f} "
+                             f"{int(r[10]):>9}")
             per_frame_samples, per_frame_time, composite_share, blend_share = [], [], [], []
             for k in range(args.frames):
                 fr = [r for r in mine if r[1] == k]
@@ -182,6 +194,16 @@ def main():
                 per_frame_time.append(max(times) / max(1e-9, statistics.mean(times)))
                 composite_share.append(max(r[9] for r in fr) / max(1e-9, fr[0][12]))
                 blend_share.append(max(r[9] - r[11] for r in fr) / max(1e-9, fr[0][12]))
+            moved = sum(1 for k in range(args.frames) if any(r[14] for r in mine if r[1] == k))
+            shares = []  # per frame: prediction off by this share of the frame's work
+            for k in range(args.frames):
+                fr = [r for r in mine if r[1] == k]
+                tp, ts = sum(r[13] for r in fr), sum(r[7] for r in fr)
+                if tp > 0 and ts > 0:
+                    shares.append(sum(abs(r[13] * ts / tp - r[7]) for r in fr) / ts)
+            if shares:
+                lines.append(f"  prediction against the samples taken: off by {100 * statistics.median(shares):.1f}% "
+                             f"of the frame's work (median over the orbit); re-balanced in {moved} frames")
             lines.append(f"  load balance over the orbit: max/mean samples per rank median "
                          f"{statistics.median(per_frame_samples):.3f} (worst {max(per_frame_samples):.3f}), "
                          f"max/mean render time median {statistics.median(per_frame_time):.3f}; "
@@ -195,7 +217,8 @@ def main():
         with open(os.path.join(args.out, "parc_render_report.csv"), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["method", "frame", "rank", "first_slab", "end_slab", "cubes", "rays", "samples", "render_ms",
-                        "composite_ms", "bytes_sent", "composite_wait_ms", "frame_ms", "orbit_ms_per_frame"])
+                        "composite_ms", "bytes_sent", "composite_wait_ms", "frame_ms", "predicted_cost",
+                        "rebalanced", "orbit_ms_per_frame"])
             w.writerows([r + [throughput[r[0]]] for r in rows])
         with open(os.path.join(args.out, "parc_render_slabs.csv"), "w", newline="") as fh:
             # What the renderer balanced: the per-slab costs and each rank's slabs, per method

@@ -30,19 +30,23 @@ def read_render(out):
             dataset, ranks = row["dataset"], int(row["ranks"])
             costs[row["method"]].append(float(row["cost"]))
     pieces = defaultdict(list)  # method -> [(rank, first, end, cubes)] of frame 0
+    work = defaultdict(list)  # method -> [(rank, predicted, samples)] of frame 0
     with open(ranks_path) as fh:
         for row in csv.DictReader(fh):
             if int(row["frame"]) == 0:
                 pieces[row["method"]].append((int(row["rank"]), int(float(row["first_slab"])),
                                               int(float(row["end_slab"])), int(float(row["cubes"]))))
-    return dataset, ranks, dict(costs), {m: sorted(p) for m, p in pieces.items()}
+                work[row["method"]].append((int(row["rank"]), float(row.get("predicted_cost") or 0),
+                                            float(row["samples"])))
+    return dataset, ranks, dict(costs), {m: sorted(p) for m, p in pieces.items()}, \
+        {m: sorted(w) for m, w in work.items()}
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default="parc-output")
     args = p.parse_args()
-    dataset, ranks, costs, pieces = read_render(args.out)
+    dataset, ranks, costs, pieces, work = read_render(args.out)
     methods = [m for m in ("naive", "minmax", "minsqdev") if m in pieces]
     if not methods or ranks < 2:
         sys.exit("error: the render has no parallel partition to report (run it on 2 or more ranks)")
@@ -64,13 +68,26 @@ def main():
         print(f"\nmax/mean: naive {imbalance['naive']:.3f} -> {name} {imbalance[balanced]:.3f} "
               f"({100 * (1 - busiest[balanced] / max(busiest['naive'], 1)):.1f}% less work on the busiest rank)")
 
+    # What each balance predicted a rank's work to be, against the samples it took (frame 0),
+    # both as shares of the frame: how good the prediction was.
+    print("\npredicted against actual work per rank, frame 0 (shares of the frame; predicted: "
+          "the cost the balance used)")
+    print(f"{'rank':>4} | " + " | ".join(f"{m + ' pred/actual':>22}" for m in methods))
+    for r in range(ranks):
+        cells = []
+        for m in methods:
+            tp = sum(p for _, p, _ in work[m]) or 1.0
+            ts = sum(s for _, _, s in work[m]) or 1.0
+            cells.append(f"{100 * work[m][r][1] / tp:>10.1f}% {100 * work[m][r][2] / ts:>10.1f}%")
+        print(f"{r:>4} | " + " | ".join(cells))
+
     csv_path = os.path.join(args.out, "parc_balance_report.csv")
     with open(csv_path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["method", "rank", "first_slab", "end_slab", "slabs", "cubes"])
+        w.writerow(["method", "rank", "first_slab", "end_slab", "slabs", "cubes", "predicted_cost", "samples"])
         for m in methods:
-            for r, first, end, cubes in pieces[m]:
-                w.writerow([m, r, first, end, end - first, cubes])
+            for (r, first, end, cubes), (_, predicted, samples) in zip(pieces[m], work[m]):
+                w.writerow([m, r, first, end, end - first, cubes, predicted, int(samples)])
 
     png_path = os.path.join(args.out, "parc_balance_report.png")
     import matplotlib

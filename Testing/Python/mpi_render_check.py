@@ -143,6 +143,23 @@ for model, label in ((1, "view"), (2, "measured")):
                 cuts[r][1] == cuts[r + 1][0] for r in range(size - 1))
             moved = int(max(stats.GetValueByName(r, "Rebalanced").ToDouble() for r in range(size)))
             moves += moved
+            if moved:
+                # The costs the mapper partitioned give a vtkSlabBalancer the same partition.
+                balancer = vtkparc.vtkSlabBalancer()
+                balancer.SetController(None)
+                balancer.SetSlabCosts(parallel_mapper.GetSlabCosts())
+                balancer.SetNumberOfPieces(size)
+                balancer.SetMethodToMinMax()
+                balancer.Update()
+                ranges = []
+                for r in range(size):
+                    rng = [0, 0]
+                    balancer.GetPieceSlabRange(r, rng)
+                    ranges.append(tuple(rng))
+                if ranges != cuts:
+                    print(f"MISMATCH: vtkSlabBalancer on the mapper's costs gives {ranges}, the mapper {cuts}",
+                          flush=True)
+                    chained = False
             worst = max(worst, err if chained else 1.0)
             print(f"N={size} {method} {label} {k}: max |parallel - serial| = {err:.2e}, slabs {cuts}"
                   f"{' (re-balanced)' if moved else ''}{'' if chained else ' MISMATCH: not one partition'}",
