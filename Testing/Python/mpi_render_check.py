@@ -131,8 +131,9 @@ for model, label in ((1, "view"), (2, "measured")):
     parallel_mapper.SetCostModel(model)
     parallel_mapper.SetRebalanceThreshold(0.0)
     parallel_mapper.SetRebalanceHorizon(1e6)
-    for k, offset in enumerate([(150, 0, 0), (0, 0, 150), (90, 70, 110), (0, 150, 10)]):
-        images = render_both(offset, (0, 0, 1) if k != 1 else (0, 1, 0), False, 30)
+    # Across, along, oblique, across the other way, and the eye inside the volume.
+    for k, offset in enumerate([(150, 0, 0), (0, 0, 150), (90, 70, 110), (0, 150, 10), (0, 4, 6)]):
+        images = render_both(offset, (0, 0, 1) if k != 1 else (0, 1, 0), False, 60 if k == 4 else 30)
         if rank == 0:
             err = float(np.abs(images[0][0] - images[1][0]).max())
             stats = parallel_mapper.GetRankStatistics()
