@@ -32,7 +32,7 @@ MODELS = [("naive", 0, 0, None), ("cubes", 1, 0, None), ("view", 1, 1, None), ("
 mapper's defaults). The "every-frame" variants move the slabs for any predicted gain: what the
 cost model could give if moving slabs were free, and what moving them costs now."""
 
-FIELDS = ["dataset", "ranks", "model", "frame", "samples_max_over_mean", "time_max_over_mean",
+FIELDS = ["dataset", "level", "ranks", "model", "frame", "samples_max_over_mean", "time_max_over_mean",
           "predicted_max_over_mean", "prediction_error", "rebalanced", "slices_read", "bytes_read",
           "rebalance_ms", "frame_ms", "samples_max", "samples_total"]
 
@@ -70,6 +70,7 @@ def worker(args):
         mapper.SetController(controller)
         mapper.SetInputConnection(reader.GetOutputPort())
         mapper.SetCompositeMethodToBinarySwap()
+        mapper.SetPARCLevel(args.level)
         mapper.SetPartitionMethod(method)
         mapper.SetCostModel(model)
         if hysteresis:
@@ -110,7 +111,7 @@ def worker(args):
                 err = sum(abs(p * (sum(samples) / total_p) - s) for p, s in zip(predicted, samples)) / sum(samples) \
                     if total_p > 0 and sum(samples) > 0 else float("nan")
                 rows.append({
-                    "dataset": args.dataset, "ranks": ranks, "model": name, "frame": k,
+                    "dataset": args.dataset, "level": args.level, "ranks": ranks, "model": name, "frame": k,
                     "samples_max_over_mean": max(samples) / mean if mean > 0 else 1.0,
                     "time_max_over_mean": max(render) / statistics.mean(render) if statistics.mean(render) > 0 else 1,
                     "predicted_max_over_mean": max(predicted) / pmean if pmean > 0 else 1.0,
@@ -159,6 +160,10 @@ def main():
     p.add_argument("--ranks", default="4,8")
     p.add_argument("--frames", type=int, default=16)
     p.add_argument("--size", type=int, default=256)
+    p.add_argument("--levels", default="neghip=5",
+                   help="PARC level per dataset (dataset=L,...); others: the mapper's choice. neghip's own "
+                        "(16 slabs) leaves 2 slabs per rank at N = 8, too coarse to balance")
+    p.add_argument("--level", type=int, default=-1, help=argparse_hidden())
     p.add_argument("--worker", action="store_true", help=argparse_hidden())
     p.add_argument("--dataset", default="neghip", help=argparse_hidden())
     p.add_argument("--rows", default="", help=argparse_hidden())
@@ -173,12 +178,14 @@ def main():
     os.makedirs(scratch, exist_ok=True)
     rows = []
     datasets = [d for d in args.datasets.split(",") if d]
+    levels = {k: int(v) for k, v in (x.split("=") for x in args.levels.split(",") if x)}
     for dataset in datasets:
         for n in [int(x) for x in args.ranks.split(",") if x]:
             part = os.path.join(scratch, f"{dataset}-{n}.csv")
             cmd = bench_common.XVFB + bench_common.mpirun(n) + [
                 sys.executable, os.path.abspath(__file__), "--worker", "--build", args.build, "--dataset", dataset,
-                "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size)]
+                "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size),
+                "--level", str(levels.get(dataset, -1))]
             t = time.perf_counter()
             subprocess.run(cmd, env=env, check=True)
             print(f"{dataset} N={n}: {time.perf_counter() - t:.0f} s", flush=True)
@@ -198,7 +205,7 @@ def main():
                 err = [float(r["prediction_error"]) for r in fr if r["prediction_error"] not in ("nan", "")]
                 frame = [float(r["frame_ms"]) for r in fr]
                 summary.append({
-                    "dataset": dataset, "ranks": n, "model": name,
+                    "dataset": dataset, "level": fr[0]["level"], "ranks": n, "model": name,
                     "samples_max_over_mean_median": round(statistics.median(s), 4),
                     "samples_max_over_mean_worst": round(max(s), 4),
                     "time_max_over_mean_median": round(statistics.median(tm), 4),
