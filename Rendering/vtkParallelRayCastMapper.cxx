@@ -333,8 +333,12 @@ public:
   std::string GatherInput();
   bool ReadWholeExtent(std::string& problem);
   bool UpdatePiece(bool ghost, std::string& problem);
-  std::vector<double> CountSlabCubes(
-    const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem);
+  std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end,
+    std::string& problem, std::vector<std::uint8_t>* flags = nullptr);
+  std::vector<double> ViewCostsFromFlags(
+    const std::vector<std::uint8_t>& flags, std::string& problem);
+  vtkRenderer* Renderer = nullptr; // of the frame being rendered
+  vtkVolume* Volume = nullptr;
   bool UpdateClassification(vtkVolume* vol, bool needGradient);
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
@@ -553,6 +557,8 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
   self->BytesSent = 0;
   self->LastFramePipelined = false;
   self->LastFrameRebalanced = false;
+  this->Renderer = ren;
+  this->Volume = vol;
   self->RebalanceSlicesRead = self->RebalanceBytesRead = 0;
   self->RebalanceTime = self->PredictedCost = 0;
   if (!ren || !vol)
@@ -1072,6 +1078,53 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
 }
 
 //------------------------------------------------------------------------------
+// (Balancing with VIEW or MEASURED) This rank's slabs' samples for the frame's view from the
+// whole lattice's cube flags of its slabs, in the index space of the input it holds now. The
+// sample distance is not known yet; it scales every slab alike, so one unit stands for it.
+std::vector<double> vtkParallelRayCastMapper::vtkInternals::ViewCostsFromFlags(
+  const std::vector<std::uint8_t>& flags, std::string& problem)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  if (!problem.empty() || !this->Renderer || !this->Volume || !this->Scene.Input)
+  {
+    return std::vector<double>(slabs, 0.0);
+  }
+  problem = this->PrepareView(this->Renderer, this->Volume);
+  vtkparc::Occupancy occupancy;
+  occupancy.Lattice = this->Layout.Lattice;
+  const int* ext = this->Scene.Input->GetExtent();
+  for (int a = 0; a < 3; ++a)
+  {
+    occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+  }
+  occupancy.NonEmpty = flags;
+  if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+  {
+    std::fill(occupancy.NonEmpty.begin(), occupancy.NonEmpty.end(), 1);
+  }
+  vtkparc::ViewCostOptions options;
+  options.SampleDistance = 1;
+  options.Axis = this->Layout.Axis;
+  options.NumberOfSlabs = slabs;
+  options.ClippingPlanes = this->IndexClippingPlanes(this->Volume);
+  std::vector<double> costs(slabs, 0.0);
+  if (!problem.empty())
+  {
+    return costs;
+  }
+  try
+  {
+    costs = vtkparc::EstimateSlabSamples(occupancy, this->Geometry, options);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot estimate the view's cost: ") + e.what();
+  }
+  return costs;
+}
+
+//------------------------------------------------------------------------------
 // This rank's slabs' samples for the prepared view (zero elsewhere, and for an empty piece).
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::EstimateOwnSlabs(vtkVolume* vol)
 {
@@ -1349,10 +1402,24 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
     }
 
     // Sum every rank's non-empty cubes per slab (each counts only its own slabs), then balance.
-    std::vector<double> counts = this->CountSlabCubes(layout.Lattice, first, end, problem);
+    std::vector<std::uint8_t> flags;
+    std::vector<double> counts = this->CountSlabCubes(layout.Lattice, first, end, problem, &flags);
+    // With a view-dependent cost model, balance for the view at once, from the cubes just
+    // classified (a second read and classification saved); the cube counts are still summed,
+    // for the pieces that draw nothing.
+    std::vector<double> costs;
+    if (self->CostModel != CUBES)
+    {
+      costs = this->ViewCostsFromFlags(flags, problem);
+      std::vector<double> summed(counts.size());
+      controller->AllReduce(counts.data(), summed.data(), static_cast<vtkIdType>(counts.size()),
+        vtkCommunicator::SUM_OP);
+      counts.swap(summed);
+    }
     vtkparc::SlabPartition partition;
     std::string balanceProblem;
-    if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(), counts, this->Ranks,
+    if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(),
+          self->CostModel != CUBES ? costs : counts, this->Ranks,
           static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), partition, balanceProblem))
     {
       if (problem.empty())
@@ -1381,7 +1448,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
 // Non-empty cubes per slab of this rank's slabs [first, end) of the whole-extent lattice,
 // classified by the opacity table as the casting looks it up (zero for the other slabs).
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
-  const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem)
+  const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem,
+  std::vector<std::uint8_t>* flagsOut)
 {
   const int axis = this->Layout.Axis;
   const std::vector<double> range = this->GlobalScalarRange();
@@ -1414,6 +1482,10 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   for (std::size_t s = 0; s < counts.size(); ++s)
   {
     counts[s] = static_cast<double>(slabCounts[s]);
+  }
+  if (flagsOut)
+  {
+    flagsOut->swap(flags);
   }
   return counts;
 }
