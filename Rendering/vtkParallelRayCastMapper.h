@@ -267,9 +267,11 @@ public:
    * depth of each rank's non-empty cubes (vtkPARCViewCost.h), summed over the ranks. MEASURED: the
    * samples each rank really took in the last frame (early termination included), carried to
    * the current view by the estimate (each rank's slabs scaled by its measured over its
-   * estimated samples); the first frame uses VIEW. VIEW and MEASURED
-   * are evaluated every frame (after a cube balance), and the slabs move only as RebalanceThreshold
-   * and RebalanceHorizon allow; such frames are never pipelined (the check is a collective).
+   * estimated samples); the first frame uses VIEW. Where the cubes are balanced anew (the first
+   * frame, a transfer function change), VIEW and MEASURED partition the estimated samples of
+   * the frame's view instead; after that they are evaluated every frame, and the slabs move
+   * only as RebalanceThreshold and RebalanceHorizon allow. Such frames are never pipelined
+   * (the check is a collective).
    */
   vtkSetClampMacro(CostModel, int, CUBES, MEASURED);
   vtkGetMacro(CostModel, int);
