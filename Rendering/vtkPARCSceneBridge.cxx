@@ -24,6 +24,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace vtkparc
 {
@@ -291,6 +292,57 @@ void SetWorldSpacing(vtkVolume* vol, Scene& scene)
         worldFromIndex->GetElement(1, c) * worldFromIndex->GetElement(1, c) +
         worldFromIndex->GetElement(2, c) * worldFromIndex->GetElement(2, c));
   }
+}
+
+namespace
+{
+template <typename T>
+bool FiniteRangeTyped(const T* values, vtkIdType count, int stride, double range[2])
+{
+  bool any = false;
+  T lo = T(), hi = T();
+  for (vtkIdType i = 0; i < count; ++i)
+  {
+    const T v = values[i * stride];
+    if (std::is_floating_point<T>::value && !std::isfinite(static_cast<double>(v)))
+    {
+      continue;
+    }
+    if (!any)
+    {
+      lo = hi = v;
+      any = true;
+    }
+    else
+    {
+      lo = v < lo ? v : lo;
+      hi = v > hi ? v : hi;
+    }
+  }
+  if (any)
+  {
+    range[0] = static_cast<double>(lo);
+    range[1] = static_cast<double>(hi);
+  }
+  return any;
+}
+} // anonymous namespace
+
+bool FiniteScalarRange(vtkDataArray* scalars, int component, double range[2])
+{
+  if (!scalars || scalars->GetNumberOfTuples() < 1 || component < 0 ||
+    component >= scalars->GetNumberOfComponents() || !scalars->HasStandardMemoryLayout())
+  {
+    return false;
+  }
+  const int stride = scalars->GetNumberOfComponents();
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(
+      return FiniteRangeTyped(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)) + component,
+        scalars->GetNumberOfTuples(), stride, range));
+  }
+  return false;
 }
 
 vtkMTimeType TransferFunctionTime(const Scene& scene)

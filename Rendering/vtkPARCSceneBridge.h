@@ -61,6 +61,15 @@ VTKPARCRENDERING_EXPORT void WorldFromIndex(
 VTKPARCRENDERING_EXPORT void SetWorldSpacing(vtkVolume* volume, Scene& scene);
 /// The latest modification of the property or any of its transfer functions.
 VTKPARCRENDERING_EXPORT vtkMTimeType TransferFunctionTime(const Scene& scene);
+/**
+ * The least and greatest finite value of `component` of `scalars` (what
+ * vtkDataArray::GetFiniteRange gives), by one typed pass over the values: VTK 9.2's takes about
+ * 100 ns a value, a quarter of a second for a rank's slab, paid again at every read of a new
+ * piece. False (range untouched) for an empty array, a bad component, a layout other than the
+ * standard one, or no finite value; the caller then asks VTK.
+ */
+VTKPARCRENDERING_EXPORT bool FiniteScalarRange(
+  vtkDataArray* scalars, int component, double range[2]);
 /// The property's shading with the renderer's first switched-on light, in the data frame.
 VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(vtkRenderer* renderer, const Scene& scene,
   vtkMatrix4x4* worldFromIndex, const RayGeometry& geometry);

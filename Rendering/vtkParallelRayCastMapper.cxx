@@ -245,6 +245,9 @@ public:
   vtkMTimeType InputMTime = 0;
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   vtkparc::CubeRanges Ranges;
+  vtkDataArray* RangeScalars = nullptr; // the finite scalar range's array (compared only)
+  vtkMTimeType RangeMTime = 0;
+  double RangeCache[2] = { 0, 0 };
   std::array<int, 3> RangesOrigin{ { 0, 0, 0 } }; // the lattice's sample 0 in the input
   std::vector<float> Gradient;
   double GradientMax = 0;
@@ -1498,7 +1501,19 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
   if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
   {
     // Finite values only: one NaN or infinite voxel must not collapse the tables' range.
-    this->Scene.Scalars->GetFiniteRange(range, 0);
+    // Computed once per array and modification (VTK caches its own the same way).
+    vtkDataArray* scalars = this->Scene.Scalars;
+    if (scalars != this->RangeScalars || scalars->GetMTime() != this->RangeMTime)
+    {
+      if (!vtkparc::FiniteScalarRange(scalars, 0, this->RangeCache))
+      {
+        scalars->GetFiniteRange(this->RangeCache, 0);
+      }
+      this->RangeScalars = scalars;
+      this->RangeMTime = scalars->GetMTime();
+    }
+    range[0] = this->RangeCache[0];
+    range[1] = this->RangeCache[1];
   }
   if (this->Parallel)
   {
