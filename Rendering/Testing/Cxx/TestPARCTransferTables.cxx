@@ -21,8 +21,12 @@
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDiscretizableColorTransferFunction.h"
+#include "vtkFloatArray.h"
+#include "vtkNew.h"
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCSceneBridge.h"
+#include "vtkSmartPointer.h"
+#include "vtkVariant.h"
 
 #include <algorithm>
 #include <chrono>
@@ -471,8 +475,60 @@ void TestImage()
 }
 } // anonymous namespace
 
+// vtkparc::FiniteScalarRange against vtkDataArray::GetFiniteRange on seeded random arrays of
+// every common type, with NaN and infinities salted into the floating ones, one and two
+// components; an array of NaN only is left to VTK (false).
+void TestFiniteRange()
+{
+  Rng rng(20261216);
+  const int types[] = { VTK_UNSIGNED_CHAR, VTK_SIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT, VTK_INT,
+    VTK_LONG_LONG, VTK_FLOAT, VTK_DOUBLE };
+  int cases = 0;
+  for (int t = 0; t < 48; ++t)
+  {
+    const int type = types[t % 8];
+    const int components = 1 + t % 2;
+    vtkSmartPointer<vtkDataArray> a =
+      vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(type));
+    a->SetNumberOfComponents(components);
+    const vtkIdType n = 1 + static_cast<vtkIdType>(rng() % 5000);
+    a->SetNumberOfTuples(n);
+    const double lo = a->GetDataTypeMin(), hi = a->GetDataTypeMax();
+    const bool floating = type == VTK_FLOAT || type == VTK_DOUBLE;
+    for (vtkIdType i = 0; i < n * components; ++i)
+    {
+      double v = floating ? Uniform(rng, -1e6, 1e6) : std::floor(Uniform(rng, lo, hi));
+      if (floating && rng() % 50 == 0)
+      {
+        const double odd[3] = { std::nan(""), INFINITY, -INFINITY };
+        v = odd[rng() % 3];
+      }
+      a->SetVariantValue(i, vtkVariant(v));
+    }
+    for (int c = 0; c < components; ++c)
+    {
+      double mine[2] = { 0, 0 }, vtk[2] = { 0, 0 };
+      const bool ok = vtkparc::FiniteScalarRange(a, c, mine);
+      a->GetFiniteRange(vtk, c);
+      PARC_CHECK(ok && mine[0] == vtk[0] && mine[1] == vtk[1],
+        "finite range of %s component %d: [%.17g, %.17g], VTK [%.17g, %.17g]",
+        a->GetDataTypeAsString(), c, mine[0], mine[1], vtk[0], vtk[1]);
+      ++cases;
+    }
+  }
+  vtkNew<vtkFloatArray> nan;
+  nan->SetNumberOfTuples(10);
+  nan->Fill(std::nan(""));
+  double range[2] = { 1, 2 };
+  PARC_CHECK(!vtkparc::FiniteScalarRange(nan, 0, range) && range[0] == 1 && range[1] == 2,
+    "an array of NaN only has no finite range");
+  PARC_CHECK(!vtkparc::FiniteScalarRange(nan, 1, range), "a component that is not there");
+  std::printf("finite range: %d arrays equal to VTK's\n", cases);
+}
+
 int TestPARCTransferTables(int, char*[])
 {
+  TestFiniteRange();
   TestTables();
   TimeTables();
   TestImage();
