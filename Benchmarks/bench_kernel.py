@@ -73,7 +73,7 @@ for v in range(s["views"]):
     frames.sort()
     frame, cast = frames[len(frames) // 2]
     rows.append(dict(view=v, frame_ms=1e3 * frame, cast_ms=cast, samples=mapper.GetNumberOfSamples(),
-                     visible=mapper.GetNumberOfVisibleSamples(), rays=mapper.GetNumberOfRays(), positions=mapper.GetNumberOfSamplePositions(),
+                     visible=mapper.GetNumberOfVisibleSamples(), rays=mapper.GetNumberOfRays(), positions=(mapper.GetNumberOfSamplePositions() if hasattr(mapper, "GetNumberOfSamplePositions") else mapper.GetNumberOfSamples()),
                      scan_ms=mapper.GetScanConversionTime(), display_ms=mapper.GetDisplayTime()))
 print("EMPTY_MS", 1e3 * statistics.median(et))
 print("ROWS", json.dumps(rows))

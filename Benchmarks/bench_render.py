@@ -17,6 +17,17 @@ and compares each final window image with the reference integrator's (double pre
 Writes render.csv (one row per mapper, setting and view), render_summary.csv (medians over the
 orbit) and a time-vs-error Pareto plot per dataset. Times are medians of 3 renders per view,
 after a warm-up render.
+
+Random scenes (--random N, default 20; 0 leaves them out; --random-only skips the sweep above):
+per dataset, N seeded random transfer functions (Scripts/parc_datasets.py:
+random_transfer_function, seeds 0..N-1), one view each (the orbit's view `seed % views`), the
+same property for both mappers. Per scene: vtkParallelRayCastMapper at steps 0.25, 0.5, 1, 2
+and the fixed-point mapper at 0.5, both with 2 threads, against the reference integrator at
+--random-reference-step voxels; the ratio at the same sample distance (fixed point's time over
+ours at 0.5) and the ratio at equal error (fixed point's time over the fastest of our settings
+whose RMSE is at most the fixed-point mapper's). Writes render_scenes.csv (one row per scene)
+and render_scenes_summary.csv (median and worst ratio per dataset and over all scenes, curated
+included where the sweep ran).
 """
 import csv
 import math
@@ -37,6 +48,9 @@ def parse():
     p.add_argument("--views", type=int, default=4)
     p.add_argument("--datasets", default="neghip,cthead,hydrogen,engine")
     p.add_argument("--no-gpu", action="store_true", help="skip vtkGPUVolumeRayCastMapper")
+    p.add_argument("--random", type=int, default=20, help="random transfer functions per dataset")
+    p.add_argument("--random-only", action="store_true", help="only the random scenes")
+    p.add_argument("--random-reference-step", type=float, default=1.0 / 16)
     p.add_argument("--first", default="",
                    help="per dataset, render only the first K views of the orbit, e.g. cthead:2,engine:1")
     return p.parse_args()
@@ -52,7 +66,7 @@ import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: E402,F401
 
 import vtkparc  # noqa: E402
-from parc_datasets import load_image, volume_property  # noqa: E402
+from parc_datasets import load_image, random_transfer_function, volume_property, volume_property_from  # noqa: E402
 
 
 def load(name):
@@ -113,10 +127,120 @@ def errors(img, ref):
     return rmse, psnr, float(np.abs(d).max())
 
 
+def reference_image(bench, data, path, step=None):
+    """The reference integrator's window and float ray image for the bench's view (cached)."""
+    if os.path.exists(path):
+        saved = np.load(path)
+        return saved["window"], saved["rays"]
+    m = vtkparc.vtkParallelRayCastMapper()
+    m.SetInputData(data)
+    m.UseReferenceIntegratorOn()
+    if step is not None:
+        m.SetReferenceStep(step)
+    t0 = time.perf_counter()
+    _, ref = bench.render(m, 0)
+    ref_float = vtk_to_numpy(m.GetLastImage().GetPointData().GetArray("RGBA")).copy()
+    print(f"  reference {os.path.basename(path)}: {time.perf_counter() - t0:.1f} s", flush=True)
+    np.savez_compressed(path, window=ref, rays=ref_float)
+    return ref, ref_float
+
+
+def parc_mapper(data, step, spacing):
+    m = vtkparc.vtkParallelRayCastMapper()
+    m.SetSampleDistance(step * spacing)
+    m.SetInputData(data)
+    return m
+
+
+def fixed_point_mapper(data, step, spacing):
+    m = vtkFixedPointVolumeRayCastMapper()
+    m.SetNumberOfThreads(2)
+    m.SetSampleDistance(step * spacing)
+    m.SetInteractiveSampleDistance(step * spacing)
+    m.AutoAdjustSampleDistancesOff()
+    m.SetImageSampleDistance(1.0)
+    m.SetInputData(data)
+    return m
+
+
+def scene_ratios(parc, fixed):
+    """(ratio at the same step, ratio at equal error, the setting that gave the latter) from
+    {step: (ms, rmse)} of ours and (ms, rmse) of the fixed-point mapper at step 0.5."""
+    same = fixed[0] / parc[0.5][0]
+    good = [(ms, st) for st, (ms, rmse) in parc.items() if rmse <= fixed[1]]
+    if not good:
+        return same, float("nan"), ""
+    ms, st = min(good)
+    return same, fixed[0] / ms, f"step {st}"
+
+
+def random_scenes(curated):
+    """The random-transfer-function scenes (see the module's docstring); `curated` holds the
+    sweep's per-dataset (parc {step: (ms, rmse)}, fixed (ms, rmse)) where it ran."""
+    cache = os.path.join(args.out, "cache")
+    rows = []
+    for name in args.datasets.split(","):
+        data = load(name)
+        spacing = min(data.GetSpacing())
+        rng = data.GetPointData().GetScalars().GetRange()
+        if name in curated:
+            same, equal, best = scene_ratios(*curated[name])
+            rows.append(dict(dataset=name, tf="curated", shade="", same_step_ratio=same,
+                             equal_error_ratio=equal, equal_error_setting=best))
+        for seed in range(args.random):
+            tf = random_transfer_function(seed, rng)
+            bench = Bench(data, volume_property_from(tf), args.size)
+            view = seed % args.views
+            bench.view(view, args.views)
+            ref_path = os.path.join(cache, f"{name}-{args.size}-random{seed}-view{view}of{args.views}-"
+                                           f"ref{args.random_reference_step:g}.npz")
+            ref, _ = reference_image(bench, data, ref_path, args.random_reference_step)
+            parc = {}
+            row = dict(dataset=name, tf=f"random {seed}", shade=int(tf["shade"]))
+            for step in (0.25, 0.5, 1.0, 2.0):
+                m = parc_mapper(data, step, spacing)
+                seconds, img = bench.render(m, 3)
+                parc[step] = (1e3 * seconds, errors(img, ref)[0])
+                row[f"parc_ms_{step}"] = parc[step][0]
+                row[f"parc_rmse_{step}"] = parc[step][1]
+                if step == 0.5:
+                    row["samples_per_s_per_core"] = m.GetNumberOfSamples() / max(m.GetCastingTime(), 1e-9) * 1e3 / 2
+                    row["cast_share"] = m.GetCastingTime() / max(1e-9, 1e3 * seconds)
+            seconds, img = bench.render(fixed_point_mapper(data, 0.5, spacing), 3)
+            fixed = (1e3 * seconds, errors(img, ref)[0])
+            row["fixedpoint_ms_0.5"], row["fixedpoint_rmse_0.5"] = fixed
+            row["same_step_ratio"], row["equal_error_ratio"], row["equal_error_setting"] = scene_ratios(parc, fixed)
+            rows.append(row)
+            print(f"{name:9s} random {seed:2d} shade {int(tf['shade'])}: fixed {fixed[0]:7.1f} ms RMSE {fixed[1]:.3f}; "
+                  f"ours 0.5 {parc[0.5][0]:7.1f} ms RMSE {parc[0.5][1]:.3f}; ratio {row['same_step_ratio']:.2f} "
+                  f"same step, {row['equal_error_ratio']:.2f} equal error ({row['equal_error_setting']})", flush=True)
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    with open(os.path.join(args.out, "render_scenes.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4g}" if isinstance(v, float) else v) for k, v in ((k, r.get(k, "")) for k in keys)})
+    with open(os.path.join(args.out, "render_scenes_summary.csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["dataset", "scenes", "same_step_median", "same_step_worst", "equal_error_median",
+                    "equal_error_worst", "no_setting_at_equal_error"])
+        for ds in list(dict.fromkeys(r["dataset"] for r in rows)) + ["all"]:
+            rs = [r for r in rows if ds in ("all", r["dataset"])]
+            same = [r["same_step_ratio"] for r in rs]
+            equal = [r["equal_error_ratio"] for r in rs if r["equal_error_ratio"] == r["equal_error_ratio"]]
+            w.writerow([ds, len(rs), f"{statistics.median(same):.2f}", f"{min(same):.2f}",
+                        f"{statistics.median(equal):.2f}" if equal else "", f"{min(equal):.2f}" if equal else "",
+                        len(rs) - len(equal)])
+    print("wrote", os.path.join(args.out, "render_scenes.csv"), "and render_scenes_summary.csv")
+
+
 def main():
     os.makedirs(args.out, exist_ok=True)
     cache = os.path.join(args.out, "cache")
     os.makedirs(cache, exist_ok=True)
+    if args.random_only:
+        random_scenes({})
+        return 0
     rows = []
     for name in args.datasets.split(","):
         data = load(name)
@@ -137,22 +261,10 @@ def main():
         for k in range(min(args.views, first.get(name, args.views))):
             bench.view(k, args.views)
             ref_path = os.path.join(cache, f"{name}-{args.size}-view{k}of{args.views}.npz")
-            if os.path.exists(ref_path):
-                saved = np.load(ref_path)
-                ref, ref_float = saved["window"], saved["rays"]
-            else:
-                m = vtkparc.vtkParallelRayCastMapper()
-                m.SetInputData(data)
-                m.UseReferenceIntegratorOn()
-                t0 = time.perf_counter()
-                _, ref = bench.render(m, 0)
-                ref_float = vtk_to_numpy(m.GetLastImage().GetPointData().GetArray("RGBA")).copy()
-                print(f"  reference {name} view {k}: {time.perf_counter() - t0:.1f} s", flush=True)
-                np.savez_compressed(ref_path, window=ref, rays=ref_float)
+            ref, ref_float = reference_image(bench, data, ref_path)
             for kind, label, step, level in configs:
                 if kind == "parc":
-                    m = vtkparc.vtkParallelRayCastMapper()
-                    m.SetSampleDistance(step * spacing)
+                    m = parc_mapper(data, step, spacing)
                     if level is not None and level != -1:
                         dims = data.GetDimensions()
                         auto = 0
@@ -160,12 +272,7 @@ def main():
                             auto += 1
                         m.SetPARCLevel(auto + level)
                 elif kind == "fixedpoint":
-                    m = vtkFixedPointVolumeRayCastMapper()
-                    m.SetNumberOfThreads(2)
-                    m.SetSampleDistance(step * spacing)
-                    m.SetInteractiveSampleDistance(step * spacing)
-                    m.AutoAdjustSampleDistancesOff()
-                    m.SetImageSampleDistance(1.0)
+                    m = fixed_point_mapper(data, step, spacing)
                 else:
                     m = vtkGPUVolumeRayCastMapper()
                     m.SetSampleDistance(step * spacing)
@@ -247,6 +354,19 @@ def main():
         fig.savefig(os.path.join(args.out, f"pareto_{ds}.png"), dpi=110)
         plt.close(fig)
     print("wrote", os.path.join(args.out, "render.csv"), "and", os.path.join(args.out, "render_summary.csv"))
+    if args.random > 0:
+        # The curated scenes' ratios from the sweep: medians over the orbit per setting.
+        curated = {}
+        for ds in dict.fromkeys(r["dataset"] for r in rows):
+            parc = {}
+            for st in (0.25, 0.5, 1.0, 1.5):
+                rs = summary.get((ds, "parc", f"step {st}"))
+                if rs:
+                    parc[st] = (statistics.median(x["ms"] for x in rs), statistics.median(x["rmse"] for x in rs))
+            fx = summary.get((ds, "fixedpoint", "step 0.5"))
+            if fx and 0.5 in parc:
+                curated[ds] = (parc, (statistics.median(x["ms"] for x in fx), statistics.median(x["rmse"] for x in fx)))
+        random_scenes(curated)
     return 0
 
 
