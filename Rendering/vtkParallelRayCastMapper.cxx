@@ -1400,6 +1400,10 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
     }
     if (!this->EveryRank(problem.empty()))
     {
+      if (problem.empty())
+      {
+        problem = "Another rank cannot read its piece (see its error); nothing drawn.";
+      }
       return false;
     }
     if (!balance || pass == 1)
