@@ -178,34 +178,59 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
       }
     });
 
-  // Rasterize by bands of rows, so each pixel is written by one thread only.
+  // Rasterize by bands of rows, so each pixel is written by one thread only; each band visits
+  // only the faces whose box meets it.
   const int band = 8;
-  vtkSMPTools::For(0, (H + band - 1) / band,
+  const int bands = (H + band - 1) / band;
+  std::vector<std::vector<int>> bandFaces(static_cast<std::size_t>(bands));
+  for (std::size_t f = 0; f < faces.size(); ++f)
+  {
+    const Face& F = faces[f];
+    if (F.N == 0 || F.Box[0] > F.Box[1] || F.Box[2] > F.Box[3])
+    {
+      continue;
+    }
+    for (int b = F.Box[2] / band; b <= F.Box[3] / band; ++b)
+    {
+      bandFaces[b].push_back(static_cast<int>(f));
+    }
+  }
+  vtkSMPTools::For(0, bands,
     [&](vtkIdType b0, vtkIdType b1)
     {
       for (vtkIdType b = b0; b < b1; ++b)
       {
         const int r0 = static_cast<int>(b) * band, r1 = std::min(H, r0 + band);
-        for (const Face& F : faces)
+        for (const int f : bandFaces[b])
         {
+          const Face& F = faces[f];
           const int y0 = std::max(F.Box[2], r0), y1 = std::min(F.Box[3], r1 - 1);
-          if (y0 > y1 || F.Box[0] > F.Box[1] || F.N == 0)
+          const auto inside = [&F](int x, int y)
           {
-            continue;
-          }
+            bool in = true;
+            for (int k = 0; k < F.N && in; ++k)
+            {
+              in = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
+            }
+            return in;
+          };
           for (int y = y0; y <= y1; ++y)
           {
-            for (int x = F.Box[0]; x <= F.Box[1]; ++x)
+            // The face is convex and each edge function, evaluated in double at integer x,
+            // is monotone along the row: the covered pixels of a row are one run, found from
+            // its ends, and every pixel between them is covered (the same pixels as testing
+            // each one).
+            int xa = F.Box[0], xb = F.Box[1];
+            while (xa <= xb && !inside(xa, y))
             {
-              bool inside = true;
-              for (int k = 0; k < F.N && inside; ++k)
-              {
-                inside = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
-              }
-              if (!inside)
-              {
-                continue;
-              }
+              ++xa;
+            }
+            while (xb > xa && !inside(xb, y))
+            {
+              --xb;
+            }
+            for (int x = xa; x <= xb; ++x)
+            {
               const std::size_t p = static_cast<std::size_t>(y) * W + x;
               const float o = g.Origins[3 * p + F.Axis], d = g.Directions[3 * p + F.Axis];
               if (std::fabs(d) < 1e-20f)
