@@ -69,6 +69,9 @@ endif ()
 
 # OpenEXR 3 (IO/): found here too so its imported target is visible to the IO tests.
 find_package(OpenEXR 3 REQUIRED CONFIG)
+# OpenVDB (IO/): Debian's libopenvdb-dev ships FindOpenVDB.cmake in its own directory.
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED)
 
 # ---- the modules, built once
 vtk_module_scan(

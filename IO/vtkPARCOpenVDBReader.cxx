@@ -1,0 +1,534 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkPARCOpenVDBReader.h"
+
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPARCCubeGrid.h"
+#include "vtkPARCOpacitySupport.h"
+#include "vtkPARCSparseCubes.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <openvdb/io/File.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+
+vtkStandardNewMacro(vtkPARCOpenVDBReader);
+
+namespace
+{
+/// A reader error: its message names the file, the grid and what is wrong.
+struct ReadError
+{
+  std::string Message;
+};
+
+void InitializeOpenVDB()
+{
+  // openvdb::initialize registers grid and map types; once per process is enough.
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+/// Open `path` as a VDB file, turning OpenVDB's exceptions into messages that say what is wrong.
+void OpenFile(openvdb::io::File& file, const std::string& path, bool delayLoad)
+{
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0)
+  {
+    throw ReadError{ "Cannot read '" + path + "': no such file." };
+  }
+  if (!S_ISREG(st.st_mode))
+  {
+    throw ReadError{ "Cannot read '" + path + "': not a regular file." };
+  }
+  try
+  {
+    file.open(delayLoad);
+  }
+  catch (const std::exception& e)
+  {
+    throw ReadError{ "Cannot read '" + path + "' as an OpenVDB file: " + e.what() };
+  }
+}
+
+/// Where index i along `axis` lands: the world point of index 0 plus i times the spacing.
+struct AxisAlignedMap
+{
+  double Origin[3];
+  double Spacing[3];
+};
+
+/// The grid's transform as origin + spacing, or an error naming the map.
+AxisAlignedMap ToAxisAligned(const openvdb::math::Transform& t, const std::string& where)
+{
+  if (!t.isLinear())
+  {
+    throw ReadError{ where + " has a " + t.mapType() +
+      " transform; only axis-aligned scale and translation can be read as image data." };
+  }
+  AxisAlignedMap m;
+  const openvdb::Vec3d o = t.indexToWorld(openvdb::Vec3d(0.0, 0.0, 0.0));
+  for (int a = 0; a < 3; ++a)
+  {
+    m.Origin[a] = o[a];
+    openvdb::Vec3d unit(0.0, 0.0, 0.0);
+    unit[a] = 1.0;
+    const openvdb::Vec3d e = t.indexToWorld(unit) - o;
+    const double along = e[a];
+    const double across = std::max(std::abs(e[(a + 1) % 3]), std::abs(e[(a + 2) % 3]));
+    if (!(along > 0.0) || !std::isfinite(along) || across > 1e-9 * along)
+    {
+      std::ostringstream os;
+      os << where << " has a transform that is not an axis-aligned scale and translation ("
+         << t.mapType() << " map: index axis "
+         << "xyz"[a] << " goes to (" << e[0] << ", " << e[1] << ", " << e[2]
+         << ")); it cannot be read as image data.";
+      throw ReadError{ os.str() };
+    }
+    m.Spacing[a] = along;
+  }
+  return m;
+}
+
+/// A grid read with its tree, as float or double; anything else is an error.
+template <typename GridT>
+typename GridT::ConstPtr AsGrid(const openvdb::GridBase::Ptr& grid)
+{
+  return openvdb::gridConstPtrCast<GridT>(grid);
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+struct vtkPARCOpenVDBReader::Internals
+{
+  std::vector<std::string> Names;
+  std::vector<std::string> Types;
+  std::string Selected;  ///< the grid in use; empty: none (bad file or grid)
+  bool IsDouble = false; ///< its value type
+  AxisAlignedMap Map{};  ///< its transform
+  vtkSmartPointer<vtkImageData> RangeImage;
+
+  void Clear()
+  {
+    this->Names.clear();
+    this->Types.clear();
+    this->Selected.clear();
+  }
+
+  /// Read the selected grid (all of it, or the part over index box `clip`), with its tree.
+  openvdb::GridBase::Ptr Read(const std::string& path, const openvdb::CoordBBox* clip) const
+  {
+    openvdb::io::File file(path);
+    OpenFile(file, path, /*delayLoad=*/true);
+    openvdb::GridBase::Ptr grid;
+    try
+    {
+      if (clip)
+      {
+        // OpenVDB clips on read: leaf buffers outside the world box are skipped in the
+        // stream, not loaded. Half a voxel of margin keeps every sample of `clip` inside it.
+        const openvdb::Vec3d lo(
+          clip->min().x() - 0.5, clip->min().y() - 0.5, clip->min().z() - 0.5);
+        const openvdb::Vec3d hi(
+          clip->max().x() + 0.5, clip->max().y() + 0.5, clip->max().z() + 0.5);
+        openvdb::Vec3d wlo, whi;
+        for (int a = 0; a < 3; ++a)
+        {
+          wlo[a] = this->Map.Origin[a] + lo[a] * this->Map.Spacing[a];
+          whi[a] = this->Map.Origin[a] + hi[a] * this->Map.Spacing[a];
+        }
+        grid = file.readGrid(this->Selected, openvdb::BBoxd(wlo, whi));
+      }
+      else
+      {
+        grid = file.readGrid(this->Selected);
+      }
+    }
+    catch (const std::exception& e)
+    {
+      throw ReadError{ "Cannot read grid '" + this->Selected + "' of '" + path +
+        "' (a truncated or damaged file?): " + e.what() };
+    }
+    if (!grid)
+    {
+      throw ReadError{ "Cannot read grid '" + this->Selected + "' of '" + path + "'." };
+    }
+    return grid;
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkPARCOpenVDBReader::vtkPARCOpenVDBReader()
+  : Internal(new Internals)
+{
+  this->SetNumberOfInputPorts(0);
+  InitializeOpenVDB();
+}
+
+vtkPARCOpenVDBReader::~vtkPARCOpenVDBReader()
+{
+  this->SetFileName(nullptr);
+  this->SetGridName(nullptr);
+}
+
+int vtkPARCOpenVDBReader::GetNumberOfGrids() const
+{
+  return static_cast<int>(this->Internal->Names.size());
+}
+
+const char* vtkPARCOpenVDBReader::GetGridNameByIndex(int i) const
+{
+  const auto& n = this->Internal->Names;
+  return i >= 0 && i < static_cast<int>(n.size()) ? n[i].c_str() : nullptr;
+}
+
+const char* vtkPARCOpenVDBReader::GetGridTypeByIndex(int i) const
+{
+  const auto& t = this->Internal->Types;
+  return i >= 0 && i < static_cast<int>(t.size()) ? t[i].c_str() : nullptr;
+}
+
+const char* vtkPARCOpenVDBReader::GetSelectedGridName() const
+{
+  return this->Internal->Selected.empty() ? nullptr : this->Internal->Selected.c_str();
+}
+
+//------------------------------------------------------------------------------
+int vtkPARCOpenVDBReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  Internals& in = *this->Internal;
+  in.Clear();
+  this->BackgroundValue = 0.0;
+  this->ActiveVoxelCount = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    this->ActiveBoundingBox[2 * a] = 0;
+    this->ActiveBoundingBox[2 * a + 1] = -1;
+  }
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro(<< "No FileName.");
+    return 0;
+  }
+  const std::string path = this->FileName;
+  try
+  {
+    // 1. The grid list: descriptors and metadata only, no trees.
+    openvdb::GridPtrVecPtr metas;
+    {
+      openvdb::io::File file(path);
+      OpenFile(file, path, /*delayLoad=*/true);
+      try
+      {
+        metas = file.readAllGridMetadata();
+      }
+      catch (const std::exception& e)
+      {
+        throw ReadError{ "Cannot read the grid list of '" + path +
+          "' (a truncated or damaged file?): " + e.what() };
+      }
+    }
+    int chosen = -1;
+    for (const auto& g : *metas)
+    {
+      in.Names.push_back(g->getName());
+      in.Types.push_back(g->valueType());
+    }
+    auto scalar = [](const std::string& type) { return type == "float" || type == "double"; };
+    const std::string wanted = this->GridName ? this->GridName : "";
+    std::string list;
+    for (std::size_t i = 0; i < in.Names.size(); ++i)
+    {
+      list += (i ? ", '" : "'") + in.Names[i] + "' (" + in.Types[i] + ")";
+      if (chosen < 0 && (wanted.empty() ? scalar(in.Types[i]) : in.Names[i] == wanted))
+      {
+        chosen = static_cast<int>(i);
+      }
+    }
+    if (in.Names.empty())
+    {
+      throw ReadError{ "'" + path + "' holds no grids." };
+    }
+    if (chosen < 0)
+    {
+      throw ReadError{ wanted.empty()
+          ? "'" + path + "' holds no float or double scalar grid; its grids: " + list + "."
+          : "'" + path + "' has no grid named '" + wanted + "'; its grids: " + list + "." };
+    }
+    const std::string where = "Grid '" + in.Names[chosen] + "' of '" + path + "'";
+    if (!scalar(in.Types[chosen]))
+    {
+      throw ReadError{ where + " holds " + in.Types[chosen] +
+        " values; only float and double scalar grids can be read." };
+    }
+    const openvdb::GridBase::Ptr& meta = (*metas)[chosen];
+    in.Map = ToAxisAligned(meta->constTransform(), where);
+    in.Selected = in.Names[chosen];
+    in.IsDouble = in.Types[chosen] == "double";
+
+    // 2. Background and active voxels: the tree's topology, read lazily (delayed loading maps
+    //    the file; no leaf buffer is read here). The bounding box comes from the statistics
+    //    OpenVDB writes with each grid when present, else from the topology.
+    const openvdb::GridBase::Ptr grid = in.Read(path, nullptr);
+    openvdb::CoordBBox box;
+    const auto bmin =
+      meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MIN);
+    const auto bmax =
+      meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MAX);
+    const auto count =
+      meta->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_VOXEL_COUNT);
+    if (bmin && bmax && count)
+    {
+      box = openvdb::CoordBBox(openvdb::Coord(bmin->value()), openvdb::Coord(bmax->value()));
+      this->ActiveVoxelCount = static_cast<vtkIdType>(count->value());
+    }
+    else
+    {
+      box = grid->evalActiveVoxelBoundingBox();
+      this->ActiveVoxelCount = static_cast<vtkIdType>(grid->activeVoxelCount());
+    }
+    if (in.IsDouble)
+    {
+      this->BackgroundValue = AsGrid<openvdb::DoubleGrid>(grid)->background();
+    }
+    else
+    {
+      this->BackgroundValue = AsGrid<openvdb::FloatGrid>(grid)->background();
+    }
+    if (this->ActiveVoxelCount <= 0 || box.empty())
+    {
+      throw ReadError{ where + " has no active voxels: there is nothing to read." };
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      this->ActiveBoundingBox[2 * a] = box.min()[a];
+      this->ActiveBoundingBox[2 * a + 1] = box.max()[a];
+    }
+  }
+  catch (const ReadError& e)
+  {
+    in.Selected.clear();
+    vtkErrorMacro(<< e.Message);
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    in.Selected.clear();
+    vtkErrorMacro(<< "Cannot read '" << path << "': " << e.what());
+    return 0;
+  }
+
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), this->ActiveBoundingBox, 6);
+  outInfo->Set(vtkDataObject::ORIGIN(), in.Map.Origin, 3);
+  outInfo->Set(vtkDataObject::SPACING(), in.Map.Spacing, 3);
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, in.IsDouble ? VTK_DOUBLE : VTK_FLOAT, 1);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+template <typename GridT>
+void Densify(const openvdb::GridBase::Ptr& base, const openvdb::CoordBBox& box, void* out)
+{
+  using ValueT = typename GridT::ValueType;
+  const typename GridT::ConstPtr grid = AsGrid<GridT>(base);
+  // LayoutXYZ: x fastest, VTK's point order; written straight into the VTK array.
+  openvdb::tools::Dense<ValueT, openvdb::tools::LayoutXYZ> dense(box, static_cast<ValueT*>(out));
+  openvdb::tools::copyToDense(*grid, dense);
+}
+} // anonymous namespace
+
+int vtkPARCOpenVDBReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  Internals& in = *this->Internal;
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkImageData* output = vtkImageData::GetData(outInfo);
+  if (!output || in.Selected.empty())
+  {
+    vtkErrorMacro(<< "No grid to read (see the error of RequestInformation).");
+    return 0;
+  }
+  int ext[6];
+  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), ext);
+  bool whole = true;
+  for (int a = 0; a < 3; ++a)
+  {
+    ext[2 * a] = std::max(ext[2 * a], this->ActiveBoundingBox[2 * a]);
+    ext[2 * a + 1] = std::min(ext[2 * a + 1], this->ActiveBoundingBox[2 * a + 1]);
+    whole = whole && ext[2 * a] == this->ActiveBoundingBox[2 * a] &&
+      ext[2 * a + 1] == this->ActiveBoundingBox[2 * a + 1];
+  }
+  output->SetExtent(ext);
+  output->SetOrigin(in.Map.Origin);
+  output->SetSpacing(in.Map.Spacing);
+  if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
+  {
+    return 1; // an empty request (a rank with nothing to do) gets an empty image
+  }
+  output->AllocateScalars(in.IsDouble ? VTK_DOUBLE : VTK_FLOAT, 1);
+  vtkDataArray* scalars = output->GetPointData()->GetScalars();
+  scalars->SetName(in.Selected.c_str());
+  const openvdb::CoordBBox box(
+    openvdb::Coord(ext[0], ext[2], ext[4]), openvdb::Coord(ext[1], ext[3], ext[5]));
+  try
+  {
+    const openvdb::GridBase::Ptr grid = in.Read(this->FileName, whole ? nullptr : &box);
+    if (in.IsDouble)
+    {
+      Densify<openvdb::DoubleGrid>(grid, box, scalars->GetVoidPointer(0));
+    }
+    else
+    {
+      Densify<openvdb::FloatGrid>(grid, box, scalars->GetVoidPointer(0));
+    }
+  }
+  catch (const ReadError& e)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< e.Message);
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< "Cannot read grid '" << in.Selected << "' of '" << this->FileName
+                  << "': " << e.what());
+    return 0;
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkImageData* vtkPARCOpenVDBReader::ComputeSparseCubeRanges(
+  int level, vtkPiecewiseFunction* opacity)
+{
+  Internals& in = *this->Internal;
+  in.RangeImage = nullptr;
+  this->UpdateInformation();
+  if (in.Selected.empty())
+  {
+    return nullptr;
+  }
+  const int* bb = this->ActiveBoundingBox;
+  const openvdb::CoordBBox box(
+    openvdb::Coord(bb[0], bb[2], bb[4]), openvdb::Coord(bb[1], bb[3], bb[5]));
+  const int dims[3] = { bb[1] - bb[0] + 1, bb[3] - bb[2] + 1, bb[5] - bb[4] + 1 };
+  vtkparc::CubeRanges ranges;
+  try
+  {
+    const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromLevel(dims, level);
+    const openvdb::GridBase::Ptr grid = in.Read(this->FileName, nullptr);
+    if (in.IsDouble)
+    {
+      vtkparc::ComputeSparseCubeRanges(
+        AsGrid<openvdb::DoubleGrid>(grid)->tree(), box, lattice, ranges);
+    }
+    else
+    {
+      vtkparc::ComputeSparseCubeRanges(
+        AsGrid<openvdb::FloatGrid>(grid)->tree(), box, lattice, ranges);
+    }
+  }
+  catch (const ReadError& e)
+  {
+    vtkErrorMacro(<< e.Message);
+    return nullptr;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "Cannot compute the cube ranges of grid '" << in.Selected
+                  << "': " << e.what());
+    return nullptr;
+  }
+  const vtkparc::CubeLattice& L = ranges.Lattice;
+  vtkNew<vtkImageData> image;
+  image->SetExtent(0, L.CubeDims[0] - 1, 0, L.CubeDims[1] - 1, 0, L.CubeDims[2] - 1);
+  double origin[3], spacing[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    origin[a] = in.Map.Origin[a] + bb[2 * a] * in.Map.Spacing[a];
+    spacing[a] = L.CubeSize[a] * in.Map.Spacing[a];
+  }
+  image->SetOrigin(origin);
+  image->SetSpacing(spacing);
+  const vtkIdType n = static_cast<vtkIdType>(L.GetNumberOfCubes());
+  vtkNew<vtkDoubleArray> mins, maxs;
+  mins->SetName("CubeMinimum");
+  maxs->SetName("CubeMaximum");
+  mins->SetNumberOfValues(n);
+  maxs->SetNumberOfValues(n);
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    mins->SetValue(c, ranges.Minimum[c]);
+    maxs->SetValue(c, ranges.Maximum[c]);
+  }
+  image->GetPointData()->AddArray(mins);
+  image->GetPointData()->AddArray(maxs);
+  if (opacity)
+  {
+    // The cube filter's classification (UseOpacityFunction): the same support, the same rule.
+    std::vector<vtkparc::OpacityNode> nodes(opacity->GetSize());
+    for (int i = 0; i < opacity->GetSize(); ++i)
+    {
+      double v[4];
+      opacity->GetNodeValue(i, v);
+      nodes[i] = { v[0], v[1], v[2], v[3] };
+    }
+    const vtkparc::OpacitySupport support =
+      vtkparc::OpacitySupport::FromPiecewiseFunction(nodes, opacity->GetClamping() != 0);
+    std::vector<std::uint8_t> nonEmpty;
+    vtkparc::ClassifyCubes(ranges, support, nonEmpty);
+    vtkNew<vtkUnsignedCharArray> flags;
+    flags->SetName("NonEmpty");
+    flags->SetNumberOfValues(n);
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      flags->SetValue(c, nonEmpty[c]);
+    }
+    image->GetPointData()->SetScalars(flags);
+  }
+  in.RangeImage = image;
+  return image;
+}
+
+//------------------------------------------------------------------------------
+void vtkPARCOpenVDBReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "GridName: " << (this->GridName ? this->GridName : "(first scalar grid)") << "\n";
+  os << indent << "SelectedGridName: "
+     << (this->GetSelectedGridName() ? this->GetSelectedGridName() : "(none)") << "\n";
+  os << indent << "NumberOfGrids: " << this->GetNumberOfGrids() << "\n";
+  os << indent << "BackgroundValue: " << this->BackgroundValue << "\n";
+  os << indent << "ActiveVoxelCount: " << this->ActiveVoxelCount << "\n";
+  os << indent << "ActiveBoundingBox: " << this->ActiveBoundingBox[0] << " "
+     << this->ActiveBoundingBox[1] << " " << this->ActiveBoundingBox[2] << " "
+     << this->ActiveBoundingBox[3] << " " << this->ActiveBoundingBox[4] << " "
+     << this->ActiveBoundingBox[5] << "\n";
+}

@@ -1,0 +1,113 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkPARCOpenVDBReader
+ * @brief   Reads a float or double scalar grid of an OpenVDB (.vdb) file as vtkImageData.
+ *
+ * RequestInformation opens the file and reads only its grid descriptors and metadata (and the
+ * chosen grid's tree topology, lazily, for its background value): the grid names and value
+ * types are then listed (GetNumberOfGrids, GetGridNameByIndex, GetGridTypeByIndex), the grid
+ * is chosen (GridName, default the first float or double grid), and WHOLE_EXTENT is the grid's
+ * active-voxel bounding box in index space (index (i, j, k) is the VTK point (i, j, k) of the
+ * extent). The grid's transform must be a scale and a translation along the axes (any linear
+ * map without rotation or shear, positive scales): it becomes origin (the world position of
+ * index 0) and spacing; any other transform is an error naming the map.
+ *
+ * RequestData honours UPDATE_EXTENT: only the requested sub-box is read from the file (OpenVDB
+ * clips on read: leaves outside the box are skipped, not loaded) and densified, so under MPI
+ * each rank holds only its slab. Inactive voxels inside the box get the value the tree gives
+ * them (the background, or an inactive tile's value such as -background inside a level set).
+ * The point scalars are a float or double array named after the grid.
+ *
+ * ComputeSparseCubeRanges is the sparse path's first step: the PARC cube ranges of the whole
+ * grid straight from its tree (leaves, tiles, background), without densifying it.
+ *
+ * Bad input (no file name, a missing or unreadable file, not a VDB file, a truncated file, an
+ * unknown grid name, a grid that is not float or double, a grid with no active voxels, a
+ * transform that is not axis-aligned scale + translate) is a vtkErrorMacro naming the problem
+ * and the request fails; nothing crashes.
+ */
+#ifndef vtkPARCOpenVDBReader_h
+#define vtkPARCOpenVDBReader_h
+
+#include "vtkImageAlgorithm.h"
+#include "vtkPARCIOModule.h" // for export macro
+
+#include <memory> // for std::unique_ptr
+
+class vtkImageData;
+class vtkPiecewiseFunction;
+
+class VTKPARCIO_EXPORT vtkPARCOpenVDBReader : public vtkImageAlgorithm
+{
+public:
+  static vtkPARCOpenVDBReader* New();
+  vtkTypeMacro(vtkPARCOpenVDBReader, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The .vdb file to read.
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+  ///@}
+
+  ///@{
+  /// The grid to read, by name. Empty or null (the default): the first float or double grid.
+  vtkSetStringMacro(GridName);
+  vtkGetStringMacro(GridName);
+  ///@}
+
+  /// Number of grids in the file (valid after UpdateInformation; 0 when the file was bad).
+  int GetNumberOfGrids() const;
+
+  /// Name of grid `i` in file order (valid after UpdateInformation); null out of range.
+  const char* GetGridNameByIndex(int i) const;
+
+  /// Value type of grid `i` as OpenVDB names it ("float", "double", "vec3s", ...).
+  const char* GetGridTypeByIndex(int i) const;
+
+  /// The grid read (GridName, or the default one), after UpdateInformation; null when none.
+  const char* GetSelectedGridName() const;
+
+  /// The selected grid's background value (the value of all inactive space outside its tiles).
+  vtkGetMacro(BackgroundValue, double);
+
+  /// The selected grid's number of active voxels (leaf voxels and tiles' voxels).
+  vtkGetMacro(ActiveVoxelCount, vtkIdType);
+
+  /// The selected grid's active-voxel bounding box in index space (= WHOLE_EXTENT).
+  vtkGetVector6Macro(ActiveBoundingBox, int);
+
+  /**
+   * PARC cube ranges of the selected grid's whole extent, computed from its tree (not from a
+   * dense copy), on a level-`level` lattice anchored at the whole extent's first sample; when
+   * `opacity` is given the cubes are classified with it as vtkPARCCubeFilter does
+   * (UseOpacityFunction). The result has the layout of vtkPARCCubeFilter::GetCubeRangeImage()
+   * (cell-less image with point arrays CubeMinimum, CubeMaximum and, with `opacity`, NonEmpty,
+   * one point per cube) and is owned by the reader (valid until the next call). Null, with an
+   * error, when the file or grid is bad. Reads the whole grid.
+   */
+  vtkImageData* ComputeSparseCubeRanges(int level, vtkPiecewiseFunction* opacity);
+
+protected:
+  vtkPARCOpenVDBReader();
+  ~vtkPARCOpenVDBReader() override;
+
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  char* FileName = nullptr;
+  char* GridName = nullptr;
+  double BackgroundValue = 0.0;
+  vtkIdType ActiveVoxelCount = 0;
+  int ActiveBoundingBox[6] = { 0, -1, 0, -1, 0, -1 };
+
+private:
+  vtkPARCOpenVDBReader(const vtkPARCOpenVDBReader&) = delete;
+  void operator=(const vtkPARCOpenVDBReader&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+
+#endif
