@@ -9,7 +9,9 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 
+#include <Imath/half.h>
 #include <ImfChannelList.h>
+#include <ImfCompression.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
@@ -85,7 +87,17 @@ void vtkPARCEXRWriter::WriteData()
     return;
   }
   const int w = dims[0], h = dims[1];
-  // Float copies (any input type), rows flipped: EXR stores the top row first.
+  // Float copies (any input type), rows flipped: EXR stores the top row first. Float arrays
+  // are copied as floats, not through double: a float -> double -> float round trip quiets a
+  // signalling NaN, and the file must hold the image's bits.
+  auto component = [](vtkDataArray* a, vtkIdType t, int c)
+  {
+    if (vtkFloatArray* f = vtkFloatArray::FastDownCast(a))
+    {
+      return f->GetTypedComponent(t, c);
+    }
+    return static_cast<float>(a->GetComponent(t, c));
+  };
   std::vector<float> rgba(4 * static_cast<std::size_t>(w) * h), z;
   if (depth)
   {
@@ -99,13 +111,20 @@ void vtkPARCEXRWriter::WriteData()
       const std::size_t dst = x + static_cast<std::size_t>(w) * (h - 1 - y);
       for (int c = 0; c < 4; ++c)
       {
-        rgba[4 * dst + c] = static_cast<float>(color->GetComponent(src, c));
+        rgba[4 * dst + c] = component(color, src, c);
       }
       if (depth)
       {
-        z[dst] = static_cast<float>(depth->GetComponent(src, 0));
+        z[dst] = component(depth, src, 0);
       }
     }
+  }
+  // Half output: OpenEXR does not convert a float frame buffer into half channels on write, so
+  // the RGBA is rounded here (Imath::half: round to nearest even, as OpenEXR reads it back).
+  std::vector<Imath::half> rgbaHalf;
+  if (this->HalfFloat)
+  {
+    rgbaHalf.assign(rgba.begin(), rgba.end());
   }
   const std::string target = this->FileName;
   // A temporary of our own, unique, with a short name, in the target's directory (so that the
@@ -132,14 +151,27 @@ void vtkPARCEXRWriter::WriteData()
   try
   {
     Imf::Header header(w, h);
+    const Imf::Compression methods[] = { Imf::NO_COMPRESSION, Imf::RLE_COMPRESSION,
+      Imf::ZIPS_COMPRESSION, Imf::ZIP_COMPRESSION, Imf::PIZ_COMPRESSION };
+    header.compression() = methods[this->Compression];
     const char* names[4] = { "R", "G", "B", "A" };
     Imf::FrameBuffer frame;
     for (int c = 0; c < 4; ++c)
     {
-      header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
-      frame.insert(names[c],
-        Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(float),
-          4 * sizeof(float) * w));
+      if (this->HalfFloat)
+      {
+        header.channels().insert(names[c], Imf::Channel(Imf::HALF));
+        frame.insert(names[c],
+          Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgbaHalf.data() + c),
+            4 * sizeof(Imath::half), 4 * sizeof(Imath::half) * w));
+      }
+      else
+      {
+        header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+        frame.insert(names[c],
+          Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(rgba.data() + c), 4 * sizeof(float),
+            4 * sizeof(float) * w));
+      }
     }
     if (depth)
     {
@@ -177,4 +209,6 @@ void vtkPARCEXRWriter::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "DepthArrayName: " << (this->DepthArrayName ? this->DepthArrayName : "(none)")
      << "\n";
+  os << indent << "HalfFloat: " << this->HalfFloat << "\n";
+  os << indent << "Compression: " << this->Compression << "\n";
 }
