@@ -17,6 +17,7 @@
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <openvdb/io/File.h>
@@ -128,6 +129,7 @@ struct vtkPARCOpenVDBReader::Internals
   bool IsDouble = false; ///< its value type
   AxisAlignedMap Map{};  ///< its transform
   vtkSmartPointer<vtkImageData> RangeImage;
+  vtkNew<vtkStringArray> ScalarNames;
 
   void Clear()
   {
@@ -207,6 +209,20 @@ const char* vtkPARCOpenVDBReader::GetGridTypeByIndex(int i) const
 {
   const auto& t = this->Internal->Types;
   return i >= 0 && i < static_cast<int>(t.size()) ? t[i].c_str() : nullptr;
+}
+
+vtkStringArray* vtkPARCOpenVDBReader::GetScalarGridNames()
+{
+  Internals& in = *this->Internal;
+  in.ScalarNames->Initialize();
+  for (std::size_t i = 0; i < in.Names.size(); ++i)
+  {
+    if (in.Types[i] == "float" || in.Types[i] == "double")
+    {
+      in.ScalarNames->InsertNextValue(in.Names[i]);
+    }
+  }
+  return in.ScalarNames;
 }
 
 const char* vtkPARCOpenVDBReader::GetSelectedGridName() const

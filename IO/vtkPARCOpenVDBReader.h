@@ -37,6 +37,7 @@
 
 class vtkImageData;
 class vtkPiecewiseFunction;
+class vtkStringArray;
 
 class VTKPARCIO_EXPORT vtkPARCOpenVDBReader : public vtkImageAlgorithm
 {
@@ -65,6 +66,12 @@ public:
 
   /// Value type of grid `i` as OpenVDB names it ("float", "double", "vec3s", ...).
   const char* GetGridTypeByIndex(int i) const;
+
+  /**
+   * The names of the float and double grids, in GetGridNameByIndex order (the grids this reader
+   * can read; ParaView's grid list). Valid after UpdateInformation; owned by the reader.
+   */
+  vtkStringArray* GetScalarGridNames();
 
   /// The grid read (GridName, or the default one), after UpdateInformation; null when none.
   const char* GetSelectedGridName() const;

@@ -5,4 +5,5 @@ paraview_add_plugin(PARCPlugin
   VERSION "${PROJECT_VERSION}"
   MODULES PARC::Filters
   SERVER_MANAGER_XML PARCFilters.xml
+  MODULES PARC::IO SERVER_MANAGER_XML PARCReaders.xml # the OpenVDB reader (keywords accumulate)
   XML_DOCUMENTATION OFF) # ON needs Qt5 Help at configure time

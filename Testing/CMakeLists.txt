@@ -15,6 +15,15 @@ if (VTKPARC_BUILD_PLUGIN)
     ENVIRONMENT "${_env}" PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH"
     TIMEOUT 120 LABELS PARC)
   set_tests_properties(PARC::PV-filters-MPI2 PROPERTIES PROCESSORS 2)
+  # The OpenVDB reader through the reader factory, serial and on 2 ranks (grids from pyopenvdb).
+  add_test(NAME PARC::PV-vdb-reader-serial
+    COMMAND ${_pvbatch} "${_py}/pv_parc_vdb_reader.py" "${VTKPARC_PLUGIN}" "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  add_test(NAME PARC::PV-vdb-reader-MPI2
+    COMMAND ${_mpi} ${_pvbatch} "${_py}/pv_parc_vdb_reader.py" "${VTKPARC_PLUGIN}" "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(PARC::PV-vdb-reader-serial PARC::PV-vdb-reader-MPI2 PROPERTIES
+    ENVIRONMENT "${_env}" PASS_REGULAR_EXPRESSION "(^|\n)OK" FAIL_REGULAR_EXPRESSION "MISMATCH"
+    TIMEOUT 120 LABELS PARC)
+  set_tests_properties(PARC::PV-vdb-reader-MPI2 PROPERTIES PROCESSORS 2)
   # The mapper in pvbatch --symmetric under MPI: it takes pvbatch's controller by itself.
   add_test(NAME PARC::PV-render-MPI2
     COMMAND ${_mpi} ${_pvbatch} --symmetric "${_py}/pv_parc_render.py" "${_neghip}")
