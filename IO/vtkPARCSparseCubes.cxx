@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace vtkparc
 {
@@ -122,9 +124,17 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
     update.ApplyBox(samples, box, v, v);
   }
 
-  // 3. Leaves: every voxel, active or not (an inactive voxel holds a value too).
+  // 3. Leaves: every voxel, active or not (an inactive voxel holds a value too). A leaf meets
+  //    a few cubes per axis; its voxels are cut into one run per cube along each axis (a
+  //    sample on a cube boundary belongs to both cubes, so runs overlap there) and each
+  //    sub-box's min/max is applied once, so a voxel costs a comparison, not a cube update.
   using LeafT = typename TreeT::LeafNodeType;
   const int n = static_cast<int>(LeafT::DIM);
+  struct Run
+  {
+    int Cube, First, Last; // lattice-local samples [First, Last] of cube Cube
+  };
+  std::vector<Run> runs[3];
   for (auto leaf = tree.cbeginLeaf(); leaf; ++leaf)
   {
     openvdb::CoordBBox lbox = leaf->getNodeBoundingBox();
@@ -133,27 +143,47 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
     {
       continue;
     }
-    const openvdb::Coord o = leaf->origin();
-    const ValueT* data = leaf->buffer().data();
-    for (int x = lbox.min().x(); x <= lbox.max().x(); ++x)
+    for (int a = 0; a < 3; ++a)
     {
-      for (int y = lbox.min().y(); y <= lbox.max().y(); ++y)
+      runs[a].clear();
+      const int lo = lbox.min()[a] - samples.min()[a], hi = lbox.max()[a] - samples.min()[a];
+      int first, last;
+      update.CubeSpan(a, lo, hi, first, last);
+      for (int i = first; i <= last; ++i)
       {
-        for (int z = lbox.min().z(); z <= lbox.max().z(); ++z)
-        {
-          // The leaf's values are z fastest: offset = (x * n + y) * n + z, local coordinates.
-          const double v =
-            static_cast<double>(data[((x - o.x()) * n + (y - o.y())) * n + (z - o.z())]);
-          if (std::isnan(v))
-          {
-            continue;
-          }
-          const std::array<int, 3> s{ { x - samples.min().x(), y - samples.min().y(),
-            z - samples.min().z() } };
-          update.Apply(s, s, v, v);
-        }
+        runs[a].push_back(
+          { i, std::max(lo, lattice.FirstSample(a, i)), std::min(hi, lattice.LastSample(a, i)) });
       }
     }
+    const openvdb::Coord o = leaf->origin() - samples.min();
+    const ValueT* data = leaf->buffer().data();
+    for (const Run& rz : runs[2])
+      for (const Run& ry : runs[1])
+        for (const Run& rx : runs[0])
+        {
+          double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+          for (int x = rx.First; x <= rx.Last; ++x)
+          {
+            for (int y = ry.First; y <= ry.Last; ++y)
+            {
+              // The leaf's values are z fastest: offset = (x * n + y) * n + z, local coordinates.
+              const ValueT* row = data + ((x - o.x()) * n + (y - o.y())) * n - o.z();
+              for (int z = rz.First; z <= rz.Last; ++z)
+              {
+                const double v = static_cast<double>(row[z]);
+                // NaN fails both comparisons: ignored, as in the dense reduction.
+                lo = v < lo ? v : lo;
+                hi = v > hi ? v : hi;
+              }
+            }
+          }
+          if (lo <= hi)
+          {
+            const std::int64_t c = lattice.CubeIndex(rx.Cube, ry.Cube, rz.Cube);
+            ranges.Minimum[c] = std::min(ranges.Minimum[c], lo);
+            ranges.Maximum[c] = std::max(ranges.Maximum[c], hi);
+          }
+        }
   }
 }
 

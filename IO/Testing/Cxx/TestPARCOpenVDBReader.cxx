@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -71,6 +72,8 @@ openvdb::DoubleGrid::Ptr MakeBlobs(unsigned seed)
   // Inactive voxels with their own values inside a leaf.
   acc.setValueOff(openvdb::Coord(3, 4, 9), 7.0);
   acc.setValueOff(openvdb::Coord(-5, 2, 30), -3.0);
+  // A NaN voxel: read as NaN, ignored by the cube ranges (as the dense reduction ignores it).
+  acc.setValueOn(openvdb::Coord(12, 9, 21), std::numeric_limits<double>::quiet_NaN());
   // Non-uniform scale and a translation (axis-aligned): origin and spacing must follow.
   openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
   m.preScale(openvdb::Vec3d(0.5, 0.75, 1.25));
@@ -99,7 +102,7 @@ int CompareValues(vtkImageData* image, const GridT& grid, const char* what)
       {
         const double want = acc.getValue(openvdb::Coord(x, y, z));
         const double got = s->GetComponent(p, 0);
-        if (!(got == want) && bad++ < 3)
+        if (!(got == want || (std::isnan(got) && std::isnan(want))) && bad++ < 3)
         {
           std::printf(
             "FAIL %s: sample (%d, %d, %d) = %g, the tree says %g\n", what, x, y, z, got, want);
