@@ -26,6 +26,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <mutex>
 #include <sstream>
@@ -33,6 +35,7 @@
 #include <vector>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 vtkStandardNewMacro(vtkPARCOpenVDBReader);
 
@@ -406,8 +409,47 @@ int vtkPARCOpenVDBReader::RequestData(
   {
     return 1; // an empty request (a rank with nothing to do) gets an empty image
   }
-  output->AllocateScalars(in.IsDouble ? VTK_DOUBLE : VTK_FLOAT, 1);
-  vtkDataArray* scalars = output->GetPointData()->GetScalars();
+  // The dense box can be far larger than the memory (a 2048^3 grid is 32 GiB of float): a
+  // failed allocation is an error naming the size, never a write through a null pointer.
+  const std::int64_t count =
+    static_cast<std::int64_t>(ext[1] - ext[0] + 1) * (ext[3] - ext[2] + 1) * (ext[5] - ext[4] + 1);
+  const int bytes = in.IsDouble ? 8 : 4;
+  // Allocated here, not by vtkDataArray: VTK 9.2 aborts the process when an array cannot be
+  // allocated. malloc fails cleanly, and the array takes the buffer over (freed with free).
+  // More than the machine's physical memory never fits, even where overcommit lets malloc
+  // succeed (the pages would be touched by the copy, and the process killed).
+  const double physical =
+    static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  const double wanted = static_cast<double>(count) * bytes;
+  void* buffer = physical > 0 && wanted >= physical
+    ? nullptr
+    : std::malloc(static_cast<std::size_t>(count) * bytes);
+  if (!buffer)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< "Cannot allocate the " << count << " samples ("
+                  << static_cast<double>(count) * bytes / (1024.0 * 1024.0 * 1024.0)
+                  << " GiB) of extent [" << ext[0] << ", " << ext[1] << "] x [" << ext[2] << ", "
+                  << ext[3] << "] x [" << ext[4] << ", " << ext[5] << "] of grid '" << in.Selected
+                  << "': ask for a smaller extent (e.g. read it in pieces, one per rank).");
+    return 0;
+  }
+  vtkSmartPointer<vtkDataArray> scalars;
+  if (in.IsDouble)
+  {
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetArray(static_cast<double*>(buffer), static_cast<vtkIdType>(count), 0,
+      vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    scalars = a;
+  }
+  else
+  {
+    auto a = vtkSmartPointer<vtkFloatArray>::New();
+    a->SetArray(static_cast<float*>(buffer), static_cast<vtkIdType>(count), 0,
+      vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+    scalars = a;
+  }
+  output->GetPointData()->SetScalars(scalars);
   scalars->SetName(in.Selected.c_str());
   const openvdb::CoordBBox box(
     openvdb::Coord(ext[0], ext[2], ext[4]), openvdb::Coord(ext[1], ext[3], ext[5]));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -84,28 +85,91 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
   ranges.Reset(lattice);
   CubeUpdater update{ lattice, ranges };
 
-  // 1. Space outside every root entry is the background: visit the root-aligned blocks over
-  //    the box (a handful: a root child spans 4096^3 voxels) and apply it where no entry is.
+  // 1. Space outside every root entry is the background. The root-aligned blocks over the box
+  //    (a root child spans 4096^3 voxels) are few for real grids: visit them and apply the
+  //    background where no entry is. A box of very many blocks (two voxels 2^30 apart) would
+  //    make that loop endless; then each cube checks the blocks it spans against the entries
+  //    instead (a cube spanning more blocks than there are entries is never covered).
   using RootChildT = typename TreeT::RootNodeType::ChildNodeType;
   const int rootDim = static_cast<int>(RootChildT::DIM);
   const double background = static_cast<double>(tree.background());
   auto blockOrigin = [rootDim](int x) { return x & ~(rootDim - 1); };
   if (!std::isnan(background))
   {
-    for (int z = blockOrigin(samples.min().z()); z <= samples.max().z(); z += rootDim)
+    std::int64_t blocks = 1;
+    for (int a = 0; a < 3; ++a)
     {
-      for (int y = blockOrigin(samples.min().y()); y <= samples.max().y(); y += rootDim)
+      blocks *=
+        (static_cast<std::int64_t>(samples.max()[a]) - blockOrigin(samples.min()[a])) / rootDim + 1;
+    }
+    if (blocks <= lattice.GetNumberOfCubes() + 4096)
+    {
+      for (int z = blockOrigin(samples.min().z()); z <= samples.max().z(); z += rootDim)
       {
-        for (int x = blockOrigin(samples.min().x()); x <= samples.max().x(); x += rootDim)
+        for (int y = blockOrigin(samples.min().y()); y <= samples.max().y(); y += rootDim)
         {
-          const openvdb::Coord o(x, y, z);
-          if (tree.getValueDepth(o) < 0)
+          for (int x = blockOrigin(samples.min().x()); x <= samples.max().x(); x += rootDim)
           {
-            update.ApplyBox(
-              samples, openvdb::CoordBBox::createCube(o, rootDim), background, background);
+            const openvdb::Coord o(x, y, z);
+            if (tree.getValueDepth(o) < 0)
+            {
+              update.ApplyBox(
+                samples, openvdb::CoordBBox::createCube(o, rootDim), background, background);
+            }
+            if (x > samples.max().x() - rootDim)
+            {
+              break; // the next origin would overflow near the end of the index range
+            }
+          }
+          if (y > samples.max().y() - rootDim)
+          {
+            break;
           }
         }
+        if (z > samples.max().z() - rootDim)
+        {
+          break;
+        }
       }
+    }
+    else
+    {
+      std::set<std::array<int, 3>> entries;
+      for (auto it = tree.root().cbeginChildAll(); it; ++it)
+      {
+        const openvdb::Coord c = it.getCoord();
+        entries.insert({ { blockOrigin(c.x()), blockOrigin(c.y()), blockOrigin(c.z()) } });
+      }
+      const std::int64_t nEntries = static_cast<std::int64_t>(entries.size());
+      for (int k = 0; k < lattice.CubeDims[2]; ++k)
+        for (int j = 0; j < lattice.CubeDims[1]; ++j)
+          for (int i = 0; i < lattice.CubeDims[0]; ++i)
+          {
+            const int cube[3] = { i, j, k };
+            int b0[3], b1[3];
+            std::int64_t spanned = 1;
+            for (int a = 0; a < 3; ++a)
+            {
+              b0[a] = blockOrigin(samples.min()[a] + lattice.FirstSample(a, cube[a]));
+              b1[a] = blockOrigin(samples.min()[a] + lattice.LastSample(a, cube[a]));
+              spanned *= (static_cast<std::int64_t>(b1[a]) - b0[a]) / rootDim + 1;
+            }
+            bool covered = spanned <= nEntries;
+            for (std::int64_t z = b0[2]; covered && z <= b1[2]; z += rootDim)
+              for (std::int64_t y = b0[1]; covered && y <= b1[1]; y += rootDim)
+                for (std::int64_t x = b0[0]; covered && x <= b1[0]; x += rootDim)
+                {
+                  covered =
+                    entries.count(
+                      { { static_cast<int>(x), static_cast<int>(y), static_cast<int>(z) } }) != 0;
+                }
+            if (!covered)
+            {
+              const std::int64_t c = lattice.CubeIndex(i, j, k);
+              ranges.Minimum[c] = std::min(ranges.Minimum[c], background);
+              ranges.Maximum[c] = std::max(ranges.Maximum[c], background);
+            }
+          }
     }
   }
 

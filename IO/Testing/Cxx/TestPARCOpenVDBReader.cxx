@@ -345,6 +345,26 @@ int TestPARCOpenVDBReader(int argc, char* argv[])
   ExpectError(path, "Velocity", "holds vec3s values", "vector grid");
   ExpectError(path, "empty", "no active voxels", "empty grid");
   ExpectError(path, "rotated", "not an axis-aligned scale and translation", "rotated transform");
+  // Two voxels 2^20 apart: the dense box (2^60 samples) cannot be allocated. An error naming
+  // the size, not an abort inside VTK's allocator; the sparse ranges of a coarse lattice work.
+  {
+    auto far = openvdb::FloatGrid::create(0.0f);
+    far->setName("far");
+    far->tree().setValue(openvdb::Coord(0, 0, 0), 1.0f);
+    far->tree().setValue(openvdb::Coord(1 << 20, 1 << 20, 1 << 20), 2.0f);
+    const std::string farPath = dir + "/TestPARCOpenVDBReader-far.vdb";
+    openvdb::io::File file(farPath);
+    file.write(openvdb::GridPtrVec{ far });
+    file.close();
+    ExpectError(farPath, nullptr, "Cannot allocate the", "a box too large to densify");
+    vtkNew<vtkPARCOpenVDBReader> r;
+    r->SetFileName(farPath.c_str());
+    vtkImageData* cubes = r->ComputeSparseCubeRanges(2, nullptr);
+    vtkDataArray* maxs = cubes ? cubes->GetPointData()->GetArray("CubeMaximum") : nullptr;
+    PARC_CHECK(maxs && maxs->GetNumberOfTuples() == 64 && maxs->GetComponent(0, 0) == 1.0 &&
+        maxs->GetComponent(63, 0) == 2.0 && maxs->GetComponent(1, 0) == 0.0,
+      "far grid: sparse ranges of the 4^3 lattice wrong or missing");
+  }
   // A file of one grid, so that a cut lands in its leaf buffers too, not only in the list.
   const std::string single = dir + "/TestPARCOpenVDBReader-fog.vdb";
   {
