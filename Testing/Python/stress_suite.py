@@ -1085,6 +1085,116 @@ def _():
 
 
 # ----------------------------------------------------------------------------------------------
+# OpenVDB input (vtkPARCOpenVDBReader): files written here by pyopenvdb
+
+def vdb_file(kind):
+    """A .vdb file in a fresh temporary directory: "sphere" (a level set), "vector" (a vec3s
+    grid only), "empty" (a float grid without active voxels)."""
+    import pyopenvdb as vdb
+    path = os.path.join(tempfile.mkdtemp(prefix="parc-stress-vdb-"), f"{kind}.vdb")
+    if kind == "sphere":
+        g = vdb.createLevelSetSphere(radius=8.0, center=(0, 0, 0), voxelSize=1.0, halfWidth=3.0)
+        g.name = "sphere"
+    elif kind == "vector":
+        g = vdb.Vec3SGrid()
+        g.name = "velocity"
+        g.getAccessor().setValueOn((1, 2, 3), (1, 0, 0))
+    else:
+        g = vdb.FloatGrid(2.0)
+        g.name = "empty"
+    vdb.write(path, grids=[g])
+    return path
+
+
+def vdb_read(path, grid=None):
+    """(reader, errors) after Update; errors from the reader and its executive."""
+    V = vtk()
+    r = V.parc.vtkPARCOpenVDBReader()
+    errors = []
+
+    def on_error(o, e, calldata=None):
+        errors.append(str(calldata) if calldata else e)
+    on_error.CallDataType = VTK_STRING
+    r.AddObserver(V.vtkCommand.ErrorEvent, on_error)
+    r.GetExecutive().AddObserver(V.vtkCommand.ErrorEvent, lambda o, e: None)
+    r.SetFileName(path)
+    if grid:
+        r.SetGridName(grid)
+    r.Update()
+    return r, errors
+
+
+def vdb_error(path, grid, *words):
+    r, errors = vdb_read(path, grid)
+    text = " ".join(errors).lower()
+    require(errors, f"no error reported (expected one naming {words})")
+    require(all(w.lower() in text for w in words), f"error does not name {words}: {errors[0][:200]}")
+    require(r.GetOutput().GetNumberOfPoints() == 0, "a failed read left points behind")
+
+
+@case("vdb-missing-file", "OpenVDB reader, a file that does not exist", "an error naming the file, no crash")
+def _():
+    vdb_error("/nonexistent/parc-stress.vdb", None, "no such file", "parc-stress.vdb")
+
+
+@case("vdb-not-a-vdb", "OpenVDB reader, a text file", "an error saying it is not read as OpenVDB, no crash")
+def _():
+    path = os.path.join(tempfile.mkdtemp(prefix="parc-stress-vdb-"), "text.vdb")
+    with open(path, "w") as fh:
+        fh.write("not an OpenVDB file\n" * 20)
+    vdb_error(path, None, "openvdb")
+
+
+@case("vdb-truncated", "OpenVDB reader, a level-set file cut at 10%..90%", "an error each time, no crash")
+def _():
+    src = vdb_file("sphere")
+    with open(src, "rb") as fh:
+        data = fh.read()
+    for fraction in (0.1, 0.5, 0.9):
+        cut = src + f".{int(fraction * 100)}.vdb"
+        with open(cut, "wb") as fh:
+            fh.write(data[:int(len(data) * fraction)])
+        vdb_error(cut, None, "cannot read")
+
+
+@case("vdb-unknown-grid", "OpenVDB reader, GridName not in the file", "an error naming the grid and the file's grids")
+def _():
+    vdb_error(vdb_file("sphere"), "density", "'density'", "'sphere'")
+
+
+@case("vdb-vector-grid", "OpenVDB reader, a file with only a vec3s grid", "an error naming the value type")
+def _():
+    path = vdb_file("vector")
+    vdb_error(path, None, "no float or double", "vec3s")
+    vdb_error(path, "velocity", "vec3s")
+
+
+@case("vdb-empty-grid", "OpenVDB reader, a float grid without active voxels", "an error naming the grid")
+def _():
+    vdb_error(vdb_file("empty"), None, "'empty'", "no active voxels")
+
+
+@case("vdb-mapper-on-failing-reader", "the mapper on a reader whose file is missing, then fixed",
+      "an error, no image and no crash; the fixed file renders")
+def _():
+    V = vtk()
+    reader = V.parc.vtkPARCOpenVDBReader()
+    reader.AddObserver(V.vtkCommand.ErrorEvent, lambda o, e: None)
+    reader.GetExecutive().AddObserver(V.vtkCommand.ErrorEvent, lambda o, e: None)
+    reader.SetFileName("/nonexistent/parc-stress.vdb")
+    r = Render(None, prop(-3, 3))
+    r.mapper.SetInputConnection(reader.GetOutputPort())
+    r._watch(r.mapper)
+    r.camera(position=(40, 30, 50), focal=(0, 0, 0), reset=False, near=1, far=500)
+    r.render_directly()
+    reader.SetFileName(vdb_file("sphere"))
+    r.errors.clear()
+    rgba, _ = r.frame()
+    valid(rgba, "after the fix")
+    visible(rgba)
+
+
+# ----------------------------------------------------------------------------------------------
 def run_case(name):
     fn = CASES[name][0]
     try:
