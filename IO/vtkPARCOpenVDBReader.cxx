@@ -21,6 +21,7 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <openvdb/io/File.h>
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
@@ -29,9 +30,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/stat.h>
@@ -73,6 +76,36 @@ void OpenFile(openvdb::io::File& file, const std::string& path, bool delayLoad)
   catch (const std::exception& e)
   {
     throw ReadError{ "Cannot read '" + path + "' as an OpenVDB file: " + e.what() };
+  }
+}
+
+/// Files up to this size are parsed completely once before OpenVDB's own reader sees them.
+constexpr long long ValidatedFileBytes = 64LL << 20;
+
+/**
+ * Parse the whole of a (small) file through a stream that throws at its end. OpenVDB's reader
+ * does not check its stream while reading a tree's topology: a damaged tile count in a root
+ * node makes it loop up to 2^32 times past the end of the file (minutes; found by fuzzing, see
+ * Benchmarks/results/fuzz_vdb.md). Here a read past the end throws at once, so a damaged file is
+ * an error, not a hang. Larger files are left to OpenVDB (a full parse would read them whole).
+ */
+void ValidateSmallFile(const std::string& path, long long size)
+{
+  if (size > ValidatedFileBytes)
+  {
+    return;
+  }
+  try
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.exceptions(std::ios::failbit | std::ios::badbit | std::ios::eofbit);
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    stream.getGrids();
+  }
+  catch (const std::exception& e)
+  {
+    throw ReadError{ "Cannot read '" + path +
+      "': the file is truncated or damaged (it ends inside its data: " + e.what() + ")." };
   }
 }
 
@@ -133,6 +166,8 @@ struct vtkPARCOpenVDBReader::Internals
   AxisAlignedMap Map{};  ///< its transform
   vtkSmartPointer<vtkImageData> RangeImage;
   vtkNew<vtkStringArray> ScalarNames;
+  std::string ValidatedPath; ///< the last file ValidateSmallFile accepted, and its (size, mtime)
+  std::pair<long long, long long> ValidatedKey{ -1, -1 };
 
   void Clear()
   {
@@ -307,6 +342,20 @@ int vtkPARCOpenVDBReader::RequestInformation(
     in.Selected = in.Names[chosen];
     in.IsDouble = in.Types[chosen] == "double";
 
+    // The whole file, once, where it is small (see ValidateSmallFile): before any tree is read.
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+    {
+      const auto key = std::make_pair(static_cast<long long>(st.st_size),
+        static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec);
+      if (in.ValidatedPath != path || in.ValidatedKey != key)
+      {
+        in.ValidatedPath.clear();
+        ValidateSmallFile(path, static_cast<long long>(st.st_size));
+        in.ValidatedPath = path;
+        in.ValidatedKey = key;
+      }
+    }
     // 2. Background and active voxels: the tree's topology, read lazily (delayed loading maps
     //    the file; no leaf buffer is read here). The bounding box comes from the statistics
     //    OpenVDB writes with each grid when present, else from the topology.

@@ -1157,6 +1157,25 @@ def _():
         vdb_error(cut, None, "cannot read")
 
 
+@case("vdb-damaged-tile-count", "OpenVDB reader, a level set whose root tile count is 2^32 - 16 (found by fuzzing)",
+      "an error naming the damage, no hang")
+def _():
+    import struct
+    import pyopenvdb as vdb
+    path = vdb_file("sphere")
+    g = vdb.read(path, "sphere")
+    with open(path, "rb") as fh:
+        data = fh.read()
+    # The root's topology header: background, tile count (0), child count (8 around the origin).
+    header = struct.pack("<fII", g.background, 0, 8)
+    at = data.find(header)
+    require(at >= 0, "the root header was not found in the written file")
+    bad = path + ".bad.vdb"
+    with open(bad, "wb") as fh:
+        fh.write(data[:at + 4] + struct.pack("<I", 0xFFFFFFF0) + data[at + 8:])
+    vdb_error(bad, None, "truncated or damaged")
+
+
 @case("vdb-unknown-grid", "OpenVDB reader, GridName not in the file", "an error naming the grid and the file's grids")
 def _():
     vdb_error(vdb_file("sphere"), "density", "'density'", "'sphere'")
