@@ -5,6 +5,7 @@ set(classes
 # The algorithms in plain C++ (no VTK object model): the cube lattice and its min/max pass,
 # the visible-value set, the slab layout and the slab partitions (local and over ranks). Not wrapped; tested directly in C++.
 set(nowrap_classes
+  vtkPARCBrickStore
   vtkPARCCubeGrid
   vtkPARCDistributedPartition
   vtkPARCOpacitySupport

@@ -95,6 +95,16 @@ void ValidateSmallFile(const std::string& path, long long size)
   {
     return;
   }
+  {
+    // Only files that start like a VDB file: anything else is left to OpenVDB, whose message
+    // ("not a VDB file") says what is wrong.
+    std::ifstream magic(path, std::ios::binary);
+    std::int32_t word = 0;
+    if (!magic.read(reinterpret_cast<char*>(&word), sizeof word) || word != 0x56444220)
+    {
+      return;
+    }
+  }
   try
   {
     std::ifstream in(path, std::ios::binary);
@@ -289,6 +299,21 @@ int vtkPARCOpenVDBReader::RequestInformation(
   const std::string path = this->FileName;
   try
   {
+    // The whole file, once, where it is small (see ValidateSmallFile): before OpenVDB opens it
+    // (File::open already reads trees when the file has no grid offsets).
+    struct stat st;
+    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+    {
+      const auto key = std::make_pair(static_cast<long long>(st.st_size),
+        static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec);
+      if (in.ValidatedPath != path || in.ValidatedKey != key)
+      {
+        in.ValidatedPath.clear();
+        ValidateSmallFile(path, static_cast<long long>(st.st_size));
+        in.ValidatedPath = path;
+        in.ValidatedKey = key;
+      }
+    }
     // 1. The grid list: descriptors and metadata only, no trees.
     openvdb::GridPtrVecPtr metas;
     {
@@ -342,20 +367,6 @@ int vtkPARCOpenVDBReader::RequestInformation(
     in.Selected = in.Names[chosen];
     in.IsDouble = in.Types[chosen] == "double";
 
-    // The whole file, once, where it is small (see ValidateSmallFile): before any tree is read.
-    struct stat st;
-    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
-    {
-      const auto key = std::make_pair(static_cast<long long>(st.st_size),
-        static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec);
-      if (in.ValidatedPath != path || in.ValidatedKey != key)
-      {
-        in.ValidatedPath.clear();
-        ValidateSmallFile(path, static_cast<long long>(st.st_size));
-        in.ValidatedPath = path;
-        in.ValidatedKey = key;
-      }
-    }
     // 2. Background and active voxels: the tree's topology, read lazily (delayed loading maps
     //    the file; no leaf buffer is read here). The bounding box comes from the statistics
     //    OpenVDB writes with each grid when present, else from the topology.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <set>
 #include <stdexcept>
 #include <vector>
@@ -250,6 +251,110 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
         }
   }
 }
+
+template <typename TreeT>
+void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
+  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (samples.dim()[a] != lattice.SampleDims[a])
+    {
+      throw std::invalid_argument(
+        "BuildBrickStore: the lattice's sample dimensions differ from the sample box");
+    }
+  }
+  if (load && static_cast<std::int64_t>(load->size()) != lattice.GetNumberOfCubes())
+  {
+    throw std::invalid_argument("BuildBrickStore: one load flag per cube is needed");
+  }
+  store.Reset(lattice, apron, static_cast<float>(tree.background()));
+  openvdb::tree::ValueAccessor<const TreeT> acc(tree);
+  using LeafT = typename TreeT::LeafNodeType;
+  const int leafDim = static_cast<int>(LeafT::DIM);
+  const openvdb::Coord s0 = samples.min();
+  auto clampTo = [&](int a, int v)
+  {
+    const int last = lattice.SampleDims[a] - 1;
+    return v < 0 ? 0 : (v > last ? last : v);
+  };
+  auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  const std::size_t brickSize = store.BrickSize();
+  for (int k = 0; k < lattice.CubeDims[2]; ++k)
+    for (int j = 0; j < lattice.CubeDims[1]; ++j)
+      for (int i = 0; i < lattice.CubeDims[0]; ++i)
+      {
+        const int cube[3] = { i, j, k };
+        // The cube's samples and apron, clamped to the volume, in index space.
+        openvdb::Coord lo, hi;
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = s0[a] + clampTo(a, lattice.FirstSample(a, cube[a]) - apron);
+          hi[a] = s0[a] + clampTo(a, lattice.LastSample(a, cube[a]) + apron);
+        }
+        // Uniform iff no leaf meets the box and every leaf-sized block of it (a tile or the
+        // background, so constant over the block) has the same value.
+        bool uniform = true;
+        float value = 0.0f;
+        bool first = true;
+        const auto blockOf = [leafDim](int v) { return v & ~(leafDim - 1); };
+        for (int z = blockOf(lo.z()); uniform && z <= hi.z(); z += leafDim)
+          for (int y = blockOf(lo.y()); uniform && y <= hi.y(); y += leafDim)
+            for (int x = blockOf(lo.x()); uniform && x <= hi.x(); x += leafDim)
+            {
+              const openvdb::Coord o(x, y, z);
+              if (acc.probeConstLeaf(o))
+              {
+                uniform = false;
+                break;
+              }
+              const float v = static_cast<float>(acc.getValue(o));
+              uniform = first || same(v, value);
+              value = v;
+              first = false;
+            }
+        const std::int64_t c = lattice.CubeIndex(i, j, k);
+        if (uniform)
+        {
+          store.UniformValue[c] = value;
+          continue;
+        }
+        if (load && !(*load)[c])
+        {
+          store.BrickOf[c] = BrickStore::NotLoaded;
+          continue;
+        }
+        const std::size_t b = store.Bricks.size() / brickSize;
+        if (b > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        {
+          throw std::bad_alloc();
+        }
+        store.BrickOf[c] = static_cast<std::int32_t>(b);
+        store.Bricks.resize(store.Bricks.size() + brickSize);
+        float* out = store.Bricks.data() + b * brickSize;
+        const int d0 = store.BrickDim(0), d1 = store.BrickDim(1), d2 = store.BrickDim(2);
+        for (int lz = 0; lz < d2; ++lz)
+        {
+          const int gz = s0.z() + clampTo(2, lattice.FirstSample(2, k) - apron + lz);
+          for (int ly = 0; ly < d1; ++ly)
+          {
+            const int gy = s0.y() + clampTo(1, lattice.FirstSample(1, j) - apron + ly);
+            for (int lx = 0; lx < d0; ++lx)
+            {
+              const int gx = s0.x() + clampTo(0, lattice.FirstSample(0, i) - apron + lx);
+              *out++ = static_cast<float>(acc.getValue(openvdb::Coord(gx, gy, gz)));
+            }
+          }
+        }
+      }
+}
+
+template void BuildBrickStore<openvdb::FloatTree>(const openvdb::FloatTree&,
+  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*,
+  BrickStore&);
+template void BuildBrickStore<openvdb::DoubleTree>(const openvdb::DoubleTree&,
+  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*,
+  BrickStore&);
 
 template void ComputeSparseCubeRanges<openvdb::FloatTree>(
   const openvdb::FloatTree&, const openvdb::CoordBBox&, const CubeLattice&, CubeRanges&);

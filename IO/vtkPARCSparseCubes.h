@@ -21,6 +21,7 @@
 #ifndef vtkPARCSparseCubes_h
 #define vtkPARCSparseCubes_h
 
+#include "vtkPARCBrickStore.h"
 #include "vtkPARCCubeGrid.h"
 
 #include <openvdb/openvdb.h>
@@ -36,6 +37,20 @@ namespace vtkparc
 template <typename TreeT>
 void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& samples,
   const CubeLattice& lattice, CubeRanges& ranges);
+
+/**
+ * Build the sparse brick store of `tree` over `samples` (as ComputeSparseCubeRanges: lattice
+ * sample 0 is samples.min()). A cube whose samples and apron all lie outside leaf nodes and
+ * share one value (one tile, or the background) is uniform; any other cube is varying and gets
+ * a brick, densified from the tree through an accessor, if `load` is null or load[cube] != 0
+ * (e.g. the NonEmpty flags of a classification: empty cubes are never sampled), else it is
+ * NotLoaded. Values are stored as float (a double grid is rounded to float). Instantiated for
+ * openvdb::FloatTree and openvdb::DoubleTree. Throws std::invalid_argument when the lattice
+ * does not match the box, std::bad_alloc when the bricks do not fit.
+ */
+template <typename TreeT>
+void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
+  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store);
 } // namespace vtkparc
 
 #endif
