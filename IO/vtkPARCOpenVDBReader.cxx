@@ -190,7 +190,9 @@ struct vtkPARCOpenVDBReader::Internals
   openvdb::GridBase::Ptr Read(const std::string& path, const openvdb::CoordBBox* clip) const
   {
     openvdb::io::File file(path);
-    OpenFile(file, path, /*delayLoad=*/true);
+    // No delayed loading: a tree read lazily from a damaged file crashed OpenVDB when it was
+    // destroyed (found by fuzzing); clip-on-read still skips the leaves outside the box.
+    OpenFile(file, path, /*delayLoad=*/false);
     openvdb::GridBase::Ptr grid;
     try
     {
@@ -367,10 +369,10 @@ int vtkPARCOpenVDBReader::RequestInformation(
     in.Selected = in.Names[chosen];
     in.IsDouble = in.Types[chosen] == "double";
 
-    // 2. Background and active voxels: the tree's topology, read lazily (delayed loading maps
-    //    the file; no leaf buffer is read here). The bounding box comes from the statistics
-    //    OpenVDB writes with each grid when present, else from the topology.
-    const openvdb::GridBase::Ptr grid = in.Read(path, nullptr);
+    // 2. Background and active voxels. The bounding box and count come from the statistics
+    //    OpenVDB writes with each grid; then only the topology and the leaf at one corner are
+    //    read (a one-voxel clip), for the background. A grid written without statistics is read
+    //    whole once, to count.
     openvdb::CoordBBox box;
     const auto bmin =
       meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MIN);
@@ -378,7 +380,12 @@ int vtkPARCOpenVDBReader::RequestInformation(
       meta->getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MAX);
     const auto count =
       meta->getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_VOXEL_COUNT);
-    if (bmin && bmax && count)
+    const bool stats = bmin && bmax && count;
+    const openvdb::CoordBBox corner = stats
+      ? openvdb::CoordBBox(openvdb::Coord(bmin->value()), openvdb::Coord(bmin->value()))
+      : openvdb::CoordBBox();
+    const openvdb::GridBase::Ptr grid = in.Read(path, stats ? &corner : nullptr);
+    if (stats)
     {
       box = openvdb::CoordBBox(openvdb::Coord(bmin->value()), openvdb::Coord(bmax->value()));
       this->ActiveVoxelCount = static_cast<vtkIdType>(count->value());
