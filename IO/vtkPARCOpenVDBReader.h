@@ -4,12 +4,13 @@
  * @class   vtkPARCOpenVDBReader
  * @brief   Reads a float or double scalar grid of an OpenVDB (.vdb) file as vtkImageData.
  *
- * RequestInformation opens the file and reads only its grid descriptors and metadata (and the
- * chosen grid's tree topology, lazily, for its background value): the grid names and value
- * types are then listed (GetNumberOfGrids, GetGridNameByIndex, GetGridTypeByIndex), the grid
- * is chosen (GridName, default the first float or double grid), and WHOLE_EXTENT is the grid's
- * active-voxel bounding box in index space (index (i, j, k) is the VTK point (i, j, k) of the
- * extent). The grid's transform must be a scale and a translation along the axes (any linear
+ * RequestInformation opens the file and reads its grid descriptors and metadata, and of the
+ * chosen grid the tree topology and one voxel (for its background value; a grid written without
+ * OpenVDB's statistics is read whole, to count): the grid names and value types are then listed
+ * (GetNumberOfGrids, GetGridNameByIndex, GetGridTypeByIndex; OpenVDB lists them by name), the
+ * grid is chosen (GridName, default the first float or double grid), and WHOLE_EXTENT is the
+ * grid's active-voxel bounding box in index space (index (i, j, k) is the VTK point (i, j, k) of
+ * the extent). The grid's transform must be a scale and a translation along the axes (any linear
  * map without rotation or shear, positive scales): it becomes origin (the world position of
  * index 0) and spacing; any other transform is an error naming the map.
  *
@@ -24,8 +25,11 @@
  *
  * Bad input (no file name, a missing or unreadable file, not a VDB file, a truncated file, an
  * unknown grid name, a grid that is not float or double, a grid with no active voxels, a
- * transform that is not axis-aligned scale + translate) is a vtkErrorMacro naming the problem
- * and the request fails; nothing crashes.
+ * transform that is not axis-aligned scale + translate, a box too large to allocate) is a
+ * vtkErrorMacro naming the problem and the request fails. Files up to 64 MiB are parsed once
+ * through a stream that stops at its end before OpenVDB reads them (OpenVDB 10's reader can
+ * loop for hours on a damaged tile count). OpenVDB 10.0.1 itself is not safe on crafted files
+ * (Benchmarks/results/fuzz_vdb.md): open only trusted ones.
  */
 #ifndef vtkPARCOpenVDBReader_h
 #define vtkPARCOpenVDBReader_h
