@@ -195,6 +195,50 @@ class TestPARCOpenVDBReaderPy(unittest.TestCase):
         self.assertEqual(checked, 36)
         self.assertGreater(visible_background, 0)  # the case that matters was exercised
 
+    def test_sparse_slab_balance_equals_the_dense_one(self):
+        """Slab counts summed from the sparse classification, balanced with SetSlabCosts, give
+        the pieces the balancer gives from vtkPARCCubeFilter on the densified grid."""
+        from vtkmodules.vtkCommonCore import vtkIdTypeArray
+        for name, seed in (("sphere", 7), ("blobs", 8)):
+            r = reader_of(name)
+            tf = random_transfer_function(seed, r.GetOutput().GetScalarRange())
+            opacity = volume_property_from(tf).GetScalarOpacity()
+            level = 4
+            cubes = vtkparc.vtkPARCCubeFilter()
+            cubes.SetInputConnection(r.GetOutputPort())
+            cubes.SetLevel(level)
+            cubes.UseOpacityFunctionOn()
+            cubes.SetOpacityFunction(opacity)
+            dense_balancer = vtkparc.vtkSlabBalancer()
+            dense_balancer.SetInputConnection(cubes.GetOutputPort())
+            dense_balancer.SetNumberOfPieces(3)
+            dense_balancer.SetMethodToMinMax()
+            dense_balancer.Update()
+            sparse = r.ComputeSparseCubeRanges(level, opacity)
+            nx, ny, nz = sparse.GetDimensions()
+            flags = vtk_to_numpy(sparse.GetPointData().GetArray("NonEmpty")).reshape(nz, ny, nx)
+            counts = flags.sum(axis=(1, 2)).astype(np.int64)
+            dense_counts = vtk_to_numpy(cubes.GetOutput().GetFieldData().GetArray("SlabCountsZ"))
+            np.testing.assert_array_equal(counts, dense_counts, err_msg=name)
+            costs = vtkIdTypeArray()
+            for c in counts:
+                costs.InsertNextValue(int(c))
+            size = [0, 0, 0]
+            cubes.GetCubeSizeInUse(size)
+            sparse_balancer = vtkparc.vtkSlabBalancer()
+            sparse_balancer.SetSlabCosts(costs)
+            sparse_balancer.SetWholeExtent(r.GetActiveBoundingBox())
+            sparse_balancer.SetSlabWidth(size[2])
+            sparse_balancer.SetNumberOfPieces(3)
+            sparse_balancer.SetMethodToMinMax()
+            sparse_balancer.Update()
+            for p in range(3):
+                a, b = [0] * 6, [0] * 6
+                dense_balancer.GetPieceExtent(p, a)
+                sparse_balancer.GetPieceExtent(p, b)
+                self.assertEqual(a, b, (name, p))
+                self.assertEqual(dense_balancer.GetPieceCost(p), sparse_balancer.GetPieceCost(p))
+
     def test_render_equals_image_data(self):
         for name, seed in (("fog", 1), ("blobs", 2), ("sphere", 3)):
             r = reader_of(name)
