@@ -14,5 +14,5 @@ paraview_add_plugin(PARCPlugin
   REQUIRED_ON_SERVER
   VERSION "${PROJECT_VERSION}"
   MODULES PARC::Filters PARC::Rendering PARC::IO ${vtkparc_pv_modules}
-  SERVER_MANAGER_XML PARCFilters.xml PARCRepresentation.xml
+  SERVER_MANAGER_XML PARCFilters.xml PARCRepresentation.xml PARCReaders.xml
   XML_DOCUMENTATION OFF) # ON needs Qt5 Help at configure time
