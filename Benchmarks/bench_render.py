@@ -197,7 +197,12 @@ def random_scenes(curated):
             ref, _ = reference_image(bench, data, ref_path, args.random_reference_step)
             parc = {}
             row = dict(dataset=name, tf=f"random {seed}", shade=int(tf["shade"]))
-            for step in (0.25, 0.5, 1.0, 2.0):
+            seconds, img = bench.render(fixed_point_mapper(data, 0.5, spacing), 3)
+            fixed = (1e3 * seconds, errors(img, ref)[0])
+            # 0.25 only where no coarser step reaches the fixed-point mapper's error.
+            for step in (0.5, 1.0, 2.0, 0.25):
+                if step == 0.25 and any(rmse <= fixed[1] for _, rmse in parc.values()):
+                    continue
                 m = parc_mapper(data, step, spacing)
                 seconds, img = bench.render(m, 3)
                 parc[step] = (1e3 * seconds, errors(img, ref)[0])
@@ -206,8 +211,6 @@ def random_scenes(curated):
                 if step == 0.5:
                     row["samples_per_s_per_core"] = m.GetNumberOfSamples() / max(m.GetCastingTime(), 1e-9) * 1e3 / 2
                     row["cast_share"] = m.GetCastingTime() / max(1e-9, 1e3 * seconds)
-            seconds, img = bench.render(fixed_point_mapper(data, 0.5, spacing), 3)
-            fixed = (1e3 * seconds, errors(img, ref)[0])
             row["fixedpoint_ms_0.5"], row["fixedpoint_rmse_0.5"] = fixed
             row["same_step_ratio"], row["equal_error_ratio"], row["equal_error_setting"] = scene_ratios(parc, fixed)
             rows.append(row)
