@@ -20,7 +20,51 @@ constexpr float InfF = std::numeric_limits<float>::infinity();
 //------------------------------------------------------------------------------
 void Occupancy::BuildFaces()
 {
-  this->Faces = BoundaryFaces(this->Lattice, this->NonEmpty);
+  const CubeLattice& L = this->Lattice;
+  const std::int64_t n = L.GetNumberOfCubes();
+  std::vector<std::uint8_t> masks(static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < L.CubeDims[2]; ++k)
+  {
+    for (int j = 0; j < L.CubeDims[1]; ++j)
+    {
+      for (int i = 0; i < L.CubeDims[0]; ++i)
+      {
+        masks[L.CubeIndex(i, j, k)] = BoundaryFaceMask(L, this->NonEmpty, i, j, k);
+      }
+    }
+  }
+  // Walk each line of cubes along a side's first in-plane axis u and merge its runs.
+  this->Faces.clear();
+  for (int side = 0; side < 6; ++side)
+  {
+    const int u = (side / 2 + 1) % 3, v = (u + 1) % 3, w = (u + 2) % 3;
+    int c[3];
+    for (c[w] = 0; c[w] < L.CubeDims[w]; ++c[w])
+    {
+      for (c[v] = 0; c[v] < L.CubeDims[v]; ++c[v])
+      {
+        for (c[u] = 0; c[u] < L.CubeDims[u];)
+        {
+          if (!((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
+          {
+            ++c[u];
+            continue;
+          }
+          const std::int64_t first = L.CubeIndex(c[0], c[1], c[2]);
+          int count = 0;
+          while (c[u] < L.CubeDims[u] && ((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
+          {
+            ++count;
+            ++c[u];
+          }
+          this->Faces.push_back({ first, side, count });
+        }
+      }
+    }
+  }
+  std::sort(this->Faces.begin(), this->Faces.end(),
+    [](const FaceStrip& a, const FaceStrip& b)
+    { return a.Cube != b.Cube ? a.Cube < b.Cube : a.Side < b.Side; });
 }
 
 //------------------------------------------------------------------------------
@@ -79,8 +123,8 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
     {
       for (vtkIdType f = f0; f < f1; ++f)
       {
-        const std::int64_t c = occupancy.Faces[f].first;
-        const int side = occupancy.Faces[f].second;
+        const std::int64_t c = occupancy.Faces[f].Cube;
+        const int side = occupancy.Faces[f].Side;
         const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]),
           static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
           static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
@@ -94,6 +138,8 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
         F.Axis = side / 2;
         F.Plane = static_cast<float>(side % 2 ? hi[F.Axis] : lo[F.Axis]);
         const int u = (F.Axis + 1) % 3, v = (F.Axis + 2) % 3;
+        // A strip: to the last cube along u.
+        hi[u] = occupancy.Origin[u] + L.LastSample(u, ijk[u] + occupancy.Faces[f].Count - 1);
         // Corners in clip space, then Sutherland-Hodgman against w = wMin.
         double quad[4][4];
         for (int k = 0; k < 4; ++k)

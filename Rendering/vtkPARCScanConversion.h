@@ -35,6 +35,18 @@ struct VTKPARCRENDERING_EXPORT RayBounds
   int X0 = 0, X1 = 0, Y0 = 0, Y1 = 0;
 };
 
+/**
+ * Boundary faces (vtkparc::BoundaryFaces) of `Count` neighbouring cubes along the face's first
+ * in-plane axis ((axis + 1) % 3), merged into one rectangle: the same plane and the same pixels,
+ * projected and set up once.
+ */
+struct FaceStrip
+{
+  std::int64_t Cube; ///< the first cube (CubeLattice::CubeIndex)
+  int Side;          ///< 0..5 as -x, +x, -y, +y, -z, +z
+  int Count;         ///< cubes along (Side / 2 + 1) % 3
+};
+
 /// The occupancy of the cube lattice: what the ray walk consults.
 struct VTKPARCRENDERING_EXPORT Occupancy
 {
@@ -45,15 +57,15 @@ struct VTKPARCRENDERING_EXPORT Occupancy
    */
   std::array<int, 3> Origin{ { 0, 0, 0 } };
   std::vector<std::uint8_t> NonEmpty;
-  /// Boundary faces of the non-empty cubes: (cube index, face 0..5 as -x,+x,-y,+y,-z,+z).
-  std::vector<std::pair<std::int64_t, int>> Faces;
+  /// Boundary faces of the non-empty cubes, merged into strips, ordered by first cube and side.
+  std::vector<FaceStrip> Faces;
   /**
    * The second level, inside the non-empty cubes (see vtkPARCCellMask.h): one bit per
    * interpolation cell of the caster's input. Empty: no second level (every sample of a
    * non-empty cube is interpolated).
    */
   CellMask Cells;
-  /// Recompute Faces from NonEmpty with vtkparc::BoundaryFaces, the rule the cube filter's
+  /// Recompute Faces from NonEmpty with vtkparc::BoundaryFaceMask, the rule the cube filter's
   /// box output (BoundaryFacesOnly) shares.
   void BuildFaces();
 };
