@@ -12,6 +12,7 @@ import unittest
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 from vtkmodules.vtkTestingRendering import vtkTesting
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
@@ -126,6 +127,28 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
             images.append(self.render_rgba(mapper, rw))
         vtkSMPTools.Initialize(0)
         self.assertTrue(np.array_equal(images[0], images[1]) and np.array_equal(images[0], images[2]))
+
+    def test_gradients_at_the_samples_give_the_stored_picture(self):
+        # Shaded, with gradient opacity: the table kept (default limit) and computed at the
+        # samples (limit 0) are the same bits; the limit switches between them both ways.
+        prop = ct_property()
+        gradient = vtkPiecewiseFunction()
+        gradient.AddPoint(0, 0.2)
+        gradient.AddPoint(200, 1.0)
+        prop.SetGradientOpacity(gradient)
+        mapper, ren, rw = scene(ct_head(), prop, 120)
+        ren.ResetCamera()
+        ren.GetActiveCamera().Azimuth(30)
+        stored = self.render_rgba(mapper, rw)
+        self.assertGreater(mapper.GetGradientMemory(), 0)
+        mapper.SetMaximumGradientMemory(0)
+        at_samples = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 0)
+        self.assertTrue(np.array_equal(stored, at_samples))
+        self.assertGreater(stored[:, 3].max(), 0.5)
+        mapper.SetMaximumGradientMemory(1024)
+        self.assertTrue(np.array_equal(stored, self.render_rgba(mapper, rw)))
+        self.assertGreater(mapper.GetGradientMemory(), 0)
 
     def test_depth_and_counters(self):
         mapper, ren, rw = scene(neghip(), neghip_property(), 96)
