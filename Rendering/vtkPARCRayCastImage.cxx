@@ -84,11 +84,18 @@ void RayCastImage::DisplayOn(vtkRenderer* ren, vtkVolume* vol)
   // edges, which is where the rays were cast), as premultiplied 8-bit RGBA.
   const int W = this->Width, H = this->Height;
   this->Bytes.resize(4 * static_cast<std::size_t>(W) * H);
+  // Select-style clamps and plain pointers, so that the compiler vectorises the conversion
+  // (with -fno-trapping-math for this file, see CMakeLists.txt); the same bytes as clamping
+  // with std::min/max for every value the caster writes.
   const std::size_t n = this->Bytes.size();
+  const float* rgba = this->RGBA.data();
+  unsigned char* bytes = this->Bytes.data();
   for (std::size_t k = 0; k < n; ++k)
   {
-    this->Bytes[k] =
-      static_cast<unsigned char>(std::min(std::max(this->RGBA[k], 0.0f), 1.0f) * 255.0f + 0.5f);
+    float v = rgba[k];
+    v = v > 0.0f ? v : 0.0f;
+    v = v < 1.0f ? v : 1.0f;
+    bytes[k] = static_cast<unsigned char>(static_cast<int>(v * 255.0f + 0.5f));
   }
   int memory[2] = { W, H };
   int imageOrigin[2] = { 0, 0 };
