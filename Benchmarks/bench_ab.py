@@ -33,17 +33,13 @@ import bench_common  # noqa: E402
 RENDER = r'''
 import json, os, sys, time
 sys.path.insert(0, os.path.join(%(root)r, "Scripts"))
-from parc_datasets import load_image, volume_property, volume_property_from, random_transfer_function
+from parc_datasets import load_image, scene_property
 from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2
 import vtkparc
 scene = json.loads(sys.argv[1])
 image = load_image(scene["dataset"], os.path.join(%(root)r, "Data"))
-if scene["seed"] < 0:
-    prop = volume_property(scene["dataset"])
-else:
-    rng = image.GetPointData().GetScalars().GetRange()
-    prop = volume_property_from(random_transfer_function(scene["seed"], rng))
+prop = scene_property(scene["dataset"], scene["seed"], image.GetPointData().GetScalars().GetRange())
 mapper = vtkparc.vtkParallelRayCastMapper()
 mapper.SetController(None)
 mapper.SetInputData(image)

@@ -34,16 +34,13 @@ import bench_common  # noqa: E402
 SCENE = r'''
 import json, os, statistics, sys, time
 sys.path.insert(0, os.path.join(%(root)r, "Scripts"))
-from parc_datasets import load_image, volume_property, volume_property_from, random_transfer_function
+from parc_datasets import load_image, scene_property
 from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2
 import vtkparc
 s = json.loads(sys.argv[1])
 image = load_image(s["dataset"], os.path.join(%(root)r, "Data"))
-if s["seed"] < 0:
-    prop = volume_property(s["dataset"])
-else:
-    prop = volume_property_from(random_transfer_function(s["seed"], image.GetPointData().GetScalars().GetRange()))
+prop = scene_property(s["dataset"], s["seed"], image.GetPointData().GetScalars().GetRange())
 mapper = vtkparc.vtkParallelRayCastMapper()
 mapper.SetController(None)
 mapper.SetInputData(image)

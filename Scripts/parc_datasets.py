@@ -107,6 +107,14 @@ def volume_property_from(tf):
     return prop
 
 
+def scene_property(name, seed, scalar_range):
+    """A benchmark scene's vtkVolumeProperty: dataset `name`'s curated transfer function for
+    seed < 0, else the seeded random one over `scalar_range` (random_transfer_function)."""
+    if seed < 0:
+        return volume_property(name)
+    return volume_property_from(random_transfer_function(seed, scalar_range))
+
+
 def raw_reader(name, path):
     """A vtkImageReader2 over the uncompressed raw file `path` of dataset `name`; it reads only
     the slices a request asks for."""
