@@ -162,9 +162,8 @@ inline std::uint8_t BoundaryFaceMask(
 
 /**
  * Every boundary face (BoundaryFaceMask) as (cube index, face 0..5): cubes in CubeIndex order
- * (x fastest), faces in increasing order within a cube. The order is part of the contract: the
- * renderer's scan conversion visits faces in it, and its float min/max results are the same
- * for any order only up to ties, so keeping one order keeps images bitwise stable.
+ * (x fastest), faces in increasing order within a cube. (The renderer merges the same faces
+ * into strips from BoundaryFaceMask itself: vtkparc::Occupancy::BuildFaces.)
  */
 VTKPARCFILTERS_EXPORT std::vector<std::pair<std::int64_t, int>> BoundaryFaces(
   const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty);

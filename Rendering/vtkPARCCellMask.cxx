@@ -42,11 +42,10 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
 {
   using V = typename SampleValue<T>::Type;
   const std::array<int, 3>& dims = volume.Dims;
-  int last[3]; // the last cell low corner per axis (a flat axis has the one "cell" at 0)
-  for (int a = 0; a < 3; ++a)
-  {
-    last[a] = std::max(dims[a] - 2, 0);
-  }
+  // The samplers' addressing: the last cell's low corner per axis (a flat axis has its one
+  // "cell" at 0), corner offsets of 0 along a flat axis.
+  const SampleGrid grid(dims);
+  const int* last = grid.Last;
   mask.Dims = dims;
   mask.WordsPerRow = (last[0] + 1 + 63) / 64;
   mask.Words.assign(
@@ -102,8 +101,7 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
     }
   }
 
-  const std::int64_t sy = dims[0], sz = static_cast<std::int64_t>(dims[0]) * dims[1];
-  const std::int64_t dx = dims[0] > 1 ? 1 : 0, dy = dims[1] > 1 ? sy : 0, dz = dims[2] > 1 ? sz : 0;
+  const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
   const std::uint64_t bits = offset.Bits;
   std::vector<std::int64_t> setPerPlane(static_cast<std::size_t>(last[2]) + 1, 0);
   // Each plane z of cell corners is one thread's: its rows, and so its words, are its own.

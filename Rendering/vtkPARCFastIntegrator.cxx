@@ -192,18 +192,15 @@ private:
     const double step = this->Step;
     const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
     const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
-    // The sampler's geometry (Sampler::Locate): clamp into the volume, the cell below the
-    // last sample, neighbour steps of 0 along a flat axis.
+    // The sampler's addressing (Sampler::Locate): clamp into the volume, the cell below the
+    // last sample, corner offsets of 0 along a flat axis.
     const VolumeSamples<T>& V = this->Volume;
+    const SampleGrid& grid = this->S.GetGrid();
     const T* data = V.Data;
     const bool linear = V.Linear;
-    const std::int64_t sy = V.Dims[0], sz = static_cast<std::int64_t>(V.Dims[0]) * V.Dims[1];
-    const std::int64_t dx = V.Dims[0] > 1 ? 1 : 0, dy = V.Dims[1] > 1 ? sy : 0,
-                       dz = V.Dims[2] > 1 ? sz : 0;
-    const float max0 = static_cast<float>(V.Dims[0] - 1), max1 = static_cast<float>(V.Dims[1] - 1),
-                max2 = static_cast<float>(V.Dims[2] - 1);
-    const int last0 = std::max(V.Dims[0] - 2, 0), last1 = std::max(V.Dims[1] - 2, 0),
-              last2 = std::max(V.Dims[2] - 2, 0);
+    const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
+    const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
+    const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
     const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
     // 32-bit word indices (CastRaysWith uses the mask only below 2^31 words), so that the
     // pass over positions computes them in vector registers.
@@ -296,14 +293,10 @@ private:
     {
       for (int j = 0; j < kept; ++j)
       {
-        const ValueType v000 = load(Raw[0][j]), v100 = load(Raw[1][j]);
-        const ValueType v010 = load(Raw[2][j]), v110 = load(Raw[3][j]);
-        const ValueType v001 = load(Raw[4][j]), v101 = load(Raw[5][j]);
-        const ValueType v011 = load(Raw[6][j]), v111 = load(Raw[7][j]);
-        const ValueType x00 = v000 + Fx[j] * (v100 - v000), x10 = v010 + Fx[j] * (v110 - v010);
-        const ValueType x01 = v001 + Fx[j] * (v101 - v001), x11 = v011 + Fx[j] * (v111 - v011);
-        const ValueType y0 = x00 + Fy[j] * (x10 - x00), y1 = x01 + Fy[j] * (x11 - x01);
-        entry(j, y0 + Fz[j] * (y1 - y0));
+        entry(j,
+          Trilinear(load(Raw[0][j]), load(Raw[1][j]), load(Raw[2][j]), load(Raw[3][j]),
+            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), Fx[j], Fy[j],
+            Fz[j]));
       }
     }
     else

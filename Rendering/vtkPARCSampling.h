@@ -298,6 +298,52 @@ inline typename SampleValue<T>::Type LoadSample(T v, std::uint64_t offsetBits)
     : static_cast<ValueType>(v);
 }
 
+/**
+ * How a volume of `dims` samples (x fastest) is addressed, the one place it is derived: the
+ * strides, the offsets of a cell's +x, +y, +z corners (0 along a flat axis, which has no
+ * neighbour: the reads stay in bounds), the largest coordinate and the last cell's low corner
+ * per axis. The samplers, the fast integrator's sample loop and the cell mask share it.
+ */
+struct SampleGrid
+{
+  std::int64_t Sy, Sz; ///< strides of y and z (x: 1)
+  std::int64_t Dx, Dy, Dz;
+  int Step[3];  ///< 1, or 0 along a flat axis
+  float Max[3]; ///< dims - 1
+  int Last[3];  ///< max(dims - 2, 0)
+
+  explicit SampleGrid(const std::array<int, 3>& dims)
+    : Sy(dims[0])
+    , Sz(static_cast<std::int64_t>(dims[0]) * dims[1])
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Step[a] = dims[a] > 1;
+      this->Max[a] = static_cast<float>(dims[a] - 1);
+      this->Last[a] = std::max(dims[a] - 2, 0);
+    }
+    this->Dx = this->Step[0];
+    this->Dy = this->Sy * this->Step[1];
+    this->Dz = this->Sz * this->Step[2];
+  }
+
+  /// The low corner of the cell holding x (already clamped to [0, Max[a]]) along axis a; at the
+  /// last sample, the cell below (fraction 1).
+  int Corner(float x, int a) const { return std::min(static_cast<int>(x), this->Last[a]); }
+};
+
+/// Trilinear interpolation of a cell's corner values (vXYZ: corner at +X, +Y, +Z) at fractions
+/// (fx, fy, fz): x first, then y, then z, the one order every caster uses.
+template <typename V>
+inline V Trilinear(
+  V v000, V v100, V v010, V v110, V v001, V v101, V v011, V v111, float fx, float fy, float fz)
+{
+  const V x00 = v000 + fx * (v100 - v000), x10 = v010 + fx * (v110 - v010);
+  const V x01 = v001 + fx * (v101 - v001), x11 = v011 + fx * (v111 - v011);
+  const V y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
+  return y0 + fz * (y1 - y0);
+}
+
 /// Offset = true (integer T only): values are sampled relative to `offsetBits` (SampleOffset).
 template <typename T, bool Offset = false>
 class Sampler
@@ -307,18 +353,13 @@ public:
 
   explicit Sampler(const VolumeSamples<T>& v, std::uint64_t offsetBits = 0)
     : V(v)
-    , Sx(1)
-    , Sy(v.Dims[0])
-    , Sz(static_cast<std::int64_t>(v.Dims[0]) * v.Dims[1])
+    , G(v.Dims)
     , OffsetBits(offsetBits)
   {
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Max[a] = static_cast<float>(v.Dims[a] - 1);
-      // A flat axis has no neighbour: step 0 keeps the reads in bounds.
-      this->Step[a] = v.Dims[a] > 1;
-    }
   }
+
+  /// The volume's addressing.
+  const SampleGrid& GetGrid() const { return this->G; }
 
   inline Cell Locate(const float p[3]) const
   {
@@ -326,14 +367,13 @@ public:
     int i[3];
     for (int a = 0; a < 3; ++a)
     {
-      const float x = std::min(std::max(p[a], 0.0f), this->Max[a]);
-      int xi = static_cast<int>(x);
-      xi -= (xi == this->V.Dims[a] - 1 && xi > 0); // the last sample: use the cell below, f = 1
+      const float x = std::min(std::max(p[a], 0.0f), this->G.Max[a]);
+      const int xi = this->G.Corner(x, a);
       i[a] = xi;
       c.Corner[a] = xi;
       c.F[a] = x - static_cast<float>(xi);
     }
-    c.Base = i[0] + this->Sy * i[1] + this->Sz * i[2];
+    c.Base = i[0] + this->G.Sy * i[1] + this->G.Sz * i[2];
     return c;
   }
 
@@ -342,21 +382,14 @@ public:
     const T* d = this->V.Data + c.Base;
     if (!this->V.Linear)
     {
-      const std::int64_t o = (c.F[0] >= 0.5f ? this->Sx * this->Step[0] : 0) +
-        (c.F[1] >= 0.5f ? this->Sy * this->Step[1] : 0) +
-        (c.F[2] >= 0.5f ? this->Sz * this->Step[2] : 0);
+      const std::int64_t o = (c.F[0] >= 0.5f ? this->G.Dx : 0) + (c.F[1] >= 0.5f ? this->G.Dy : 0) +
+        (c.F[2] >= 0.5f ? this->G.Dz : 0);
       return this->Load(d[o]);
     }
-    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
-                       dz = this->Sz * this->Step[2];
-    const ValueType v000 = this->Load(d[0]), v100 = this->Load(d[dx]);
-    const ValueType v010 = this->Load(d[dy]), v110 = this->Load(d[dx + dy]);
-    const ValueType v001 = this->Load(d[dz]), v101 = this->Load(d[dx + dz]);
-    const ValueType v011 = this->Load(d[dy + dz]), v111 = this->Load(d[dx + dy + dz]);
-    const ValueType x00 = v000 + c.F[0] * (v100 - v000), x10 = v010 + c.F[0] * (v110 - v010);
-    const ValueType x01 = v001 + c.F[0] * (v101 - v001), x11 = v011 + c.F[0] * (v111 - v011);
-    const ValueType y0 = x00 + c.F[1] * (x10 - x00), y1 = x01 + c.F[1] * (x11 - x01);
-    return y0 + c.F[2] * (y1 - y0);
+    const std::int64_t dx = this->G.Dx, dy = this->G.Dy, dz = this->G.Dz;
+    return Trilinear(this->Load(d[0]), this->Load(d[dx]), this->Load(d[dy]), this->Load(d[dx + dy]),
+      this->Load(d[dz]), this->Load(d[dx + dz]), this->Load(d[dy + dz]),
+      this->Load(d[dx + dy + dz]), c.F[0], c.F[1], c.F[2]);
   }
 
   inline void Gradient(const Cell& c, float g[3]) const
@@ -367,8 +400,7 @@ public:
       return;
     }
     const float* G = this->V.Gradient;
-    const std::int64_t dx = this->Sx * this->Step[0], dy = this->Sy * this->Step[1],
-                       dz = this->Sz * this->Step[2];
+    const std::int64_t dx = this->G.Dx, dy = this->G.Dy, dz = this->G.Dz;
     if (!this->V.Linear)
     {
       const std::int64_t o =
@@ -402,9 +434,9 @@ private:
     const int* b = c.Corner;
     if (!this->V.Linear)
     {
-      VoxelGradient(this->V, b[0] + (c.F[0] >= 0.5f ? this->Step[0] : 0),
-        b[1] + (c.F[1] >= 0.5f ? this->Step[1] : 0), b[2] + (c.F[2] >= 0.5f ? this->Step[2] : 0),
-        perUnit, g);
+      VoxelGradient(this->V, b[0] + (c.F[0] >= 0.5f ? this->G.Step[0] : 0),
+        b[1] + (c.F[1] >= 0.5f ? this->G.Step[1] : 0),
+        b[2] + (c.F[2] >= 0.5f ? this->G.Step[2] : 0), perUnit, g);
       return;
     }
     const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]),
@@ -423,8 +455,7 @@ private:
     }
     if (interior)
     {
-      const std::int64_t s[3] = { this->Sx * this->Step[0], this->Sy * this->Step[1],
-        this->Sz * this->Step[2] };
+      const std::int64_t s[3] = { this->G.Dx, this->G.Dy, this->G.Dz };
       const double span[3] = { 2 * this->V.Spacing[0], 2 * this->V.Spacing[1],
         2 * this->V.Spacing[2] };
       for (int k = 0; k < 8; ++k)
@@ -443,8 +474,8 @@ private:
     {
       for (int k = 0; k < 8; ++k)
       {
-        VoxelGradient(this->V, b[0] + (k & 1) * this->Step[0],
-          b[1] + ((k >> 1) & 1) * this->Step[1], b[2] + ((k >> 2) & 1) * this->Step[2], perUnit,
+        VoxelGradient(this->V, b[0] + (k & 1) * this->G.Step[0],
+          b[1] + ((k >> 1) & 1) * this->G.Step[1], b[2] + ((k >> 2) & 1) * this->G.Step[2], perUnit,
           gk[k]);
       }
     }
@@ -460,9 +491,7 @@ private:
   inline ValueType Load(T v) const { return LoadSample<T, Offset>(v, this->OffsetBits); }
 
   const VolumeSamples<T>& V;
-  std::int64_t Sx, Sy, Sz;
-  float Max[3];
-  int Step[3];
+  SampleGrid G;
   std::uint64_t OffsetBits;
 };
 
