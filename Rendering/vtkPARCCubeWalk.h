@@ -67,7 +67,18 @@ public:
         this->TNext[a] = inf;
         this->TDelta[a] = inf;
       }
+      // Steps along a before the walk leaves the lattice (never, along a flat direction).
+      this->Left[a] = this->Step[a] > 0 ? lattice.CubeDims[a] - 1 - this->Cube[a]
+        : this->Step[a] < 0             ? this->Cube[a]
+                                        : std::numeric_limits<int>::max();
     }
+    const std::int64_t strides[3] = { 1, lattice.CubeDims[0],
+      static_cast<std::int64_t>(lattice.CubeDims[0]) * lattice.CubeDims[1] };
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Stride[a] = this->Step[a] * strides[a];
+    }
+    this->Index = lattice.CubeIndex(this->Cube[0], this->Cube[1], this->Cube[2]);
     this->ChooseExitAxis();
   }
 
@@ -75,19 +86,10 @@ public:
   const int* GetCube() const { return this->Cube; }
 
   /// Whether the cube at hand is a cube of the lattice.
-  bool InLattice() const
-  {
-    const CubeLattice& L = this->Lattice;
-    return this->Cube[0] >= 0 && this->Cube[1] >= 0 && this->Cube[2] >= 0 &&
-      this->Cube[0] < L.CubeDims[0] && this->Cube[1] < L.CubeDims[1] &&
-      this->Cube[2] < L.CubeDims[2];
-  }
+  bool InLattice() const { return !this->Outside; }
 
   /// Flat index (CubeLattice::CubeIndex) of the cube at hand; only valid InLattice().
-  std::int64_t GetCubeIndex() const
-  {
-    return this->Lattice.CubeIndex(this->Cube[0], this->Cube[1], this->Cube[2]);
-  }
+  std::int64_t GetCubeIndex() const { return this->Index; }
 
   /// Ray distance where the walk entered the cube at hand (t0 for the first).
   double GetEntry() const { return this->T; }
@@ -107,6 +109,9 @@ public:
     const int a = this->ExitAxis;
     this->T = this->TNext[a];
     this->Cube[a] += this->Step[a];
+    this->Index += this->Stride[a];
+    this->Outside = this->Outside || this->Left[a] == 0;
+    --this->Left[a];
     this->TNext[a] += this->TDelta[a];
     this->ChooseExitAxis();
   }
@@ -126,6 +131,12 @@ private:
   double TNext[3];  // ray distance to the next face crossing along each axis
   double TDelta[3]; // ray distance between face crossings along each axis
   int ExitAxis;     // argmin of TNext
+  // The walk keeps the flat index and the steps left to the lattice's faces as it goes, so a
+  // step costs an add and a count, not an index product and six bounds tests.
+  std::int64_t Index;     // CubeLattice::CubeIndex of Cube
+  std::int64_t Stride[3]; // flat index change of a step along each axis
+  int Left[3];            // steps along each axis before the walk leaves the lattice
+  bool Outside = false;   // whether it has left
 };
 
 } // namespace vtkparc

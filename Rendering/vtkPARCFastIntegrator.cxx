@@ -503,37 +503,48 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             const double latticeOrigin[3] = { od[0] - occupancy.Origin[0],
               od[1] - occupancy.Origin[1], od[2] - occupancy.Origin[2] };
             CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
-            double runStart = -1;
+            const std::uint8_t* nonEmpty = occupancy.NonEmpty.data();
+            const auto filled = [&cubes, nonEmpty]
+            { return cubes.InLattice() && nonEmpty[cubes.GetCubeIndex()]; };
             std::int64_t nextK = kLo; // never sample an index twice
             const std::int64_t lastK = kHi - 1;
-            while (cubes.InRange() && !done)
+            bool more = cubes.InRange();
+            while (more && !done)
             {
-              const double tExit = cubes.GetExit();
-              const bool inside = cubes.InLattice();
-              const bool filled = inside && occupancy.NonEmpty[cubes.GetCubeIndex()];
-              if (filled && runStart < 0)
+              // Past the empty cubes (most of a ray's cubes: a tight loop)...
+              while (!filled() && !cubes.IsLast())
               {
-                runStart = cubes.GetEntry();
+                cubes.Advance();
               }
-              const bool last = cubes.IsLast();
-              if (runStart >= 0 && (!filled || last))
-              {
-                const double runEnd = filled ? tExit : cubes.GetEntry();
-                const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-                const std::int64_t k1 = std::min(
-                  lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
-                if (k0 < k1)
-                {
-                  done = ray.Add(k0, k1);
-                  nextK = k1;
-                }
-                runStart = -1;
-              }
-              if (last)
+              if (!filled())
               {
                 break;
               }
-              cubes.Advance();
+              // ... then through a run of non-empty ones, to the first empty cube or the end.
+              const double runStart = cubes.GetEntry();
+              while (!cubes.IsLast())
+              {
+                cubes.Advance();
+                if (!filled())
+                {
+                  break;
+                }
+              }
+              const bool endsInside = filled(); // the run reached the ray's last cube
+              const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
+              const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
+              const std::int64_t k1 = std::min(
+                lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
+              if (k0 < k1)
+              {
+                done = ray.Add(k0, k1);
+                nextK = k1;
+              }
+              more = !endsInside && !cubes.IsLast();
+              if (more)
+              {
+                cubes.Advance();
+              }
             }
             done = ray.Finish();
           }
