@@ -20,6 +20,29 @@ namespace
 constexpr double Inf = std::numeric_limits<double>::infinity();
 constexpr float InfF = std::numeric_limits<float>::infinity();
 
+// The sample passes are compiled twice where the compiler can (GCC or Clang on x86-64): for
+// the baseline instruction set and for AVX2, picked per cast by the CPU. AVX2 gives them
+// 8-wide vectors. Not FMA: a fused multiply-add rounds once where the baseline rounds twice,
+// and the picture must not depend on the machine (TestPARCRayCaster casts random scenes both
+// ways and compares bits). The walk is the same scalar code either way.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define VTKPARC_HAVE_AVX2_KERNEL 1
+#define VTKPARC_KERNEL_INLINE __attribute__((always_inline)) inline
+#else
+#define VTKPARC_HAVE_AVX2_KERNEL 0
+#define VTKPARC_KERNEL_INLINE inline
+#endif
+
+bool UseAVX2(const CastOptions& options)
+{
+#if VTKPARC_HAVE_AVX2_KERNEL
+  return !options.BaselineInstructionsOnly && __builtin_cpu_supports("avx2");
+#else
+  (void)options;
+  return false;
+#endif
+}
+
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -47,7 +70,7 @@ struct RayIntegrator
   RayIntegrator(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
     bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-    std::uint64_t offsetBits, const CellMask* cells)
+    std::uint64_t offsetBits, const CellMask* cells, bool avx2)
     : S(sampler)
     , Tables(tables)
     , Shading(shading)
@@ -59,6 +82,7 @@ struct RayIntegrator
     , Terminate(terminate)
     , OffsetBits(offsetBits)
     , Cells(cells)
+    , AVX2(avx2)
   {
   }
 
@@ -74,6 +98,7 @@ struct RayIntegrator
   float Terminate;
   std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
   const CellMask* Cells;    // the second skipping level, or null
+  bool AVX2;                // take chunks with the AVX2 copy of the passes
 
   // Per ray.
   float O[3], D[3];
@@ -158,11 +183,11 @@ private:
   {
     if (this->NeedGradient)
     {
-      this->Cells ? this->TakeChunk<true, true>() : this->TakeChunk<true, false>();
+      this->Cells ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
     }
     else
     {
-      this->Cells ? this->TakeChunk<false, true>() : this->TakeChunk<false, false>();
+      this->Cells ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
     }
     this->Pending = 0;
   }
@@ -170,8 +195,36 @@ private:
   // One copy per (gradient needed, cell mask present), so that neither test is in a loop.
   // Everything the loops read is in locals: stores to the arrays and accumulators could
   // otherwise alias the tables and members, and the compiler would reload them every sample.
+  // The chunk's passes in the copy for the CPU's instruction set (see UseAVX2).
   template <bool Gradient, bool Masked>
-  void TakeChunk()
+  void TakeChunkFor()
+  {
+#if VTKPARC_HAVE_AVX2_KERNEL
+    if (this->AVX2)
+    {
+      this->TakeChunkAVX2<Gradient, Masked>();
+      return;
+    }
+#endif
+    this->TakeChunkBaseline<Gradient, Masked>();
+  }
+
+  template <bool Gradient, bool Masked>
+  void TakeChunkBaseline()
+  {
+    this->TakeChunk<Gradient, Masked>();
+  }
+
+#if VTKPARC_HAVE_AVX2_KERNEL
+  template <bool Gradient, bool Masked>
+  __attribute__((target("avx2"))) void TakeChunkAVX2()
+  {
+    this->TakeChunk<Gradient, Masked>();
+  }
+#endif
+
+  template <bool Gradient, bool Masked>
+  VTKPARC_KERNEL_INLINE void TakeChunk()
   {
     const int n = this->Pending;
     const float* gradientOpacity = this->Tables.GradientOpacity.data();
@@ -435,12 +488,13 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
       volume.GradientUnit);
   const Shader& lighting = shader;
 
+  const bool avx2 = UseAVX2(options);
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
       RayIntegrator<T, Offset> ray(sampler, tables, shading, lighting, volume, needGradient,
         coordinate, gradientScale, static_cast<float>(options.EarlyTerminationOpacity), offset.Bits,
-        cells);
+        cells, avx2);
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];

@@ -44,6 +44,12 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * taken. Each ray's interval is clipped against them once, before its samples.
    */
   std::vector<ClipPlane> ClippingPlanes;
+  /**
+   * Cast with the baseline instruction set even where the CPU has AVX2 (the casting loop is
+   * compiled for both and picked by the CPU). The pictures are the same bit for bit; this is
+   * for the test that shows it, and for measuring what AVX2 buys.
+   */
+  bool BaselineInstructionsOnly = false;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics

@@ -497,6 +497,24 @@ int CountOpaqueInClearCells(const VolumeSamples<T>& volume, const Classification
   return wrong;
 }
 
+// The casting loop is compiled for the baseline instruction set and for AVX2 (picked by the
+// CPU): both must give the same bits. `image` and `depth` were cast with the CPU's choice.
+template <typename T>
+void CheckInstructionSets(const char* name, const VolumeSamples<T>& volume,
+  const ClassificationTables& tables, const ShadingParameters& shading, const Occupancy& occ,
+  const RayBounds* bounds, const RayGeometry& g, const CastOptions& options,
+  const std::vector<float>& image, const std::vector<float>& depth)
+{
+  CastOptions baseline = options;
+  baseline.BaselineInstructionsOnly = true;
+  std::vector<float> b, db;
+  CastStatistics sb;
+  CastRays(volume, tables, shading, occ, bounds, g, baseline, nullptr, b, db, sb);
+  PARC_CHECK(b == image && db == depth,
+    "%s: the baseline instruction set's image differs from the CPU's choice (max %g)", name,
+    MaxDifference(b, image));
+}
+
 template <typename T>
 void CheckCellMask(const char* name, const std::vector<T>& samples, const int dims[3], double lo,
   double hi, std::mt19937& rng)
@@ -546,6 +564,7 @@ void CheckCellMask(const char* name, const std::vector<T>& samples, const int di
   CastStatistics sa, sb;
   ShadingParameters shading;
   CastRays(volume, tables, shading, occ, &bounds, g, options, nullptr, a, da, sa);
+  CheckInstructionSets(name, volume, tables, shading, occ, &bounds, g, options, a, da);
   Occupancy noMask = occ;
   noMask.Cells = CellMask();
   CastRays(volume, tables, shading, noMask, &bounds, g, options, nullptr, b, db, sb);
@@ -647,6 +666,8 @@ void TestGradientsAtSamples()
       s.Volume.Gradient = nullptr;
       s.Volume.GradientAtSamples = true;
       CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, b, db, sb);
+      CheckInstructionSets("shaded, gradients at the samples", s.Volume, s.Tables, s.Shading, s.Occ,
+        &bounds, g, o, b, db);
       PARC_CHECK(a == b && da == db && sa.VisibleSamples > 0,
         "%s spacing %d: gradients at the samples differ from the stored ones (max %g)",
         linear ? "trilinear" : "nearest", variant, MaxDifference(a, b));
