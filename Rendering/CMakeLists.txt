@@ -42,9 +42,3 @@ vtk_module_add_module(PARC::Rendering
   NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
   NOWRAP_HEADERS ${raycaster_headers} ${compositing_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)
-
-# The display's float -> 8-bit conversion vectorises only where comparisons may be if-converted
-# (GCC keeps branches under -ftrapping-math); the file raises no floating-point traps.
-if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(vtkPARCRayCastImage.cxx PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
-endif ()

@@ -7,10 +7,16 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderUtilities.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
 #include "vtkPointData.h"
-#include "vtkRayCastImageDisplayHelper.h"
-#include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,16 +24,7 @@
 
 namespace vtkparc
 {
-RayCastImage::RayCastImage()
-{
-  this->Display =
-    vtkSmartPointer<vtkRayCastImageDisplayHelper>::Take(vtkRayCastImageDisplayHelper::New());
-  if (this->Display)
-  {
-    this->Display->PreMultipliedColorsOn();
-    this->Display->SetPixelScale(1.0);
-  }
-}
+RayCastImage::RayCastImage() = default;
 
 RayCastImage::~RayCastImage() = default;
 
@@ -57,15 +54,21 @@ const float* RayCastImage::CaptureOpaqueDepth(vtkRenderer* ren, const RayGeometr
   {
     return nullptr;
   }
+  // Each ray takes the depth of the window pixel its NDC position falls in (its own pixel
+  // with one ray per pixel).
+  const auto windowPixel = [](double ndc, int pixels)
+  {
+    return std::min(
+      pixels - 1, std::max(0, static_cast<int>(std::floor((ndc + 1) * 0.5 * pixels))));
+  };
   this->MaxDistance.assign(static_cast<std::size_t>(W) * H, std::numeric_limits<float>::infinity());
   for (int j = 0; j < H; ++j)
   {
-    const int wy = std::min(
-      size[1] - 1, static_cast<int>(std::lround(j * (size[1] - 1.0) / std::max(H - 1, 1))));
     for (int i = 0; i < W; ++i)
     {
-      const int wx = std::min(
-        size[0] - 1, static_cast<int>(std::lround(i * (size[0] - 1.0) / std::max(W - 1, 1))));
+      double x, y;
+      g.PixelToNDC(i, j, x, y);
+      const int wx = windowPixel(x, size[0]), wy = windowPixel(y, size[1]);
       const float zv = z[static_cast<std::size_t>(wy) * size[0] + wx];
       if (zv < 1.0f)
       {
@@ -78,37 +81,99 @@ const float* RayCastImage::CaptureOpaqueDepth(vtkRenderer* ren, const RayGeometr
 }
 
 //------------------------------------------------------------------------------
-void RayCastImage::DisplayOn(vtkRenderer* ren, vtkVolume* vol)
+bool RayCastImage::CanDisplay(vtkRenderer* ren)
 {
-  // The whole image (the helper maps its first and last texel centres to the viewport's
-  // edges, which is where the rays were cast), as premultiplied 8-bit RGBA.
+  return ren && vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+}
+
+void RayCastImage::DisplayOn(vtkRenderer* ren)
+{
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   const int W = this->Width, H = this->Height;
-  this->Bytes.resize(4 * static_cast<std::size_t>(W) * H);
-  // Select-style clamps and plain pointers, so that the compiler vectorises the conversion
-  // (with -fno-trapping-math for this file, see CMakeLists.txt); the same bytes as clamping
-  // with std::min/max for every value the caster writes.
-  const std::size_t n = this->Bytes.size();
-  const float* rgba = this->RGBA.data();
-  unsigned char* bytes = this->Bytes.data();
-  for (std::size_t k = 0; k < n; ++k)
+  if (!window || W <= 0 || H <= 0 || this->RGBA.size() != 4 * static_cast<std::size_t>(W) * H)
   {
-    float v = rgba[k];
-    v = v > 0.0f ? v : 0.0f;
-    v = v < 1.0f ? v : 1.0f;
-    bytes[k] = static_cast<unsigned char>(static_cast<int>(v * 255.0f + 0.5f));
+    return;
   }
-  int memory[2] = { W, H };
-  int imageOrigin[2] = { 0, 0 };
-  // Rays already end at opaque geometry: draw the image in front of it (near plane).
-  this->Display->RenderTexture(
-    vol, ren, memory, memory, memory, imageOrigin, 1e-6f, this->Bytes.data());
+  if (window != this->DisplayWindow)
+  {
+    // Drawn into another window before (which may be gone, with its shader cache): the
+    // texture and the program belong to that context.
+    if (this->DisplayWindow)
+    {
+      this->ReleaseGraphicsResources(this->DisplayWindow);
+    }
+    this->Quad.reset();
+    this->DisplayWindow = window;
+  }
+  if (!this->Texture)
+  {
+    this->Texture = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  vtkTextureObject* texture = this->Texture;
+  texture->SetContext(window);
+  // A ray per pixel: each pixel shows its own texel, exactly. Fewer rays (ImageSampleDistance
+  // > 1): bilinear between the ray centres, which lie on the texel centres.
+  const int* size = ren->GetSize();
+  const int filter =
+    size[0] == W && size[1] == H ? vtkTextureObject::Nearest : vtkTextureObject::Linear;
+  texture->SetMinificationFilter(filter);
+  texture->SetMagnificationFilter(filter);
+  texture->SetWrapS(vtkTextureObject::ClampToEdge);
+  texture->SetWrapT(vtkTextureObject::ClampToEdge);
+  if (!texture->Create2DFromRaw(W, H, 4, VTK_FLOAT, this->RGBA.data()))
+  {
+    return;
+  }
+
+  if (!this->Quad)
+  {
+    // The full-viewport quad's texture coordinates run from 0 to 1: texel edges on the
+    // viewport's edges, texel (i, j) over pixel (i, j).
+    std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", "uniform sampler2D rays;");
+    vtkShaderProgram::Substitute(
+      fs, "//VTK::FSQ::Impl", "gl_FragData[0] = texture2D(rays, texCoord);");
+    this->Quad.reset(new vtkOpenGLQuadHelper(
+      window, vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fs.c_str(), ""));
+  }
+  else
+  {
+    window->GetShaderCache()->ReadyShaderProgram(this->Quad->Program);
+  }
+  if (!this->Quad->Program || !this->Quad->Program->GetCompiled())
+  {
+    return; // VTK's shader cache has reported why
+  }
+
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  // The rays already end at the opaque geometry's depth: draw over everything, leave the
+  // depth buffer to the geometry (VTK's volumes do not write depth either).
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDepthMask(GL_FALSE);
+  state->vtkglEnable(GL_BLEND);
+  // Premultiplied colour over what is there, alpha too (for a transparent background).
+  state->vtkglBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  texture->Activate();
+  this->Quad->Program->SetUniformi("rays", texture->GetTextureUnit());
+  this->Quad->Render();
+  texture->Deactivate();
 }
 
 void RayCastImage::ReleaseGraphicsResources(vtkWindow* window)
 {
-  if (this->Display)
+  if (this->Texture)
   {
-    this->Display->ReleaseGraphicsResources(window);
+    this->Texture->ReleaseGraphicsResources(window);
+  }
+  if (this->Quad)
+  {
+    // vtkOpenGLQuadHelper is to be destroyed when its resources go.
+    this->Quad->ReleaseGraphicsResources(window);
+    this->Quad.reset();
   }
 }
 

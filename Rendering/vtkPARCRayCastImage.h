@@ -3,7 +3,14 @@
 /**
  * @file   vtkPARCRayCastImage.h
  * @brief  The mapper's image: float RGBA and depth per ray, the opaque geometry's depth the
- *         rays end at, drawing through vtkRayCastImageDisplayHelper, and GetLastImage().
+ *         rays end at, drawing it into the renderer's viewport, and GetLastImage().
+ *
+ * Ray (i, j) goes through the centre of pixel (i, j) (vtkPARCRayGeometry.h), and the image is
+ * drawn as a texture whose texel edges lie on the viewport's edges, so that each texel covers
+ * exactly its own pixel: nearest filtering when there is a ray per pixel (the pixel shows its
+ * ray, nothing blended in), bilinear between ray centres when ImageSampleDistance casts fewer.
+ * The float RGBA goes to the GPU as it is (no 8-bit texture on the way) and is blended with
+ * ONE, ONE_MINUS_SRC_ALPHA (premultiplied colour), so the framebuffer rounds once.
  */
 #ifndef vtkPARCRayCastImage_h
 #define vtkPARCRayCastImage_h
@@ -11,13 +18,15 @@
 #include "vtkPARCRenderingModule.h" // for export macro
 
 #include "vtkSmartPointer.h" // for members
+#include "vtkWeakPointer.h"  // for members
 
+#include <memory> // for std::unique_ptr
 #include <vector>
 
 class vtkImageData;
-class vtkRayCastImageDisplayHelper;
+class vtkOpenGLQuadHelper;
 class vtkRenderer;
-class vtkVolume;
+class vtkTextureObject;
 class vtkWindow;
 
 namespace vtkparc
@@ -46,10 +55,15 @@ public:
   /// The per-ray end distances (resized to Width x Height) that ranks share by broadcast.
   std::vector<float>& GetOpaqueDepth() { return this->MaxDistance; }
 
-  /// Whether a display helper override is registered (VTK::RenderingVolumeOpenGL2).
-  bool CanDisplay() const { return this->Display != nullptr; }
-  /// Draw RGBA over the renderer's viewport, in front of its opaque geometry.
-  void DisplayOn(vtkRenderer* renderer, vtkVolume* volume);
+  /// Whether `renderer` draws into an OpenGL window (vtkOpenGLRenderWindow), where DisplayOn
+  /// can draw.
+  static bool CanDisplay(vtkRenderer* renderer);
+  /**
+   * Draw RGBA over the renderer's viewport, in front of its opaque geometry (the rays already
+   * end at it, so no depth test) and without writing depth, as VTK's ray-cast display helper
+   * does; the GL state it changes is restored.
+   */
+  void DisplayOn(vtkRenderer* renderer);
   void ReleaseGraphicsResources(vtkWindow* window);
 
   /// RGBA and Depth changed: the next GetImage() copies them again.
@@ -62,10 +76,11 @@ private:
   RayCastImage& operator=(const RayCastImage&) = delete;
 
   std::vector<float> MaxDistance;
-  std::vector<unsigned char> Bytes;
   vtkSmartPointer<vtkImageData> Image;
   bool Stale = true;
-  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+  vtkSmartPointer<vtkTextureObject> Texture;
+  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+  vtkWeakPointer<vtkWindow> DisplayWindow; ///< the window Texture and Quad were made for
 };
 
 } // namespace vtkparc

@@ -159,30 +159,14 @@ void RayGeometry::Prepare()
 
 void RayGeometry::PixelToNDC(double i, double j, double& x, double& y) const
 {
-  if (this->EdgeToEdge)
-  {
-    x = this->ViewportWidth > 1 ? 2.0 * (this->X0 + i) / (this->ViewportWidth - 1) - 1.0 : 0.0;
-    y = this->ViewportHeight > 1 ? 2.0 * (this->Y0 + j) / (this->ViewportHeight - 1) - 1.0 : 0.0;
-  }
-  else
-  {
-    x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
-    y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
-  }
+  x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
+  y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
 }
 
 void RayGeometry::NDCToPixel(double x, double y, double& i, double& j) const
 {
-  if (this->EdgeToEdge)
-  {
-    i = (x + 1) * 0.5 * std::max(this->ViewportWidth - 1, 1) - this->X0;
-    j = (y + 1) * 0.5 * std::max(this->ViewportHeight - 1, 1) - this->Y0;
-  }
-  else
-  {
-    i = (x + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
-    j = (y + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
-  }
+  i = (x + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
+  j = (y + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
 }
 
 void RayGeometry::WorldRay(int i, int j, double origin[3], double direction[3]) const

@@ -96,11 +96,10 @@ inline bool ClipToPlanes(const double o[3], const double d[3], const std::vector
 
 /**
  * How pixels become rays. Pixel (i, j) of a Width x Height image is the ray through normalized
- * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1)
- * (pixel centres; the image may be a sub-rectangle at (X0, Y0) of a larger viewport), or, with
- * EdgeToEdge, through (2 i / (ViewportWidth - 1) - 1, ...): the first and last pixels on the
- * viewport's edges. The latter is where vtkRayCastImageDisplayHelper draws texel centres when it
- * stretches an image over the viewport, so a displayed image shows each ray where it was cast.
+ * device coordinates (2 (X0 + i + 0.5) / ViewportWidth - 1, 2 (Y0 + j + 0.5) / ViewportHeight - 1):
+ * its pixel's centre (the image may be a sub-rectangle at (X0, Y0) of a larger viewport), where
+ * OpenGL samples a pixel and where a texture drawn texel edge to viewport edge has the texel's
+ * centre, so the displayed image shows each ray exactly where it was cast.
  */
 struct VTKPARCRENDERING_EXPORT RayGeometry
 {
@@ -116,7 +115,6 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   std::array<double, 3> Eye{ { 0, 0, 0 } };
   std::array<double, 3> ViewDirection{ { 0, 0, -1 } };
   bool Perspective = true;
-  bool EdgeToEdge = false;
   int ViewportWidth = 1, ViewportHeight = 1;
   int X0 = 0, Y0 = 0, Width = 1, Height = 1;
 

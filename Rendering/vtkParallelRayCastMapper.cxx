@@ -1236,7 +1236,7 @@ void vtkParallelRayCastMapper::vtkInternals::DisplayRenderedImage(vtkRenderer* r
 {
   vtkParallelRayCastMapper* self = this->Self;
   const auto stageStart = Clock::now();
-  this->Image.DisplayOn(ren, vol);
+  this->Image.DisplayOn(ren);
   self->DisplayTime = Milliseconds(stageStart);
   if (self->ReportProgress)
   {
@@ -1277,10 +1277,10 @@ std::string vtkParallelRayCastMapper::vtkInternals::GatherProperty(vtkVolume* vo
        << ") are not a box (each minimum must not exceed its maximum); nothing drawn.";
     problem = os.str();
   }
-  if (problem.empty() && !this->Image.CanDisplay())
+  if (problem.empty() && !vtkparc::RayCastImage::CanDisplay(this->Renderer))
   {
-    problem = "No vtkRayCastImageDisplayHelper override is registered; link or import "
-              "VTK::RenderingVolumeOpenGL2.";
+    problem = "The renderer's window is not an OpenGL render window (vtkOpenGLRenderWindow, "
+              "VTK::RenderingOpenGL2), which the mapper draws its image into; nothing drawn.";
   }
   return problem;
 }
@@ -1754,8 +1754,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
   camera->GetPosition(g.Eye.data());
   camera->GetDirectionOfProjection(g.ViewDirection.data());
   g.Perspective = !camera->GetParallelProjection();
-  // Rays where the display helper shows texel centres: edge to edge over the viewport.
-  g.EdgeToEdge = true;
+  // Ray (i, j) through the centre of pixel (i, j), the texel RayCastImage draws over it.
   g.ViewportWidth = this->Width;
   g.ViewportHeight = this->Height;
   g.X0 = g.Y0 = 0;

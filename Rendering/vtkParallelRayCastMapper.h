@@ -13,10 +13,11 @@
  * Per render it (1) scan-converts the boundary faces of the non-empty PARC cubes into a
  * front and a back distance per ray, (2) casts the rays between those bounds, walking the
  * cube lattice and sampling only inside non-empty cubes, front to back with opacity
- * correction and early termination, threaded with vtkSMPTools, and (3) draws the image through
- * vtkRayCastImageDisplayHelper, so Render(), vtkWindowToImageFilter and regression tests work
- * as with vtkFixedPointVolumeRayCastMapper. Opaque geometry already in the renderer ends the
- * rays at its depth.
+ * correction and early termination, threaded with vtkSMPTools, and (3) draws the image into
+ * the renderer's viewport, one texel per pixel (each ray goes through its pixel's centre), so
+ * Render(), vtkWindowToImageFilter and regression tests work as with
+ * vtkFixedPointVolumeRayCastMapper and a screenshot is the float image over what was drawn
+ * before, rounded once. Opaque geometry already in the renderer ends the rays at its depth.
  *
  * Cubes are classified by the opacity table the casting looks up, so skipping never changes
  * the picture; the voxel pass (cube min/max) runs only when the input changes, the

@@ -7,8 +7,8 @@
 
 The classes are ordinary VTK algorithms and work with python3-paraview's `vtkmodules`.
 """
-# The mapper draws through vtkRayCastImageDisplayHelper, whose OpenGL override lives here.
-import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
+# The mapper draws into OpenGL render windows, whose vtkRenderWindow override lives here.
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 from .vtkPARCFilters import *  # noqa: F401,F403
 from .vtkPARCRendering import *  # noqa: F401,F403

@@ -48,8 +48,8 @@ FLOAT_TOLERANCE = 1e-4
 # over a transparent background, 8 bits a channel, then put over the background), which moves
 # a few hundred channels of semi-transparent pixels by up to ~30 levels even where the float
 # images are equal, for ParaView's own "Volume" representation as much as for this one (max
-# 31 between 1 and 2 ranks on this scene). Measured here at N = 2, 4: mean 0.15-0.25, 99.5th
-# percentile 6-8, max 28-33. So: the mean over the image, and the 99.5th percentile, which a
+# 31 between 1 and 2 ranks on this scene). Measured here at N = 2, 4: mean 0.18-0.25, 99.5th
+# percentile 8-9, max 30-46. So: the mean over the image, and the 99.5th percentile, which a
 # seam (a line of wrong pixels across the volume, 0.5% of a 128 x 128 image) would exceed.
 PNG_MEAN_TOLERANCE = 0.5
 PNG_P995_TOLERANCE = 24.0

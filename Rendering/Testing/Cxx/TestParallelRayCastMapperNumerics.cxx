@@ -327,10 +327,10 @@ void CaseInf()
       const Image a = Render(clean, property, view, options);
       const Image b = Render(one, property, view, options);
       // Pixel of world (x, y): the image spans the parallel scale (45) around the centre,
-      // edge to edge.
-      const double perPixel = 90.0 / (width - 1);
-      const double px = (voxel[0] - Centre[0] + 45) / perPixel;
-      const double py = (voxel[1] - Centre[1] + 45) / perPixel;
+      // its rays through the pixels' centres.
+      const double perPixel = 90.0 / width;
+      const double px = (voxel[0] - Centre[0] + 45) / perPixel - 0.5;
+      const double py = (voxel[1] - Centre[1] + 45) / perPixel - 0.5;
       const double radius = 2.5 / perPixel + 2;
       double far = 0, nearDiff = 0;
       for (int j = 0; j < width && a.size() == b.size(); ++j)

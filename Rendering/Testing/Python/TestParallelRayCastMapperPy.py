@@ -13,7 +13,9 @@ import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer, vtkRenderWindow,
+                                         vtkVolume, vtkWindowToImageFilter)
 from vtkmodules.vtkTestingRendering import vtkTesting
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
@@ -22,7 +24,7 @@ import vtkparc
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 DATA = os.environ.get("VTKPARC_DATA_DIR", os.path.join(ROOT, "Data"))
 sys.path.insert(0, os.path.join(ROOT, "Scripts"))
-from parc_datasets import load_image, raw_reader, volume_property  # noqa: E402
+from parc_datasets import load_image, raw_reader, scene_property, volume_property  # noqa: E402
 BASELINES, TEMP = (os.path.abspath(p) for p in sys.argv[1:3])
 del sys.argv[1:3]  # the rest is for unittest
 
@@ -46,7 +48,7 @@ def neghip_property():
     return volume_property("neghip")
 
 
-def scene(data, prop, size=300):
+def scene(data, prop, size=300, height=None):
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetInputData(data)
     volume = vtkVolume()
@@ -55,10 +57,26 @@ def scene(data, prop, size=300):
     ren = vtkRenderer()
     ren.AddVolume(volume)
     rw = vtkRenderWindow()
-    rw.SetSize(size, size)
+    rw.SetSize(size, height or size)
     rw.SetMultiSamples(0)
     rw.AddRenderer(ren)
     return mapper, ren, rw
+
+
+def bilinear_at_pixel_centres(image, width, height):
+    """`image` (h, w, c), texel edges on the edges of a width x height viewport, sampled
+    bilinearly at the viewport's pixel centres (clamped at the border, as the texture is)."""
+    h, w = image.shape[:2]
+
+    def weights(pixels, texels):
+        u = np.clip((np.arange(pixels) + 0.5) * texels / pixels - 0.5, 0, texels - 1)
+        i0 = np.minimum(np.floor(u).astype(int), texels - 1)
+        return i0, np.minimum(i0 + 1, texels - 1), u - i0
+
+    x0, x1, fx = weights(width, w)
+    y0, y1, fy = weights(height, h)
+    rows = image[y0] * (1 - fy)[:, None, None] + image[y1] * fy[:, None, None]
+    return rows[:, x0] * (1 - fx)[None, :, None] + rows[:, x1] * fx[None, :, None]
 
 
 class TestParallelRayCastMapperPy(unittest.TestCase):
@@ -149,6 +167,100 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         mapper.SetMaximumGradientMemory(1024)
         self.assertTrue(np.array_equal(stored, self.render_rgba(mapper, rw)))
         self.assertGreater(mapper.GetGradientMemory(), 0)
+
+    def test_screenshot_is_the_float_image_over_what_was_drawn(self):
+        # Ray (i, j) goes through pixel (i, j)'s centre and the display draws texel (i, j) on
+        # that pixel, premultiplied over what is there: the window is the float image over the
+        # window without the volume, rounded (1.5/255 per channel: an 8-bit framebuffer rounds
+        # the blend, and Mesa's llvmpipe the fragment's colour and alpha before it). With
+        # ImageSampleDistance 2 a pixel shows the bilinear blend of the rays around
+        # its centre (texel centres on the rays). A display that stretches or shifts the image
+        # by half a pixel is 20-50/255 off at edges. Curated and seeded random transfer
+        # functions, wide and tall windows, perspective and parallel, opaque geometry.
+        data = neghip()
+        for k, seed in enumerate((-1, 4, 9, 23)):
+            width, height = ((104, 77), (77, 104))[k % 2]
+            mapper, ren, rw = scene(data, scene_property("neghip", seed, (0, 255)), width, height)
+            ren.SetBackground(0.1, 0.1, 0.15)
+            if k >= 2:
+                sphere = vtkSphereSource()
+                sphere.SetCenter(40, 30, 32)
+                sphere.SetRadius(14)
+                actor = vtkActor()
+                actor.SetMapper(vtkPolyDataMapper())
+                actor.GetMapper().SetInputConnection(sphere.GetOutputPort())
+                ren.AddActor(actor)
+            cam = ren.GetActiveCamera()
+            cam.SetParallelProjection(k % 2 == 1)
+            ren.ResetCamera()
+            cam.Azimuth(25 + 40 * k)
+            cam.Elevation(15)
+            cam.Zoom(1.5)
+            ren.ResetCameraClippingRange()
+            for sample_distance in (1, 2):
+                mapper.SetImageSampleDistance(sample_distance)
+                rw.Render()
+                shot = self.grab(rw)
+                out = mapper.GetLastImage()
+                w, h, _ = out.GetDimensions()
+                rgba = vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4).astype(float)
+                ren.GetVolumes().GetItemAsObject(0).VisibilityOff()
+                rw.Render()
+                under = self.grab(rw)
+                ren.GetVolumes().GetItemAsObject(0).VisibilityOn()
+                if sample_distance > 1:
+                    rgba = bilinear_at_pixel_centres(rgba, width, height)
+                expected = 255 * rgba[:, :, :3] + (1 - rgba[:, :, 3:4]) * under
+                diff = np.abs(shot - expected).max()
+                print(f"seed {seed} {width}x{height} image sample distance {sample_distance}: "
+                      f"screenshot - float over background max {diff:.2f}/255")
+                self.assertGreater(rgba[:, :, 3].max(), 0.1)
+                self.assertLessEqual(diff, 1.5 if sample_distance == 1 else 2.5, (seed, sample_distance))
+
+    def test_one_mapper_in_several_windows(self):
+        # The display's texture and shader belong to one window's context: a mapper shown in
+        # another window, back in the first, and after its window is gone draws the same.
+        import gc
+        mapper = vtkparc.vtkParallelRayCastMapper()
+        mapper.SetInputData(neghip())
+        volume = vtkVolume()
+        volume.SetMapper(mapper)
+        volume.SetProperty(neghip_property())
+
+        def window():
+            ren = vtkRenderer()
+            ren.AddVolume(volume)
+            rw = vtkRenderWindow()
+            rw.SetSize(64, 48)
+            rw.SetMultiSamples(0)
+            rw.AddRenderer(ren)
+            ren.ResetCamera()
+            rw.Render()
+            return ren, rw
+
+        ren_a, rw_a = window()
+        first = self.grab(rw_a)
+        ren_b, rw_b = window()
+        self.assertTrue(np.array_equal(self.grab(rw_b), first))
+        rw_a.Render()
+        self.assertTrue(np.array_equal(self.grab(rw_a), first))
+        ren_a.RemoveVolume(volume)
+        rw_a.Finalize()
+        del ren_a, rw_a
+        gc.collect()
+        rw_b.Render()
+        self.assertTrue(np.array_equal(self.grab(rw_b), first))
+        self.assertGreater(first.max(), 100)
+
+    @staticmethod
+    def grab(rw):
+        grabber = vtkWindowToImageFilter()
+        grabber.SetInput(rw)
+        grabber.SetInputBufferTypeToRGB()
+        grabber.ReadFrontBufferOff()
+        grabber.Update()
+        w, h, _ = grabber.GetOutput().GetDimensions()
+        return vtk_to_numpy(grabber.GetOutput().GetPointData().GetScalars()).reshape(h, w, 3).astype(float)
 
     def test_depth_and_counters(self):
         mapper, ren, rw = scene(neghip(), neghip_property(), 96)
