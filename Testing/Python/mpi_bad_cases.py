@@ -6,9 +6,11 @@ The distributed mapper's bad cases, each ending in a clear error or a correct im
 in a hang (ctest's timeout would catch one):
 - more ranks than slabs: a volume of 2 cube slabs on 3 ranks renders, equal to serial;
 - ranks that disagree on the input's whole extent: every rank reports an error, none waits;
-- a rank whose input has no scalars: every rank reports an error;
+- a rank whose input has no scalars: every rank reports an error, the other ranks' saying that
+  another rank cannot read its piece (not an empty message);
 - a rank whose reader fails (its file is missing): every rank reports an error, the failing
-  rank's naming the reader (it would otherwise render the reader's uninitialised image);
+  rank's naming the reader (it would otherwise render the reader's uninitialised image), the
+  others' saying that another rank cannot read its piece;
 - ranks that disagree on the camera, or on the compositing method: every rank reports an
   error (the frame key every rank posts first), for binary swap and the pipeline;
 - the pipeline with more ranks than slabs over two frames: the empty rank is left out of the
@@ -109,6 +111,12 @@ def render(data, ctrl, level=-1, method=0, eye=(3, 2, 4), frames=1, everywhere=F
     return rgba, errors
 
 
+def another_rank(errors):
+    """A healthy rank's one error, when another rank's piece is bad: it says so (it was once an
+    empty message after the class name)."""
+    return len(errors) == 1 and "Another rank cannot read its piece" in errors[0]
+
+
 ok = True
 # More ranks (3) than slabs (level 1: 2 cube slabs): one rank has nothing and still composites.
 parallel, errors = render(blob(9), controller, level=1)
@@ -123,8 +131,9 @@ print(f"rank {rank} disagreeing extents: {len(errors)} error(s)", flush=True)
 ok &= len(errors) == 1
 # A rank without scalars.
 _, errors = render(blob(9, scalars=rank != 2), controller)
-print(f"rank {rank} missing scalars: {len(errors)} error(s)", flush=True)
-ok &= len(errors) == 1
+print(f"rank {rank} missing scalars on rank 2: {len(errors)} error(s): {errors[-1].strip().splitlines()[-1] if errors else ''}",
+      flush=True)
+ok &= len(errors) == 1 and ("scalars" in errors[0] if rank == 2 else another_rank(errors))
 # A rank whose reader fails (its file is missing): the reader reports an error yet hands on an
 # image of the right extent; every rank must stop with an error, not render garbage.
 raw = os.path.join(tempfile.gettempdir(), f"parc-bad-cases-{os.getppid()}.raw")
@@ -143,7 +152,7 @@ _, errors = render(reader, controller)
 named = bool(errors) and "vtkImageReader2" in errors[0]
 print(f"rank {rank} failing reader on rank 1: {len(errors)} error(s){' naming the reader' if named else ''}",
       flush=True)
-ok &= len(errors) == 1 and (named if rank == 1 else True)
+ok &= len(errors) == 1 and (named if rank == 1 else another_rank(errors))
 controller.Barrier()
 if rank == 0:
     os.remove(raw)
