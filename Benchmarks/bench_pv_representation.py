@@ -18,10 +18,14 @@ the mapper composites) and with "ParaView Pieces" (ParaView's pieces and composi
 
 Error: RMSE (1/255, RGB) of each screenshot against the reference integrator's float image
 (vtkParallelRayCastMapper.UseReferenceIntegrator: double precision, exact transfer functions,
-1/16-voxel steps) of the same view composited over the background in floating point, i.e. the
-picture before any 8-bit display path; serial, in this process. For PARC Ray Cast where rank 0
-holds the whole float image (1 rank, PARC Slabs) also the RMSE of that image composited the same
-way ("ray" RMSE: the rays, before VTK's ray-cast image display and ParaView's compositing).
+1/16-voxel steps, one ray through each pixel's centre, as OpenGL samples a pixel) of the same
+view composited over the background in floating point, i.e. the picture before any 8-bit
+display path; serial, in this process. Over the whole image (median_rmse_255: the background's
+own rounding, 0.43/255 for this one, is in every representation's figure) and over the pixels
+the volume covers (median_volume_rmse_255: reference alpha >= 1/255). For PARC Ray Cast where
+rank 0 holds the whole float image (1 rank, PARC Slabs) also the RMSE of that image composited
+the same way ("ray" RMSE: the rays, before the display and ParaView's compositing). --keep DIR
+keeps the screenshots, float images and references (.npy) for a closer look.
 
 Writes results/pv_representation.csv (one row per representation and rank count) and
 results/pv_representation.png (time per frame and RMSE against ranks). The speed-up in the
@@ -170,7 +174,8 @@ def reference(args, image, k):
     rw.Render()
     out = mapper.GetLastImage()
     w, h, _ = out.GetDimensions()
-    return over_background(vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4))
+    rgba = vtk_to_numpy(out.GetPointData().GetArray("RGBA")).reshape(h, w, 4)
+    return over_background(rgba), rgba[:, :, 3] >= 1.0 / 255
 
 
 def load_png(path):
@@ -192,6 +197,7 @@ def main():
     p.add_argument("--error-views", type=int, default=3)
     p.add_argument("--ranks", default="1,2,4")
     p.add_argument("--timeout", type=int, default=900)
+    p.add_argument("--keep", help="directory to keep screenshots, float images and references in")
     # --child: the pvbatch side
     p.add_argument("--child", action="store_true")
     for opt in ("plugin", "vti", "representation", "mode", "shots", "tag"):
@@ -210,7 +216,9 @@ def main():
     env["LP_NUM_THREADS"] = "1"  # llvmpipe too: one core per rank for every representation
     env["PYTHONPATH"] = os.pathsep.join([env["PYTHONPATH"], bench_common.SCRIPTS])
     os.makedirs(args.out, exist_ok=True)
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as scratch:
+        tmp = os.path.abspath(args.keep) if args.keep else scratch
+        os.makedirs(tmp, exist_ok=True)
         image = load_image(args.dataset, bench_common.DATA)
         vti = os.path.join(tmp, f"{args.dataset}.vti")
         writer = vtkXMLImageDataWriter()
@@ -239,20 +247,25 @@ def main():
                 print(f"{rep:14s} {mode or '':16s} N={n}: median {statistics.median(result['ms']):8.1f} ms/frame "
                       f"({time.perf_counter() - t0:.0f} s run)", flush=True)
         # Errors against the reference integrator, one reference per error view.
-        refs = {}
+        refs, covered = {}, {}
         for k in error_views(args.frames, args.error_views):
             t0 = time.perf_counter()
-            refs[k] = reference(args, image, k)
+            refs[k], covered[k] = reference(args, image, k)
+            if args.keep:
+                np.save(os.path.join(tmp, f"reference_view{k}.npy"), refs[k])
+                np.save(os.path.join(tmp, f"reference_covered_view{k}.npy"), covered[k])
             print(f"reference view {k}: {time.perf_counter() - t0:.0f} s", flush=True)
         rows = []
         for r in runs:
             rmse = [math.sqrt(float(np.mean((load_png(path) - refs[int(k)]) ** 2))) for k, path in r["shots"].items()]
+            volume_rmse = [math.sqrt(float(np.mean((load_png(path) - refs[int(k)])[covered[int(k)]] ** 2)))
+                           for k, path in r["shots"].items()]
             rays = [math.sqrt(float(np.mean((np.load(path + ".npy") - refs[int(k)]) ** 2)))
                     for k, path in r["shots"].items() if os.path.exists(path + ".npy")]
             rows.append(dict(dataset=args.dataset, size=args.size, representation=r["representation"], mode=r["mode"],
                              ranks=r["ranks"], median_ms=statistics.median(r["ms"]), min_ms=min(r["ms"]),
                              max_ms=max(r["ms"]), frames=len(r["ms"]), median_rmse_255=statistics.median(rmse),
-                             max_rmse_255=max(rmse),
+                             max_rmse_255=max(rmse), median_volume_rmse_255=statistics.median(volume_rmse),
                              median_ray_rmse_255=statistics.median(rays) if rays else "",
                              ms_per_frame=" ".join(f"{t:.1f}" for t in r["ms"])))
     base = {row["ranks"]: row["median_ms"] for row in rows if row["representation"] == "Volume"}
@@ -265,8 +278,8 @@ def main():
         w.writerows(rows)
     for row in rows:
         print(f"{row['representation']:14s} {row['mode']:16s} N={row['ranks']}: {row['median_ms']:8.1f} ms/frame "
-              f"(x{row['speedup_vs_volume']:.2f} vs Volume)  RMSE {row['median_rmse_255']:.2f}/255 "
-              f"(max {row['max_rmse_255']:.2f})" +
+              f"(x{row['speedup_vs_volume']:.2f} vs Volume)  RMSE {row['median_rmse_255']:.3f}/255 "
+              f"(max {row['max_rmse_255']:.3f}, volume pixels {row['median_volume_rmse_255']:.3f})" +
               (f", rays {row['median_ray_rmse_255']:.3f}/255" if row["median_ray_rmse_255"] != "" else ""))
     try:
         import matplotlib
@@ -276,14 +289,18 @@ def main():
         for rep, mode in REPRESENTATIONS:
             sel = [r for r in rows if r["representation"] == rep and r["mode"] == (mode or "")]
             label = rep + (f" ({mode})" if mode else "")
-            a1.plot([r["ranks"] for r in sel], [r["median_ms"] for r in sel], "o-", label=label)
-            a2.plot([r["ranks"] for r in sel], [r["median_rmse_255"] for r in sel], "o-", label=label)
+            line, = a1.plot([r["ranks"] for r in sel], [r["median_ms"] for r in sel], "o-", label=label)
+            a2.plot([r["ranks"] for r in sel], [r["median_rmse_255"] for r in sel], "o-", color=line.get_color(),
+                    label=label + ", whole image")
+            a2.plot([r["ranks"] for r in sel], [r["median_volume_rmse_255"] for r in sel], "s--",
+                    color=line.get_color(), label=label + ", volume pixels")
         a1.set_xlabel("ranks (pvbatch under mpirun)")
         a1.set_ylabel("median ms per frame over the orbit")
         a1.set_yscale("log")
         a2.set_xlabel("ranks")
         a2.set_ylabel("median RMSE vs reference integrator (of 255)")
         a1.legend(fontsize=8)
+        a2.legend(fontsize=6)
         fig.suptitle(f"{args.dataset}, {args.size}², {args.frames}-view orbit")
         fig.tight_layout()
         fig.savefig(os.path.join(args.out, "pv_representation.png"), dpi=100)
