@@ -127,6 +127,13 @@ def errors(img, ref):
     return rmse, psnr, float(np.abs(d).max())
 
 
+def reference_cache():
+    """Where reference windows are cached. A folder per ray placement: references rendered by
+    builds before the issue-11 display fix (rays edge to edge, shown through VTK's ray-cast
+    image helper) are other pictures and must not be reused."""
+    return os.path.join(args.out, "cache", "pixel-centre-rays")
+
+
 def reference_image(bench, data, path, step=None):
     """The reference integrator's window and float ray image for the bench's view (cached)."""
     if os.path.exists(path):
@@ -177,7 +184,7 @@ def scene_ratios(parc, fixed):
 def random_scenes(curated):
     """The random-transfer-function scenes (see the module's docstring); `curated` holds the
     sweep's per-dataset (parc {step: (ms, rmse)}, fixed (ms, rmse)) where it ran."""
-    cache = os.path.join(args.out, "cache")
+    cache = reference_cache()
     rows = []
     for name in args.datasets.split(","):
         data = load(name)
@@ -239,7 +246,7 @@ def random_scenes(curated):
 
 def main():
     os.makedirs(args.out, exist_ok=True)
-    cache = os.path.join(args.out, "cache")
+    cache = reference_cache()
     os.makedirs(cache, exist_ok=True)
     if args.random_only:
         random_scenes({})
