@@ -24,6 +24,8 @@
 
 namespace vtkparc
 {
+struct PreIntegrationTable;
+
 struct VTKPARCRENDERING_EXPORT CastOptions
 {
   double SampleDistance = 1.0; ///< world units
@@ -44,6 +46,15 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * taken. Each ray's interval is clipped against them once, before its samples.
    */
   std::vector<ClipPlane> ClippingPlanes;
+  /**
+   * Optional: pre-integrated classification (vtkPARCPreIntegration.h) with this table, built
+   * for SampleDistance from the same ClassificationTables; null: the plain integrator. Each
+   * segment between consecutive samples is composited, owned by its back sample (so under a
+   * SampleWindow the segment that crosses the window's first plane is this caster's, and its
+   * front sample must lie in the volume it is given: a ghost layer at least one step deep).
+   * The cell mask is not used: its bits hold per sample, not along a segment.
+   */
+  const PreIntegrationTable* PreIntegration = nullptr;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics
