@@ -164,6 +164,28 @@ public:
 
   ///@{
   /**
+   * Pre-integrated classification (Engel, Kraus, Ertl 2001). Off (the default), each sample
+   * is classified and holds for one step. On, the scalar is taken to run linearly between
+   * consecutive samples and each segment between them gets the colour and opacity of that
+   * ramp integrated through the transfer functions (with the step's opacity correction and
+   * self-attenuation), from a table over (front, back) scalar pairs rebuilt when the transfer
+   * functions or the step change (at most 512 x 512 entries, bilinear: 20 ms for 8-bit data,
+   * up to 0.2 s for float data). Thin features of the transfer function then no longer fall
+   * between samples, so a coarse SampleDistance keeps the accuracy a fine one gives without it
+   * (neghip and hydrogen: see Benchmarks/bench_preintegration.py). Shading: a segment's colour
+   * is shaded with the gradient at its back sample, and gradient opacity scales its opacity
+   * per unit distance there before the step correction, as for a sample. Skipping stays exact,
+   * and under MPI each segment is integrated by the rank of its back sample (which reads a
+   * ghost layer one step deep for the front). The cell mask (the second skipping level) is not
+   * used: it clears cells per sample, not along a segment. Default off.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
    * Shading and gradient opacity need the gradient at each visible sample. Up to this many
    * megabytes (per rank) the mapper keeps a per-voxel gradient table (12 bytes per voxel of
    * the input piece), beyond it (and at 0) it computes the gradients at the samples from the
@@ -423,6 +445,7 @@ protected:
   bool SkipEmptySpace = true;
   bool EarlyRayTermination = true;
   double EarlyTerminationOpacity = 0.999;
+  bool PreIntegration = false;
   double MaximumGradientMemory = 1024;
   vtkIdType GradientMemory = 0;
   bool UseReferenceIntegrator = false;
