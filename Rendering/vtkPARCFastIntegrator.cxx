@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <type_traits>
 
@@ -395,7 +396,7 @@ RayIntegrator<T, Offset> MakeRay(RayIntegrator<T, Offset>*, const Sampler<T, Off
   const ClassificationTables& tables, const CastOptions&, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
   const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask* cells)
+  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*)
 {
   return RayIntegrator<T, Offset>(sampler, tables, shading, lighting, volume, needGradient,
     coordinate, gradientScale, terminate, offsetBits, cells);
@@ -406,10 +407,10 @@ PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<
   const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
   const TableCoordinate<T>& coordinate, float gradientScale, float terminate, std::uint64_t,
-  const CellMask*)
+  const CellMask*, const CubeOfCell* cubes)
 {
   return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
-    volume, needGradient, coordinate, gradientScale, terminate);
+    volume, needGradient, coordinate, gradientScale, terminate, *cubes);
 }
 
 // CastRays with integer samples taken relative to `offset` (Offset) or as they are, by the
@@ -466,13 +467,16 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     static_cast<float>(MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing) /
       volume.GradientUnit);
   const Shader& lighting = shader;
+  // Segments: which cube each cell lies in (PreIntegratedRay's midpoint rule).
+  std::unique_ptr<CubeOfCell> cubeOfCell(
+    segments ? new CubeOfCell(occupancy, volume.Dims) : nullptr);
 
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
         volume, needGradient, coordinate, gradientScale,
-        static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells);
+        static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get());
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -530,7 +534,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           // The sample indices this ray may take: the clipped interval, within the window.
           std::int64_t kLo = FirstSampleAt(segments ? e0 : t0, step),
                        kHi = static_cast<std::int64_t>(std::floor((segments ? e1 : t1) / step)) + 1;
-          const std::int64_t kEntry = kLo;
+          const std::int64_t kEntry = kLo, kExit = kHi;
           if (options.SampleWindow)
           {
             kLo = std::max(kLo, options.SampleWindow[2 * p]);
@@ -547,6 +551,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           if (!walk)
           {
             ray.Add(kLo, kHi);
+            if (kHi == kExit)
+            {
+              RayTraits<Ray>::Leave(ray, e1, kExit);
+            }
             done = ray.Finish();
           }
           else
@@ -596,6 +604,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 break;
               }
               cubes.Advance();
+            }
+            if (kHi == kExit)
+            {
+              RayTraits<Ray>::Leave(ray, e1, kExit);
             }
             done = ray.Finish();
           }
@@ -666,7 +678,7 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   if (pre &&
     (pre->IsEmpty() || pre->TableSize != tables.Size ||
       pre->RGBA.size() != 4 * static_cast<std::size_t>(pre->Size) * pre->Size ||
-      pre->Step != options.SampleDistance))
+      pre->Step != 0.5 * options.SampleDistance))
   {
     throw std::invalid_argument(
       "vtkparc: the pre-integration table is not built for these tables and this step");

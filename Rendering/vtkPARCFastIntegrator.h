@@ -48,10 +48,12 @@ struct VTKPARCRENDERING_EXPORT CastOptions
   std::vector<ClipPlane> ClippingPlanes;
   /**
    * Optional: pre-integrated classification (vtkPARCPreIntegration.h) with this table, built
-   * for SampleDistance from the same ClassificationTables; null: the plain integrator. Each
-   * segment between consecutive samples is composited, owned by its back sample (so under a
-   * SampleWindow the segment that crosses the window's first plane is this caster's, and its
-   * front sample must lie in the volume it is given: a ghost layer at least one step deep).
+   * from the same ClassificationTables for half of SampleDistance (each segment is composited
+   * in two halves: vtkPARCPreIntegratedRay.h); null: the plain integrator. Each segment between
+   * consecutive samples is composited, owned by its back sample, and reads the two samples
+   * before it (so under a SampleWindow the segment that crosses the window's first plane is
+   * this caster's, and those samples must lie in the volume it is given: a ghost layer at
+   * least two steps deep).
    * The cell mask is not used: its bits hold per sample, not along a segment.
    */
   const PreIntegrationTable* PreIntegration = nullptr;

@@ -9,10 +9,28 @@
  * The cube walk of CastRays drives it as it drives the plain ray (Begin, Add, Finish), with
  * one difference it states through RayTraits: Add(k0, k1) hands it the segments whose back
  * samples are k0 .. k1 - 1, segment k running from sample k - 1 to sample k. Where k0 does not
- * follow the last segment (the start of a run of non-empty cubes), the ray takes sample k0 - 1
- * as the front too; for the ray's first sample, the front is the point where the ray enters its
- * box (Enter), so that the first segment lies on the ray inside the volume, whatever skipping
- * decided.
+ * follow the last segment (the start of a run of non-empty cubes), the ray takes samples k0 - 1
+ * (the front) and k0 - 2 too. The ray's first segment runs from the point where it enters its
+ * box (Enter) to its first sample, its last from its last sample to where it leaves (Leave):
+ * parts of a step, their opacity corrected to their length, so that the integral covers the
+ * box and no more (the plain integrator's samples cover it on average; a whole step at each end
+ * would bias both ends by half a step, visible where the volume's faces are). Every value a
+ * segment uses is the one the same sample position gives with skipping off, so skipping
+ * changes nothing.
+ *
+ * The scalar between two samples is not taken as one linear ramp but as two, through a midpoint
+ * value from the quadratic through samples k - 2, k - 1 and k (-1/8, 3/4, 3/8), and the two
+ * halves are looked up in a table built for half the step. One ramp is the trapezoidal rule in
+ * the scalar: on smooth transfer functions it has twice the plain integrator's (midpoint) error,
+ * of the opposite sign (neghip, curated: 0.32 vs 0.15 of 255 at step 0.5 in a 1D study of 3000
+ * rays); the curved ramp has about the plain integrator's (0.14), and pre-integration's gain on
+ * narrow features grows (a transfer function of spikes: 2.6 vs 3.3 with one ramp and 24
+ * plain at step 0.5; 10 vs 14 and 56 at step 2). Where the back sample's PARC cube is empty,
+ * the midpoint is clamped into the range of the segment's ends (2.6 -> 2.9 and 10 -> 12 in that
+ * study, were it everywhere): skipping's exactness needs a segment in empty cubes to take only
+ * values between its ends (see vtkPARCPreIntegration.h), and a segment whose back sample lies
+ * in a non-empty cube is taken with skipping on and off alike. A segment without sample k - 2
+ * on the ray (the ray's first two) or with a NaN there uses the straight midpoint.
  *
  * Shading and gradient opacity use the gradient at the back sample: the segment's colour
  * (its premultiplied colour over its opacity) is shaded as the plain integrator shades a
@@ -27,6 +45,7 @@
 
 #include "vtkPARCPreIntegration.h" // for PreIntegrationTable
 #include "vtkPARCSampling.h"       // for Sampler, Shader, tables, TableCoordinate
+#include "vtkPARCScanConversion.h" // for Occupancy
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +63,48 @@ struct RayTraits
   static constexpr bool Segments = false;
   /// The ray enters its box at distance `t`; `k` is its first sample there.
   static void Enter(Ray&, double, std::int64_t) {}
+  /// The ray leaves its box at distance `t`, after sample k - 1.
+  static void Leave(Ray&, double, std::int64_t) {}
+};
+
+/**
+ * Whether the PARC cube holding a sample's cell is non-empty: per axis, the cube of every cell
+ * corner of the caster's volume (-1 outside this caster's lattice, as in a piece's ghost
+ * layers), and the occupancy's flags.
+ */
+struct CubeOfCell
+{
+  std::vector<int> Axis[3];
+  const std::uint8_t* NonEmpty = nullptr;
+  std::int64_t Dims0 = 0, Dims01 = 0;
+
+  CubeOfCell(const Occupancy& occupancy, const std::array<int, 3>& volumeDims)
+  {
+    const CubeLattice& L = occupancy.Lattice;
+    const bool have = occupancy.NonEmpty.size() == static_cast<std::size_t>(L.GetNumberOfCubes());
+    this->NonEmpty = have ? occupancy.NonEmpty.data() : nullptr;
+    this->Dims0 = L.CubeDims[0];
+    this->Dims01 = static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1];
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Axis[a].assign(std::max(volumeDims[a], 1), -1);
+      const int cells = std::max(L.SampleDims[a] - 1, 1);
+      for (int x = 0; x < volumeDims[a]; ++x)
+      {
+        const int l = x - occupancy.Origin[a];
+        this->Axis[a][x] =
+          l >= 0 && l < cells ? std::min(l / L.CubeSize[a], L.CubeDims[a] - 1) : -1;
+      }
+    }
+  }
+
+  bool At(const Cell& c) const
+  {
+    const int i = this->Axis[0][c.Corner[0]], j = this->Axis[1][c.Corner[1]],
+              k = this->Axis[2][c.Corner[2]];
+    return this->NonEmpty && i >= 0 && j >= 0 && k >= 0 &&
+      this->NonEmpty[i + this->Dims0 * j + this->Dims01 * k];
+  }
 };
 
 template <typename T, bool Offset>
@@ -55,7 +116,7 @@ struct PreIntegratedRay
   PreIntegratedRay(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const PreIntegrationTable& table, const ShadingParameters& shading, const Shader& lighting,
     const VolumeSamples<T>& volume, bool needGradient, const TableCoordinate<T>& coordinate,
-    float gradientScale, float terminate)
+    float gradientScale, float terminate, const CubeOfCell& cubes)
     : S(sampler)
     , Tables(tables)
     , Table(table)
@@ -66,6 +127,7 @@ struct PreIntegratedRay
     , Coordinate(coordinate)
     , GradientScale(gradientScale)
     , Terminate(terminate)
+    , Cubes(cubes)
   {
   }
 
@@ -80,6 +142,7 @@ struct PreIntegratedRay
   TableCoordinate<T> Coordinate;
   float GradientScale;
   float Terminate;
+  const CubeOfCell& Cubes;
 
   // Per ray.
   float O[3], D[3];
@@ -94,6 +157,8 @@ struct PreIntegratedRay
   std::int64_t EntryK = 0;
   std::int64_t Last;    // back sample of the last segment taken (none: below every k)
   float FrontU, FrontT; // table coordinate and distance of the next segment's front
+  float BeforeU;        // table coordinate of the sample before the front
+  bool HaveBefore;      // whether that sample lies on the ray (k - 2 >= EntryK)
 
   void Begin(const float* o, const float* d, double step, bool terminate)
   {
@@ -143,18 +208,41 @@ struct PreIntegratedRay
     {
       if (k != this->Last + 1)
       {
-        // A new run: its first segment's front, on the ray inside the box.
+        // A new run: its first segment's front, on the ray inside the box, and the sample
+        // before it.
         this->FrontT = k == this->EntryK ? static_cast<float>(this->EntryT) : this->Distance(k - 1);
         this->FrontU = this->At(this->FrontT, cell);
+        this->HaveBefore = k - 2 >= this->EntryK;
+        this->BeforeU = this->HaveBefore ? this->At(this->Distance(k - 2), cell) : 0.0f;
       }
       const float t = this->Distance(k);
       const float u = this->At(t, cell);
-      this->Segment(u, cell);
+      // The first segment runs from where the ray enters: the part of a step before sample k.
+      this->Segment(
+        u, cell, k == this->EntryK ? static_cast<float>((t - this->EntryT) / this->Step) : 1.0f);
+      this->BeforeU = this->FrontU;
+      this->HaveBefore = k - 1 >= this->EntryK;
       this->FrontU = u;
       this->FrontT = t;
       this->Last = k;
     }
     return this->Done;
+  }
+
+  /**
+   * The ray leaves its box at distance `t`, after sample k - 1: where that sample's segment
+   * was taken (skipping took the run up to it, or took everything), the part of a step after
+   * it, to the exit. Elsewhere that part lies in empty cubes and is transparent.
+   */
+  void Leave(double t, std::int64_t k)
+  {
+    if (this->Done || this->Last != k - 1)
+    {
+      return;
+    }
+    Cell cell;
+    const float u = this->At(static_cast<float>(t), cell);
+    this->Segment(u, cell, static_cast<float>((t - this->FrontT) / this->Step));
   }
 
   bool Finish() { return this->Done; }
@@ -177,18 +265,69 @@ private:
     return std::min(std::max(this->Coordinate(this->S.Value(cell)), 0.0f), last); // NaN stays
   }
 
-  // The segment from FrontU to `back`, whose back sample lies in `cell`.
-  void Segment(float back, const Cell& cell)
+  // The segment from FrontU to `back`, whose back sample lies in `cell`: a whole step, or
+  // (`fraction` < 1, where the ray enters or leaves its box) that part of one.
+  void Segment(float back, const Cell& cell, float fraction = 1.0f)
   {
     const float front = this->FrontU;
     if ((MayBeNaN && !(front == front && back == back)) || this->Table.IsTransparent(front, back))
     {
       return;
     }
-    float s[4];
-    int entry;
-    float ff, fb;
-    this->Table.Lookup(front, back, s, entry, ff, fb);
+    float s[4], h[4];
+    int entry[2];
+    float ff[2], fb[2];
+    // The segment's opacity per unit distance (for gradient opacity) and its length in units of
+    // the table's (half a step).
+    float unitOpacity = 0, halves = 2;
+    if (fraction < 1.0f)
+    {
+      // One straight ramp, its half-step opacity corrected to the part's length (exact for a
+      // constant segment; the part is at most a step long, and there is one at each end).
+      this->Table.Lookup(front, back, s, entry[0], ff[0], fb[0]);
+      halves = 2 * fraction;
+      const float alpha = s[3] < 1.0f ? 1.0f - std::pow(1.0f - s[3], halves) : 1.0f;
+      const float scale = s[3] > 0 ? alpha / s[3] : 0.0f;
+      for (int c = 0; c < 3; ++c)
+      {
+        s[c] *= scale;
+      }
+      s[3] = alpha;
+      if (this->NeedGradient)
+      {
+        unitOpacity = this->Table.UnitOpacityAt(entry[0], ff[0], fb[0]);
+      }
+    }
+    else
+    {
+      // The midpoint: the quadratic through the last three samples; within [front, back]
+      // unless the back sample's cube is non-empty (see the file's comment).
+      float mid = 0.5f * (front + back);
+      if (this->HaveBefore)
+      {
+        const float q = -0.125f * this->BeforeU + 0.75f * front + 0.375f * back;
+        const float last = static_cast<float>(this->Tables.Size - 1);
+        mid = !(q == q)
+          ? mid
+          : (this->Cubes.At(cell)
+                ? std::min(std::max(q, 0.0f), last)
+                : std::min(std::max(q, std::min(front, back)), std::max(front, back)));
+      }
+      this->Table.Lookup(front, mid, s, entry[0], ff[0], fb[0]);
+      this->Table.Lookup(mid, back, h, entry[1], ff[1], fb[1]);
+      const float through = 1.0f - s[3];
+      for (int c = 0; c < 4; ++c)
+      {
+        s[c] += through * h[c];
+      }
+      if (this->NeedGradient)
+      {
+        // The whole segment's, from its halves'.
+        const float clear = (1.0f - this->Table.UnitOpacityAt(entry[0], ff[0], fb[0])) *
+          (1.0f - this->Table.UnitOpacityAt(entry[1], ff[1], fb[1]));
+        unitOpacity = 1.0f - std::sqrt(std::max(clear, 0.0f));
+      }
+    }
     float a = s[3];
     if (!(a > 0))
     {
@@ -208,15 +347,16 @@ private:
       if (gradientSize > 1)
       {
         const float m = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-        float unit = std::min(this->Table.UnitOpacityAt(entry, ff, fb) *
+        const float unit = std::min(unitOpacity *
             Lookup(this->Tables.GradientOpacity.data(), gradientSize, m * this->GradientScale),
           1.0f);
         if (!(unit > 0))
         {
           return;
         }
-        a = unit < 1.0f ? 1.0f - std::pow(1.0f - unit, static_cast<float>(this->Table.Exponent))
-                        : 1.0f;
+        a = unit < 1.0f
+          ? 1.0f - std::pow(1.0f - unit, static_cast<float>(halves * this->Table.Exponent))
+          : 1.0f;
       }
       if (this->Shading.Enabled)
       {
@@ -244,6 +384,7 @@ struct RayTraits<PreIntegratedRay<T, Offset>>
 {
   static constexpr bool Segments = true;
   static void Enter(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Enter(t, k); }
+  static void Leave(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Leave(t, k); }
 };
 
 } // namespace vtkparc

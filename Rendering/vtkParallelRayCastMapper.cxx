@@ -1705,8 +1705,9 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   if (self->PreIntegration && !self->UseReferenceIntegrator && !this->PreIntegrationCurrent)
   {
     // Every rank builds it from the same tables: the same table everywhere.
+    // (for half the step: CastOptions::PreIntegration)
     this->PreIntegrationTable.Build(
-      this->Tables, step, scene.Property->GetScalarOpacityUnitDistance());
+      this->Tables, 0.5 * step, scene.Property->GetScalarOpacityUnitDistance());
     this->PreIntegrationCurrent = true;
   }
   return true;
@@ -1732,9 +1733,10 @@ double vtkParallelRayCastMapper::vtkInternals::StepFor(
 
 //------------------------------------------------------------------------------
 // (Parallel) With PreIntegration, the ghost samples a piece needs along the slab axis: the
-// segment into its window starts up to one step before its first plane, and that front sample
-// is read from the piece's own input (see CastOptions::PreIntegration). One step is at most
-// step x |slab-axis row of index-from-world| samples, plus one for the sample's cell. Spacing,
+// segment into its window starts up to one step before its first plane and reads the sample a
+// step before that too, from the piece's own input (see CastOptions::PreIntegration). One step
+// is at most step x |slab-axis row of index-from-world| samples; two of them, plus one for the
+// samples' cells. Spacing,
 // direction and the volume's matrix come from the input already there (the naive piece the
 // first frame reads); without one, 0 (reading the piece reports the problem).
 int vtkParallelRayCastMapper::vtkInternals::PreIntegrationGhost(vtkVolume* vol)
@@ -1761,7 +1763,7 @@ int vtkParallelRayCastMapper::vtkInternals::PreIntegrationGhost(vtkVolume* vol)
     row += e * e;
   }
   const int* whole = this->Layout.WholeExtent.data();
-  const double samples = this->StepFor(worldSpacing, whole) * std::sqrt(row);
+  const double samples = 2 * this->StepFor(worldSpacing, whole) * std::sqrt(row);
   const int a = self->SlabAxis;
   const double most = whole[2 * a + 1] - whole[2 * a] + 1.0; // the whole axis
   return std::isfinite(samples) ? static_cast<int>(std::min(std::ceil(samples) + 1, most))

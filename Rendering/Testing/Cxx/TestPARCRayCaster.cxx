@@ -743,7 +743,7 @@ void TestPreIntegratedSkipping()
         }
         s.Volume.Linear = variant != 2;
         PreIntegrationTable table;
-        table.Build(s.Tables, step, 1.0);
+        table.Build(s.Tables, 0.5 * step, 1.0);
         for (const auto& eye : eyes)
         {
           const double target[3] = { 24, 20, 18 };
@@ -785,7 +785,7 @@ void TestPreIntegratedThreads()
     std::vector<float> gradient;
     AddGradients(s, gradient);
     PreIntegrationTable table;
-    table.Build(s.Tables, step, 1.0);
+    table.Build(s.Tables, 0.5 * step, 1.0);
     const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
     const RayGeometry g = MakeGeometry(true, eye, target, 64);
     RayBounds bounds;
@@ -818,7 +818,7 @@ void TestPreIntegratedThreads()
 }
 
 // Two pieces of the volume split at a cube plane along z, each with its own input (the slab
-// plus a ghost layer a step deep), its own cubes and bounds, and a sample window from the same
+// plus a ghost layer two steps deep), its own cubes and bounds, and a sample window from the same
 // world rays and plane (vtkPARCSampleWindow.h), composited front over back: the whole volume's
 // picture. In half the rounds the volume is cut off at the plane (zero behind it): the back
 // piece then has no non-empty cube, and the segments into it are all it has to take.
@@ -848,7 +848,7 @@ void TestPreIntegratedPieces()
       AddGradients(s, gradient);
     }
     PreIntegrationTable table;
-    table.Build(s.Tables, step, 1.0);
+    table.Build(s.Tables, 0.5 * step, 1.0);
     const double eye[3] = { 30, 14, -70 }, target[3] = { 24, 20, 18 };
     RayGeometry g = MakeGeometry(true, eye, target, 56); // every ray runs along +z
     RayBounds bounds;
@@ -862,8 +862,8 @@ void TestPreIntegratedPieces()
     CastRays(
       s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, whole, nullptr, ref, refDepth, stats);
 
-    const int ghost = static_cast<int>(std::ceil(step)) + 1; // |dz| <= 1 per unit distance
-    const double row[4] = { 0, 0, 1, 0 };                    // whole index z from world
+    const int ghost = static_cast<int>(std::ceil(2 * step)) + 1; // |dz| <= 1 per unit distance
+    const double row[4] = { 0, 0, 1, 0 };                        // whole index z from world
     std::vector<float> piece[2];
     for (int k = 0; k < 2; ++k)
     {
@@ -958,7 +958,7 @@ void TestPreIntegratedAccuracy()
   {
     s.Tables.CorrectForStep(step, 1.0);
     PreIntegrationTable table;
-    table.Build(s.Tables, step, 1.0);
+    table.Build(s.Tables, 0.5 * step, 1.0);
     CastOptions o;
     o.SampleDistance = step;
     o.PreIntegration = pre ? &table : nullptr;
@@ -992,7 +992,7 @@ void TestPreIntegratedNumerics()
   Setup s(3, 1.5);
   RandomizeTables(s, rng, 1.5);
   PreIntegrationTable table;
-  table.Build(s.Tables, 1.5, 1.0);
+  table.Build(s.Tables, 0.75, 1.0);
   const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
   const RayGeometry g = MakeGeometry(true, eye, target, 40);
   RayBounds bounds;
