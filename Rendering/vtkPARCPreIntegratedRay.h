@@ -32,10 +32,14 @@
  * in a non-empty cube is taken with skipping on and off alike. A segment without sample k - 2
  * on the ray (the ray's first two) or with a NaN there uses the straight midpoint.
  *
- * Shading and gradient opacity use the gradient at the back sample: the segment's colour
+ * Shading and gradient opacity use the segment's gradient, the mean of the gradients at its two
+ * ends (each sample's computed once, where a visible segment needs it): the segment's colour
  * (its premultiplied colour over its opacity) is shaded as the plain integrator shades a
- * sample's, and gradient opacity multiplies the segment's opacity per unit distance before
- * the step correction, as the plain integrator does per sample. A segment with a NaN end is
+ * sample's, and gradient opacity multiplies the segment's opacity per unit distance before the
+ * step correction, as the plain integrator does per sample. (The gradient at the back sample
+ * alone, the simpler rule, shades half a step late: on the shaded random scenes of
+ * bench_preintegration.py it doubles to quadruples the error, e.g. neghip random 5 at step
+ * 0.5: 1.26 against 0.30 of 255, the plain integrator 0.70.) A segment with a NaN end is
  * transparent; so is one whose ramp meets no visible 1D entry (exactly: nothing is added).
  *
  * Internal to vtkPARCFastIntegrator.cxx (header-only, so that its loop is inlined there).
@@ -159,6 +163,11 @@ struct PreIntegratedRay
   float FrontU, FrontT; // table coordinate and distance of the next segment's front
   float BeforeU;        // table coordinate of the sample before the front
   bool HaveBefore;      // whether that sample lies on the ray (k - 2 >= EntryK)
+  Cell FrontCell;       // the front's cell
+  float FrontG[3];      // the gradient there, where FrontGradient says it is known
+  bool FrontGradient;
+  float BackG[3]; // the back sample's gradient, where the last segment needed it
+  bool BackGradient;
 
   void Begin(const float* o, const float* d, double step, bool terminate)
   {
@@ -211,7 +220,8 @@ struct PreIntegratedRay
         // A new run: its first segment's front, on the ray inside the box, and the sample
         // before it.
         this->FrontT = k == this->EntryK ? static_cast<float>(this->EntryT) : this->Distance(k - 1);
-        this->FrontU = this->At(this->FrontT, cell);
+        this->FrontU = this->At(this->FrontT, this->FrontCell);
+        this->FrontGradient = false;
         this->HaveBefore = k - 2 >= this->EntryK;
         this->BeforeU = this->HaveBefore ? this->At(this->Distance(k - 2), cell) : 0.0f;
       }
@@ -224,6 +234,9 @@ struct PreIntegratedRay
       this->HaveBefore = k - 1 >= this->EntryK;
       this->FrontU = u;
       this->FrontT = t;
+      this->FrontCell = cell;
+      this->FrontGradient = this->BackGradient;
+      std::copy(this->BackG, this->BackG + 3, this->FrontG);
       this->Last = k;
     }
     return this->Done;
@@ -269,6 +282,7 @@ private:
   // (`fraction` < 1, where the ray enters or leaves its box) that part of one.
   void Segment(float back, const Cell& cell, float fraction = 1.0f)
   {
+    this->BackGradient = false;
     const float front = this->FrontU;
     if ((MayBeNaN && !(front == front && back == back)) || this->Table.IsTransparent(front, back))
     {
@@ -335,8 +349,19 @@ private:
     }
     if (this->NeedGradient)
     {
+      // The segment's gradient: the mean of its ends' (each computed once per sample).
+      this->S.Gradient(cell, this->BackG);
+      this->BackGradient = true;
+      if (!this->FrontGradient)
+      {
+        this->S.Gradient(this->FrontCell, this->FrontG);
+        this->FrontGradient = true;
+      }
       float g[3];
-      this->S.Gradient(cell, g);
+      for (int c = 0; c < 3; ++c)
+      {
+        g[c] = 0.5f * (this->FrontG[c] + this->BackG[c]);
+      }
       // The segment's colour per unit opacity, clamped (rounding may leave it just above 1).
       float rgb[3];
       for (int c = 0; c < 3; ++c)

@@ -165,19 +165,22 @@ public:
   ///@{
   /**
    * Pre-integrated classification (Engel, Kraus, Ertl 2001). Off (the default), each sample
-   * is classified and holds for one step. On, the scalar is taken to run linearly between
-   * consecutive samples and each segment between them gets the colour and opacity of that
-   * ramp integrated through the transfer functions (with the step's opacity correction and
-   * self-attenuation), from a table over (front, back) scalar pairs rebuilt when the transfer
-   * functions or the step change (at most 512 x 512 entries, bilinear: 20 ms for 8-bit data,
-   * up to 0.2 s for float data). Thin features of the transfer function then no longer fall
-   * between samples, so a coarse SampleDistance keeps the accuracy a fine one gives without it
-   * (neghip and hydrogen: see Benchmarks/bench_preintegration.py). Shading: a segment's colour
-   * is shaded with the gradient at its back sample, and gradient opacity scales its opacity
-   * per unit distance there before the step correction, as for a sample. Skipping stays exact,
-   * and under MPI each segment is integrated by the rank of its back sample (which reads a
-   * ghost layer one step deep for the front). The cell mask (the second skipping level) is not
-   * used: it clears cells per sample, not along a segment. Default off.
+   * is classified and holds for one step. On, each segment between consecutive samples gets
+   * the colour and opacity of the scalar's path between them integrated through the transfer
+   * functions, with the step's opacity correction and self-attenuation: two linear ramps
+   * through a midpoint estimated from the last three samples, looked up in a table over
+   * (front, back) scalar pairs that is rebuilt when the transfer functions or the step change
+   * (at most 512 x 512 entries, bilinear; 15 ms for 8-bit data, up to 0.15 s for float data).
+   * Thin features of the transfer function (narrow peaks, steep ramps) then no longer fall
+   * between samples, so with such functions a coarse SampleDistance stays accurate; where the
+   * functions are smooth, the error at a coarse step is the data's own (how the scalar varies
+   * between samples), which pre-integration does not remove (Benchmarks/bench_preintegration.py
+   * has the figures). Shading: a segment's colour is shaded with the mean of the gradients at
+   * its two ends, and gradient opacity scales its opacity per unit distance by the gradient
+   * opacity of that mean before the step correction, as for a sample. Skipping stays exact;
+   * under MPI each segment is integrated by the rank of its back sample, which reads a ghost
+   * layer two steps deep for the samples before it. The cell mask (the second skipping level)
+   * is not used: it clears cells per sample, not along a segment. Default off.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
