@@ -406,11 +406,11 @@ template <typename T, bool Offset>
 PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<T, Offset>& sampler,
   const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
-  const TableCoordinate<T>& coordinate, float gradientScale, float terminate, std::uint64_t,
-  const CellMask*, const CubeOfCell* cubes)
+  const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
+  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes)
 {
   return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
-    volume, needGradient, coordinate, gradientScale, terminate, *cubes);
+    volume, needGradient, coordinate, gradientScale, terminate, offsetBits, *cubes);
 }
 
 // CastRays with integer samples taken relative to `offset` (Offset) or as they are, by the

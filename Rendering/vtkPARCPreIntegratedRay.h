@@ -102,10 +102,10 @@ struct CubeOfCell
     }
   }
 
-  bool At(const Cell& c) const
+  /// For the cell with low corner (x, y, z).
+  bool At(int x, int y, int z) const
   {
-    const int i = this->Axis[0][c.Corner[0]], j = this->Axis[1][c.Corner[1]],
-              k = this->Axis[2][c.Corner[2]];
+    const int i = this->Axis[0][x], j = this->Axis[1][y], k = this->Axis[2][z];
     return this->NonEmpty && i >= 0 && j >= 0 && k >= 0 &&
       this->NonEmpty[i + this->Dims0 * j + this->Dims01 * k];
   }
@@ -117,10 +117,19 @@ struct PreIntegratedRay
   // Integer samples are never NaN: their segments skip the NaN test.
   static constexpr bool MayBeNaN = std::is_floating_point<T>::value;
 
+  // What a queued sample is for.
+  enum Role : unsigned char
+  {
+    Before,    // the sample before a run's first front (its midpoint's quadratic)
+    Front,     // a run's first front
+    Back,      // a segment's back sample
+    FirstBack, // the back of the ray's first segment, whose front is where the ray enters
+  };
+
   PreIntegratedRay(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const PreIntegrationTable& table, const ShadingParameters& shading, const Shader& lighting,
     const VolumeSamples<T>& volume, bool needGradient, const TableCoordinate<T>& coordinate,
-    float gradientScale, float terminate, const CubeOfCell& cubes)
+    float gradientScale, float terminate, std::uint64_t offsetBits, const CubeOfCell& cubes)
     : S(sampler)
     , Tables(tables)
     , Table(table)
@@ -131,6 +140,7 @@ struct PreIntegratedRay
     , Coordinate(coordinate)
     , GradientScale(gradientScale)
     , Terminate(terminate)
+    , OffsetBits(offsetBits)
     , Cubes(cubes)
   {
   }
@@ -146,6 +156,7 @@ struct PreIntegratedRay
   TableCoordinate<T> Coordinate;
   float GradientScale;
   float Terminate;
+  std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
   const CubeOfCell& Cubes;
 
   // Per ray.
@@ -169,6 +180,17 @@ struct PreIntegratedRay
   float BackG[3]; // the back sample's gradient, where the last segment needed it
   bool BackGradient;
 
+  bool BeforePending; // a Before was taken and its Front not yet
+
+  // The queue (Queue, Take): distances, roles, segment fractions, then cells and values.
+  static constexpr int Chunk = 32;
+  int Pending;
+  Role Roles[Chunk];
+  float Fraction[Chunk];
+  float Tk[Chunk], U[Chunk], Fx[Chunk], Fy[Chunk], Fz[Chunk];
+  int Xi[Chunk], Yi[Chunk], Zi[Chunk];
+  std::int64_t Base[Chunk];
+
   void Begin(const float* o, const float* d, double step, bool terminate)
   {
     for (int a = 0; a < 3; ++a)
@@ -184,6 +206,9 @@ struct PreIntegratedRay
     this->Done = false;
     this->Last = std::numeric_limits<std::int64_t>::min();
     this->EntryK = std::numeric_limits<std::int64_t>::min();
+    this->Pending = 0;
+    this->BeforePending = false;
+    this->HaveBefore = false;
     if (this->Shading.Enabled)
     {
       // Towards the eye, in the data frame (RayIntegrator::Begin's).
@@ -210,33 +235,27 @@ struct PreIntegratedRay
   }
 
   // The segments ending at samples [k0, k1); true once the ray is opaque enough to stop.
+  // They are queued (with the samples before a run that its first segment needs) and taken a
+  // chunk at a time, chunks filling across runs, as RayIntegrator does with samples.
   bool Add(std::int64_t k0, std::int64_t k1)
   {
-    Cell cell;
     for (std::int64_t k = k0; k < k1 && !this->Done; ++k)
     {
       if (k != this->Last + 1)
       {
-        // A new run: its first segment's front, on the ray inside the box, and the sample
-        // before it.
-        this->FrontT = k == this->EntryK ? static_cast<float>(this->EntryT) : this->Distance(k - 1);
-        this->FrontU = this->At(this->FrontT, this->FrontCell);
-        this->FrontGradient = false;
-        this->HaveBefore = k - 2 >= this->EntryK;
-        this->BeforeU = this->HaveBefore ? this->At(this->Distance(k - 2), cell) : 0.0f;
+        // A new run: the sample before its first segment's front, and the front, on the ray
+        // inside the box (the point where the ray enters, for its first sample).
+        if (k - 2 >= this->EntryK)
+        {
+          this->Queue(this->Distance(k - 2), Before, 1.0f);
+        }
+        this->Queue(k == this->EntryK ? static_cast<float>(this->EntryT) : this->Distance(k - 1),
+          Front, 1.0f);
       }
       const float t = this->Distance(k);
-      const float u = this->At(t, cell);
       // The first segment runs from where the ray enters: the part of a step before sample k.
-      this->Segment(
-        u, cell, k == this->EntryK ? static_cast<float>((t - this->EntryT) / this->Step) : 1.0f);
-      this->BeforeU = this->FrontU;
-      this->HaveBefore = k - 1 >= this->EntryK;
-      this->FrontU = u;
-      this->FrontT = t;
-      this->FrontCell = cell;
-      this->FrontGradient = this->BackGradient;
-      std::copy(this->BackG, this->BackG + 3, this->FrontG);
+      this->Queue(t, k == this->EntryK ? FirstBack : Back,
+        k == this->EntryK ? static_cast<float>((t - this->EntryT) / this->Step) : 1.0f);
       this->Last = k;
     }
     return this->Done;
@@ -249,16 +268,23 @@ struct PreIntegratedRay
    */
   void Leave(double t, std::int64_t k)
   {
-    if (this->Done || this->Last != k - 1)
+    if (!this->Done && this->Last == k - 1)
     {
-      return;
+      this->Queue(
+        static_cast<float>(t), Back, static_cast<float>((t - this->Distance(k - 1)) / this->Step));
+      this->Last = k; // (past every sample: nothing more follows)
     }
-    Cell cell;
-    const float u = this->At(static_cast<float>(t), cell);
-    this->Segment(u, cell, static_cast<float>((t - this->FrontT) / this->Step));
   }
 
-  bool Finish() { return this->Done; }
+  bool Finish()
+  {
+    if (this->Pending > 0 && !this->Done)
+    {
+      this->Take();
+    }
+    this->Pending = 0;
+    return this->Done;
+  }
 
 private:
   float Distance(std::int64_t k) const
@@ -266,21 +292,147 @@ private:
     return static_cast<float>(static_cast<double>(k) * this->Step);
   }
 
-  // The table coordinate of the sample at distance t (NaN for no value), its cell in `cell`.
-  float At(float t, Cell& cell)
+  void Queue(float t, Role role, float fraction)
   {
-    const float p[3] = { this->O[0] + t * this->D[0], this->O[1] + t * this->D[1],
-      this->O[2] + t * this->D[2] };
-    cell = this->S.Locate(p);
-    ++this->Samples;
-    ++this->Positions;
-    const float last = static_cast<float>(this->Tables.Size - 1);
-    return std::min(std::max(this->Coordinate(this->S.Value(cell)), 0.0f), last); // NaN stays
+    this->Tk[this->Pending] = t;
+    this->Roles[this->Pending] = role;
+    this->Fraction[this->Pending] = fraction;
+    if (++this->Pending == Chunk)
+    {
+      this->Take();
+      this->Pending = 0;
+    }
   }
 
-  // The segment from FrontU to `back`, whose back sample lies in `cell`: a whole step, or
+  // The queued samples' values, then, in order, what each is for.
+  void Take()
+  {
+    const int n = this->Pending;
+    this->Values(n);
+    const bool gradient = this->NeedGradient;
+    int i = 0;
+    while (i < n && !this->Done)
+    {
+      const float u = this->U[i];
+      switch (this->Roles[i])
+      {
+        case Before:
+          this->BeforeU = u;
+          this->BeforePending = true;
+          break;
+        case Front:
+          this->FrontU = u;
+          this->FrontT = this->Tk[i];
+          if (gradient)
+          {
+            this->FrontCell = this->CellAt(i);
+          }
+          this->FrontGradient = false;
+          this->HaveBefore = this->BeforePending; // (queued right ahead of it, if at all)
+          this->BeforePending = false;
+          break;
+        default:
+          this->Segment(u, i, this->Fraction[i]);
+          // The next segment's before is this one's front: a sample unless it was the entry.
+          this->HaveBefore = this->Roles[i] == Back;
+          this->BeforeU = this->FrontU;
+          this->FrontU = u;
+          this->FrontT = this->Tk[i];
+          if (gradient)
+          {
+            this->FrontCell = this->CellAt(i);
+            this->FrontGradient = this->BackGradient;
+            std::copy(this->BackG, this->BackG + 3, this->FrontG);
+          }
+      }
+      ++i;
+    }
+    // Counted up to the sample that stopped the ray.
+    this->Samples += i;
+    this->Positions += i;
+  }
+
+  // The cell of queued sample i.
+  Cell CellAt(int i) const
+  {
+    Cell c;
+    c.Base = this->Base[i];
+    c.F[0] = this->Fx[i];
+    c.F[1] = this->Fy[i];
+    c.F[2] = this->Fz[i];
+    c.Corner[0] = this->Xi[i];
+    c.Corner[1] = this->Yi[i];
+    c.Corner[2] = this->Zi[i];
+    return c;
+  }
+
+  // Values() for the n queued samples: their cells and table coordinates into the cell arrays
+  // and U (NaN for no value). The Sampler's arithmetic (Locate, Value) operation for
+  // operation, in passes over arrays, with what the loops read in locals (stores to the arrays
+  // could otherwise alias the members).
+  void Values(int n)
+  {
+    const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
+    const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
+    const SampleGrid& grid = this->S.GetGrid();
+    const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
+    const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
+    const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
+    const T* data = this->Volume.Data;
+    const std::uint64_t offsetBits = this->OffsetBits;
+    const auto load = [offsetBits](T v) { return LoadSample<T, Offset>(v, offsetBits); };
+    const TableCoordinate<T> coordinate = this->Coordinate;
+    const float top = static_cast<float>(this->Tables.Size - 1);
+    const float* tk = this->Tk;
+    float *fx = this->Fx, *fy = this->Fy, *fz = this->Fz, *u = this->U;
+    int *xi = this->Xi, *yi = this->Yi, *zi = this->Zi;
+    std::int64_t* base = this->Base;
+    for (int i = 0; i < n; ++i)
+    {
+      const float t = tk[i];
+      fx[i] = std::min(std::max(o0 + t * d0, 0.0f), max0);
+      fy[i] = std::min(std::max(o1 + t * d1, 0.0f), max1);
+      fz[i] = std::min(std::max(o2 + t * d2, 0.0f), max2);
+    }
+    for (int i = 0; i < n; ++i)
+    {
+      xi[i] = std::min(static_cast<int>(fx[i]), last0);
+      yi[i] = std::min(static_cast<int>(fy[i]), last1);
+      zi[i] = std::min(static_cast<int>(fz[i]), last2);
+      fx[i] -= static_cast<float>(xi[i]);
+      fy[i] -= static_cast<float>(yi[i]);
+      fz[i] -= static_cast<float>(zi[i]);
+    }
+    for (int i = 0; i < n; ++i)
+    {
+      base[i] = xi[i] + sy * yi[i] + sz * zi[i];
+    }
+    if (this->Volume.Linear)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const T* q = data + base[i];
+        u[i] = std::min(std::max(coordinate(Trilinear(load(q[0]), load(q[dx]), load(q[dy]),
+                                   load(q[dx + dy]), load(q[dz]), load(q[dx + dz]),
+                                   load(q[dy + dz]), load(q[dx + dy + dz]), fx[i], fy[i], fz[i])),
+                          0.0f),
+          top); // NaN stays
+      }
+    }
+    else
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        const T v = data[base[i] + (fx[i] >= 0.5f ? dx : 0) + (fy[i] >= 0.5f ? dy : 0) +
+          (fz[i] >= 0.5f ? dz : 0)];
+        u[i] = std::min(std::max(coordinate(load(v)), 0.0f), top);
+      }
+    }
+  }
+
+  // The segment from FrontU to `back`, whose back sample is queued sample i: a whole step, or
   // (`fraction` < 1, where the ray enters or leaves its box) that part of one.
-  void Segment(float back, const Cell& cell, float fraction = 1.0f)
+  void Segment(float back, int i, float fraction)
   {
     this->BackGradient = false;
     const float front = this->FrontU;
@@ -323,7 +475,7 @@ private:
         const float last = static_cast<float>(this->Tables.Size - 1);
         mid = !(q == q)
           ? mid
-          : (this->Cubes.At(cell)
+          : (this->Cubes.At(this->Xi[i], this->Yi[i], this->Zi[i])
                 ? std::min(std::max(q, 0.0f), last)
                 : std::min(std::max(q, std::min(front, back)), std::max(front, back)));
       }
@@ -350,7 +502,7 @@ private:
     if (this->NeedGradient)
     {
       // The segment's gradient: the mean of its ends' (each computed once per sample).
-      this->S.Gradient(cell, this->BackG);
+      this->S.Gradient(this->CellAt(i), this->BackG);
       this->BackGradient = true;
       if (!this->FrontGradient)
       {

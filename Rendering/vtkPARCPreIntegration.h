@@ -116,11 +116,11 @@ struct VTKPARCRENDERING_EXPORT PreIntegrationTable
     entry = i + this->Size * j;
     const float* e00 = this->RGBA.data() + 4 * static_cast<std::size_t>(entry);
     const float* e01 = e00 + 4 * static_cast<std::size_t>(this->Size);
+    // As weights of the four entries: one 4-wide multiply-add per entry.
+    const float w00 = (1 - ff) * (1 - fb), w10 = ff * (1 - fb), w01 = (1 - ff) * fb, w11 = ff * fb;
     for (int c = 0; c < 4; ++c)
     {
-      const float lo = e00[c] + ff * (e00[c + 4] - e00[c]);
-      const float hi = e01[c] + ff * (e01[c + 4] - e01[c]);
-      rgba[c] = lo + fb * (hi - lo);
+      rgba[c] = w00 * e00[c] + w10 * e00[c + 4] + w01 * e01[c] + w11 * e01[c + 4];
     }
   }
 
@@ -129,9 +129,8 @@ struct VTKPARCRENDERING_EXPORT PreIntegrationTable
   {
     const float* e00 = this->UnitOpacity.data() + entry;
     const float* e01 = e00 + this->Size;
-    const float lo = e00[0] + ff * (e00[1] - e00[0]);
-    const float hi = e01[0] + ff * (e01[1] - e01[0]);
-    return lo + fb * (hi - lo);
+    return (1 - ff) * (1 - fb) * e00[0] + ff * (1 - fb) * e00[1] + (1 - ff) * fb * e01[0] +
+      ff * fb * e01[1];
   }
 };
 
