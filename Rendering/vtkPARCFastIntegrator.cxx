@@ -571,39 +571,50 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               nextK = kLo + 1;
             }
             CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
-            double runStart = -1;
+            const std::uint8_t* nonEmpty = occupancy.NonEmpty.data();
+            const auto filled = [&cubes, nonEmpty]
+            { return cubes.InLattice() && nonEmpty[cubes.GetCubeIndex()]; };
             const std::int64_t lastK = kHi - 1;
-            while (meets && cubes.InRange() && !done)
+            bool more = meets && cubes.InRange();
+            while (more && !done)
             {
-              const double tExit = cubes.GetExit();
-              const bool inside = cubes.InLattice();
-              const bool filled = inside && occupancy.NonEmpty[cubes.GetCubeIndex()];
-              if (filled && runStart < 0)
+              // Past the empty cubes (most of a ray's cubes: a tight loop)...
+              while (!filled() && !cubes.IsLast())
               {
-                runStart = cubes.GetEntry();
+                cubes.Advance();
               }
-              const bool last = cubes.IsLast();
-              if (runStart >= 0 && (!filled || last))
-              {
-                const double runEnd = filled ? tExit : cubes.GetEntry();
-                // Segments: also the one from the run's last sample to the next, which crosses
-                // the run's end.
-                const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-                const std::int64_t k1 = std::min(lastK + 1,
-                  static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1 +
-                    (segments ? 1 : 0));
-                if (k0 < k1)
-                {
-                  done = ray.Add(k0, k1);
-                  nextK = k1;
-                }
-                runStart = -1;
-              }
-              if (last)
+              if (!filled())
               {
                 break;
               }
-              cubes.Advance();
+              // ... then through a run of non-empty ones, to the first empty cube or the end.
+              const double runStart = cubes.GetEntry();
+              while (!cubes.IsLast())
+              {
+                cubes.Advance();
+                if (!filled())
+                {
+                  break;
+                }
+              }
+              const bool endsInside = filled(); // the run reached the ray's last cube
+              const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
+              // Segments: also the one from the run's last sample to the next, which crosses
+              // the run's end.
+              const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
+              const std::int64_t k1 = std::min(lastK + 1,
+                static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1 +
+                  (segments ? 1 : 0));
+              if (k0 < k1)
+              {
+                done = ray.Add(k0, k1);
+                nextK = k1;
+              }
+              more = !endsInside && !cubes.IsLast();
+              if (more)
+              {
+                cubes.Advance();
+              }
             }
             if (kHi == kExit)
             {
