@@ -16,7 +16,7 @@
  * box and no more (the plain integrator's samples cover it on average; a whole step at each end
  * would bias both ends by half a step, visible where the volume's faces are). Every value a
  * segment uses is the one the same sample position gives with skipping off, so skipping
- * changes nothing.
+ * changes nothing. The depth (CastRays) is the front of the first segment with opacity > 0.
  *
  * The scalar between two samples is not taken as one linear ramp but as two, through a midpoint
  * value from the quadratic through samples k - 2, k - 1 and k (-1/8, 3/4, 3/8), and the two
@@ -448,6 +448,10 @@ private:
     float unitOpacity = 0, halves = 2;
     if (fraction < 1.0f)
     {
+      if (!(fraction > 0.0f))
+      {
+        return; // no length (rounding may put the entry or the exit a hair past the sample)
+      }
       // One straight ramp, its half-step opacity corrected to the part's length (exact for a
       // constant segment; the part is at most a step long, and there is one at each end).
       this->Table.Lookup(front, back, s, entry[0], ff[0], fb[0]);
