@@ -24,13 +24,15 @@
  * the scalar: on smooth transfer functions it has twice the plain integrator's (midpoint) error,
  * of the opposite sign (neghip, curated: 0.32 vs 0.15 of 255 at step 0.5 in a 1D study of 3000
  * rays); the curved ramp has about the plain integrator's (0.14), and pre-integration's gain on
- * narrow features grows (a transfer function of spikes: 2.6 vs 3.3 with one ramp and 24
- * plain at step 0.5; 10 vs 14 and 56 at step 2). Where the back sample's PARC cube is empty,
- * the midpoint is clamped into the range of the segment's ends (2.6 -> 2.9 and 10 -> 12 in that
- * study, were it everywhere): skipping's exactness needs a segment in empty cubes to take only
- * values between its ends (see vtkPARCPreIntegration.h), and a segment whose back sample lies
- * in a non-empty cube is taken with skipping on and off alike. A segment without sample k - 2
- * on the ray (the ray's first two) or with a NaN there uses the straight midpoint.
+ * narrow features grows (a transfer function of spikes: 2.9 vs 3.3 with one ramp and 24
+ * plain at step 0.5; 11 vs 14 and 56 at step 2). Where the back sample's PARC cube is empty,
+ * the midpoint is clamped into the range of the segment's ends (0.14 -> 0.16, 2.9 -> 3.0 and
+ * 11 -> 12 in that study, were it everywhere): skipping's exactness needs a segment in empty
+ * cubes to take only values between its ends (see vtkPARCPreIntegration.h), and a segment whose
+ * back sample lies in a non-empty cube is taken with skipping on and off alike. A segment
+ * without sample k - 2 on the ray (the ray's first two) or with a NaN there uses the straight
+ * midpoint. (In the 1D study a Catmull-Rom curve through four samples gives 0.09 and 2.3 at
+ * step 0.5, 1.9 and 10 at step 2, but needs a look-ahead and several lookups a segment.)
  *
  * Shading and gradient opacity use the segment's gradient, the mean of the gradients at its two
  * ends (each sample's computed once, where a visible segment needs it): the segment's colour
