@@ -25,6 +25,7 @@
 
 #include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace
 {
@@ -37,15 +38,19 @@ std::string Contents(const std::string& path)
 }
 
 // Files in `dir` whose names start with "." and end with ".tmp" (the writer's temporaries).
+// This process's temporaries (".<pid>-XXXXXX.tmp"): other tests write in the same directory
+// at the same time under ctest -j, and their temporaries are theirs.
 int Temporaries(const std::string& dir)
 {
   int n = 0;
+  const std::string ours = "." + std::to_string(static_cast<long>(getpid())) + "-";
   if (DIR* d = opendir(dir.c_str()))
   {
     while (dirent* e = readdir(d))
     {
       const std::string name = e->d_name;
-      n += name.size() > 4 && name[0] == '.' && name.compare(name.size() - 4, 4, ".tmp") == 0;
+      n += name.size() > ours.size() + 4 && name.compare(0, ours.size(), ours) == 0 &&
+        name.compare(name.size() - 4, 4, ".tmp") == 0;
     }
     closedir(d);
   }
