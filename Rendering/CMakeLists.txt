@@ -9,11 +9,13 @@ set(raycaster_classes
   vtkPARCCellMask
   vtkPARCSampling
   vtkPARCFastIntegrator
+  vtkPARCPreIntegration
   vtkPARCReferenceIntegrator)
-# Header-only: the cube walk (inlined into the fast integrator's loop) and the umbrella
-# header of the pieces above.
+# Header-only: the cube walk and the pre-integrated ray (inlined into the fast integrator's
+# loop) and the umbrella header of the pieces above.
 set(raycaster_headers
   vtkPARCCubeWalk.h
+  vtkPARCPreIntegratedRay.h
   vtkPARCRayCaster.h)
 
 # Sort-last compositing in plain C++: one dispatch, one file per schedule.

@@ -4,12 +4,14 @@
 
 #include "vtkPARCCellMask.h"
 #include "vtkPARCCubeWalk.h"
+#include "vtkPARCPreIntegratedRay.h"
 #include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <type_traits>
 
@@ -441,8 +443,32 @@ inline std::int64_t FirstSampleAt(double t, double step)
   return static_cast<std::int64_t>(std::ceil(t / step));
 }
 
-// CastRays with integer samples taken relative to `offset` (Offset) or as they are.
+// One thread's integrator, from the per-cast state (each kind takes what it needs).
 template <typename T, bool Offset>
+RayIntegrator<T, Offset> MakeRay(RayIntegrator<T, Offset>*, const Sampler<T, Offset>& sampler,
+  const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
+  const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
+  const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
+  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*)
+{
+  return RayIntegrator<T, Offset>(sampler, tables, shading, lighting, volume, needGradient,
+    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options));
+}
+
+template <typename T, bool Offset>
+PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<T, Offset>& sampler,
+  const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
+  const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
+  const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
+  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes)
+{
+  return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
+    volume, needGradient, coordinate, gradientScale, terminate, offsetBits, *cubes);
+}
+
+// CastRays with integer samples taken relative to `offset` (Offset) or as they are, by the
+// integrator Ray (samples, or segments between them: RayTraits).
+template <typename T, bool Offset, typename Ray>
 void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& g, const CastOptions& options, const float* maxDistance,
@@ -471,15 +497,22 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         : 0.0);
   const CubeLattice& L = occupancy.Lattice;
   const bool walk = skip && !occupancy.NonEmpty.empty();
-  // The second level, where it was built for this volume (see vtkPARCCellMask.h).
+  constexpr bool segments = RayTraits<Ray>::Segments;
+  // The second level, where it was built for this volume (see vtkPARCCellMask.h), for samples
+  // only: a clear bit says nothing about the line between two samples.
   // (below 2^31 words: the sample loop indexes it with ints)
-  const CellMask* cells = walk && occupancy.Cells.Fits(volume.Dims) &&
+  const CellMask* cells = !segments && walk && occupancy.Cells.Fits(volume.Dims) &&
       occupancy.Cells.Words.size() < static_cast<std::size_t>(std::numeric_limits<int>::max())
     ? &occupancy.Cells
     : nullptr;
 
-  const int rx0 = skip ? bounds->X0 : 0, rx1 = skip ? bounds->X1 : W;
-  const int ry0 = skip ? bounds->Y0 : 0, ry1 = skip ? bounds->Y1 : H;
+  // Segments under a sample window: the segment that crosses into the window has its front in
+  // the piece before, whose non-empty cubes this piece does not know; every ray that enters the
+  // window from there takes it, whatever this piece's own bounds say.
+  const bool crossing = segments && options.SampleWindow;
+  const bool bounded = skip && !crossing;
+  const int rx0 = bounded ? bounds->X0 : 0, rx1 = bounded ? bounds->X1 : W;
+  const int ry0 = bounded ? bounds->Y0 : 0, ry1 = bounded ? bounds->Y1 : H;
   std::vector<std::array<std::int64_t, 5>> rowStats(
     static_cast<std::size_t>(H), { { 0, 0, 0, 0, 0 } });
   Shader shader(shading);
@@ -487,14 +520,16 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     static_cast<float>(MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing) /
       volume.GradientUnit);
   const Shader& lighting = shader;
+  // Segments: which cube each cell lies in (PreIntegratedRay's midpoint rule).
+  std::unique_ptr<CubeOfCell> cubeOfCell(
+    segments ? new CubeOfCell(occupancy, volume.Dims) : nullptr);
 
-  const bool avx2 = UseAVX2(options);
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
-      RayIntegrator<T, Offset> ray(sampler, tables, shading, lighting, volume, needGradient,
-        coordinate, gradientScale, static_cast<float>(options.EarlyTerminationOpacity), offset.Bits,
-        cells, avx2);
+      Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
+        volume, needGradient, coordinate, gradientScale,
+        static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get());
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -514,39 +549,73 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           // what the hair adds lies in empty cubes, where the opacity is zero.
           const double hair = 1e-4 * std::min({ L.CubeSize[0], L.CubeSize[1], L.CubeSize[2] }) /
             std::max({ std::fabs(dd[0]), std::fabs(dd[1]), std::fabs(dd[2]), 1e-30 });
+          // Segments: the ray's samples, and the front of its first segment (where it enters),
+          // come from the clipped box without the PARC bounds, the same with skipping on or off.
+          double e0 = t0, e1 = t1;
+          if (segments &&
+            !(ClipToBox(od, dd, lo, hi, e0, e1) &&
+              (options.ClippingPlanes.empty() ||
+                ClipToPlanes(od, dd, options.ClippingPlanes, e0, e1))))
+          {
+            continue;
+          }
+          bool meets = true; // whether the ray meets this piece's non-empty cubes
           if (skip)
           {
             if (!(bounds->Front[p] <= bounds->Back[p]))
             {
-              continue;
+              if (!crossing)
+              {
+                continue;
+              }
+              meets = false;
             }
             t0 = std::max(t0, static_cast<double>(bounds->Front[p]) - hair);
             t1 = std::min(t1, static_cast<double>(bounds->Back[p]) + hair);
           }
-          if (!ClipToBox(od, dd, lo, hi, t0, t1) ||
-            (!options.ClippingPlanes.empty() &&
-              !ClipToPlanes(od, dd, options.ClippingPlanes, t0, t1)))
+          if (meets &&
+            (!ClipToBox(od, dd, lo, hi, t0, t1) ||
+              (!options.ClippingPlanes.empty() &&
+                !ClipToPlanes(od, dd, options.ClippingPlanes, t0, t1))))
           {
-            continue;
+            if (!crossing)
+            {
+              continue;
+            }
+            meets = false;
           }
           // The sample indices this ray may take: the clipped interval, within the window.
-          std::int64_t kLo = FirstSampleAt(t0, step),
-                       kHi = static_cast<std::int64_t>(std::floor(t1 / step)) + 1;
+          std::int64_t kLo = FirstSampleAt(segments ? e0 : t0, step),
+                       kHi = static_cast<std::int64_t>(std::floor((segments ? e1 : t1) / step)) + 1;
+          const std::int64_t kEntry = kLo, kExit = kHi;
+          // Segments: whether the window's first segment may start in the piece before, which
+          // then takes it whatever this piece's cubes say (see `crossing`). Its front is the
+          // sample before the window, or, where the window starts at the ray's first sample,
+          // the point where the ray enters the box, which may lie on either side of the plane.
+          // (Taken where it lies in empty cubes too, it adds nothing: its ramp stays within
+          // the values of the cubes it crosses.)
+          bool crossesIn = false;
           if (options.SampleWindow)
           {
+            crossesIn = crossing && options.SampleWindow[2 * p] >= kEntry;
             kLo = std::max(kLo, options.SampleWindow[2 * p]);
             kHi = std::min(kHi, options.SampleWindow[2 * p + 1]);
-            if (kLo >= kHi)
+            if (kLo >= kHi || (!meets && !crossesIn))
             {
               continue;
             }
           }
           ++stats[0];
           ray.Begin(o, d, step, options.EarlyTermination);
+          RayTraits<Ray>::Enter(ray, e0, kEntry);
           bool done = false;
           if (!walk)
           {
             ray.Add(kLo, kHi);
+            if (kHi == kExit)
+            {
+              RayTraits<Ray>::Leave(ray, e1, kExit);
+            }
             done = ray.Finish();
           }
           else
@@ -556,13 +625,18 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             // (in the lattice's own index space: t is the same in both)
             const double latticeOrigin[3] = { od[0] - occupancy.Origin[0],
               od[1] - occupancy.Origin[1], od[2] - occupancy.Origin[2] };
+            std::int64_t nextK = kLo; // never sample an index twice
+            if (crossesIn)
+            {
+              done = ray.Add(kLo, kLo + 1); // the segment into the window (see `crossesIn`)
+              nextK = kLo + 1;
+            }
             CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
             const std::uint8_t* nonEmpty = occupancy.NonEmpty.data();
             const auto filled = [&cubes, nonEmpty]
             { return cubes.InLattice() && nonEmpty[cubes.GetCubeIndex()]; };
-            std::int64_t nextK = kLo; // never sample an index twice
             const std::int64_t lastK = kHi - 1;
-            bool more = cubes.InRange();
+            bool more = meets && cubes.InRange();
             while (more && !done)
             {
               // Past the empty cubes (most of a ray's cubes: a tight loop)...
@@ -586,9 +660,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               }
               const bool endsInside = filled(); // the run reached the ray's last cube
               const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
+              // Segments: also the one from the run's last sample to the next, which crosses
+              // the run's end.
               const std::int64_t k0 = std::max(nextK, FirstSampleAt(runStart - hair, step));
-              const std::int64_t k1 = std::min(
-                lastK + 1, static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1);
+              const std::int64_t k1 = std::min(lastK + 1,
+                static_cast<std::int64_t>(std::floor((runEnd + hair) / step)) + 1 +
+                  (segments ? 1 : 0));
               if (k0 < k1)
               {
                 done = ray.Add(k0, k1);
@@ -599,6 +676,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               {
                 cubes.Advance();
               }
+            }
+            if (kHi == kExit)
+            {
+              RayTraits<Ray>::Leave(ray, e1, kExit);
             }
             done = ray.Finish();
           }
@@ -624,6 +705,26 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     statistics.SamplePositions += r[4];
   }
 }
+
+// CastRaysWith by the integrator the options ask for.
+template <typename T, bool Offset>
+void CastRaysFor(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& g, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics,
+  const SampleOffset& offset)
+{
+  if (options.PreIntegration)
+  {
+    CastRaysWith<T, Offset, PreIntegratedRay<T, Offset>>(volume, tables, shading, occupancy, bounds,
+      g, options, maxDistance, rgba, depth, statistics, offset);
+  }
+  else
+  {
+    CastRaysWith<T, Offset, RayIntegrator<T, Offset>>(volume, tables, shading, occupancy, bounds, g,
+      options, maxDistance, rgba, depth, statistics, offset);
+  }
+}
 } // anonymous namespace
 
 template <typename T>
@@ -645,17 +746,26 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   {
     throw std::invalid_argument("vtkparc: the sample distance must be positive");
   }
+  const PreIntegrationTable* pre = options.PreIntegration;
+  if (pre &&
+    (pre->IsEmpty() || pre->TableSize != tables.Size ||
+      pre->RGBA.size() != 4 * static_cast<std::size_t>(pre->Size) * pre->Size ||
+      pre->Step != 0.5 * options.SampleDistance))
+  {
+    throw std::invalid_argument(
+      "vtkparc: the pre-integration table is not built for these tables and this step");
+  }
   constexpr bool integral = std::is_integral<T>::value;
   const SampleOffset offset = ChooseSampleOffset<T>(tables);
   if (integral && offset.Bits != 0)
   {
-    CastRaysWith<T, integral>(volume, tables, shading, occupancy, bounds, g, options, maxDistance,
+    CastRaysFor<T, integral>(volume, tables, shading, occupancy, bounds, g, options, maxDistance,
       rgba, depth, statistics, offset);
   }
   else
   {
-    CastRaysWith<T, false>(volume, tables, shading, occupancy, bounds, g, options, maxDistance,
-      rgba, depth, statistics, SampleOffset());
+    CastRaysFor<T, false>(volume, tables, shading, occupancy, bounds, g, options, maxDistance, rgba,
+      depth, statistics, SampleOffset());
   }
 }
 

@@ -24,6 +24,8 @@
 
 namespace vtkparc
 {
+struct PreIntegrationTable;
+
 struct VTKPARCRENDERING_EXPORT CastOptions
 {
   double SampleDistance = 1.0; ///< world units
@@ -50,6 +52,17 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * for the test that shows it, and for measuring what AVX2 buys.
    */
   bool BaselineInstructionsOnly = false;
+  /**
+   * Optional: pre-integrated classification (vtkPARCPreIntegration.h) with this table, built
+   * from the same ClassificationTables for half of SampleDistance (each segment is composited
+   * in two halves: vtkPARCPreIntegratedRay.h); null: the plain integrator. Each segment between
+   * consecutive samples is composited, owned by its back sample, and reads the two samples
+   * before it (so under a SampleWindow the segment that crosses the window's first plane is
+   * this caster's, and those samples must lie in the volume it is given: a ghost layer at
+   * least two steps deep).
+   * The cell mask is not used: its bits hold per sample, not along a segment.
+   */
+  const PreIntegrationTable* PreIntegration = nullptr;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics

@@ -28,6 +28,7 @@
 // One header per concern; this one gathers them for the mapper and the tests.
 #include "vtkPARCCubeWalk.h"            // CubeWalk
 #include "vtkPARCFastIntegrator.h"      // CastOptions, CastStatistics, CastRays
+#include "vtkPARCPreIntegration.h"      // PreIntegrationTable
 #include "vtkPARCRayGeometry.h"         // Matrix4, RayGeometry, ClipToBox
 #include "vtkPARCReferenceIntegrator.h" // ReferenceFunctions, ReferenceCast
 #include "vtkPARCSampling.h"            // tables, VolumeSamples, Sampler, gradients, shading

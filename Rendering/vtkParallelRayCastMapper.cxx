@@ -261,6 +261,8 @@ public:
   double ClassifiedRange[2] = { 0, 0 };
   vtkparc::ClassificationTables Tables;
   vtkparc::Occupancy Occupancy;
+  vtkparc::PreIntegrationTable PreIntegrationTable; // for Tables, when PreIntegration is on
+  bool PreIntegrationCurrent = false;
 
   // ---- per view
   vtkparc::RayGeometry Geometry;
@@ -335,7 +337,7 @@ public:
   std::string GatherProperty(vtkVolume* vol);
   std::string GatherInput();
   bool ReadWholeExtent(std::string& problem);
-  bool UpdatePiece(bool ghost, std::string& problem);
+  bool UpdatePiece(int ghost, std::string& problem);
   std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end,
     std::string& problem, std::vector<std::uint8_t>* flags = nullptr);
   std::vector<double> ViewCostsFromFlags(
@@ -343,6 +345,8 @@ public:
   vtkRenderer* Renderer = nullptr; // of the frame being rendered
   vtkVolume* Volume = nullptr;
   bool UpdateClassification(vtkVolume* vol, bool needGradient);
+  double StepFor(const double worldSpacing[3], const int* extent) const;
+  int PreIntegrationGhost(vtkVolume* vol);
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
   void ComputeSampleWindow(vtkVolume* vol);
@@ -695,11 +699,11 @@ void vtkParallelRayCastMapper::vtkInternals::BuildFrameKeys(
   const double sampling[4] = { self->SampleDistance, self->EarlyTerminationOpacity,
     self->ReferenceStep, self->ImageSampleDistance };
   key.Add(sampling, 4);
-  const int flags[7] = { self->LockSampleDistanceToInputSpacing ? 1 : 0,
+  const int flags[8] = { self->LockSampleDistanceToInputSpacing ? 1 : 0,
     self->SkipEmptySpace ? 1 : 0, self->EarlyRayTermination ? 1 : 0,
     self->UseReferenceIntegrator ? 1 : 0, self->BlendMode, static_cast<int>(self->Cropping),
-    self->CroppingRegionFlags };
-  key.Add(flags, 7);
+    self->CroppingRegionFlags, self->PreIntegration ? 1 : 0 };
+  key.Add(flags, 8);
   if (self->Cropping)
   {
     key.Add(self->CroppingRegionPlanes, 6);
@@ -779,7 +783,9 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
   const bool needGradient = this->Scene.Property->GetShade() || this->Scene.GradientOpacity;
   if (this->Parallel)
   {
-    const bool ok = this->UpdatePiece(needGradient, problem);
+    // Ghost samples: one for gradients, a step's worth for pre-integrated segments.
+    const int ghost = std::max(needGradient ? 1 : 0, this->PreIntegrationGhost(vol));
+    const bool ok = this->UpdatePiece(ghost, problem);
     if (!this->EveryRank(ok))
     {
       vtkErrorWithObjectMacro(
@@ -908,6 +914,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   options.EarlyTermination = self->EarlyRayTermination;
   options.EarlyTerminationOpacity = self->EarlyTerminationOpacity;
   options.ClippingPlanes = this->IndexClippingPlanes(vol);
+  options.PreIntegration =
+    self->PreIntegration && !self->UseReferenceIntegrator ? &this->PreIntegrationTable : nullptr;
   for (int a = 0; a < 6; ++a)
   {
     options.Bounds[a] = this->LocalBounds[a] - scene.Input->GetExtent()[2 * (a / 2)];
@@ -1355,7 +1363,7 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
 // This rank's slab piece, balanced from the summed cube counts: read the naive (or last)
 // piece, count its non-empty cubes per slab, balance over the ranks, and read the new piece
 // if it moved. Collective.
-bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string& problem)
+bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string& problem)
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkMultiProcessController* controller = self->Controller;
@@ -1375,7 +1383,7 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
     // No slabs (first >= end): nothing to cast; still in every collective below.
     layout.SampleExtent(first, end, 0, this->PieceExtent);
     int request[6];
-    RequestExtentOf(layout, first, end, ghost ? 1 : 0, request);
+    RequestExtentOf(layout, first, end, ghost, request);
     this->LastPiece = end == slabs;
     std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
     problem.clear();
@@ -1630,15 +1638,10 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   const double minSpacing = emptyPiece
     ? std::numeric_limits<double>::infinity()
     : std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
-  double step = self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing;
-  if (self->LockSampleDistanceToInputSpacing && !emptyPiece)
-  {
-    const double average =
-      (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
-    const int* e = this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent();
-    const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
-    step = average / 200.0 * std::cbrt(voxels / 8.0);
-  }
+  double step = emptyPiece
+    ? (self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing)
+    : this->StepFor(scene.WorldSpacing,
+        this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent());
   const std::vector<double> range = this->GlobalScalarRange();
   double gradientMax = emptyPiece ? 0.0 : this->GradientMax;
   // The longest a ray can run through the whole volume: the sum of its edges in world units.
@@ -1697,8 +1700,74 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     this->ClassifiedRanges = true;
     this->ClassifiedRange[0] = range[0];
     this->ClassifiedRange[1] = range[1];
+    this->PreIntegrationCurrent = false;
+  }
+  if (self->PreIntegration && !self->UseReferenceIntegrator && !this->PreIntegrationCurrent)
+  {
+    // Every rank builds it from the same tables: the same table everywhere.
+    // (for half the step: CastOptions::PreIntegration)
+    this->PreIntegrationTable.Build(
+      this->Tables, 0.5 * step, scene.Property->GetScalarOpacityUnitDistance());
+    this->PreIntegrationCurrent = true;
   }
   return true;
+}
+
+//------------------------------------------------------------------------------
+// The sample distance before ranks agree on it: SampleDistance, or half the smallest world
+// spacing, or (LockSampleDistanceToInputSpacing) from the average spacing and the voxels of
+// `extent` (the whole extent).
+double vtkParallelRayCastMapper::vtkInternals::StepFor(
+  const double worldSpacing[3], const int* e) const
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const double minSpacing = std::min({ worldSpacing[0], worldSpacing[1], worldSpacing[2] });
+  if (self->LockSampleDistanceToInputSpacing)
+  {
+    const double average = (worldSpacing[0] + worldSpacing[1] + worldSpacing[2]) / 3;
+    const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
+    return average / 200.0 * std::cbrt(voxels / 8.0);
+  }
+  return self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing;
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) With PreIntegration, the ghost samples a piece needs along the slab axis: the
+// segment into its window starts up to one step before its first plane and reads the sample a
+// step before that too, from the piece's own input (see CastOptions::PreIntegration). One step
+// is at most step x |slab-axis row of index-from-world| samples; two of them, plus one for the
+// samples' cells. Spacing,
+// direction and the volume's matrix come from the input already there (the naive piece the
+// first frame reads); without one, 0 (reading the piece reports the problem).
+int vtkParallelRayCastMapper::vtkInternals::PreIntegrationGhost(vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkImageData* input = vtkImageData::SafeDownCast(self->GetInput());
+  if (!self->PreIntegration || self->UseReferenceIntegrator || !input || !this->HaveLayout)
+  {
+    return 0;
+  }
+  vtkNew<vtkMatrix4x4> worldFromIndex, indexFromWorld;
+  vtkparc::WorldFromIndex(vol, input, worldFromIndex);
+  vtkMatrix4x4::Invert(worldFromIndex, indexFromWorld);
+  double worldSpacing[3], row = 0;
+  for (int c = 0; c < 3; ++c)
+  {
+    double sq = 0;
+    for (int r = 0; r < 3; ++r)
+    {
+      sq += worldFromIndex->GetElement(r, c) * worldFromIndex->GetElement(r, c);
+    }
+    worldSpacing[c] = std::sqrt(sq);
+    const double e = indexFromWorld->GetElement(self->SlabAxis, c);
+    row += e * e;
+  }
+  const int* whole = this->Layout.WholeExtent.data();
+  const double samples = 2 * this->StepFor(worldSpacing, whole) * std::sqrt(row);
+  const int a = self->SlabAxis;
+  const double most = whole[2 * a + 1] - whole[2 * a] + 1.0; // the whole axis
+  return std::isfinite(samples) ? static_cast<int>(std::min(std::ceil(samples) + 1, most))
+                                : static_cast<int>(most);
 }
 
 //------------------------------------------------------------------------------
@@ -2082,6 +2151,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipEmptySpace: " << this->SkipEmptySpace << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "MaximumGradientMemory: " << this->MaximumGradientMemory << " MB (in use "
      << this->GradientMemory << " bytes)\n";
   os << indent << "UseReferenceIntegrator: " << this->UseReferenceIntegrator << "\n";

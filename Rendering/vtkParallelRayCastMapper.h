@@ -165,6 +165,31 @@ public:
 
   ///@{
   /**
+   * Pre-integrated classification (Engel, Kraus, Ertl 2001). Off (the default), each sample
+   * is classified and holds for one step. On, each segment between consecutive samples gets
+   * the colour and opacity of the scalar's path between them integrated through the transfer
+   * functions, with the step's opacity correction and self-attenuation: two linear ramps
+   * through a midpoint estimated from the last three samples, looked up in a table over
+   * (front, back) scalar pairs that is rebuilt when the transfer functions or the step change
+   * (at most 512 x 512 entries, bilinear; 15 ms for 8-bit data, up to 0.15 s for float data).
+   * Thin features of the transfer function (narrow peaks, steep ramps) then no longer fall
+   * between samples, so with such functions a coarse SampleDistance stays accurate; where the
+   * functions are smooth, the error at a coarse step is the data's own (how the scalar varies
+   * between samples), which pre-integration does not remove (Benchmarks/bench_preintegration.py
+   * has the figures). Shading: a segment's colour is shaded with the mean of the gradients at
+   * its two ends, and gradient opacity scales its opacity per unit distance by the gradient
+   * opacity of that mean before the step correction, as for a sample. Skipping stays exact;
+   * under MPI each segment is integrated by the rank of its back sample, which reads a ghost
+   * layer two steps deep for the samples before it. The cell mask (the second skipping level)
+   * is not used: it clears cells per sample, not along a segment. Default off.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
    * Shading and gradient opacity need the gradient at each visible sample. Up to this many
    * megabytes (per rank) the mapper keeps a per-voxel gradient table (12 bytes per voxel of
    * the input piece), beyond it (and at 0) it computes the gradients at the samples from the
@@ -424,6 +449,7 @@ protected:
   bool SkipEmptySpace = true;
   bool EarlyRayTermination = true;
   double EarlyTerminationOpacity = 0.999;
+  bool PreIntegration = false;
   double MaximumGradientMemory = 1024;
   vtkIdType GradientMemory = 0;
   bool UseReferenceIntegrator = false;

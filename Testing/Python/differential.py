@@ -15,7 +15,7 @@ colour nodes inside, outside and on the scalar range, steep ramps, gradient opac
 shading with random ambient/diffuse/specular, linear or nearest, random unit distance); a random
 camera (perspective or parallel, outside or inside the volume, random view angle) and window; and
 random mapper settings (PARC level -1..5, sample distance 0.2..2 voxels, image sample distance,
-early termination, slab axis).
+early termination, slab axis, pre-integrated classification in 30% of the scenes).
 
 Rules, serial (each scene in a worker process; a crash or a hang fails that scene, the worker is
 restarted after it):
@@ -172,6 +172,8 @@ def _make_scene(seed, mpi):
     s["sample_voxels"] = float(rng.uniform(0.2, 2.0))
     s["early_termination"] = False if mpi else bool(rng.random() < 0.5)
     s["slab_axis"] = int(rng.integers(3))
+    # Drawn last, so that every other parameter of a seed is what it was before it existed.
+    s["pre_integration"] = bool(rng.random() < 0.3)
     return s
 
 
@@ -196,6 +198,8 @@ def describe(s):
     extras.append("shaded" if s["shade"] else "unshaded")
     extras.append("gray" if s["gray"] else "RGB")
     extras.append("linear" if s["linear"] else "nearest")
+    if s.get("pre_integration"):
+        extras.append("pre-integrated")
     head = (f"{s['dtype']} {'x'.join(map(str, s['dims']))}, spacing "
             f"{'/'.join(f'{v:.2f}' for v in s['spacing'])}, {', '.join(extras)}, "
             f"{len(s['opacity'])} opacity nodes, {'parallel' if s['parallel'] else 'perspective'} "
@@ -396,6 +400,7 @@ class Render:
         m.SetImageSampleDistance(s["image_sample_distance"])
         m.SetEarlyRayTermination(s["early_termination"])
         m.SetSlabAxis(s["slab_axis"])
+        m.SetPreIntegration(s.get("pre_integration", False))
 
     def frame(self):
         """Render; the float RGBA (H, W, 4) and depth (H, W), or (None, None)."""

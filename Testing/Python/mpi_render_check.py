@@ -8,7 +8,9 @@ volume serially in the same process and compares the float images: they must agr
 per channel for parallel and perspective cameras, views along the slab axis (both ways),
 across it, oblique, and with shading (ghost layers); then over an orbit in which only the
 camera moves, where the pipeline must run every frame after the first without collectives,
-and the depth must match too. Each rank's non-empty cubes must be the balanced slab costs of
+and the depth must match too. Then with pre-integration at a sample distance of 2 voxels (each
+segment between samples integrated by the rank of its back sample, its front read from a ghost
+layer a step deep), along, across and oblique to the slab axis, shaded too: the serial image. Each rank's non-empty cubes must be the balanced slab costs of
 its slabs (the lattice it skips with is the one it was balanced on). Then with the VIEW and
 MEASURED cost models over views far apart, re-balancing between frames: the same image, and
 one partition of all the slabs. Prints OK on rank 0."""
@@ -122,6 +124,28 @@ for k in range(7):
               f"{'ok' if depth_ok else 'MISMATCH'}, pipelined {pipelined[-1]}", flush=True)
 if method == "pipeline" and not all(pipelined[1:]):
     print(f"MISMATCH rank {rank}: orbit frames pipelined {pipelined} (expected all but the first)", flush=True)
+
+# Pre-integration: segments that cross a slab cut are integrated once, by the rank of their back
+# sample, from its ghost layer.
+mappers = (parallel_mapper,) + ((serial_mapper,) if rank == 0 else ())
+for mapper in mappers:
+    mapper.PreIntegrationOn()
+    mapper.SetSampleDistance(2.0)
+for k, (offset, up, parallel, shade) in enumerate([((0, 0, 150), (0, 1, 0), False, False),
+                                                  ((150, 0, 0), (0, 0, 1), True, False),
+                                                  ((90, 70, 110), (0, 0, 1), False, True),
+                                                  ((-60, 80, -90), (0, 0, 1), False, False)]):
+    prop.SetShade(shade)
+    images = render_both(offset, up, parallel, 30)
+    if rank == 0:
+        err = float(np.abs(images[0][0] - images[1][0]).max())
+        worst = max(worst, err)
+        print(f"N={size} {method} pre-integrated view {k}: max |parallel - serial| = {err:.2e}, "
+              f"alpha max {float(images[1][0][:, 3].max()):.2f}", flush=True)
+prop.SetShade(False)
+for mapper in mappers:
+    mapper.PreIntegrationOff()
+    mapper.SetSampleDistance(-1)
 
 # View-dependent costs (issue 10): VIEW, then MEASURED, over views far apart, with a hysteresis
 # that lets every gain through, so the slabs move between frames; the image must still be the

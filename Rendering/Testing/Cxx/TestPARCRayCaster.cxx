@@ -2,13 +2,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The ray caster without a window: skipping never changes the picture, the image does not
 // depend on the thread count, the sample lattice is fixed in world space, scan conversion
-// never clips a ray that meets a non-empty cube, and the fast path agrees with the reference.
+// never clips a ray that meets a non-empty cube, and the fast path agrees with the reference;
+// the same rules with pre-integrated classification.
 #include "PARCTestCheck.h"
 #include "PARCTestGeometry.h"
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCCubeWalk.h"
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCRayCaster.h"
+#include "vtkPARCSampleWindow.h"
 
 #include "vtkSMPTools.h"
 
@@ -57,6 +59,7 @@ struct Setup
   std::vector<unsigned short> Samples;
   VolumeSamples<unsigned short> Volume;
   ClassificationTables Tables;
+  CubeRanges Ranges;
   Occupancy Occ;
   ShadingParameters Shading;
 
@@ -88,15 +91,20 @@ struct Setup
       Tables.Color[3 * i + 2] = 1 - i / 1300.0f;
     }
     Tables.CorrectForStep(step, 1.0);
-    CubeRanges ranges;
-    ranges.Reset(CubeLattice::FromLevel(this->Dims, level));
+    Ranges.Reset(CubeLattice::FromLevel(this->Dims, level));
     SampleBlock<unsigned short> block;
     block.Data = this->Samples.data();
     block.Dims = this->Volume.Dims;
-    ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
-    Occ.Lattice = ranges.Lattice;
+    ComputeCubeRanges(block, { { 0, 0, 0 } }, Ranges.Lattice.CubeDims, Ranges);
+    this->Classify();
+  }
+
+  /// The cubes the opacity table makes visible.
+  void Classify()
+  {
+    Occ.Lattice = Ranges.Lattice;
     ClassifyCubes(
-      ranges, OpacitySupport::FromTable(Tables.Opacity.data(), Tables.Size, 0, 1), Occ.NonEmpty);
+      Ranges, OpacitySupport::FromTable(Tables.Opacity.data(), Tables.Size, 0, 1), Occ.NonEmpty);
     Occ.BuildFaces();
   }
 };
@@ -675,6 +683,447 @@ void TestGradientsAtSamples()
   }
 }
 
+// Pre-integrated classification (vtkPARCPreIntegration.h) keeps the plain integrator's rules,
+// on seeded random transfer functions over the blobs: skipping on = off, any thread count
+// bitwise, termination bounded, pieces split by sample windows = the whole (the segment that
+// crosses the cut integrated once, by the piece its back sample is in, which does not know the
+// other piece's cubes), integer offsets and non-finite voxels as before; and at a coarse step
+// it is closer to the reference than the plain integrator.
+
+// Transparent below 150, then 1-4 random bands (boxes or triangles, some 1 entry wide; the
+// first where most of the blobs' values are), with `dense` a ramp to opaque above 650, random
+// colour ramps; the cubes classified anew.
+void RandomizeTables(Setup& s, std::mt19937& rng, double step, bool dense = false)
+{
+  ClassificationTables& t = s.Tables;
+  std::uniform_real_distribution<double> u(0, 1);
+  t.Opacity.assign(t.Size, 0.0f);
+  for (int i = 650; dense && i < t.Size; ++i)
+  {
+    t.Opacity[i] = std::min(1.0f, (i - 650) / 60.0f);
+  }
+  const int bands = 1 + static_cast<int>(rng() % 4);
+  for (int b = 0; b < bands; ++b)
+  {
+    const int c = 150 + static_cast<int>(u(rng) * (b == 0 ? 600 : 1100));
+    const int w = u(rng) < 0.3 ? 0 : 1 + static_cast<int>(u(rng) * 80);
+    const double peak = 0.05 + 0.9 * u(rng);
+    const bool box = u(rng) < 0.4;
+    for (int i = std::max(0, c - w); i <= std::min(t.Size - 1, c + w); ++i)
+    {
+      const double a = box || w == 0 ? peak : peak * (1.0 - std::abs(i - c) / (w + 1.0));
+      t.Opacity[i] = std::max(t.Opacity[i], static_cast<float>(a));
+    }
+  }
+  for (int ch = 0; ch < 3; ++ch)
+  {
+    const double c0 = u(rng), c1 = u(rng);
+    for (int i = 0; i < t.Size; ++i)
+    {
+      t.Color[3 * i + ch] = static_cast<float>(c0 + (c1 - c0) * i / (t.Size - 1.0));
+    }
+  }
+  t.CorrectForStep(step, 1.0);
+  s.Classify();
+}
+
+// Shading and gradient opacity on `s` (the gradients kept in `gradient`).
+void AddGradients(Setup& s, std::vector<float>& gradient)
+{
+  s.Shading.Enabled = true;
+  s.Tables.GradientOpacity.assign(64, 0.0f);
+  for (int i = 0; i < 64; ++i)
+  {
+    s.Tables.GradientOpacity[i] = std::min(1.0f, 0.1f + i / 20.0f);
+  }
+  double maxMagnitude = 0, unit = 1;
+  ComputeGradients(s.Volume, gradient, maxMagnitude, unit);
+  s.Tables.GradientMax = maxMagnitude;
+  s.Volume.GradientUnit = unit;
+  s.Volume.Gradient = gradient.data();
+}
+
+void TestPreIntegratedSkipping()
+{
+  std::mt19937 rng(4242);
+  const double eyes[][3] = { { 24, 20, -80 }, { -60, 70, 90 }, { 20, 21, 17 } };
+  int round = 0;
+  for (int level : { 2, 4 })
+  {
+    for (double step : { 0.5, 2.0 })
+    {
+      for (int variant = 0; variant < 3; ++variant, ++round)
+      {
+        // 0: plain, 1: shaded with gradient opacity, 2: nearest.
+        Setup s(level, step);
+        RandomizeTables(s, rng, step);
+        std::vector<float> gradient;
+        if (variant == 1)
+        {
+          AddGradients(s, gradient);
+        }
+        s.Volume.Linear = variant != 2;
+        PreIntegrationTable table;
+        table.Build(s.Tables, 0.5 * step, 1.0);
+        for (const auto& eye : eyes)
+        {
+          const double target[3] = { 24, 20, 18 };
+          const RayGeometry g = MakeGeometry(true, eye, target, 48);
+          RayBounds bounds;
+          ScanConvert(s.Occ, g, bounds);
+          CastOptions on, off;
+          on.SampleDistance = off.SampleDistance = step;
+          on.PreIntegration = off.PreIntegration = &table;
+          off.SkipEmptySpace = false;
+          on.EarlyTermination = off.EarlyTermination = false;
+          std::vector<float> a, b, da, db;
+          CastStatistics sa, sb;
+          CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
+          CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
+          const double diff = MaxDifference(a, b);
+          PARC_CHECK(
+            diff <= 1e-6 && sa.VisibleSamples == sb.VisibleSamples && sb.VisibleSamples > 0,
+            "pre-integration, round %d (level %d, step %g, variant %d), eye (%g %g %g): skipping "
+            "changed the image by %g, visible segments %lld vs %lld",
+            round, level, step, variant, eye[0], eye[1], eye[2], diff,
+            static_cast<long long>(sa.VisibleSamples), static_cast<long long>(sb.VisibleSamples));
+          PARC_CHECK(sa.Samples < sb.Samples, "pre-integration: skipping took %lld samples of %lld",
+            static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples));
+          PARC_CHECK(da == db, "pre-integration: skipping changed the depth");
+        }
+      }
+    }
+  }
+}
+
+void TestPreIntegratedThreads()
+{
+  std::mt19937 rng(77);
+  for (double step : { 0.5, 2.0 })
+  {
+    Setup s(3, step);
+    RandomizeTables(s, rng, step, true);
+    std::vector<float> gradient;
+    AddGradients(s, gradient);
+    PreIntegrationTable table;
+    table.Build(s.Tables, 0.5 * step, 1.0);
+    const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
+    const RayGeometry g = MakeGeometry(true, eye, target, 64);
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions o;
+    o.SampleDistance = step;
+    o.PreIntegration = &table;
+    std::vector<float> ref, refDepth, img, depth;
+    CastStatistics stats, fullStats;
+    vtkSMPTools::SetBackend("Sequential");
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, ref, refDepth, stats);
+    vtkSMPTools::SetBackend("STDThread");
+    for (int threads : { 2, 3 })
+    {
+      vtkSMPTools::Initialize(threads);
+      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, depth, stats);
+      PARC_CHECK(img == ref && depth == refDepth,
+        "pre-integration, step %g, %d threads: image differs from sequential (max %g)", step,
+        threads, MaxDifference(img, ref));
+    }
+    CastOptions full = o;
+    full.EarlyTermination = false;
+    CastRays(
+      s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, full, nullptr, img, depth, fullStats);
+    PARC_CHECK(MaxDifference(img, ref) <= 1.0 - o.EarlyTerminationOpacity + 1e-6 &&
+        stats.EarlyTerminated > 0 && fullStats.EarlyTerminated == 0,
+      "pre-integration, step %g: termination error %g, %lld terminated rays", step,
+      MaxDifference(img, ref), static_cast<long long>(stats.EarlyTerminated));
+  }
+}
+
+// Two pieces of the volume split at a cube plane along z, each with its own input (the slab
+// plus a ghost layer two steps deep), its own cubes and bounds, and a sample window from the same
+// world rays and plane (vtkPARCSampleWindow.h), composited front over back: the whole volume's
+// picture. In half the rounds the volume is cut off at the plane (zero behind it): the back
+// piece then has no non-empty cube, and the segments into it are all it has to take. The first
+// four rounds look along +z from below; the rest from random eyes on either side, oblique
+// enough that many rays enter the box through a side face next to the plane (where the ray's
+// first segment starts in one piece and ends in the other), at random cube planes and steps.
+void TestPreIntegratedPieces()
+{
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int round = 0; round < 12; ++round)
+  {
+    const bool fixedView = round < 4;
+    const double step =
+      fixedView ? (round < 2 ? 2.0 : 0.7) : std::uniform_real_distribution<double>(0.6, 2.5)(rng);
+    const bool cutOff = fixedView ? round == 0 || round == 2 : round % 4 < 2;
+    const bool gradients = fixedView ? round == 1 || round == 2 : round % 2 == 0;
+    Setup s(3, step);
+    const int cubes = s.Occ.Lattice.CubeDims[2];
+    const int cut = (fixedView ? 3 : 1 + static_cast<int>(rng() % (cubes - 1))) *
+      s.Occ.Lattice.CubeSize[2]; // a cube plane
+    RandomizeTables(s, rng, step);
+    // In odd random rounds a visible floor (a value the table makes visible, under the blobs)
+    // makes the box's faces visible, so the first segments of rays that enter through a side
+    // face just before the plane, in front of a piece without non-empty cubes on them, count.
+    const bool floor = !fixedView && round % 2 == 1;
+    if (floor)
+    {
+      std::vector<unsigned short> visible;
+      for (int i = 1; i < s.Tables.Size; ++i)
+      {
+        if (s.Tables.Opacity[i] > 0)
+        {
+          visible.push_back(static_cast<unsigned short>(i));
+        }
+      }
+      const unsigned short value = visible[rng() % visible.size()];
+      for (unsigned short& v : s.Samples)
+      {
+        v = std::max(v, value);
+      }
+    }
+    if (cutOff)
+    {
+      const std::size_t slice = static_cast<std::size_t>(s.Dims[0]) * s.Dims[1];
+      std::fill(s.Samples.begin() + slice * cut, s.Samples.end(), 0);
+    }
+    if (floor || cutOff)
+    {
+      s.Ranges.Reset(s.Ranges.Lattice);
+      SampleBlock<unsigned short> block;
+      block.Data = s.Samples.data();
+      block.Dims = s.Volume.Dims;
+      ComputeCubeRanges(block, { { 0, 0, 0 } }, s.Ranges.Lattice.CubeDims, s.Ranges);
+      s.Classify();
+    }
+    std::vector<float> gradient;
+    if (gradients)
+    {
+      AddGradients(s, gradient);
+    }
+    PreIntegrationTable table;
+    table.Build(s.Tables, 0.5 * step, 1.0);
+    // Every ray that meets the volume runs along +z (up) or along -z: the eye is below or above.
+    const double target[3] = { 24, 20, 18 };
+    double eye[3] = { 30, 14, -70 };
+    bool up = true, perspective = true;
+    if (!fixedView)
+    {
+      double dir[3] = { 1.5 * unit(rng), 1.5 * unit(rng), 0 };
+      up = rng() % 2 == 0;
+      dir[2] = (up ? -1 : 1) * std::uniform_real_distribution<double>(0.45, 1.0)(rng);
+      const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      for (int a = 0; a < 3; ++a)
+      {
+        eye[a] = target[a] + 80 * dir[a] / len;
+      }
+      perspective = rng() % 2 == 0;
+    }
+    RayGeometry g = MakeGeometry(perspective, eye, target, 56);
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions whole;
+    whole.SampleDistance = step;
+    whole.PreIntegration = &table;
+    whole.EarlyTermination = false;
+    std::vector<float> ref, refDepth;
+    CastStatistics stats;
+    CastRays(
+      s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, whole, nullptr, ref, refDepth, stats);
+
+    const int ghost = static_cast<int>(std::ceil(2 * step)) + 1; // |dz| <= 1 per unit distance
+    const double row[4] = { 0, 0, 1, 0 };                        // whole index z from world
+    std::vector<float> piece[2];
+    for (int k = 0; k < 2; ++k)
+    {
+      // Piece k's samples: z in [z0, z1] of the whole volume, its own z in [o0, o1] of them.
+      const int z0 = k == 0 ? 0 : cut, z1 = k == 0 ? cut : s.Dims[2] - 1;
+      const int i0 = std::max(0, z0 - ghost), i1 = std::min(s.Dims[2] - 1, z1 + ghost);
+      const std::size_t slice = static_cast<std::size_t>(s.Dims[0]) * s.Dims[1];
+      std::vector<unsigned short> samples(
+        s.Samples.begin() + slice * i0, s.Samples.begin() + slice * (i1 + 1));
+      VolumeSamples<unsigned short> volume = s.Volume;
+      volume.Data = samples.data();
+      volume.Dims[2] = i1 - i0 + 1;
+      std::vector<float> pieceGradient;
+      if (gradients)
+      {
+        double maxMagnitude = 0, unit = 1;
+        ComputeGradients(volume, pieceGradient, maxMagnitude, unit);
+        volume.Gradient = pieceGradient.data();
+        volume.GradientUnit = unit;
+      }
+      // The piece's cubes: its slab's, in the whole lattice (as a rank holds them).
+      Occupancy occ;
+      const int pieceDims[3] = { s.Dims[0], s.Dims[1], z1 - z0 + 1 };
+      CubeRanges ranges;
+      ranges.Reset(CubeLattice::FromCubeSize(pieceDims, s.Occ.Lattice.CubeSize.data()));
+      SampleBlock<unsigned short> block;
+      block.Data = samples.data();
+      block.Dims = volume.Dims;
+      block.Offset = { { 0, 0, i0 - z0 } };
+      ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+      occ.Lattice = ranges.Lattice;
+      occ.Origin = { { 0, 0, z0 - i0 } };
+      ClassifyCubes(ranges, OpacitySupport::FromTable(s.Tables.Opacity.data(), s.Tables.Size, 0, 1),
+        occ.NonEmpty);
+      occ.BuildFaces();
+      RayGeometry local = g;
+      local.IndexFromWorld[11] = -i0; // the piece's index space
+      local.Prepare();
+      RayBounds pieceBounds;
+      ScanConvert(occ, local, pieceBounds);
+      std::vector<std::int64_t> window;
+      ComputeSampleWindow(g, row, k == 0 ? -INFINITY : cut, k == 0 ? cut : INFINITY, step, window);
+      CastOptions o = whole;
+      o.SampleWindow = window.data();
+      std::vector<float> d;
+      CastRays(
+        volume, s.Tables, s.Shading, occ, &pieceBounds, local, o, nullptr, piece[k], d, stats);
+    }
+    const std::vector<float>& front = piece[up ? 0 : 1];
+    const std::vector<float>& back = piece[up ? 1 : 0];
+    std::vector<float> over(ref.size());
+    for (std::size_t p = 0; p < ref.size(); p += 4)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        over[p + c] = front[p + c] + (1 - front[p + 3]) * back[p + c];
+      }
+    }
+    // (Random views: each piece's ray origins are rounded to float in its own index space, so
+    // its sample positions differ from the whole's by a few 1e-6 of a voxel, which one-entry
+    // spikes in the random tables turn into up to 2.3e-5; a lost segment costs 2e-2.)
+    const double tolerance = fixedView ? 1e-5 : 1e-4;
+    PARC_CHECK(MaxDifference(over, ref) <= tolerance,
+      "pre-integration, round %d (step %g, cut %d, %s): two pieces differ from the whole by %g",
+      round, step, cut, up ? "up" : "down", MaxDifference(over, ref));
+  }
+}
+
+// Closer to the reference than the plain integrator at the same coarse step, on narrow bands.
+void TestPreIntegratedAccuracy()
+{
+  std::mt19937 rng(5);
+  Setup s(3, 0.5);
+  RandomizeTables(s, rng, 0.5);
+  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(false, eye, target, 48);
+  ReferenceFunctions fn;
+  auto lerp = [](const std::vector<float>& t, int stride, int c, double v)
+  {
+    v = std::min(std::max(v, 0.0), 1300.0);
+    const int i = std::min(static_cast<int>(v), 1299);
+    const double f = v - i;
+    return t[stride * i + c] * (1 - f) + t[stride * (i + 1) + c] * f;
+  };
+  fn.Opacity = [&](double v) { return lerp(s.Tables.Opacity, 1, 0, v); };
+  fn.Color = [&](double v, double c[3])
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      c[k] = lerp(s.Tables.Color, 3, k, v);
+    }
+  };
+  std::vector<float> ref;
+  ReferenceCast(s.Volume, fn, s.Shading, g, 1.0 / 16, nullptr, ref);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  auto rmse = [&](double step, bool pre)
+  {
+    s.Tables.CorrectForStep(step, 1.0);
+    PreIntegrationTable table;
+    table.Build(s.Tables, 0.5 * step, 1.0);
+    CastOptions o;
+    o.SampleDistance = step;
+    o.PreIntegration = pre ? &table : nullptr;
+    o.EarlyTermination = false;
+    std::vector<float> img, d;
+    CastStatistics stats;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, stats);
+    double se = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i)
+    {
+      se += (ref[i] - img[i]) * (ref[i] - img[i]);
+    }
+    return std::sqrt(se / ref.size());
+  };
+  const double plain2 = rmse(2.0, false), pre2 = rmse(2.0, true), plainHalf = rmse(0.5, false),
+               preHalf = rmse(0.5, true), preFine = rmse(1.0 / 16, true);
+  std::printf("vs reference: plain step 2 %.2f/255, 0.5 %.2f/255; pre-integrated step 2 "
+              "%.2f/255, 0.5 %.2f/255, 1/16 %.2f/255\n",
+    plain2 * 255, plainHalf * 255, pre2 * 255, preHalf * 255, preFine * 255);
+  // (The blobs' shell is a step 1.6 voxels wide: data a coarse step does not resolve.)
+  PARC_CHECK(pre2 < 0.7 * plain2, "pre-integration at step 2: RMSE %g, plain %g", pre2, plain2);
+  PARC_CHECK(preFine < 0.5 / 255 && preHalf < pre2, "pre-integration does not converge: %g, %g, %g",
+    pre2, preHalf, preFine);
+}
+
+// Integer data far from zero (the offset path) renders the same picture with pre-integration;
+// float data with NaN and infinite voxels gives a valid image, the same with skipping on and off.
+void TestPreIntegratedNumerics()
+{
+  std::mt19937 rng(13);
+  Setup s(3, 1.5);
+  RandomizeTables(s, rng, 1.5);
+  PreIntegrationTable table;
+  table.Build(s.Tables, 0.75, 1.0);
+  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 40);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  CastOptions o;
+  o.SampleDistance = 1.5;
+  o.PreIntegration = &table;
+  std::vector<float> base, d;
+  CastStatistics stats;
+  CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, base, d, stats);
+  PARC_CHECK(stats.VisibleSamples > 100, "pre-integration: only %lld visible segments",
+    static_cast<long long>(stats.VisibleSamples));
+  CheckIntegerOffset<int>(s, base, bounds, g, o, 1420008249, "pre-integrated int32");
+  CheckIntegerOffset<long long>(
+    s, base, bounds, g, o, (1LL << 54) + 4 * 12345LL, "pre-integrated int64");
+
+  std::vector<float> f32(s.Samples.begin(), s.Samples.end());
+  for (int k = 0; k < 300; ++k)
+  {
+    f32[rng() % f32.size()] = k % 3 == 0 ? NAN : (k % 3 == 1 ? INFINITY : -INFINITY);
+  }
+  VolumeSamples<float> volume;
+  volume.Data = f32.data();
+  volume.Dims = s.Volume.Dims;
+  CubeRanges ranges;
+  ranges.Reset(s.Ranges.Lattice);
+  SampleBlock<float> block;
+  block.Data = f32.data();
+  block.Dims = volume.Dims;
+  ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+  Occupancy occ;
+  occ.Lattice = ranges.Lattice;
+  ClassifyCubes(
+    ranges, OpacitySupport::FromTable(s.Tables.Opacity.data(), s.Tables.Size, 0, 1), occ.NonEmpty);
+  occ.BuildFaces();
+  ScanConvert(occ, g, bounds);
+  for (bool linear : { true, false })
+  {
+    volume.Linear = linear;
+    CastOptions on = o, off = o;
+    on.EarlyTermination = off.EarlyTermination = false;
+    off.SkipEmptySpace = false;
+    std::vector<float> a, b;
+    CastRays(volume, s.Tables, s.Shading, occ, &bounds, g, on, nullptr, a, d, stats);
+    CastRays(volume, s.Tables, s.Shading, occ, nullptr, g, off, nullptr, b, d, stats);
+    bool finite = true;
+    for (float v : a)
+    {
+      finite = finite && std::isfinite(v) && v >= 0 && v <= 1 + 1e-6f;
+    }
+    PARC_CHECK(finite && MaxDifference(a, b) <= 1e-6,
+      "pre-integration, float with NaN/Inf (%s): finite %d, skipping changed it by %g",
+      linear ? "trilinear" : "nearest", finite, MaxDifference(a, b));
+  }
+}
+
 } // anonymous namespace
 
 int TestPARCRayCaster(int, char*[])
@@ -688,6 +1137,11 @@ int TestPARCRayCaster(int, char*[])
   TestIntegerOffsets();
   TestCellMask();
   TestGradientsAtSamples();
+  TestPreIntegratedSkipping();
+  TestPreIntegratedThreads();
+  TestPreIntegratedPieces();
+  TestPreIntegratedAccuracy();
+  TestPreIntegratedNumerics();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }
