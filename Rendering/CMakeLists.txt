@@ -32,6 +32,7 @@ set(mapper_classes
   vtkPARCSampleWindow
   vtkPARCControllerTransport
   vtkPARCFrameProtocol
+  vtkPARCPieceMove
   vtkPARCRankStatistics
   vtkPARCRayCastImage
   vtkPARCSceneBridge

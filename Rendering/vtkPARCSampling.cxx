@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace vtkparc
 {
@@ -24,6 +26,37 @@ void ClassificationTables::CorrectForStep(double step, double unit)
     this->CorrectedOpacity[i] = static_cast<float>(1.0 - std::pow(1.0 - a, exponent));
   }
 }
+
+//------------------------------------------------------------------------------
+namespace
+{
+// The unit of stored gradients for finite data within [lo, hi]: the power of two at or above
+// twice the largest gradient magnitude such data allows, range / spacing over the axes of more
+// than one sample times sqrt(3) (so stored magnitudes are at most 1/2 and neither overflow nor
+// underflow float).
+double GradientUnitFor(
+  const std::array<int, 3>& dims, const std::array<double, 3>& spacing, double lo, double hi)
+{
+  double inverseSpacing = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] > 1 && spacing[a] > 0)
+    {
+      inverseSpacing = std::max(inverseSpacing, 1.0 / spacing[a]);
+    }
+  }
+  // Half the range, so that the range of data near the ends of double's range is finite.
+  const double bound = (0.5 * hi - 0.5 * lo) * inverseSpacing * std::sqrt(3.0);
+  double unit = 1;
+  if (bound > 0 && std::isfinite(bound))
+  {
+    int e = 0;
+    std::frexp(bound, &e);
+    unit = std::ldexp(1.0, e + 1); // >= 2 * bound
+  }
+  return unit;
+}
+} // anonymous namespace
 
 //------------------------------------------------------------------------------
 template <typename T>
@@ -74,23 +107,7 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
     lo = std::min(lo, r[0]);
     hi = std::max(hi, r[1]);
   }
-  double inverseSpacing = 0;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (volume.Dims[a] > 1 && volume.Spacing[a] > 0)
-    {
-      inverseSpacing = std::max(inverseSpacing, 1.0 / volume.Spacing[a]);
-    }
-  }
-  // Half the range, so that the range of data near the ends of double's range is finite.
-  const double bound = (0.5 * hi - 0.5 * lo) * inverseSpacing * std::sqrt(3.0);
-  unit = 1;
-  if (bound > 0 && std::isfinite(bound))
-  {
-    int e = 0;
-    std::frexp(bound, &e);
-    unit = std::ldexp(1.0, e + 1); // >= 2 * bound
-  }
+  unit = GradientUnitFor(volume.Dims, volume.Spacing, lo, hi);
   const double perUnit = 1.0 / unit; // a power of two: exact
   std::vector<double> rowMax(nz, 0.0);
   vtkSMPTools::For(0, nz,
@@ -129,9 +146,91 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
   maxMagnitude *= unit;
 }
 
+//------------------------------------------------------------------------------
+template <typename T>
+void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi, int axis,
+  int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
+  const int* maxBox)
+{
+  const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
+  if (axis < 0 || axis > 2 || first < 0 || last >= volume.Dims[axis])
+  {
+    throw std::invalid_argument("vtkparc::ComputeGradientSlices: slices " + std::to_string(first) +
+      ".." + std::to_string(last) + " along axis " + std::to_string(axis) +
+      " do not fit the volume");
+  }
+  unit = GradientUnitFor(volume.Dims, volume.Spacing, lo, hi);
+  sliceMax.assign(static_cast<std::size_t>(std::max(last - first + 1, 0)), 0.0);
+  if (first > last)
+  {
+    return;
+  }
+  int box[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
+  if (maxBox)
+  {
+    std::copy(maxBox, maxBox + 6, box);
+  }
+  // The slices' sub-box, threaded over its z; each z keeps its own maxima per slice (one, or
+  // one per slice when the slices run along x or y), reduced after: no shared writes.
+  int sub[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
+  sub[2 * axis] = first;
+  sub[2 * axis + 1] = last;
+  const int slices = last - first + 1;
+  const int perZ = axis == 2 ? 1 : slices;
+  std::vector<double> zMax(static_cast<std::size_t>(sub[5] - sub[4] + 1) * perZ, 0.0);
+  const double perUnit = 1.0 / unit; // a power of two: exact
+  const bool store = gradient != nullptr;
+  vtkSMPTools::For(sub[4], sub[5] + 1,
+    [&](vtkIdType z0, vtkIdType z1)
+    {
+      for (vtkIdType zz = z0; zz < z1; ++zz)
+      {
+        const int z = static_cast<int>(zz);
+        double* m = zMax.data() + static_cast<std::size_t>(z - sub[4]) * perZ;
+        for (int y = sub[2]; y <= sub[3]; ++y)
+        {
+          for (int x = sub[0]; x <= sub[1]; ++x)
+          {
+            float g[3];
+            VoxelGradient(volume, x, y, z, perUnit, g);
+            if (store)
+            {
+              const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
+              gradient[p] = g[0];
+              gradient[p + 1] = g[1];
+              gradient[p + 2] = g[2];
+            }
+            if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
+              z <= box[5])
+            {
+              const double g0 = g[0], g1 = g[1], g2 = g[2];
+              const int c[3] = { x, y, z };
+              double& slot = m[axis == 2 ? 0 : c[axis] - first];
+              slot = std::max(slot, std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
+            }
+          }
+        }
+      }
+    });
+  for (int z = sub[4]; z <= sub[5]; ++z)
+  {
+    for (int k = 0; k < perZ; ++k)
+    {
+      double& slot = sliceMax[axis == 2 ? z - first : k];
+      slot = std::max(slot, zMax[static_cast<std::size_t>(z - sub[4]) * perZ + k]);
+    }
+  }
+  for (double& m : sliceMax)
+  {
+    m *= unit;
+  }
+}
+
 #define VTKPARC_INSTANTIATE(T)                                                                     \
   template VTKPARCRENDERING_EXPORT void ComputeGradients<T>(                                       \
-    const VolumeSamples<T>&, std::vector<float>&, double&, double&, const int*, bool)
+    const VolumeSamples<T>&, std::vector<float>&, double&, double&, const int*, bool);             \
+  template VTKPARCRENDERING_EXPORT void ComputeGradientSlices<T>(const VolumeSamples<T>&, double,  \
+    double, int, int, int, float*, std::vector<double>&, double&, const int*)
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
 

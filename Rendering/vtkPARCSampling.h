@@ -105,6 +105,20 @@ template <typename T>
 void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
   double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true);
 
+/**
+ * ComputeGradients' rule on the slices [first, last] along `axis` only, for a piece that moves
+ * and keeps what it holds: in the unit ComputeGradients picks for finite data within [lo, hi]
+ * (given, so that every piece can take the whole volume's, the serial one; returned in
+ * `unit`), into `gradient` (3 floats per voxel of `volume` from its voxel 0; null: only the
+ * maxima), and per slice the largest magnitude (world units) over the samples of `maxBox` in
+ * it (`sliceMax`, one per slice; first > last: only the unit). Throws std::invalid_argument
+ * for slices that do not fit the volume.
+ */
+template <typename T>
+void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi, int axis,
+  int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
+  const int* maxBox = nullptr);
+
 /// Shorter gradients (world units) have no normal: 2^-40 of the table's scalar range over the
 /// smallest spacing, so the rule scales with the data (the fast and reference paths share it).
 inline double MinimumNormalGradient(

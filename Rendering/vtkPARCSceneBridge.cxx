@@ -23,6 +23,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -247,12 +248,22 @@ void BlockRangesTyped(vtkDataArray* scalars, const int ext[6], const int wext[6]
 }
 
 template <typename T>
-std::int64_t CellMaskTyped(
-  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy)
+std::int64_t CellMaskTyped(const Scene& scene, const ClassificationTables& tables,
+  Occupancy& occupancy, int firstPlane, int lastPlane)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
   volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+  if (firstPlane <= lastPlane)
+  {
+    if (firstPlane < 0 || lastPlane >= volume.Dims[2])
+    {
+      throw std::invalid_argument("vtkparc: sample planes " + std::to_string(firstPlane) + ".." +
+        std::to_string(lastPlane) + " do not lie in the volume");
+    }
+    volume.Data += static_cast<std::size_t>(volume.Dims[0]) * volume.Dims[1] * firstPlane;
+    volume.Dims[2] = lastPlane - firstPlane + 1;
+  }
   return BuildCellMask(volume, tables, occupancy, occupancy.Cells);
 }
 
@@ -265,6 +276,18 @@ void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spaci
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
   ComputeGradients(volume, g, gmax, unit, maxBox, store);
+}
+
+template <typename T>
+void GradientSlicesTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
+  double lo, double hi, int axis, int first, int last, float* g, std::vector<double>& sliceMax,
+  double& unit, const int* maxBox)
+{
+  VolumeSamples<T> volume;
+  volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
+  volume.Dims = { { dims[0], dims[1], dims[2] } };
+  volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
+  ComputeGradientSlices(volume, lo, hi, axis, first, last, g, sliceMax, unit, maxBox);
 }
 } // anonymous namespace
 
@@ -466,14 +489,24 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   }
 }
 
-std::int64_t BuildSceneCellMask(
-  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy)
+std::int64_t BuildSceneCellMask(const Scene& scene, const ClassificationTables& tables,
+  Occupancy& occupancy, int firstPlane, int lastPlane)
 {
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(return CellMaskTyped<VTK_TT>(scene, tables, occupancy));
+    vtkTemplateMacro(return CellMaskTyped<VTK_TT>(scene, tables, occupancy, firstPlane, lastPlane));
   }
   return 0;
+}
+
+void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int axis, int first,
+  int last, float* gradient, std::vector<double>& sliceMax, double& unit, const int* maxBox)
+{
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(GradientSlicesTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, lo, hi,
+      axis, first, last, gradient, sliceMax, unit, maxBox));
+  }
 }
 
 void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude,

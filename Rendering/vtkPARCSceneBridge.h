@@ -107,14 +107,21 @@ VTKPARCRENDERING_EXPORT void ComputeSceneCubeRanges(
 VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges);
 /// The cell mask (vtkPARCCellMask.h) of the scene's scalars for `tables` inside the non-empty
-/// cubes of `occupancy`, into occupancy.Cells; returns the cells set.
-VTKPARCRENDERING_EXPORT std::int64_t BuildSceneCellMask(
-  const Scene& scene, const ClassificationTables& tables, Occupancy& occupancy);
+/// cubes of `occupancy`, into occupancy.Cells; returns the cells set. With firstPlane <=
+/// lastPlane, of the block of sample planes [firstPlane, lastPlane] along z only (occupancy
+/// placed in that block).
+VTKPARCRENDERING_EXPORT std::int64_t BuildSceneCellMask(const Scene& scene,
+  const ClassificationTables& tables, Occupancy& occupancy, int firstPlane = 0, int lastPlane = -1);
 /// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
 /// over `maxBox` (the samples a piece owns; null: all); without `store` only the magnitude and
 /// the unit (see ComputeGradients).
 VTKPARCRENDERING_EXPORT void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient,
   double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true);
+/// ComputeGradientSlices of the scene's scalars (see vtkPARCSampling.h): the slices
+/// [first, last] along `axis` in the unit of finite data within [lo, hi].
+VTKPARCRENDERING_EXPORT void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi,
+  int axis, int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
+  const int* maxBox = nullptr);
 
 } // namespace vtkparc
 

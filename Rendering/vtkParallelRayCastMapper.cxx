@@ -10,6 +10,7 @@
 #include "vtkPARCDistributedPartition.h"
 #include "vtkPARCFrameProtocol.h"
 #include "vtkPARCOpacitySupport.h"
+#include "vtkPARCPieceMove.h"
 #include "vtkPARCRankStatistics.h"
 #include "vtkPARCRayCastImage.h"
 #include "vtkPARCRayCaster.h"
@@ -27,6 +28,7 @@
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
+#include "vtkDemandDrivenPipeline.h"
 #include "vtkDoubleArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -38,6 +40,7 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
@@ -249,7 +252,11 @@ public:
   vtkMTimeType RangeMTime = 0;
   double RangeCache[2] = { 0, 0 };
   std::array<int, 3> RangesOrigin{ { 0, 0, 0 } }; // the lattice's sample 0 in the input
+  // Per-voxel gradients: this rank's input's voxel 0 is at GradientOffset floats in, the store's
+  // first slice along the slab axis at GradientStoreFirst (whole-extent index; parallel).
   std::vector<float> Gradient;
+  std::size_t GradientOffset = 0;
+  int GradientStoreFirst = 0;
   double GradientMax = 0;
   double GradientUnit = 1; // world gradient of one stored unit (a power of two)
   bool HaveGradient = false;
@@ -276,7 +283,26 @@ public:
   double LocalBounds[6] = { 0, -1, 0, -1, 0, -1 };
   bool LastPiece = true;
   int RequestExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int ProducerExtent[6] = { 0, -1, 0, -1, 0, -1 }; // what the producer was last asked for
   bool HaveRequest = false;
+
+  // ---- (parallel) the piece this rank holds: the image it rendered last (the producer's
+  // output, or one the mapper assembled from what it held and the slices it read), its slabs,
+  // and what it was read under (the data is still the producer's while these are unchanged)
+  vtkSmartPointer<vtkImageData> Held;
+  bool HeldAssembled = false;
+  int HeldSlabs[2] = { 0, 0 };
+  vtkAlgorithm* HeldProducer = nullptr; // compared only
+  vtkMTimeType HeldPipelineTime = 0, HeldOutputTime = 0;
+  std::string HeldSelection;
+  // ---- this frame's move of the piece, if it kept what it held: what the voxel-derived
+  // state carries over (vtkPARCPieceMove.h), and the slices read from the producer
+  bool HaveMove = false;
+  bool MoveCarries = false; // the derived state is the held piece's, classified
+  vtkparc::PieceMove Move;
+  vtkIdType SlicesRead = 0;
+  std::vector<double> GradientSliceMax; // per input slice along the slab axis (parallel)
+  double ClassifiedGradientMax = -1;
 
   // ---- the slab partition over the ranks, and what it was balanced for
   vtkparc::SlabLayout Layout;
@@ -336,6 +362,13 @@ public:
   std::string GatherInput();
   bool ReadWholeExtent(std::string& problem);
   bool UpdatePiece(bool ghost, std::string& problem);
+  void ReadPiece(int first, int end, bool ghost, std::string& problem);
+  bool MovePiece(vtkRenderer* ren, vtkVolume* vol);
+  bool HeldIsCurrent(vtkAlgorithm* producer);
+  bool TakeHeldPiece(const int request[6], int first, int end, std::string& problem);
+  void HoldInput(vtkAlgorithm* producer, int first, int end);
+  void GatherHeld();
+  std::string ArraySelection() const;
   std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end,
     std::string& problem, std::vector<std::uint8_t>* flags = nullptr);
   std::vector<double> ViewCostsFromFlags(
@@ -343,6 +376,11 @@ public:
   vtkRenderer* Renderer = nullptr; // of the frame being rendered
   vtkVolume* Volume = nullptr;
   bool UpdateClassification(vtkVolume* vol, bool needGradient);
+  std::string PrepareVoxels(
+    vtkVolume* vol, bool needGradient, const std::vector<double>& range, bool carry);
+  void ClassifyVoxels(
+    const std::vector<double>& range, double step, double gradientMax, bool carryMask);
+  std::vector<double> FrameRange; // the range every rank agreed on in this frame
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
   void ComputeSampleWindow(vtkVolume* vol);
@@ -422,9 +460,12 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
   if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) && in.HaveRequest &&
     inInfo[0]->GetNumberOfInformationObjects() > 0)
   {
-    // Exactly the piece: no split by piece number, and no larger cached extent kept.
+    // Exactly the piece: no split by piece number, and no larger cached extent kept. A piece
+    // the mapper assembled holds the data: the producer is asked for what it last read, which
+    // it still has (an upstream change is seen in Render()).
     vtkInformation* info = inInfo[0]->GetInformationObject(0);
-    info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), in.RequestExtent, 6);
+    info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      in.HeldAssembled ? in.ProducerExtent : in.RequestExtent, 6);
     info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
     info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
     info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
@@ -564,6 +605,8 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
   this->Renderer = ren;
   this->Volume = vol;
   self->RebalanceSlicesRead = self->RebalanceBytesRead = 0;
+  this->SlicesRead = 0;
+  this->HaveMove = false;
   self->RebalanceTime = self->PredictedCost = 0;
   if (!ren || !vol)
   {
@@ -952,7 +995,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     {
       vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy,
         skip ? &this->Bounds : nullptr, g, options, this->MaxDistance,
-        this->Gradient.empty() ? nullptr : this->Gradient.data(),
+        this->Gradient.empty() ? nullptr : this->Gradient.data() + this->GradientOffset,
         this->HaveGradient ? this->GradientUnit : 0.0, self->UseReferenceIntegrator,
         self->ReferenceStep, image.RGBA, image.Depth, stats);
     }
@@ -1024,29 +1067,56 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     costs = vtkparc::ScaleToMeasured(estimate, first, end,
       lastSum > 0 ? this->LastCastSamples * (nowSum / lastSum) : this->LastCastSamples);
   }
-  // The rates each rank measured, the largest everywhere: every rank weighs alike.
-  double rates[2] = { this->MsPerSample, this->MsPerSlab }, agreed[2] = { 0, 0 };
-  controller->AllReduce(rates, agreed, 2, vtkCommunicator::MAX_OP);
-  const auto method = static_cast<vtkparc::PartitionMethod>(self->PartitionMethod);
-  vtkparc::SlabPartition partition;
-  std::string balanceProblem;
-  if (!vtkparc::PartitionSlabsOverRanks(
-        controller, problem.empty(), costs, this->Ranks, method, partition, balanceProblem))
+  // One reduction a frame. Each rank's costs are zero outside its own slabs, so their largest
+  // over the ranks is their sum, exactly (what vtkSlabBalancer partitions); with them the
+  // rates each rank measured, the largest everywhere (every rank weighs alike), and whether a
+  // rank failed or holds costs no partition takes (negative, NaN, infinite).
+  const std::size_t n = costs.size();
+  std::vector<double> mine(n + 3, 0.0), all(n + 3, 0.0);
+  bool valid = problem.empty();
+  for (std::size_t s = 0; s < n; ++s)
   {
-    vtkErrorWithObjectMacro(self, << (problem.empty() ? balanceProblem : problem));
+    valid = valid && std::isfinite(costs[s]) && costs[s] >= 0;
+    mine[s] = valid ? costs[s] : 0.0;
+  }
+  mine[n] = this->MsPerSample;
+  mine[n + 1] = this->MsPerSlab;
+  mine[n + 2] = valid ? 0.0 : 1.0;
+  controller->AllReduce(
+    mine.data(), all.data(), static_cast<vtkIdType>(n + 3), vtkCommunicator::MAX_OP);
+  if (all[n + 2] != 0)
+  {
+    vtkErrorWithObjectMacro(
+      self, << (!problem.empty()
+                ? problem
+                : (valid ? "Another rank cannot estimate the view's cost (see its error); nothing "
+                           "drawn."
+                         : "The view's cost estimate is negative or not finite; nothing drawn.")));
     return false;
   }
-  const vtkparc::RebalancePlan plan = vtkparc::PlanRebalance(costs, this->Cuts, method,
-    self->RebalanceThreshold, agreed[0], agreed[1], self->RebalanceHorizon);
+  costs.assign(all.begin(), all.begin() + n);
+  const auto method = static_cast<vtkparc::PartitionMethod>(self->PartitionMethod);
+  vtkparc::RebalancePlan plan;
+  try
+  {
+    // Every rank holds the same sums and rates, so every rank decides (or throws) alike.
+    plan = vtkparc::PlanRebalance(costs, this->Cuts, method, self->RebalanceThreshold, all[n],
+      all[n + 1], self->RebalanceHorizon);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, << "Cannot re-balance: " << e.what());
+    return false;
+  }
   this->ViewCosts = costs;
   if (plan.Rebalance)
   {
     const std::vector<int> before = this->Cuts;
     this->Cuts = plan.Cuts;
+    this->SlicesRead = 0;
     const auto moveStart = Clock::now();
-    // The new piece (UpdatePiece reads what Cuts says; no cube balance: nothing it depends on
-    // changed), its classification, and the view in its index space.
-    if (!this->PerVolumeInitialization(vol) || !this->PerImageInitialization(ren, vol))
+    // The new piece, its classification, and the view in its index space.
+    if (!this->MovePiece(ren, vol))
     {
       return false;
     }
@@ -1059,7 +1129,8 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     const int* whole = this->Layout.WholeExtent.data();
     const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
       (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
-    const vtkIdType slices = static_cast<vtkIdType>(newSlabs) * this->Layout.GetSlabWidth();
+    // The slices this rank read from the producer for its new piece (it keeps the others).
+    const vtkIdType slices = this->SlicesRead;
     self->RebalanceSlicesRead = slices;
     self->RebalanceBytesRead = static_cast<vtkIdType>(
       slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
@@ -1080,6 +1151,42 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     self->PredictedCost += costs[s];
   }
   self->RebalanceTime = Milliseconds(start);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// (A re-balance) This rank's new piece, kept from what it holds where it can, its voxels and
+// classification, and the view in its index space: local work (the range, the step and the
+// gradient range are those every rank agreed on earlier in this frame, over pieces that still
+// cover the volume, whose data cannot change within a frame; the opaque depths stay), then one
+// agreement. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::MovePiece(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const bool needGradient = this->Scene.Property->GetShade() || this->Scene.GradientOpacity;
+  std::string problem;
+  this->ReadPiece(this->Cuts[this->Rank], this->Cuts[this->Rank + 1], needGradient, problem);
+  const bool emptyPiece =
+    this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
+  const bool carry = this->HaveMove && this->MoveCarries && !emptyPiece;
+  this->HaveMove = false;
+  if (problem.empty())
+  {
+    problem = this->PrepareVoxels(vol, needGradient, this->FrameRange, carry);
+  }
+  if (problem.empty())
+  {
+    this->ClassifyVoxels(
+      this->FrameRange, self->SampleDistanceInUse, this->ClassifiedGradientMax, carry);
+    problem = this->PrepareView(ren, vol);
+  }
+  if (!this->EveryRank(problem.empty()) || !problem.empty())
+  {
+    vtkErrorWithObjectMacro(
+      self, << (problem.empty() ? "Another rank cannot move its piece; nothing drawn." : problem));
+    this->ClassifiedRanges = false;
+    return false;
+  }
   return true;
 }
 
@@ -1373,31 +1480,7 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
   {
     const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
     // No slabs (first >= end): nothing to cast; still in every collective below.
-    layout.SampleExtent(first, end, 0, this->PieceExtent);
-    int request[6];
-    RequestExtentOf(layout, first, end, ghost ? 1 : 0, request);
-    this->LastPiece = end == slabs;
-    std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
-    problem.clear();
-    std::copy(request, request + 6, this->RequestExtent);
-    this->HaveRequest = true;
-    if (vtkAlgorithm* producer = self->GetInputAlgorithm())
-    {
-      // A producer whose data already holds the new piece would not re-execute, and this rank
-      // would keep more slices than it needs: only when the piece moved, read again.
-      vtkImageData* current = vtkImageData::SafeDownCast(self->GetInput());
-      if (current && !std::equal(request, request + 6, current->GetExtent()))
-      {
-        producer->Modified();
-      }
-      this->Producer.Watch(producer);
-      producer->UpdateExtent(request);
-      problem = this->Producer.Problem();
-    }
-    if (problem.empty())
-    {
-      problem = this->GatherInput();
-    }
+    this->ReadPiece(first, end, ghost, problem);
     if (!this->EveryRank(problem.empty()))
     {
       if (problem.empty())
@@ -1455,6 +1538,263 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
 }
 
 //------------------------------------------------------------------------------
+// This rank's piece of slabs [first, end) (with a ghost layer): what it holds kept where it
+// can, the rest read from the producer. Local: the caller agrees with the other ranks.
+void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
+  int first, int end, bool ghost, std::string& problem)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const vtkparc::SlabLayout& layout = this->Layout;
+  const int slabs = layout.GetNumberOfSlabs();
+  layout.SampleExtent(first, end, 0, this->PieceExtent);
+  int request[6];
+  RequestExtentOf(layout, first, end, ghost ? 1 : 0, request);
+  this->LastPiece = end == slabs;
+  std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
+  problem.clear();
+  std::copy(request, request + 6, this->RequestExtent);
+  this->HaveRequest = true;
+  vtkAlgorithm* producer = self->GetInputAlgorithm();
+  // Keep what this rank holds and read only the slices it lacks, where it can; else read the
+  // piece whole.
+  if (!this->TakeHeldPiece(request, first, end, problem))
+  {
+    if (producer)
+    {
+      // A producer whose data already holds the new piece would not re-execute, and this
+      // rank would keep more slices than it needs: only when the piece moved, read again.
+      vtkImageData* current = vtkImageData::SafeDownCast(self->GetInput());
+      if (current && !std::equal(request, request + 6, current->GetExtent()))
+      {
+        producer->Modified();
+      }
+      const vtkMTimeType before = current ? current->GetMTime() : 0;
+      this->Producer.Watch(producer);
+      std::copy(request, request + 6, this->ProducerExtent);
+      producer->UpdateExtent(request);
+      problem = this->Producer.Problem();
+      current = vtkImageData::SafeDownCast(self->GetInput());
+      if (current && current->GetMTime() != before)
+      {
+        this->SlicesRead += request[2 * layout.Axis + 1] - request[2 * layout.Axis] + 1;
+      }
+    }
+    if (problem.empty())
+    {
+      problem = this->GatherInput();
+    }
+    if (problem.empty())
+    {
+      this->HoldInput(producer, first, end);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// The scalar array the mapper selects: what the held piece holds, while this stays the same.
+std::string vtkParallelRayCastMapper::vtkInternals::ArraySelection() const
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  return std::to_string(self->GetScalarMode()) + " " + std::to_string(self->GetArrayAccessMode()) +
+    " " + std::to_string(self->GetArrayId()) + " " +
+    (self->GetArrayName() ? self->GetArrayName() : "");
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) The input just gathered is what this rank holds now.
+void vtkParallelRayCastMapper::vtkInternals::HoldInput(vtkAlgorithm* producer, int first, int end)
+{
+  this->Held = this->Scene.Input;
+  this->HeldAssembled = false;
+  this->HeldSlabs[0] = first;
+  this->HeldSlabs[1] = end;
+  this->HeldProducer = producer;
+  vtkDemandDrivenPipeline* exec =
+    producer ? vtkDemandDrivenPipeline::SafeDownCast(producer->GetExecutive()) : nullptr;
+  this->HeldPipelineTime = exec ? exec->GetPipelineMTime() : 0;
+  vtkDataObject* output = this->Self->GetInputDataObject(0, 0);
+  this->HeldOutputTime = output ? output->GetMTime() : 0;
+  this->HeldSelection = this->ArraySelection();
+}
+
+//------------------------------------------------------------------------------
+// Whether the held piece is still the producer's data: nothing upstream changed (its pipeline
+// time), its output was not re-executed or modified since this rank read from it, and the
+// mapper selects the same array.
+bool vtkParallelRayCastMapper::vtkInternals::HeldIsCurrent(vtkAlgorithm* producer)
+{
+  if (!this->Held || !producer || producer != this->HeldProducer)
+  {
+    return false;
+  }
+  vtkDemandDrivenPipeline* exec = vtkDemandDrivenPipeline::SafeDownCast(producer->GetExecutive());
+  vtkDataObject* output = this->Self->GetInputDataObject(0, 0);
+  if (!exec || !output)
+  {
+    return false;
+  }
+  exec->UpdatePipelineMTime();
+  return exec->GetPipelineMTime() == this->HeldPipelineTime &&
+    output->GetMTime() == this->HeldOutputTime && this->ArraySelection() == this->HeldSelection;
+}
+
+//------------------------------------------------------------------------------
+// The held piece into the scene (it was gathered and checked when it was read).
+void vtkParallelRayCastMapper::vtkInternals::GatherHeld()
+{
+  vtkparc::Scene& scene = this->Scene;
+  scene.Input = this->Held;
+  scene.Scalars = this->Held->GetPointData()->GetScalars();
+  scene.Input->GetDimensions(scene.Dims);
+  scene.Input->GetSpacing(scene.Spacing);
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) The piece of `request` (slabs [first, end)) from what this rank holds: as it is,
+// or moved, its shared slices copied and only the others read from the producer through extent
+// requests. False when it holds nothing current that overlaps: the caller reads the piece
+// whole. True with `problem` set when a read failed.
+bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
+  const int request[6], int first, int end, std::string& problem)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkAlgorithm* producer = self->GetInputAlgorithm();
+  if (!this->HeldIsCurrent(producer))
+  {
+    this->Held = nullptr;
+    this->HeldAssembled = false;
+    return false;
+  }
+  const int* held = this->Held->GetExtent();
+  if (!self->KeepHeldSlices && !std::equal(request, request + 6, held))
+  {
+    return false;
+  }
+  if (std::equal(request, request + 6, held))
+  {
+    if (!this->HeldAssembled)
+    {
+      return false; // the producer's own output: its update is a no-op
+    }
+    this->GatherHeld();
+    return true;
+  }
+  const int a = this->Layout.Axis;
+  bool overlaps =
+    first < end && request[2 * a] <= held[2 * a + 1] && held[2 * a] <= request[2 * a + 1];
+  for (int b = 0; overlaps && b < 3; ++b)
+  {
+    overlaps = b == a || (request[2 * b] == held[2 * b] && request[2 * b + 1] == held[2 * b + 1]);
+  }
+  vtkDataArray* heldScalars = this->Held->GetPointData()->GetScalars();
+  if (!overlaps || !heldScalars)
+  {
+    return false;
+  }
+  // Whether the voxel-derived state (cube ranges, gradients, cell mask) is the held piece's,
+  // classified: then it carries over too.
+  this->MoveCarries = this->Scalars == heldScalars &&
+    this->ScalarsMTime == heldScalars->GetMTime() && this->InputMTime == this->Held->GetMTime() &&
+    this->ClassifiedRanges;
+  const int heldAxis[2] = { held[2 * a], held[2 * a + 1] };
+  const int newAxis[2] = { request[2 * a], request[2 * a + 1] };
+  const vtkparc::PieceMove move = vtkparc::PieceMove::Between(
+    this->Layout, this->HeldSlabs[0], this->HeldSlabs[1], heldAxis, first, end, newAxis);
+
+  vtkNew<vtkImageData> piece;
+  piece->SetExtent(const_cast<int*>(request));
+  piece->SetOrigin(this->Held->GetOrigin());
+  piece->SetSpacing(this->Held->GetSpacing());
+  piece->SetDirectionMatrix(this->Held->GetDirectionMatrix());
+  vtkSmartPointer<vtkDataArray> scalars =
+    vtkSmartPointer<vtkDataArray>::Take(heldScalars->NewInstance());
+  scalars->SetName(heldScalars->GetName());
+  scalars->SetNumberOfComponents(1);
+  scalars->SetNumberOfTuples(piece->GetNumberOfPoints());
+  std::array<int, 3> pieceDims, heldDims;
+  piece->GetDimensions(pieceDims.data());
+  this->Held->GetDimensions(heldDims.data());
+  const std::size_t size = static_cast<std::size_t>(heldScalars->GetDataTypeSize());
+  double readRange[2] = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  try
+  {
+    // What it holds first: the producer's output (which Held may be) changes with each read.
+    vtkparc::CopySlices(heldScalars->GetVoidPointer(0), heldDims, held[2 * a],
+      scalars->GetVoidPointer(0), pieceDims, request[2 * a], a,
+      std::max(held[2 * a], request[2 * a]), std::min(held[2 * a + 1], request[2 * a + 1]), size);
+    for (const std::array<int, 2>& r : move.NewOutside({ { std::max(held[2 * a], request[2 * a]),
+           std::min(held[2 * a + 1], request[2 * a + 1]) } }))
+    {
+      int slices[6];
+      std::copy(request, request + 6, slices);
+      slices[2 * a] = r[0];
+      slices[2 * a + 1] = r[1];
+      this->Producer.Watch(producer);
+      std::copy(slices, slices + 6, this->ProducerExtent);
+      producer->UpdateExtent(slices);
+      problem = this->Producer.Problem();
+      if (!problem.empty())
+      {
+        return true;
+      }
+      vtkparc::Scene read;
+      problem = vtkparc::GatherInput(vtkImageData::SafeDownCast(self->GetInput()), self, read);
+      if (!problem.empty())
+      {
+        return true;
+      }
+      const int* got = read.Input->GetExtent();
+      bool fits = read.Scalars->GetDataType() == heldScalars->GetDataType() && got[2 * a] <= r[0] &&
+        r[1] <= got[2 * a + 1];
+      for (int b = 0; fits && b < 3; ++b)
+      {
+        fits = b == a || (got[2 * b] == request[2 * b] && got[2 * b + 1] == request[2 * b + 1]);
+      }
+      if (!fits)
+      {
+        this->Held = nullptr; // the producer gives something else: read the piece whole
+        return false;
+      }
+      const std::array<int, 3> gotDims{ { read.Dims[0], read.Dims[1], read.Dims[2] } };
+      vtkparc::CopySlices(read.Scalars->GetVoidPointer(0), gotDims, got[2 * a],
+        scalars->GetVoidPointer(0), pieceDims, request[2 * a], a, r[0], r[1], size);
+      this->SlicesRead += r[1] - r[0] + 1;
+      double got2[2];
+      if (!vtkparc::FiniteScalarRange(read.Scalars, 0, got2))
+      {
+        read.Scalars->GetFiniteRange(got2, 0);
+      }
+      readRange[0] = std::min(readRange[0], got2[0]);
+      readRange[1] = std::max(readRange[1], got2[1]);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot move this rank's piece: ") + e.what();
+    return true;
+  }
+  piece->GetPointData()->SetScalars(scalars);
+  // Its finite range for GlobalScalarRange: what the held piece's was, widened by the slices
+  // read. That may cover more than the piece, never more than the volume; the ranks' pieces
+  // cover the volume, so the range over the ranks stays the volume's.
+  if (this->RangeScalars == heldScalars && this->RangeMTime == heldScalars->GetMTime())
+  {
+    this->RangeCache[0] = std::min(this->RangeCache[0], readRange[0]);
+    this->RangeCache[1] = std::max(this->RangeCache[1], readRange[1]);
+    this->RangeScalars = scalars;
+    this->RangeMTime = scalars->GetMTime();
+  }
+  this->HoldInput(producer, first, end);
+  this->Held = piece;
+  this->HeldAssembled = true;
+  this->HaveMove = true;
+  this->Move = move;
+  this->GatherHeld();
+  return true;
+}
+
+//------------------------------------------------------------------------------
 // Non-empty cubes per slab of this rank's slabs [first, end) of the whole-extent lattice,
 // classified by the opacity table as the casting looks it up (zero for the other slabs).
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
@@ -1508,7 +1848,8 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
   if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
   {
     // Finite values only: one NaN or infinite voxel must not collapse the tables' range.
-    // Computed once per array and modification (VTK caches its own the same way).
+    // Computed once per array and modification (VTK caches its own the same way); a piece a
+    // move assembled comes with its range (TakeHeldPiece).
     vtkDataArray* scalars = this->Scene.Scalars;
     if (scalars != this->RangeScalars || scalars->GetMTime() != this->RangeMTime)
     {
@@ -1533,10 +1874,11 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
 }
 
 //------------------------------------------------------------------------------
-// Cube ranges and gradients when the voxels changed; the sample distance, scalar range and
-// gradient range every rank uses; then the tables as the casting looks them up and the cubes
-// they make visible, when any of those changed.
-bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol, bool needGradient)
+// Cube ranges and gradients when the voxels changed (local). A move that kept what it held
+// carries the state derived from it (`carry`; vtkPARCPieceMove.h): the kept slabs' cube
+// ranges, the gradients away from where the pieces differ. An empty string, or what is wrong.
+std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
+  vtkVolume* vol, bool needGradient, const std::vector<double>& range, bool carry)
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkparc::Scene& scene = this->Scene;
@@ -1577,37 +1919,147 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
       }
       if (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin)
       {
-        this->Ranges.Reset(lattice);
-        vtkparc::ComputeSceneCubeRanges(scene, origin, this->Ranges);
+        vtkparc::CubeRanges ranges;
+        ranges.Reset(lattice);
+        if (carry)
+        {
+          // The cube slabs [begin, end) of the new lattice, anchored at the piece's first sample.
+          vtkparc::CarryCubeRanges(this->Move, this->Ranges, ranges,
+            [&](int begin, int end)
+            {
+              std::array<int, 3> b{ { 0, 0, 0 } }, e = lattice.CubeDims;
+              b[this->Layout.Axis] = begin;
+              e[this->Layout.Axis] = end;
+              vtkparc::ComputeBlockCubeRanges(scene, this->PieceExtent, b, e, ranges);
+            });
+        }
+        else
+        {
+          vtkparc::ComputeSceneCubeRanges(scene, origin, ranges);
+        }
+        this->Ranges = std::move(ranges);
         this->RangesOrigin = origin;
         this->ClassifiedRanges = false;
       }
-      if (inputChanged)
+      if (inputChanged && !carry)
       {
-        this->HaveGradient = false;
-        this->Gradient = std::vector<float>();
-        self->GradientMemory = 0;
         this->ClassifiedTime = 0;
       }
       // Stored within the memory limit; beyond it the caster computes them at the shaded
       // samples by the same rule (the same picture; see VolumeSamples::GradientAtSamples).
       const double bytes = 3.0 * sizeof(float) * scene.Dims[0] * scene.Dims[1] * scene.Dims[2];
       const bool store = bytes <= self->MaximumGradientMemory * 1024 * 1024;
-      if (needGradient && (!this->HaveGradient || store != !this->Gradient.empty()))
+      if (needGradient && (inputChanged || !this->HaveGradient || store != !this->Gradient.empty()))
       {
-        // Parallel: the largest gradient over the samples this rank owns (its piece extent),
-        // not its ghost layers, whose one-sided differences the serial volume does not have:
-        // reduced over the ranks it is the serial GradientMax, and so are the tables.
         int owned[6];
         const int* ext = scene.Input->GetExtent();
         for (int a = 0; a < 6; ++a)
         {
           owned[a] = this->PieceExtent[a] - ext[2 * (a / 2)];
         }
-        vtkparc::ComputeSceneGradients(scene, this->Gradient, this->GradientMax, this->GradientUnit,
-          this->Parallel ? owned : nullptr, store);
+        if (this->Parallel)
+        {
+          // Per slice along the slab axis (so that a move keeps the slices it shares), the
+          // largest gradient over the slice; this rank's is the largest over the samples it
+          // owns (its piece extent), not its ghost layers, whose one-sided differences the
+          // serial volume does not have: reduced over the ranks it is the serial
+          // GradientMax, and so are the tables.
+          const int axis = this->Layout.Axis;
+          int box[6];
+          std::copy(owned, owned + 6, box);
+          box[2 * axis] = 0;
+          box[2 * axis + 1] = scene.Dims[axis] - 1;
+          const std::array<int, 3> dims{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+          std::vector<double> sliceMax(dims[axis], 0.0), none;
+          double unit = 1;
+          vtkparc::ComputeSceneGradientSlices(
+            scene, range[0], range[1], axis, 0, -1, nullptr, none, unit); // the unit only
+          const bool keep = carry && this->HaveGradient && unit == this->GradientUnit &&
+            store == !this->Gradient.empty();
+          const float* from =
+            this->Gradient.empty() ? nullptr : this->Gradient.data() + this->GradientOffset;
+          // Along z the store holds whole planes with room on either side: a move within it
+          // leaves every shared slice in place. Otherwise (or when it does not fit) a new store.
+          const std::size_t slice =
+            3 * static_cast<std::size_t>(dims[(axis + 1) % 3]) * dims[(axis + 2) % 3];
+          std::vector<float> next;
+          float* to = nullptr;
+          int storeFirst = ext[2 * axis];
+          if (store)
+          {
+            const std::size_t held = slice ? this->Gradient.size() / slice : 0;
+            if (axis == 2 && keep && ext[4] >= this->GradientStoreFirst &&
+              static_cast<std::size_t>(ext[5] - this->GradientStoreFirst) < held)
+            {
+              storeFirst = this->GradientStoreFirst;
+              to = this->Gradient.data() + (ext[4] - storeFirst) * slice;
+            }
+            else
+            {
+              int storeLast = ext[2 * axis + 1];
+              if (axis == 2 && self->CostModel != CUBES)
+              {
+                // Room for the moves a view-dependent cost model makes.
+                const int room = (ext[5] - ext[4] + 4) / 4;
+                const int lo = std::max(this->Layout.WholeExtent[4], ext[4] - room);
+                const int hi = std::min(this->Layout.WholeExtent[5], ext[5] + room);
+                if ((hi - lo + 1.0) * slice * sizeof(float) <=
+                  self->MaximumGradientMemory * 1024 * 1024)
+                {
+                  storeFirst = lo;
+                  storeLast = hi;
+                }
+              }
+              next.resize((storeLast - storeFirst + 1) * slice);
+              to = next.data() + (ext[2 * axis] - storeFirst) * slice;
+            }
+          }
+          auto compute = [&](int first, int last)
+          {
+            std::vector<double> part;
+            vtkparc::ComputeSceneGradientSlices(
+              scene, range[0], range[1], axis, first, last, to, part, unit, box);
+            std::copy(part.begin(), part.end(), sliceMax.begin() + first);
+          };
+          if (keep)
+          {
+            vtkparc::CarryGradients(
+              this->Move, from, this->GradientSliceMax, this->Dims, to, sliceMax, dims, compute);
+          }
+          else
+          {
+            compute(0, dims[axis] - 1);
+          }
+          if (!store || !next.empty())
+          {
+            this->Gradient.swap(next); // the buffer `to` points into moves with it
+          }
+          this->GradientOffset = to ? static_cast<std::size_t>(to - this->Gradient.data()) : 0;
+          this->GradientStoreFirst = storeFirst;
+          this->GradientSliceMax.swap(sliceMax);
+          this->GradientUnit = unit;
+          this->GradientMax = 0;
+          for (int s = owned[2 * axis]; s <= owned[2 * axis + 1]; ++s)
+          {
+            this->GradientMax = std::max(this->GradientMax, this->GradientSliceMax[s]);
+          }
+        }
+        else
+        {
+          vtkparc::ComputeSceneGradients(
+            scene, this->Gradient, this->GradientMax, this->GradientUnit, nullptr, store);
+          this->GradientOffset = 0;
+        }
         this->HaveGradient = true;
         self->GradientMemory = static_cast<vtkIdType>(this->Gradient.size() * sizeof(float));
+      }
+      else if (inputChanged)
+      {
+        this->HaveGradient = false;
+        this->Gradient = std::vector<float>();
+        this->GradientOffset = 0;
+        this->GradientSliceMax.clear();
+        self->GradientMemory = 0;
       }
     }
     catch (const std::exception& e)
@@ -1619,11 +2071,100 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     this->InputMTime = scene.Input->GetMTime();
     this->Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
   }
+  return problem;
+}
+
+//------------------------------------------------------------------------------
+// The tables as the casting looks them up, the cubes they make visible and the cell mask, for
+// the agreed range, step and gradient range (local). `carryMask`: a move may keep the old
+// piece's cell mask where nothing else reaches it.
+void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
+  const std::vector<double>& range, double step, double gradientMax, bool carryMask)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkparc::Scene& scene = this->Scene;
+  const bool emptyPiece =
+    this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
+  // The tables follow the transfer functions, the step, the scalar range and the gradient
+  // range; the cubes and the cell mask also the cube ranges.
+  const vtkMTimeType tfTime = vtkparc::TransferFunctionTime(scene);
+  const bool tablesStale = tfTime != this->ClassifiedTime || step != this->ClassifiedStep ||
+    range[0] != this->ClassifiedRange[0] || range[1] != this->ClassifiedRange[1] ||
+    gradientMax != this->ClassifiedGradientMax;
+  if (tablesStale || !this->ClassifiedRanges)
+  {
+    vtkparc::ClassificationTables& t = this->Tables;
+    if (tablesStale)
+    {
+      vtkparc::BuildTables(scene, range[0], range[1], t);
+      t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
+      vtkparc::BuildGradientOpacityTable(scene, gradientMax, t);
+    }
+    if (!emptyPiece)
+    {
+      const auto support = vtkparc::OpacitySupport::FromTable(
+        t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
+      vtkparc::CellMask heldMask = std::move(this->Occupancy.Cells);
+      this->Occupancy.Cells = vtkparc::CellMask();
+      this->Occupancy.Lattice = this->Ranges.Lattice;
+      this->Occupancy.Origin = this->RangesOrigin;
+      self->NumberOfNonEmptyCubes =
+        vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
+      this->Occupancy.BuildFaces();
+      // A move keeps the old mask's planes that nothing but kept cubes reaches.
+      auto build = [&](vtkparc::Occupancy& cubes, int first, int last)
+      {
+        if (this->Layout.Axis == 2)
+        {
+          vtkparc::BuildSceneCellMask(scene, t, cubes, first, last);
+        }
+        else
+        {
+          vtkparc::BuildSceneCellMask(scene, t, cubes);
+        }
+      };
+      if (!(carryMask && !tablesStale &&
+            vtkparc::CarryCellMask(
+              this->Move, this->Occupancy, heldMask, this->Occupancy.Cells, build)))
+      {
+        vtkparc::BuildSceneCellMask(scene, t, this->Occupancy);
+      }
+    }
+    else
+    {
+      self->NumberOfNonEmptyCubes = 0;
+    }
+    this->ClassifiedTime = tfTime;
+    this->ClassifiedStep = step;
+    this->ClassifiedRanges = true;
+    this->ClassifiedRange[0] = range[0];
+    this->ClassifiedRange[1] = range[1];
+    this->ClassifiedGradientMax = gradientMax;
+  }
+}
+
+//------------------------------------------------------------------------------
+// Cube ranges and gradients when the voxels changed; the sample distance, scalar range and
+// gradient range every rank uses; then the tables as the casting looks them up and the cubes
+// they make visible, when any of those changed. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol, bool needGradient)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkparc::Scene& scene = this->Scene;
+  const bool emptyPiece =
+    this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
+  const bool carry = this->Parallel && this->HaveMove && this->MoveCarries && !emptyPiece;
+  this->HaveMove = false;
+  // Every rank's range (a collective): the tables span it, and in parallel the stored
+  // gradients take the unit of the whole volume's range, the serial one.
+  const std::vector<double> range = this->GlobalScalarRange();
+  std::string problem = this->PrepareVoxels(vol, needGradient, range, carry);
   if (!this->EveryRank(problem.empty()) || !problem.empty())
   {
     vtkErrorWithObjectMacro(
       self, << (problem.empty() ? "Another rank cannot prepare its piece; nothing drawn."
                                 : problem));
+    this->ClassifiedRanges = false;
     return false;
   }
 
@@ -1639,7 +2180,6 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
     step = average / 200.0 * std::cbrt(voxels / 8.0);
   }
-  const std::vector<double> range = this->GlobalScalarRange();
   double gradientMax = emptyPiece ? 0.0 : this->GradientMax;
   // The longest a ray can run through the whole volume: the sum of its edges in world units.
   double spacing = minSpacing, length = 0;
@@ -1669,35 +2209,8 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
     return false;
   }
 
-  const vtkMTimeType tfTime = vtkparc::TransferFunctionTime(scene);
-  if (tfTime != this->ClassifiedTime || step != this->ClassifiedStep || !this->ClassifiedRanges ||
-    range[0] != this->ClassifiedRange[0] || range[1] != this->ClassifiedRange[1])
-  {
-    vtkparc::ClassificationTables& t = this->Tables;
-    vtkparc::BuildTables(scene, range[0], range[1], t);
-    t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
-    vtkparc::BuildGradientOpacityTable(scene, gradientMax, t);
-    if (!emptyPiece)
-    {
-      const auto support = vtkparc::OpacitySupport::FromTable(
-        t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
-      this->Occupancy.Lattice = this->Ranges.Lattice;
-      this->Occupancy.Origin = this->RangesOrigin;
-      self->NumberOfNonEmptyCubes =
-        vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
-      this->Occupancy.BuildFaces();
-      vtkparc::BuildSceneCellMask(scene, t, this->Occupancy);
-    }
-    else
-    {
-      self->NumberOfNonEmptyCubes = 0;
-    }
-    this->ClassifiedTime = tfTime;
-    this->ClassifiedStep = step;
-    this->ClassifiedRanges = true;
-    this->ClassifiedRange[0] = range[0];
-    this->ClassifiedRange[1] = range[1];
-  }
+  this->FrameRange = range;
+  this->ClassifyVoxels(range, step, gradientMax, carry);
   return true;
 }
 
@@ -1823,8 +2336,8 @@ std::vector<bool> vtkParallelRayCastMapper::vtkInternals::LowerInFront() const
       viewIndex[r] += g.IndexFromWorld[4 * r + c] * view4[c];
     }
   }
-  vtkImageData* input = vtkImageData::SafeDownCast(this->Self->GetInput());
-  const double localOrigin = input->GetExtent()[2 * a]; // index 0 of the geometry's index space
+  // Index 0 of the geometry's index space: the input this rank renders.
+  const double localOrigin = this->Scene.Input->GetExtent()[2 * a];
   std::vector<bool> lowerInFront(std::max(ranks - 1, 0));
   for (int p = 0; p + 1 < ranks; ++p)
   {
@@ -1888,12 +2401,23 @@ bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtk
   {
     return false;
   }
-  // An upstream change re-executes here, and then the stamp differs.
-  this->Producer.Watch(producer);
-  producer->UpdateExtent(this->RequestExtent);
-  if (!this->Producer.Problem().empty())
+  // An upstream change re-executes here, and then the stamp differs. A piece the mapper
+  // assembled is the producer's data while the producer is unchanged.
+  if (this->HeldAssembled)
   {
-    return false; // the synchronous path reads again, and every rank hears of the failure
+    if (!this->HeldIsCurrent(producer))
+    {
+      return false;
+    }
+  }
+  else
+  {
+    this->Producer.Watch(producer);
+    producer->UpdateExtent(this->RequestExtent);
+    if (!this->Producer.Problem().empty())
+    {
+      return false; // the synchronous path reads again, and every rank hears of the failure
+    }
   }
   int whole[6] = { 0, -1, 0, -1, 0, -1 };
   vtkInformation* info = self->GetInputInformation();
@@ -1901,8 +2425,13 @@ bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtk
   {
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
   }
+  if (this->HeldAssembled)
+  {
+    this->GatherHeld();
+  }
   if (!std::equal(whole, whole + 6, this->Layout.WholeExtent.begin()) ||
-    !this->GatherInput().empty() || !this->Protocol.Reusable(this->PipelineStamp(vol)))
+    (!this->HeldAssembled && !this->GatherInput().empty()) ||
+    !this->Protocol.Reusable(this->PipelineStamp(vol)))
   {
     return false;
   }
@@ -2093,6 +2622,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CostModel: " << this->GetCostModelAsString() << "\n";
   os << indent << "RebalanceThreshold: " << this->RebalanceThreshold << "\n";
   os << indent << "RebalanceHorizon: " << this->RebalanceHorizon << "\n";
+  os << indent << "KeepHeldSlices: " << (this->KeepHeldSlices ? "On" : "Off") << "\n";
   os << indent << "SlabAxis: " << this->SlabAxis << "\n";
   os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";
   os << indent << "LastFramePipelined: " << this->LastFramePipelined << "\n";

@@ -310,6 +310,20 @@ public:
   vtkGetMacro(RebalanceHorizon, double);
   ///@}
 
+  ///@{
+  /**
+   * When a rank's slab range changes (a re-balance), keep what it holds (default on): the
+   * slices both ranges share are copied, only the others are read from the input (one extent
+   * request per end that grew), and the cube ranges, gradients and cell mask of the shared
+   * slabs carry over; the result is bitwise that of reading the piece anew. Off: the new piece
+   * is read whole and everything derived from it computed again (for an input whose every
+   * extent request costs a whole execution upstream).
+   */
+  vtkSetMacro(KeepHeldSlices, bool);
+  vtkGetMacro(KeepHeldSlices, bool);
+  vtkBooleanMacro(KeepHeldSlices, bool);
+  ///@}
+
   /// Whether the last parallel frame moved slabs for its view cost (VIEW or MEASURED).
   vtkGetMacro(LastFrameRebalanced, bool);
   /// Slices (sample planes along SlabAxis) this rank read in the last frame's re-balance.
@@ -433,6 +447,7 @@ protected:
   int CostModel = CUBES;
   double RebalanceThreshold = 0.05;
   double RebalanceHorizon = 4;
+  bool KeepHeldSlices = true;
   bool LastFrameRebalanced = false;
   vtkIdType RebalanceSlicesRead = 0;
   vtkIdType RebalanceBytesRead = 0;

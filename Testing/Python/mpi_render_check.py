@@ -11,16 +11,20 @@ camera moves, where the pipeline must run every frame after the first without co
 and the depth must match too. Each rank's non-empty cubes must be the balanced slab costs of
 its slabs (the lattice it skips with is the one it was balanced on). Then with the VIEW and
 MEASURED cost models over views far apart, re-balancing between frames: the same image, and
-one partition of all the slabs. Prints OK on rank 0."""
+one partition of all the slabs; then moves that keep what a rank holds, on seeded random
+transfer functions behind a filter whose output changes: the serial image, bitwise that of a
+mapper that reads every new piece whole, with fewer slices read. Prints OK on rank 0."""
 import sys
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkImagingCore import vtkImageShiftScale
 from vtkmodules.vtkParallelMPI import vtkMPIController
 
 import vtkparc
 from parc_test_scene import neghip_reader, offscreen_scene, volume_property
+from parc_datasets import random_transfer_function, volume_property_from  # noqa: E402 (path set above)
 
 raw = sys.argv[1]
 method = sys.argv[3] if len(sys.argv) > 3 and sys.argv[2] == "--method" else "binary-swap"
@@ -167,6 +171,73 @@ for model, label in ((1, "view"), (2, "measured")):
                   flush=True)
 if rank == 0 and moves == 0:
     print("MISMATCH: no frame re-balanced for its view", flush=True)
+
+# Moves that keep what a rank holds (KeepHeldSlices, the default) on seeded random transfer
+# functions, shaded and not, behind a filter whose output changes in the last frame: the image
+# is the serial one, bitwise the one of a mapper that reads every new piece whole (wherever
+# both hold the same slabs), with fewer slices read; after the change nothing kept is stale.
+shift = vtkImageShiftScale()
+shift.SetInputConnection(parallel_reader.GetOutputPort())
+shift.SetOutputScalarTypeToFloat()
+whole_mapper = vtkparc.vtkParallelRayCastMapper()
+whole_mapper.SetController(controller)
+whole_mapper.KeepHeldSlicesOff()
+whole_mapper.SetCompositeMethod(parallel_mapper.GetCompositeMethod())
+whole_reader = neghip_reader(raw)
+whole_shift = vtkImageShiftScale()
+whole_shift.SetInputConnection(whole_reader.GetOutputPort())
+whole_shift.SetOutputScalarTypeToFloat()
+whole_mapper.SetInputConnection(whole_shift.GetOutputPort())
+wren, wrw = setup(whole_mapper)
+parallel_mapper.SetInputConnection(shift.GetOutputPort())
+if rank == 0:
+    serial_shift = vtkImageShiftScale()
+    serial_shift.SetInputConnection(serial_reader.GetOutputPort())
+    serial_shift.SetOutputScalarTypeToFloat()
+    serial_mapper.SetInputConnection(serial_shift.GetOutputPort())
+for mapper in (parallel_mapper, whole_mapper):
+    mapper.SetCostModel(2)
+    mapper.SetRebalanceThreshold(0.0)
+    mapper.SetRebalanceHorizon(1e6)
+kept_moves, slices = 0, [0, 0]
+for seed in (3, 8):
+    tf = random_transfer_function(seed, (0, 275))
+    tf["shade"] = seed == 8
+    prop.DeepCopy(volume_property_from(tf))
+    offsets = [(150, 0, 0), (90, 70, 110), (0, 0, 150), (-60, 80, -90), (0, 150, 10)]
+    for k, offset in enumerate(offsets):
+        changed = k == len(offsets) - 1
+        for f in (shift, whole_shift) + ((serial_shift,) if rank == 0 else ()):
+            f.SetShift(20.0 if changed else 0.0)
+        images = render_both(offset, (0, 0, 1) if k != 2 else (0, 1, 0), False, 30)
+        cam = wren.GetActiveCamera()
+        cam.DeepCopy(pren.GetActiveCamera())
+        wrw.Render()
+        if rank == 0:
+            err = float(np.abs(images[0][0] - images[1][0]).max())
+            stats, wstats = parallel_mapper.GetRankStatistics(), whole_mapper.GetRankStatistics()
+
+            def column(st, name):
+                return [int(st.GetValueByName(r, name).ToDouble()) for r in range(size)]
+            cuts = list(zip(column(stats, "FirstSlab"), column(stats, "EndSlab")))
+            wcuts = list(zip(column(wstats, "FirstSlab"), column(wstats, "EndSlab")))
+            moved = max(column(stats, "Rebalanced"))
+            kept_moves += moved
+            slices[0] += sum(column(stats, "SlicesRead"))
+            slices[1] += sum(column(wstats, "SlicesRead"))
+            same = ""
+            if cuts == wcuts:
+                whole = vtk_to_numpy(whole_mapper.GetLastImage().GetPointData().GetArray("RGBA"))
+                same = ", bitwise the whole-read mapper's" if np.array_equal(images[0][0], whole) else \
+                    " MISMATCH: not the whole-read mapper's image"
+            worst = max(worst, err if "MISMATCH" not in same else 1.0)
+            print(f"N={size} {method} kept seed {seed} {k}: max |parallel - serial| = {err:.2e}, slabs {cuts}"
+                  f"{' (re-balanced)' if moved else ''}{' (data changed)' if changed else ''}{same}", flush=True)
+if rank == 0:
+    print(f"N={size} {method} kept: slices read in moves {slices[0]}, reading whole pieces {slices[1]}",
+          flush=True)
+    if kept_moves == 0 or slices[0] >= slices[1]:
+        print(f"MISMATCH: {kept_moves} kept moves, {slices[0]} slices read against {slices[1]}", flush=True)
 
 if rank == 0:
     print("OK" if worst <= 1e-5 else f"MISMATCH {worst}", flush=True)

@@ -6,6 +6,7 @@ vtk_add_test_cxx(vtkPARCRenderingCxxTests tests
   TestParallelRayCastMapperClipping.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCTransferTables.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCViewCost.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestPARCPieceMove.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestParallelRayCastMapperNeghip.cxx
   TestParallelRayCastMapperCTHead.cxx
   TestParallelRayCastMapperInside.cxx

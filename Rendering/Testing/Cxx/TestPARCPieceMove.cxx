@@ -1,0 +1,407 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+// A piece that moves keeps what it holds (vtkPARCPieceMove.h): on seeded random volumes
+// (unsigned short and float with NaNs), lattices, slab axes, ghost layers and moves (one end,
+// both ends, shrinking, growing, disjoint), the cube ranges, gradients, per-slice gradient
+// maxima and cell mask carried from the old piece equal, bit for bit, those computed afresh
+// for the new piece; ComputeGradientSlices over all slices is ComputeGradients; and copying
+// the whole overlap instead (ignoring the neighbourhoods) would differ, so the cases reach the
+// neighbourhood rules.
+#include "PARCTestCheck.h"
+#include "vtkPARCCellMask.h"
+#include "vtkPARCCubeGrid.h"
+#include "vtkPARCOpacitySupport.h"
+#include "vtkPARCPieceMove.h"
+#include "vtkPARCSampling.h"
+#include "vtkPARCSlabLayout.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace
+{
+using namespace vtkparc;
+
+template <typename T>
+std::vector<T> RandomVolume(std::mt19937& rng, const std::array<int, 3>& dims)
+{
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<T> v(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  double c[3][3], r[3];
+  for (int b = 0; b < 3; ++b)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      c[b][a] = u(rng) * dims[a];
+    }
+    r[b] = 1 + u(rng) * 0.4 * std::max({ dims[0], dims[1], dims[2] });
+  }
+  for (int z = 0; z < dims[2]; ++z)
+  {
+    for (int y = 0; y < dims[1]; ++y)
+    {
+      for (int x = 0; x < dims[0]; ++x)
+      {
+        double s = 200 * u(rng);
+        for (int b = 0; b < 3; ++b)
+        {
+          const double d = std::hypot(x - c[b][0], y - c[b][1], z - c[b][2]) / r[b];
+          s += 3000 * std::exp(-d * d);
+        }
+        v[x + static_cast<std::size_t>(dims[0]) * (y + static_cast<std::size_t>(dims[1]) * z)] =
+          static_cast<T>(s);
+      }
+    }
+  }
+  if (std::numeric_limits<T>::has_quiet_NaN && rng() % 2)
+  {
+    v[rng() % v.size()] = std::numeric_limits<T>::quiet_NaN();
+  }
+  return v;
+}
+
+// A piece's input and what it derives from it, afresh.
+template <typename T>
+struct Piece
+{
+  int First = 0, End = 0;
+  int Input[2] = { 0, -1 };
+  std::array<int, 3> Dims{ { 1, 1, 1 } };
+  std::vector<T> Data;
+  CubeRanges Ranges;
+  Occupancy Cubes;
+  std::vector<float> Gradient;
+  std::vector<double> SliceMax;
+  double Unit = 0;
+  CellMask Mask;
+
+  VolumeSamples<T> Volume() const
+  {
+    VolumeSamples<T> v;
+    v.Data = this->Data.data();
+    v.Dims = this->Dims;
+    return v;
+  }
+  SampleBlock<T> Block() const
+  {
+    SampleBlock<T> b;
+    b.Data = this->Data.data();
+    b.Dims = this->Dims;
+    b.Offset = { { -this->Cubes.Origin[0], -this->Cubes.Origin[1], -this->Cubes.Origin[2] } };
+    return b;
+  }
+};
+
+// The piece of slabs [first, end) with `ghost` samples, cut from the whole volume; its lattice
+// and origin as the mapper places them; nothing derived yet.
+template <typename T>
+Piece<T> Cut(const SlabLayout& layout, const std::vector<T>& whole,
+  const std::array<int, 3>& wholeDims, int first, int end, int ghost)
+{
+  Piece<T> p;
+  p.First = first;
+  p.End = end;
+  const int a = layout.Axis;
+  int input[6], own[6];
+  layout.SampleExtent(first, end, ghost, input);
+  layout.SampleExtent(first, end, 0, own);
+  p.Input[0] = input[2 * a];
+  p.Input[1] = input[2 * a + 1];
+  int pieceDims[3];
+  for (int b = 0; b < 3; ++b)
+  {
+    p.Dims[b] = input[2 * b + 1] - input[2 * b] + 1;
+    pieceDims[b] = own[2 * b + 1] - own[2 * b] + 1;
+    p.Cubes.Origin[b] = own[2 * b] - input[2 * b];
+  }
+  p.Data.resize(static_cast<std::size_t>(p.Dims[0]) * p.Dims[1] * p.Dims[2]);
+  for (int z = 0; z < p.Dims[2]; ++z)
+  {
+    for (int y = 0; y < p.Dims[1]; ++y)
+    {
+      for (int x = 0; x < p.Dims[0]; ++x)
+      {
+        const int w[3] = { x + input[0] - layout.WholeExtent[0],
+          y + input[2] - layout.WholeExtent[2], z + input[4] - layout.WholeExtent[4] };
+        p.Data[x +
+          static_cast<std::size_t>(p.Dims[0]) * (y + static_cast<std::size_t>(p.Dims[1]) * z)] =
+          whole[w[0] +
+            static_cast<std::size_t>(wholeDims[0]) *
+              (w[1] + static_cast<std::size_t>(wholeDims[1]) * w[2])];
+      }
+    }
+  }
+  p.Cubes.Lattice = CubeLattice::FromCubeSize(pieceDims, layout.Lattice.CubeSize.data());
+  p.Ranges.Reset(p.Cubes.Lattice);
+  return p;
+}
+
+template <typename T>
+void Derive(Piece<T>& p, const ClassificationTables& tables, const OpacitySupport& support,
+  double lo, double hi, int axis, bool store)
+{
+  ComputeCubeRanges(p.Block(), { { 0, 0, 0 } }, p.Cubes.Lattice.CubeDims, p.Ranges);
+  ClassifyCubes(p.Ranges, support, p.Cubes.NonEmpty);
+  p.Gradient.assign(store ? 3 * p.Data.size() : 0, 0.0f);
+  ComputeGradientSlices(p.Volume(), lo, hi, axis, 0, p.Dims[axis] - 1,
+    store ? p.Gradient.data() : nullptr, p.SliceMax, p.Unit);
+  BuildCellMask(p.Volume(), tables, p.Cubes, p.Mask);
+}
+
+template <typename T>
+void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& naiveMaskDiffers)
+{
+  for (int n = 0; n < cases; ++n)
+  {
+    const std::array<int, 3> dims{ { 5 + static_cast<int>(rng() % 14),
+      5 + static_cast<int>(rng() % 14), 5 + static_cast<int>(rng() % 14) } };
+    const int axis = static_cast<int>(rng() % 3);
+    const int cubeSize[3] = { 1 + static_cast<int>(rng() % 4), 1 + static_cast<int>(rng() % 4),
+      1 + static_cast<int>(rng() % 4) };
+    const int whole[6] = { 3, 3 + dims[0] - 1, -2, -2 + dims[1] - 1, 7, 7 + dims[2] - 1 };
+    const SlabLayout layout = SlabLayout::FromCubeSize(whole, cubeSize, axis);
+    const int slabs = layout.GetNumberOfSlabs();
+    if (slabs < 2)
+    {
+      continue;
+    }
+    const std::vector<T> data = RandomVolume<T>(rng, dims);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const T v : data)
+    {
+      if (std::isfinite(static_cast<double>(v)))
+      {
+        lo = std::min(lo, static_cast<double>(v));
+        hi = std::max(hi, static_cast<double>(v));
+      }
+    }
+    ClassificationTables tables;
+    tables.ScalarMin = lo;
+    tables.ScalarMax = hi;
+    tables.Size = 64;
+    tables.Opacity.assign(tables.Size, 0.0f);
+    const int from = static_cast<int>(rng() % 48), width = 4 + static_cast<int>(rng() % 20);
+    for (int i = from; i < std::min(from + width, tables.Size); ++i)
+    {
+      tables.Opacity[i] = 0.5f;
+    }
+    const OpacitySupport support = OpacitySupport::FromTable(tables.Opacity.data(), tables.Size,
+      tables.ScalarMin, (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
+
+    // The old piece, then a move: one cut or both by a few slabs, or anywhere.
+    int f = static_cast<int>(rng() % slabs);
+    int e = f + 1 + static_cast<int>(rng() % (slabs - f));
+    int f2 = f, e2 = e;
+    switch (rng() % 4)
+    {
+      case 0:
+        f2 = std::max(0, std::min(e - 1, f + static_cast<int>(rng() % 5) - 2));
+        break;
+      case 1:
+        e2 = std::min(slabs, std::max(f + 1, e + static_cast<int>(rng() % 5) - 2));
+        break;
+      case 2:
+        f2 = std::max(0, std::min(slabs - 1, f + static_cast<int>(rng() % 5) - 2));
+        e2 = std::min(slabs, std::max(f2 + 1, e + static_cast<int>(rng() % 5) - 2));
+        break;
+      default:
+        f2 = static_cast<int>(rng() % slabs);
+        e2 = f2 + 1 + static_cast<int>(rng() % (slabs - f2));
+        break;
+    }
+    const int ghost = rng() % 4 ? 1 : 0;
+    const int ghost2 = rng() % 8 ? ghost : 1 - ghost;
+    const bool store = rng() % 5 != 0;
+
+    Piece<T> before = Cut(layout, data, dims, f, e, ghost);
+    Piece<T> fresh = Cut(layout, data, dims, f2, e2, ghost2);
+    Derive(before, tables, support, lo, hi, axis, store);
+    Derive(fresh, tables, support, lo, hi, axis, store);
+    const PieceMove move = PieceMove::Between(layout, f, e, before.Input, f2, e2, fresh.Input);
+
+    // Carried: start from the new input's samples only.
+    Piece<T> moved = Cut(layout, data, dims, f2, e2, ghost2);
+    int computedSlabs = 0;
+    CarryCubeRanges(move, before.Ranges, moved.Ranges,
+      [&](int b, int end)
+      {
+        std::array<int, 3> begin{ { 0, 0, 0 } }, stop = moved.Cubes.Lattice.CubeDims;
+        begin[axis] = b;
+        stop[axis] = end;
+        computedSlabs += end - b;
+        ComputeCubeRanges(moved.Block(), begin, stop, moved.Ranges);
+      });
+    PARC_CHECK(
+      moved.Ranges.Minimum == fresh.Ranges.Minimum && moved.Ranges.Maximum == fresh.Ranges.Maximum,
+      "case %d: carried cube ranges differ (axis %d, slabs [%d,%d) -> [%d,%d))", n, axis, f, e, f2,
+      e2);
+    const std::array<int, 2> kept = move.KeptSlabs();
+    PARC_CHECK(computedSlabs == (e2 - f2) - std::max(0, kept[1] - kept[0]),
+      "case %d: %d slabs computed, not the %d new ones", n, computedSlabs,
+      (e2 - f2) - std::max(0, kept[1] - kept[0]));
+    ClassifyCubes(moved.Ranges, support, moved.Cubes.NonEmpty);
+
+    moved.Gradient.assign(store ? 3 * moved.Data.size() : 0, 0.0f);
+    moved.SliceMax.assign(moved.Dims[axis], -1.0);
+    CarryGradients(move, store ? before.Gradient.data() : nullptr, before.SliceMax, before.Dims,
+      store ? moved.Gradient.data() : nullptr, moved.SliceMax, moved.Dims,
+      [&](int s0, int s1)
+      {
+        std::vector<double> part;
+        ComputeGradientSlices(moved.Volume(), lo, hi, axis, s0, s1,
+          store ? moved.Gradient.data() : nullptr, part, moved.Unit);
+        std::copy(part.begin(), part.end(), moved.SliceMax.begin() + s0);
+      });
+    PARC_CHECK(moved.Gradient.size() == fresh.Gradient.size() &&
+        std::memcmp(
+          moved.Gradient.data(), fresh.Gradient.data(), sizeof(float) * fresh.Gradient.size()) == 0,
+      "case %d: carried gradients differ (axis %d, slabs [%d,%d) -> [%d,%d), ghost %d -> %d)", n,
+      axis, f, e, f2, e2, ghost, ghost2);
+    PARC_CHECK(moved.SliceMax == fresh.SliceMax, "case %d: carried gradient maxima differ", n);
+
+    CellMask carried;
+    const bool carriedMask = CarryCellMask(move, moved.Cubes, before.Mask, carried,
+      [&](Occupancy& part, int first, int last)
+      {
+        VolumeSamples<T> block = moved.Volume();
+        std::size_t plane = 1;
+        for (int b = 0; b < axis; ++b)
+        {
+          plane *= moved.Dims[b];
+        }
+        PARC_CHECK(axis == 2 || (first == 0 && last == moved.Dims[axis] - 1),
+          "case %d: a block of planes %d..%d along axis %d", n, first, last, axis);
+        block.Data += plane * first;
+        block.Dims[axis] = last - first + 1;
+        BuildCellMask(block, tables, part, part.Cells);
+      });
+    if (!carriedMask)
+    {
+      PARC_CHECK(move.SameCellPlanes()[0] > move.SameCellPlanes()[1],
+        "case %d: the mask was not carried though planes %d..%d could be", n,
+        move.SameCellPlanes()[0], move.SameCellPlanes()[1]);
+      BuildCellMask(moved.Volume(), tables, moved.Cubes, carried);
+    }
+    PARC_CHECK(carried.Dims == fresh.Mask.Dims && carried.Words == fresh.Mask.Words,
+      "case %d: carried cell mask differs (axis %d, cube size %d, slabs [%d,%d) -> [%d,%d), "
+      "ghost %d -> %d)",
+      n, axis, cubeSize[axis], f, e, f2, e2, ghost, ghost2);
+
+    // The whole overlap copied, regardless of the neighbourhoods.
+    const int o0 = std::max(move.OldFirst, move.NewFirst),
+              o1 = std::min(move.OldLast, move.NewLast);
+    if (store && o0 <= o1)
+    {
+      std::vector<float> naive = fresh.Gradient;
+      CopySlices(before.Gradient.data(), before.Dims, move.OldFirst, naive.data(), fresh.Dims,
+        move.NewFirst, axis, o0, o1, 3 * sizeof(float));
+      naiveGradientDiffers += naive != fresh.Gradient;
+    }
+    if (carriedMask && !fresh.Mask.IsEmpty() && o0 < o1)
+    {
+      CellMask naive = fresh.Mask;
+      const std::array<int, 3> fromRows{ { 1, before.Mask.Dims[1], before.Mask.Dims[2] } };
+      const std::array<int, 3> toRows{ { 1, naive.Dims[1], naive.Dims[2] } };
+      if (axis > 0)
+      {
+        CopySlices(before.Mask.Words.data(), fromRows, move.OldFirst, naive.Words.data(), toRows,
+          move.NewFirst, axis, o0, o1 - 1, sizeof(std::uint64_t) * naive.WordsPerRow);
+        naiveMaskDiffers += naive.Words != fresh.Mask.Words;
+      }
+    }
+  }
+}
+
+// ComputeGradientSlices over every slice, in the unit of the piece's own range, is
+// ComputeGradients bit for bit (the one rule), and its maxima over a box are that box's.
+void TestSlicesAreTheRule(std::mt19937& rng)
+{
+  for (int n = 0; n < 20; ++n)
+  {
+    const std::array<int, 3> dims{ { 2 + static_cast<int>(rng() % 9),
+      2 + static_cast<int>(rng() % 9), 2 + static_cast<int>(rng() % 9) } };
+    const std::vector<float> data = RandomVolume<float>(rng, dims);
+    VolumeSamples<float> v;
+    v.Data = data.data();
+    v.Dims = dims;
+    v.Spacing = { { 0.5 + rng() % 3, 1.0, 0.25 * (1 + rng() % 4) } };
+    const int box[6] = { 0, dims[0] - 1, 1, dims[1] - 1, 0, dims[2] - 2 };
+    std::vector<float> g;
+    double maxMagnitude = 0, unit = 0;
+    ComputeGradients(v, g, maxMagnitude, unit, box);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const float x : data)
+    {
+      if (std::isfinite(x))
+      {
+        lo = std::min(lo, static_cast<double>(x));
+        hi = std::max(hi, static_cast<double>(x));
+      }
+    }
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      std::vector<float> s(g.size(), 0.0f);
+      std::vector<double> sliceMax;
+      double u = 0;
+      ComputeGradientSlices(v, lo, hi, axis, 0, dims[axis] - 1, s.data(), sliceMax, u, box);
+      PARC_CHECK(
+        u == unit && s == g, "case %d axis %d: not ComputeGradients' unit or bits", n, axis);
+      const double m = *std::max_element(sliceMax.begin(), sliceMax.end());
+      PARC_CHECK(m == maxMagnitude, "case %d axis %d: maximum %g, ComputeGradients' %g", n, axis, m,
+        maxMagnitude);
+    }
+  }
+  // Slices that do not fit are refused.
+  const std::array<int, 3> dims{ { 3, 3, 3 } };
+  const std::vector<float> data(27, 1.0f);
+  VolumeSamples<float> v;
+  v.Data = data.data();
+  v.Dims = dims;
+  std::vector<double> m;
+  double u = 0;
+  bool threw = false;
+  try
+  {
+    ComputeGradientSlices(v, 0.0, 1.0, 2, 1, 3, nullptr, m, u);
+  }
+  catch (const std::invalid_argument&)
+  {
+    threw = true;
+  }
+  PARC_CHECK(threw, "slices beyond the volume were not refused");
+  threw = false;
+  try
+  {
+    const std::array<int, 3> other{ { 3, 4, 3 } };
+    std::vector<float> to(36);
+    CopySlices(data.data(), dims, 0, to.data(), other, 0, 2, 0, 1, sizeof(float));
+  }
+  catch (const std::invalid_argument&)
+  {
+    threw = true;
+  }
+  PARC_CHECK(threw, "CopySlices between blocks that differ off the axis was not refused");
+}
+} // anonymous namespace
+
+int TestPARCPieceMove(int, char*[])
+{
+  std::mt19937 rng(20240611);
+  TestSlicesAreTheRule(rng);
+  int naiveGradient = 0, naiveMask = 0;
+  TestMoves<unsigned short>(rng, 300, naiveGradient, naiveMask);
+  TestMoves<float>(rng, 150, naiveGradient, naiveMask);
+  std::printf(
+    "whole-overlap copies that would differ: gradients %d, masks %d\n", naiveGradient, naiveMask);
+  PARC_CHECK(naiveGradient > 0 && naiveMask > 0,
+    "no case reaches the neighbourhood rules (gradients %d, masks %d)", naiveGradient, naiveMask);
+  std::printf("%d failures\n", parctest::Failures());
+  return parctest::Failures() == 0 ? 0 : 1;
+}
