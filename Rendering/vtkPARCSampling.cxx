@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -147,6 +148,20 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// Difference(a, b), the same value: for integers of at most 32 bits their difference in 64
+// bits is exact and so is its double (without Difference's unsigned 64-bit conversions).
+template <typename T>
+inline double SmallDifference(T a, T b)
+{
+  return std::numeric_limits<T>::is_integer && sizeof(T) <= 4
+    ? static_cast<double>(static_cast<std::int64_t>(a) - static_cast<std::int64_t>(b))
+    : Difference(a, b);
+}
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
 template <typename T>
 void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi, int axis,
   int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
@@ -180,6 +195,11 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   std::vector<double> zMax(static_cast<std::size_t>(sub[5] - sub[4] + 1) * perZ, 0.0);
   const double perUnit = 1.0 / unit; // a power of two: exact
   const bool store = gradient != nullptr;
+  // Away from the border VoxelGradient is two loads and one difference per axis, over twice the
+  // spacing: written out for that case with the same operations (the same bits), and the
+  // border through VoxelGradient itself.
+  const std::int64_t strides[3] = { 1, nx, static_cast<std::int64_t>(nx) * ny };
+  const double span[3] = { 2 * volume.Spacing[0], 2 * volume.Spacing[1], 2 * volume.Spacing[2] };
   vtkSMPTools::For(sub[4], sub[5] + 1,
     [&](vtkIdType z0, vtkIdType z1)
     {
@@ -189,10 +209,27 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
         double* m = zMax.data() + static_cast<std::size_t>(z - sub[4]) * perZ;
         for (int y = sub[2]; y <= sub[3]; ++y)
         {
+          const bool interiorRow =
+            (ny == 1 || (y >= 1 && y + 1 < ny)) && (nz == 1 || (z >= 1 && z + 1 < nz));
           for (int x = sub[0]; x <= sub[1]; ++x)
           {
             float g[3];
-            VoxelGradient(volume, x, y, z, perUnit, g);
+            if (interiorRow && x >= 1 && x + 1 < nx)
+            {
+              const T* d = volume.Data + x + strides[1] * y + strides[2] * z;
+              for (int a = 0; a < 3; ++a)
+              {
+                // A flat axis: no neighbours, span 0, component 0.
+                const double ga = volume.Dims[a] > 1
+                  ? SmallDifference(d[strides[a]], d[-strides[a]]) / span[a] * perUnit
+                  : 0.0;
+                g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+              }
+            }
+            else
+            {
+              VoxelGradient(volume, x, y, z, perUnit, g);
+            }
             if (store)
             {
               const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -55,6 +56,23 @@ struct BoxCost
 
   double Samples(const double c[3], const double h[3], int depth) const
   {
+    // The eight corners: the box's screen footprint is their bounding box (all in front of
+    // the eye), and the gradients are their mean differences along each axis.
+    double cu[8], cv[8];
+    bool projected = true;
+    for (int o = 0; o < 8 && projected; ++o)
+    {
+      const double p[3] = { c[0] + ((o & 1) ? h[0] : -h[0]), c[1] + ((o & 2) ? h[1] : -h[1]),
+        c[2] + ((o & 4) ? h[2] : -h[2]) };
+      projected = this->G.ProjectIndexPoint(p, cu[o], cv[o]);
+    }
+    return this->SamplesOf(c, h, depth, cu, cv, projected);
+  }
+
+  // Samples() with the corners projected (corner o at c + (+-h) per bit of o).
+  double SamplesOf(const double c[3], const double h[3], int depth, const double cu[8],
+    const double cv[8], bool projected) const
+  {
     double volume = 8 * h[0] * h[1] * h[2];
     if (!(volume > 0))
     {
@@ -75,16 +93,6 @@ struct BoxCost
       {
         x = distance > 0 ? x / distance : 0;
       }
-    }
-    // The eight corners: the box's screen footprint is their bounding box (all in front of
-    // the eye), and the gradients are their mean differences along each axis.
-    double cu[8], cv[8];
-    bool projected = true;
-    for (int o = 0; o < 8 && projected; ++o)
-    {
-      const double p[3] = { c[0] + ((o & 1) ? h[0] : -h[0]), c[1] + ((o & 2) ? h[1] : -h[1]),
-        c[2] + ((o & 4) ? h[2] : -h[2]) };
-      projected = this->G.ProjectIndexPoint(p, cu[o], cv[o]);
     }
     if ((split || !projected) && depth > 0)
     {
@@ -131,9 +139,14 @@ struct BoxCost
       for (int a = 0; a < 3; ++a)
       {
         const double sign = (o >> a) & 1 ? 1.0 : -1.0;
-        gu[a] += sign * cu[o] / (8 * h[a]);
-        gv[a] += sign * cv[o] / (8 * h[a]);
+        gu[a] += sign * cu[o];
+        gv[a] += sign * cv[o];
       }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      gu[a] /= 8 * h[a];
+      gv[a] /= 8 * h[a];
     }
     const double n[3] = { gu[1] * gv[2] - gu[2] * gv[1], gu[2] * gv[0] - gu[0] * gv[2],
       gu[0] * gv[1] - gu[1] * gv[0] };
@@ -188,39 +201,150 @@ std::vector<double> EstimateSlabSamples(
   BoxCost box{ g, worldFromIndex, { { eye[0], eye[1], eye[2] } }, { { view[0], view[1], view[2] } },
     options.SampleDistance };
   double* local = slabs.data() + options.FirstSlab;
+  // Neighbouring cubes share corners, which are lattice vertices (c +- h of integer bounds is
+  // exact): each vertex is projected once, for the two vertex planes of a layer of cubes.
+  const int vx = L.CubeDims[0] + 1, vy = L.CubeDims[1] + 1;
+  struct Vertex
+  {
+    double U, V;
+    int Layer = -1; // the vertex plane it was projected for
+    bool Projected;
+  };
+  std::vector<Vertex> planes[2] = { std::vector<Vertex>(static_cast<std::size_t>(vx) * vy),
+    std::vector<Vertex>(static_cast<std::size_t>(vx) * vy) };
+  auto vertexAt = [&](int a, int n, int i)
+  { return occupancy.Origin[a] + (i < n ? L.FirstSample(a, i) : L.LastSample(a, n - 1)); };
+  auto project = [&](int i, int j, int k) -> const Vertex&
+  {
+    Vertex& v = planes[k & 1][i + static_cast<std::size_t>(vx) * j];
+    if (v.Layer != k)
+    {
+      const double p[3] = { static_cast<double>(vertexAt(0, L.CubeDims[0], i)),
+        static_cast<double>(vertexAt(1, L.CubeDims[1], j)),
+        static_cast<double>(vertexAt(2, L.CubeDims[2], k)) };
+      v.Projected = g.ProjectIndexPoint(p, v.U, v.V);
+      v.Layer = k;
+    }
+    return v;
+  };
+  // Runs of non-empty, unclipped cubes of one size along an axis that is not the slab axis
+  // (so a run lies in one slab) are one box each: the formula is exact for an affine
+  // projection, and a run is kept short enough (a few cubes, and small against its distance
+  // from a perspective eye, where the box would be split) for the centre's projection to stand
+  // for it. Far fewer evaluations on dense occupancies; the cubes' corners are the runs'.
+  const int r = axis == 0 ? 1 : 0;
+  const int maxRun = 8;
+  // One box: the cubes first .. first + length - 1 along r.
+  auto evaluate = [&](const int first[3], int length)
+  {
+    int last[3] = { first[0], first[1], first[2] };
+    last[r] += length - 1;
+    double c[3], h[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double lo = occupancy.Origin[a] + L.FirstSample(a, first[a]);
+      const double hi = occupancy.Origin[a] + L.LastSample(a, last[a]);
+      c[a] = 0.5 * (lo + hi);
+      h[a] = 0.5 * (hi - lo);
+    }
+    if (length > 1 && g.Perspective)
+    {
+      // Near a perspective eye the projection varies over a run: its cubes one by one there
+      // (as Samples splits what is too near, and drops what lies behind the eye).
+      const double d[3] = { c[0] - box.Eye[0], c[1] - box.Eye[1], c[2] - box.Eye[2] };
+      if (WorldLength(worldFromIndex, d) < 8 * WorldLength(worldFromIndex, h))
+      {
+        return false;
+      }
+    }
+    double cu[8], cv[8];
+    bool projected = true;
+    for (int o = 0; o < 8 && projected; ++o)
+    {
+      int v[3] = { first[0] + (o & 1), first[1] + ((o >> 1) & 1), first[2] + ((o >> 2) & 1) };
+      v[r] = (o >> r) & 1 ? last[r] + 1 : first[r];
+      const Vertex& p = project(v[0], v[1], v[2]);
+      cu[o] = p.U;
+      cv[o] = p.V;
+      projected = p.Projected;
+    }
+    local[first[axis]] += box.SamplesOf(c, h, 4, cu, cv, projected);
+    return true;
+  };
+  auto flush = [&](const int first[3], int length)
+  {
+    if (!evaluate(first, length))
+    {
+      for (int n = 0; n < length; ++n)
+      {
+        int one[3] = { first[0], first[1], first[2] };
+        one[r] += n;
+        evaluate(one, 1);
+      }
+    }
+  };
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(L.LastSample(a, 0) > L.FirstSample(a, 0)))
+    {
+      return slabs; // a flat lattice: no cube has a volume
+    }
+  }
+  // The cubes of one size along r: all but (where the samples do not divide evenly) the last.
+  const int fullSize = L.LastSample(r, 0) - L.FirstSample(r, 0);
+  const int lastSize = L.LastSample(r, L.CubeDims[r] - 1) - L.FirstSample(r, L.CubeDims[r] - 1);
+  // The run axis innermost, z outermost (the vertex planes follow k).
+  const int outer = r == 0 ? 1 : 0; // the other axis besides z and r
+  const std::int64_t stride = r == 0 ? 1 : L.CubeDims[0];
   for (int k = 0; k < L.CubeDims[2]; ++k)
   {
-    for (int j = 0; j < L.CubeDims[1]; ++j)
+    for (int m = 0; m < L.CubeDims[outer]; ++m)
     {
-      for (int i = 0; i < L.CubeDims[0]; ++i)
+      int idx[3] = { 0, 0, k };
+      idx[outer] = m;
+      const std::uint8_t* row = occupancy.NonEmpty.data() + L.CubeIndex(idx[0], idx[1], idx[2]);
+      int start[3] = { 0, 0, k };
+      int length = 0;
+      for (int n = 0; n < L.CubeDims[r]; ++n)
       {
-        if (!occupancy.NonEmpty[L.CubeIndex(i, j, k)])
+        bool take = row[n * stride] != 0;
+        if (!take && length == 0)
         {
           continue;
         }
-        const int idx[3] = { i, j, k };
-        double c[3], h[3], volume = 1;
-        for (int a = 0; a < 3; ++a)
+        idx[r] = n;
+        if (take && !options.ClippingPlanes.empty())
         {
-          const double lo = occupancy.Origin[a] + L.FirstSample(a, idx[a]);
-          const double hi = occupancy.Origin[a] + L.LastSample(a, idx[a]);
-          c[a] = 0.5 * (lo + hi);
-          h[a] = 0.5 * (hi - lo);
-          volume *= hi - lo;
+          double c[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            c[a] = occupancy.Origin[a] + 0.5 * (L.FirstSample(a, idx[a]) + L.LastSample(a, idx[a]));
+          }
+          for (const ClipPlane& q : options.ClippingPlanes)
+          {
+            take = take && !(q[0] * c[0] + q[1] * c[1] + q[2] * c[2] + q[3] < 0);
+          }
         }
-        if (!(volume > 0))
+        // A run holds cubes of one size along r.
+        const bool joins =
+          take && length > 0 && length < maxRun && (n < L.CubeDims[r] - 1 || lastSize == fullSize);
+        if (length > 0 && !joins)
         {
-          continue;
+          flush(start, length);
+          length = 0;
         }
-        bool clipped = false;
-        for (const ClipPlane& q : options.ClippingPlanes)
+        if (take)
         {
-          clipped = clipped || q[0] * c[0] + q[1] * c[1] + q[2] * c[2] + q[3] < 0;
+          if (length == 0)
+          {
+            std::copy(idx, idx + 3, start);
+          }
+          ++length;
         }
-        if (!clipped)
-        {
-          local[idx[axis]] += box.Samples(c, h, 4);
-        }
+      }
+      if (length > 0)
+      {
+        flush(start, length);
       }
     }
   }

@@ -1067,24 +1067,31 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     costs = vtkparc::ScaleToMeasured(estimate, first, end,
       lastSum > 0 ? this->LastCastSamples * (nowSum / lastSum) : this->LastCastSamples);
   }
-  // One reduction a frame. Each rank's costs are zero outside its own slabs, so their largest
-  // over the ranks is their sum, exactly (what vtkSlabBalancer partitions); with them the
-  // rates each rank measured, the largest everywhere (every rank weighs alike), and whether a
-  // rank failed or holds costs no partition takes (negative, NaN, infinite).
-  const std::size_t n = costs.size();
-  std::vector<double> mine(n + 3, 0.0), all(n + 3, 0.0);
-  bool valid = problem.empty();
-  for (std::size_t s = 0; s < n; ++s)
+  // One reduction a frame. Each rank's costs and estimates are zero outside its own slabs, so
+  // their largest over the ranks is their sum, exactly (the costs: what vtkSlabBalancer
+  // partitions; the estimates: what a rank that takes over a slab estimates for it); with them
+  // the rates each rank measured, the largest everywhere (every rank weighs alike), and whether
+  // a rank failed or holds costs no partition takes (negative, NaN, infinite).
+  const std::size_t n = static_cast<std::size_t>(this->Layout.GetNumberOfSlabs());
+  std::vector<double> mine(2 * n + 3, 0.0), all(2 * n + 3, 0.0);
+  bool valid = problem.empty() && estimate.size() == n && costs.size() == n;
+  for (std::size_t s = 0; s < n && valid; ++s)
   {
-    valid = valid && std::isfinite(costs[s]) && costs[s] >= 0;
-    mine[s] = valid ? costs[s] : 0.0;
+    valid =
+      std::isfinite(costs[s]) && costs[s] >= 0 && std::isfinite(estimate[s]) && estimate[s] >= 0;
+    mine[s] = costs[s];
+    mine[n + s] = estimate[s];
   }
-  mine[n] = this->MsPerSample;
-  mine[n + 1] = this->MsPerSlab;
-  mine[n + 2] = valid ? 0.0 : 1.0;
+  if (!valid)
+  {
+    std::fill(mine.begin(), mine.end(), 0.0);
+  }
+  mine[2 * n] = this->MsPerSample;
+  mine[2 * n + 1] = this->MsPerSlab;
+  mine[2 * n + 2] = valid ? 0.0 : 1.0;
   controller->AllReduce(
-    mine.data(), all.data(), static_cast<vtkIdType>(n + 3), vtkCommunicator::MAX_OP);
-  if (all[n + 2] != 0)
+    mine.data(), all.data(), static_cast<vtkIdType>(mine.size()), vtkCommunicator::MAX_OP);
+  if (all[2 * n + 2] != 0)
   {
     vtkErrorWithObjectMacro(
       self, << (!problem.empty()
@@ -1095,13 +1102,14 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     return false;
   }
   costs.assign(all.begin(), all.begin() + n);
+  estimate.resize(n);
   const auto method = static_cast<vtkparc::PartitionMethod>(self->PartitionMethod);
   vtkparc::RebalancePlan plan;
   try
   {
     // Every rank holds the same sums and rates, so every rank decides (or throws) alike.
-    plan = vtkparc::PlanRebalance(costs, this->Cuts, method, self->RebalanceThreshold, all[n],
-      all[n + 1], self->RebalanceHorizon);
+    plan = vtkparc::PlanRebalance(costs, this->Cuts, method, self->RebalanceThreshold, all[2 * n],
+      all[2 * n + 1], self->RebalanceHorizon);
   }
   catch (const std::exception& e)
   {
@@ -1135,13 +1143,11 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     self->RebalanceBytesRead = static_cast<vtkIdType>(
       slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
     self->LastFrameRebalanced = true;
-    try
+    // This view's estimate of the slabs it owns now, as their owners made it.
+    std::fill(estimate.begin(), estimate.end(), 0.0);
+    for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
     {
-      estimate = this->EstimateOwnSlabs(vol);
-    }
-    catch (const std::exception&)
-    {
-      estimate.assign(costs.size(), 0.0); // reported next frame, by every rank alike
+      estimate[s] = all[n + s];
     }
   }
   this->ViewEstimate = estimate;
