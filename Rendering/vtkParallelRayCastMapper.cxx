@@ -607,7 +607,7 @@ bool vtkParallelRayCastMapper::vtkInternals::BeginFrame(vtkRenderer* ren, vtkVol
   self->RebalanceSlicesRead = self->RebalanceBytesRead = 0;
   this->SlicesRead = 0;
   this->HaveMove = false;
-  self->RebalanceTime = self->PredictedCost = 0;
+  self->RebalanceTime = self->RebalanceWaitTime = self->PredictedCost = 0;
   if (!ren || !vol)
   {
     vtkErrorWithObjectMacro(self, << "Render needs a renderer and a volume.");
@@ -1089,8 +1089,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   mine[2 * n] = this->MsPerSample;
   mine[2 * n + 1] = this->MsPerSlab;
   mine[2 * n + 2] = valid ? 0.0 : 1.0;
+  const auto waitStart = Clock::now();
   controller->AllReduce(
     mine.data(), all.data(), static_cast<vtkIdType>(mine.size()), vtkCommunicator::MAX_OP);
+  self->RebalanceWaitTime += Milliseconds(waitStart);
   if (all[2 * n + 2] != 0)
   {
     vtkErrorWithObjectMacro(
@@ -1128,10 +1130,11 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     {
       return false;
     }
-    const int newSlabs = vtkparc::NewSlabsPerPiece(before, this->Cuts)[this->Rank];
-    if (newSlabs > 0)
+    // The move ends in an agreement, so every rank's time is the slowest one's: per slab of
+    // the piece that took over the most (what PlanRebalance multiplies the rate by).
+    if (plan.MostNewSlabs > 0)
     {
-      this->MsPerSlab = Milliseconds(moveStart) / newSlabs;
+      this->MsPerSlab = Milliseconds(moveStart) / plan.MostNewSlabs;
     }
     const int a = this->Layout.Axis;
     const int* whole = this->Layout.WholeExtent.data();
@@ -1186,7 +1189,10 @@ bool vtkParallelRayCastMapper::vtkInternals::MovePiece(vtkRenderer* ren, vtkVolu
       this->FrameRange, self->SampleDistanceInUse, this->ClassifiedGradientMax, carry);
     problem = this->PrepareView(ren, vol);
   }
-  if (!this->EveryRank(problem.empty()) || !problem.empty())
+  const auto waitStart = Clock::now();
+  const bool agreed = this->EveryRank(problem.empty());
+  self->RebalanceWaitTime += Milliseconds(waitStart);
+  if (!agreed || !problem.empty())
   {
     vtkErrorWithObjectMacro(
       self, << (problem.empty() ? "Another rank cannot move its piece; nothing drawn." : problem));
@@ -2628,6 +2634,8 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CostModel: " << this->GetCostModelAsString() << "\n";
   os << indent << "RebalanceThreshold: " << this->RebalanceThreshold << "\n";
   os << indent << "RebalanceHorizon: " << this->RebalanceHorizon << "\n";
+  os << indent << "RebalanceTime: " << this->RebalanceTime << " ms (waiting "
+     << this->RebalanceWaitTime << " ms)\n";
   os << indent << "KeepHeldSlices: " << (this->KeepHeldSlices ? "On" : "Off") << "\n";
   os << indent << "SlabAxis: " << this->SlabAxis << "\n";
   os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";

@@ -332,6 +332,12 @@ public:
   vtkGetMacro(RebalanceBytesRead, vtkIdType);
   /// Milliseconds of the last frame's view-cost stage: estimate, decision and data movement.
   vtkGetMacro(RebalanceTime, double);
+  /**
+   * The part of RebalanceTime this rank spent in the stage's collectives (its one reduction,
+   * and a move's agreement), waiting for the other ranks included: RebalanceTime less this is
+   * its own work (the estimate, the decision and moving its piece).
+   */
+  vtkGetMacro(RebalanceWaitTime, double);
   /// This rank's predicted cost (its slabs' summed cost under CostModel) in the last frame.
   vtkGetMacro(PredictedCost, double);
 
@@ -452,6 +458,7 @@ protected:
   vtkIdType RebalanceSlicesRead = 0;
   vtkIdType RebalanceBytesRead = 0;
   double RebalanceTime = 0;
+  double RebalanceWaitTime = 0;
   double PredictedCost = 0;
   int SlabAxis = 2;
 
