@@ -1453,9 +1453,12 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
     if (!this->HaveLayout || layout != this->Layout ||
       this->Cuts.size() != static_cast<std::size_t>(this->Ranks + 1))
     {
-      // A new layout starts from the naive split; the first balance moves it.
+      // A new layout starts from the naive split; the first balance moves it. What this rank
+      // holds is read again: its slabs were the old layout's.
       this->Layout = layout;
       this->HaveLayout = true;
+      this->Held = nullptr;
+      this->HeldAssembled = false;
       this->Cuts = vtkparc::PartitionSlabs(std::vector<double>(layout.GetNumberOfSlabs(), 0.0),
         this->Ranks, vtkparc::PartitionMethod::Naive)
                      .Cuts;

@@ -207,6 +207,9 @@ for seed in (3, 8):
     offsets = [(150, 0, 0), (90, 70, 110), (0, 0, 150), (-60, 80, -90), (0, 150, 10)]
     for k, offset in enumerate(offsets):
         changed = k == len(offsets) - 1
+        # A finer lattice in the second seed's last frames: the slabs held were the old one's.
+        for m in (parallel_mapper, whole_mapper):
+            m.SetPARCLevel(5 if seed == 8 and k >= 3 else -1)
         for f in (shift, whole_shift) + ((serial_shift,) if rank == 0 else ()):
             f.SetShift(20.0 if changed else 0.0)
         images = render_both(offset, (0, 0, 1) if k != 2 else (0, 1, 0), False, 30)
