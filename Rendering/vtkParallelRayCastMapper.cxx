@@ -290,6 +290,7 @@ public:
   // output, or one the mapper assembled from what it held and the slices it read), its slabs,
   // and what it was read under (the data is still the producer's while these are unchanged)
   vtkSmartPointer<vtkImageData> Held;
+  vtkSmartPointer<vtkDataArray> HeldScalars; // the array the mapper selected in it
   bool HeldAssembled = false;
   int HeldSlabs[2] = { 0, 0 };
   vtkAlgorithm* HeldProducer = nullptr; // compared only
@@ -1620,6 +1621,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::ArraySelection() const
 void vtkParallelRayCastMapper::vtkInternals::HoldInput(vtkAlgorithm* producer, int first, int end)
 {
   this->Held = this->Scene.Input;
+  this->HeldScalars = this->Scene.Scalars;
   this->HeldAssembled = false;
   this->HeldSlabs[0] = first;
   this->HeldSlabs[1] = end;
@@ -1659,7 +1661,7 @@ void vtkParallelRayCastMapper::vtkInternals::GatherHeld()
 {
   vtkparc::Scene& scene = this->Scene;
   scene.Input = this->Held;
-  scene.Scalars = this->Held->GetPointData()->GetScalars();
+  scene.Scalars = this->HeldScalars;
   scene.Input->GetDimensions(scene.Dims);
   scene.Input->GetSpacing(scene.Spacing);
 }
@@ -1677,6 +1679,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
   if (!this->HeldIsCurrent(producer))
   {
     this->Held = nullptr;
+    this->HeldScalars = nullptr;
     this->HeldAssembled = false;
     return false;
   }
@@ -1701,8 +1704,10 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
   {
     overlaps = b == a || (request[2 * b] == held[2 * b] && request[2 * b + 1] == held[2 * b + 1]);
   }
-  vtkDataArray* heldScalars = this->Held->GetPointData()->GetScalars();
-  if (!overlaps || !heldScalars)
+  vtkDataArray* heldScalars = this->HeldScalars;
+  if (!overlaps || !heldScalars ||
+    heldScalars->GetNumberOfTuples() != this->Held->GetNumberOfPoints() ||
+    heldScalars->GetNumberOfComponents() != 1 || !heldScalars->HasStandardMemoryLayout())
   {
     return false;
   }
@@ -1760,8 +1765,8 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
         return true;
       }
       const int* got = read.Input->GetExtent();
-      bool fits = read.Scalars->GetDataType() == heldScalars->GetDataType() && got[2 * a] <= r[0] &&
-        r[1] <= got[2 * a + 1];
+      bool fits = read.Scalars->GetDataType() == heldScalars->GetDataType() &&
+        read.Scalars->HasStandardMemoryLayout() && got[2 * a] <= r[0] && r[1] <= got[2 * a + 1];
       for (int b = 0; fits && b < 3; ++b)
       {
         fits = b == a || (got[2 * b] == request[2 * b] && got[2 * b + 1] == request[2 * b + 1]);
@@ -1769,6 +1774,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
       if (!fits)
       {
         this->Held = nullptr; // the producer gives something else: read the piece whole
+        this->HeldScalars = nullptr;
         return false;
       }
       const std::array<int, 3> gotDims{ { read.Dims[0], read.Dims[1], read.Dims[2] } };
@@ -1802,6 +1808,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
   }
   this->HoldInput(producer, first, end);
   this->Held = piece;
+  this->HeldScalars = scalars;
   this->HeldAssembled = true;
   this->HaveMove = true;
   this->Move = move;
