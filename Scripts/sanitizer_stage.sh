@@ -33,7 +33,7 @@ cd "$build"
 # a suppression could name): leak checking is off for them; address and undefined-behaviour
 # checks stay on. The plain C++ algorithm tests below open no window and are leak-checked.
 algorithms="TestPARCCubeGrid|TestPARCSlabPartition|TestPARCSlabLayout|TestPARCCubeFilter|TestSlabBalancer"
-algorithms="$algorithms|TestPARCEXRWriter|TestPARCEXRRoundTrip|TestPARCBrickStore|TestPARCRayCaster|TestPARCCompositor"
+algorithms="$algorithms|TestPARCEXRWriter|TestPARCEXRRoundTrip|TestPARCBrickStore|TestPARCRayCaster|TestPARCCompositor|TestPARCPieceMove"
 echo "== sanitizers: C++ algorithm tests (leaks checked too)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "${xvfb[@]}" ctest --output-on-failure -j2 -R "$algorithms"
 echo "== sanitizers: C++ tests that draw (leak checking off, see above)"

@@ -260,8 +260,9 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
         std::copy(part.begin(), part.end(), moved.SliceMax.begin() + s0);
       });
     PARC_CHECK(moved.Gradient.size() == fresh.Gradient.size() &&
-        std::memcmp(
-          moved.Gradient.data(), fresh.Gradient.data(), sizeof(float) * fresh.Gradient.size()) == 0,
+        (fresh.Gradient.empty() ||
+          std::memcmp(moved.Gradient.data(), fresh.Gradient.data(),
+            sizeof(float) * fresh.Gradient.size()) == 0),
       "case %d: carried gradients differ (axis %d, slabs [%d,%d) -> [%d,%d), ghost %d -> %d)", n,
       axis, f, e, f2, e2, ghost, ghost2);
     PARC_CHECK(moved.SliceMax == fresh.SliceMax, "case %d: carried gradient maxima differ", n);
