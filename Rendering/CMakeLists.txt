@@ -9,11 +9,13 @@ set(raycaster_classes
   vtkPARCCellMask
   vtkPARCSampling
   vtkPARCFastIntegrator
+  vtkPARCPreIntegration
   vtkPARCReferenceIntegrator)
-# Header-only: the cube walk (inlined into the fast integrator's loop) and the umbrella
-# header of the pieces above.
+# Header-only: the cube walk and the pre-integrated ray (inlined into the fast integrator's
+# loop) and the umbrella header of the pieces above.
 set(raycaster_headers
   vtkPARCCubeWalk.h
+  vtkPARCPreIntegratedRay.h
   vtkPARCRayCaster.h)
 
 # Sort-last compositing in plain C++: one dispatch, one file per schedule.
@@ -43,9 +45,3 @@ vtk_module_add_module(PARC::Rendering
   NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
   NOWRAP_HEADERS ${raycaster_headers} ${compositing_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)
-
-# The display's float -> 8-bit conversion vectorises only where comparisons may be if-converted
-# (GCC keeps branches under -ftrapping-math); the file raises no floating-point traps.
-if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(vtkPARCRayCastImage.cxx PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
-endif ()

@@ -24,6 +24,8 @@
 
 namespace vtkparc
 {
+struct PreIntegrationTable;
+
 struct VTKPARCRENDERING_EXPORT CastOptions
 {
   double SampleDistance = 1.0; ///< world units
@@ -44,6 +46,23 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * taken. Each ray's interval is clipped against them once, before its samples.
    */
   std::vector<ClipPlane> ClippingPlanes;
+  /**
+   * Cast with the baseline instruction set even where the CPU has AVX2 (the casting loop is
+   * compiled for both and picked by the CPU). The pictures are the same bit for bit; this is
+   * for the test that shows it, and for measuring what AVX2 buys.
+   */
+  bool BaselineInstructionsOnly = false;
+  /**
+   * Optional: pre-integrated classification (vtkPARCPreIntegration.h) with this table, built
+   * from the same ClassificationTables for half of SampleDistance (each segment is composited
+   * in two halves: vtkPARCPreIntegratedRay.h); null: the plain integrator. Each segment between
+   * consecutive samples is composited, owned by its back sample, and reads the two samples
+   * before it (so under a SampleWindow the segment that crosses the window's first plane is
+   * this caster's, and those samples must lie in the volume it is given: a ghost layer at
+   * least two steps deep).
+   * The cell mask is not used: its bits hold per sample, not along a segment.
+   */
+  const PreIntegrationTable* PreIntegration = nullptr;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics

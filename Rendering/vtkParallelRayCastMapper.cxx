@@ -268,6 +268,8 @@ public:
   double ClassifiedRange[2] = { 0, 0 };
   vtkparc::ClassificationTables Tables;
   vtkparc::Occupancy Occupancy;
+  vtkparc::PreIntegrationTable PreIntegrationTable; // for Tables, when PreIntegration is on
+  bool PreIntegrationCurrent = false;
 
   // ---- per view
   vtkparc::RayGeometry Geometry;
@@ -362,8 +364,8 @@ public:
   std::string GatherProperty(vtkVolume* vol);
   std::string GatherInput();
   bool ReadWholeExtent(std::string& problem);
-  bool UpdatePiece(bool ghost, std::string& problem);
-  void ReadPiece(int first, int end, bool ghost, std::string& problem);
+  bool UpdatePiece(int ghost, std::string& problem);
+  void ReadPiece(int first, int end, int ghost, std::string& problem);
   bool MovePiece(vtkRenderer* ren, vtkVolume* vol);
   bool HeldIsCurrent(vtkAlgorithm* producer);
   bool TakeHeldPiece(const int request[6], int first, int end, std::string& problem);
@@ -382,6 +384,9 @@ public:
   void ClassifyVoxels(
     const std::vector<double>& range, double step, double gradientMax, bool carryMask);
   std::vector<double> FrameRange; // the range every rank agreed on in this frame
+  double StepFor(const double worldSpacing[3], const int* extent) const;
+  int PreIntegrationGhost(vtkVolume* vol);
+  int GhostSamples(vtkVolume* vol);
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
   void ComputeSampleWindow(vtkVolume* vol);
@@ -739,11 +744,11 @@ void vtkParallelRayCastMapper::vtkInternals::BuildFrameKeys(
   const double sampling[4] = { self->SampleDistance, self->EarlyTerminationOpacity,
     self->ReferenceStep, self->ImageSampleDistance };
   key.Add(sampling, 4);
-  const int flags[7] = { self->LockSampleDistanceToInputSpacing ? 1 : 0,
+  const int flags[8] = { self->LockSampleDistanceToInputSpacing ? 1 : 0,
     self->SkipEmptySpace ? 1 : 0, self->EarlyRayTermination ? 1 : 0,
     self->UseReferenceIntegrator ? 1 : 0, self->BlendMode, static_cast<int>(self->Cropping),
-    self->CroppingRegionFlags };
-  key.Add(flags, 7);
+    self->CroppingRegionFlags, self->PreIntegration ? 1 : 0 };
+  key.Add(flags, 8);
   if (self->Cropping)
   {
     key.Add(self->CroppingRegionPlanes, 6);
@@ -823,7 +828,7 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
   const bool needGradient = this->Scene.Property->GetShade() || this->Scene.GradientOpacity;
   if (this->Parallel)
   {
-    const bool ok = this->UpdatePiece(needGradient, problem);
+    const bool ok = this->UpdatePiece(this->GhostSamples(vol), problem);
     if (!this->EveryRank(ok))
     {
       vtkErrorWithObjectMacro(
@@ -952,6 +957,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   options.EarlyTermination = self->EarlyRayTermination;
   options.EarlyTerminationOpacity = self->EarlyTerminationOpacity;
   options.ClippingPlanes = this->IndexClippingPlanes(vol);
+  options.PreIntegration =
+    self->PreIntegration && !self->UseReferenceIntegrator ? &this->PreIntegrationTable : nullptr;
   for (int a = 0; a < 6; ++a)
   {
     options.Bounds[a] = this->LocalBounds[a] - scene.Input->GetExtent()[2 * (a / 2)];
@@ -1175,7 +1182,8 @@ bool vtkParallelRayCastMapper::vtkInternals::MovePiece(vtkRenderer* ren, vtkVolu
   vtkParallelRayCastMapper* self = this->Self;
   const bool needGradient = this->Scene.Property->GetShade() || this->Scene.GradientOpacity;
   std::string problem;
-  this->ReadPiece(this->Cuts[this->Rank], this->Cuts[this->Rank + 1], needGradient, problem);
+  this->ReadPiece(
+    this->Cuts[this->Rank], this->Cuts[this->Rank + 1], this->GhostSamples(vol), problem);
   const bool emptyPiece =
     this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
   const bool carry = this->HaveMove && this->MoveCarries && !emptyPiece;
@@ -1356,7 +1364,7 @@ void vtkParallelRayCastMapper::vtkInternals::DisplayRenderedImage(vtkRenderer* r
 {
   vtkParallelRayCastMapper* self = this->Self;
   const auto stageStart = Clock::now();
-  this->Image.DisplayOn(ren, vol);
+  this->Image.DisplayOn(ren);
   self->DisplayTime = Milliseconds(stageStart);
   if (self->ReportProgress)
   {
@@ -1397,10 +1405,10 @@ std::string vtkParallelRayCastMapper::vtkInternals::GatherProperty(vtkVolume* vo
        << ") are not a box (each minimum must not exceed its maximum); nothing drawn.";
     problem = os.str();
   }
-  if (problem.empty() && !this->Image.CanDisplay())
+  if (problem.empty() && !vtkparc::RayCastImage::CanDisplay(this->Renderer))
   {
-    problem = "No vtkRayCastImageDisplayHelper override is registered; link or import "
-              "VTK::RenderingVolumeOpenGL2.";
+    problem = "The renderer's window is not an OpenGL render window (vtkOpenGLRenderWindow, "
+              "VTK::RenderingOpenGL2), which the mapper draws its image into; nothing drawn.";
   }
   return problem;
 }
@@ -1478,7 +1486,7 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
 // This rank's slab piece, balanced from the summed cube counts: read the naive (or last)
 // piece, count its non-empty cubes per slab, balance over the ranks, and read the new piece
 // if it moved. Collective.
-bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string& problem)
+bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string& problem)
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkMultiProcessController* controller = self->Controller;
@@ -1554,17 +1562,18 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(bool ghost, std::string
 }
 
 //------------------------------------------------------------------------------
-// This rank's piece of slabs [first, end) (with a ghost layer): what it holds kept where it
-// can, the rest read from the producer. Local: the caller agrees with the other ranks.
+// This rank's piece of slabs [first, end) (with `ghost` samples either side): what it holds
+// kept where it can (a held piece with a thinner ghost layer reads the slices it lacks), the
+// rest read from the producer. Local: the caller agrees with the other ranks.
 void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
-  int first, int end, bool ghost, std::string& problem)
+  int first, int end, int ghost, std::string& problem)
 {
   vtkParallelRayCastMapper* self = this->Self;
   const vtkparc::SlabLayout& layout = this->Layout;
   const int slabs = layout.GetNumberOfSlabs();
   layout.SampleExtent(first, end, 0, this->PieceExtent);
   int request[6];
-  RequestExtentOf(layout, first, end, ghost ? 1 : 0, request);
+  RequestExtentOf(layout, first, end, ghost, request);
   this->LastPiece = end == slabs;
   std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
   problem.clear();
@@ -2097,9 +2106,9 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
 }
 
 //------------------------------------------------------------------------------
-// The tables as the casting looks them up, the cubes they make visible and the cell mask, for
-// the agreed range, step and gradient range (local). `carryMask`: a move may keep the old
-// piece's cell mask where nothing else reaches it.
+// The tables as the casting looks them up (with PreIntegration, its table too), the cubes they
+// make visible and the cell mask, for the agreed range, step and gradient range (local).
+// `carryMask`: a move may keep the old piece's cell mask where nothing else reaches it.
 void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
   const std::vector<double>& range, double step, double gradientMax, bool carryMask)
 {
@@ -2121,6 +2130,7 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
       vtkparc::BuildTables(scene, range[0], range[1], t);
       t.CorrectForStep(step, scene.Property->GetScalarOpacityUnitDistance());
       vtkparc::BuildGradientOpacityTable(scene, gradientMax, t);
+      this->PreIntegrationCurrent = false;
     }
     if (!emptyPiece)
     {
@@ -2163,6 +2173,15 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
     this->ClassifiedRange[1] = range[1];
     this->ClassifiedGradientMax = gradientMax;
   }
+  // Only from the tables and the step: a move (new cube ranges, the same tables) keeps it.
+  if (self->PreIntegration && !self->UseReferenceIntegrator && !this->PreIntegrationCurrent)
+  {
+    // Every rank builds it from the same tables: the same table everywhere.
+    // (for half the step: CastOptions::PreIntegration)
+    this->PreIntegrationTable.Build(
+      this->Tables, 0.5 * step, scene.Property->GetScalarOpacityUnitDistance());
+    this->PreIntegrationCurrent = true;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -2193,15 +2212,10 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   const double minSpacing = emptyPiece
     ? std::numeric_limits<double>::infinity()
     : std::min({ scene.WorldSpacing[0], scene.WorldSpacing[1], scene.WorldSpacing[2] });
-  double step = self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing;
-  if (self->LockSampleDistanceToInputSpacing && !emptyPiece)
-  {
-    const double average =
-      (scene.WorldSpacing[0] + scene.WorldSpacing[1] + scene.WorldSpacing[2]) / 3;
-    const int* e = this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent();
-    const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
-    step = average / 200.0 * std::cbrt(voxels / 8.0);
-  }
+  double step = emptyPiece
+    ? (self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing)
+    : this->StepFor(scene.WorldSpacing,
+        this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent());
   double gradientMax = emptyPiece ? 0.0 : this->GradientMax;
   // The longest a ray can run through the whole volume: the sum of its edges in world units.
   double spacing = minSpacing, length = 0;
@@ -2234,6 +2248,73 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   this->FrameRange = range;
   this->ClassifyVoxels(range, step, gradientMax, carry);
   return true;
+}
+
+//------------------------------------------------------------------------------
+// The sample distance before ranks agree on it: SampleDistance, or half the smallest world
+// spacing, or (LockSampleDistanceToInputSpacing) from the average spacing and the voxels of
+// `extent` (the whole extent).
+double vtkParallelRayCastMapper::vtkInternals::StepFor(
+  const double worldSpacing[3], const int* e) const
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const double minSpacing = std::min({ worldSpacing[0], worldSpacing[1], worldSpacing[2] });
+  if (self->LockSampleDistanceToInputSpacing)
+  {
+    const double average = (worldSpacing[0] + worldSpacing[1] + worldSpacing[2]) / 3;
+    const double voxels = (e[1] - e[0] + 1.0) * (e[3] - e[2] + 1.0) * (e[5] - e[4] + 1.0);
+    return average / 200.0 * std::cbrt(voxels / 8.0);
+  }
+  return self->SampleDistance > 0 ? self->SampleDistance : 0.5 * minSpacing;
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) With PreIntegration, the ghost samples a piece needs along the slab axis: the
+// segment into its window starts up to one step before its first plane and reads the sample a
+// step before that too, from the piece's own input (see CastOptions::PreIntegration). One step
+// is at most step x |slab-axis row of index-from-world| samples; two of them, plus one for the
+// samples' cells. Spacing,
+// direction and the volume's matrix come from the input already there (the naive piece the
+// first frame reads); without one, 0 (reading the piece reports the problem).
+int vtkParallelRayCastMapper::vtkInternals::PreIntegrationGhost(vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkImageData* input = vtkImageData::SafeDownCast(self->GetInput());
+  if (!self->PreIntegration || self->UseReferenceIntegrator || !input || !this->HaveLayout)
+  {
+    return 0;
+  }
+  vtkNew<vtkMatrix4x4> worldFromIndex, indexFromWorld;
+  vtkparc::WorldFromIndex(vol, input, worldFromIndex);
+  vtkMatrix4x4::Invert(worldFromIndex, indexFromWorld);
+  double worldSpacing[3], row = 0;
+  for (int c = 0; c < 3; ++c)
+  {
+    double sq = 0;
+    for (int r = 0; r < 3; ++r)
+    {
+      sq += worldFromIndex->GetElement(r, c) * worldFromIndex->GetElement(r, c);
+    }
+    worldSpacing[c] = std::sqrt(sq);
+    const double e = indexFromWorld->GetElement(self->SlabAxis, c);
+    row += e * e;
+  }
+  const int* whole = this->Layout.WholeExtent.data();
+  const double samples = 2 * this->StepFor(worldSpacing, whole) * std::sqrt(row);
+  const int a = self->SlabAxis;
+  const double most = whole[2 * a + 1] - whole[2 * a] + 1.0; // the whole axis
+  return std::isfinite(samples) ? static_cast<int>(std::min(std::ceil(samples) + 1, most))
+                                : static_cast<int>(most);
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) The ghost samples a piece reads on either side along the slab axis: one for the
+// gradients' central differences, PreIntegrationGhost for pre-integrated segments. The same
+// for the frame's first read and for its moves.
+int vtkParallelRayCastMapper::vtkInternals::GhostSamples(vtkVolume* vol)
+{
+  const bool needGradient = this->Scene.Property->GetShade() || this->Scene.GradientOpacity;
+  return std::max(needGradient ? 1 : 0, this->PreIntegrationGhost(vol));
 }
 
 //------------------------------------------------------------------------------
@@ -2289,8 +2370,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
   camera->GetPosition(g.Eye.data());
   camera->GetDirectionOfProjection(g.ViewDirection.data());
   g.Perspective = !camera->GetParallelProjection();
-  // Rays where the display helper shows texel centres: edge to edge over the viewport.
-  g.EdgeToEdge = true;
+  // Ray (i, j) through the centre of pixel (i, j), the texel RayCastImage draws over it.
   g.ViewportWidth = this->Width;
   g.ViewportHeight = this->Height;
   g.X0 = g.Y0 = 0;
@@ -2634,6 +2714,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipEmptySpace: " << this->SkipEmptySpace << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "MaximumGradientMemory: " << this->MaximumGradientMemory << " MB (in use "
      << this->GradientMemory << " bytes)\n";
   os << indent << "UseReferenceIntegrator: " << this->UseReferenceIntegrator << "\n";

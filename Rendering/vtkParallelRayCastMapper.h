@@ -13,10 +13,11 @@
  * Per render it (1) scan-converts the boundary faces of the non-empty PARC cubes into a
  * front and a back distance per ray, (2) casts the rays between those bounds, walking the
  * cube lattice and sampling only inside non-empty cubes, front to back with opacity
- * correction and early termination, threaded with vtkSMPTools, and (3) draws the image through
- * vtkRayCastImageDisplayHelper, so Render(), vtkWindowToImageFilter and regression tests work
- * as with vtkFixedPointVolumeRayCastMapper. Opaque geometry already in the renderer ends the
- * rays at its depth.
+ * correction and early termination, threaded with vtkSMPTools, and (3) draws the image into
+ * the renderer's viewport, one texel per pixel (each ray goes through its pixel's centre), so
+ * Render(), vtkWindowToImageFilter and regression tests work as with
+ * vtkFixedPointVolumeRayCastMapper and a screenshot is the float image over what was drawn
+ * before, rounded once. Opaque geometry already in the renderer ends the rays at its depth.
  *
  * Cubes are classified by the opacity table the casting looks up, so skipping never changes
  * the picture; the voxel pass (cube min/max) runs only when the input changes, the
@@ -160,6 +161,31 @@ public:
    */
   vtkSetClampMacro(EarlyTerminationOpacity, double, 0.0, 1.0);
   vtkGetMacro(EarlyTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /**
+   * Pre-integrated classification (Engel, Kraus, Ertl 2001). Off (the default), each sample
+   * is classified and holds for one step. On, each segment between consecutive samples gets
+   * the colour and opacity of the scalar's path between them integrated through the transfer
+   * functions, with the step's opacity correction and self-attenuation: two linear ramps
+   * through a midpoint estimated from the last three samples, looked up in a table over
+   * (front, back) scalar pairs that is rebuilt when the transfer functions or the step change
+   * (at most 512 x 512 entries, bilinear; 15 ms for 8-bit data, up to 0.15 s for float data).
+   * Thin features of the transfer function (narrow peaks, steep ramps) then no longer fall
+   * between samples, so with such functions a coarse SampleDistance stays accurate; where the
+   * functions are smooth, the error at a coarse step is the data's own (how the scalar varies
+   * between samples), which pre-integration does not remove (Benchmarks/bench_preintegration.py
+   * has the figures). Shading: a segment's colour is shaded with the mean of the gradients at
+   * its two ends, and gradient opacity scales its opacity per unit distance by the gradient
+   * opacity of that mean before the step correction, as for a sample. Skipping stays exact;
+   * under MPI each segment is integrated by the rank of its back sample, which reads a ghost
+   * layer two steps deep for the samples before it. The cell mask (the second skipping level)
+   * is not used: it clears cells per sample, not along a segment. Default off.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
   ///@}
 
   ///@{
@@ -443,6 +469,7 @@ protected:
   bool SkipEmptySpace = true;
   bool EarlyRayTermination = true;
   double EarlyTerminationOpacity = 0.999;
+  bool PreIntegration = false;
   double MaximumGradientMemory = 1024;
   vtkIdType GradientMemory = 0;
   bool UseReferenceIntegrator = false;

@@ -8,12 +8,15 @@ volume serially in the same process and compares the float images: they must agr
 per channel for parallel and perspective cameras, views along the slab axis (both ways),
 across it, oblique, and with shading (ghost layers); then over an orbit in which only the
 camera moves, where the pipeline must run every frame after the first without collectives,
-and the depth must match too. Each rank's non-empty cubes must be the balanced slab costs of
+and the depth must match too. Then with pre-integration at a sample distance of 2 voxels (each
+segment between samples integrated by the rank of its back sample, its front read from a ghost
+layer a step deep), along, across and oblique to the slab axis, shaded too: the serial image. Each rank's non-empty cubes must be the balanced slab costs of
 its slabs (the lattice it skips with is the one it was balanced on). Then with the VIEW and
 MEASURED cost models over views far apart, re-balancing between frames: the same image, and
 one partition of all the slabs; then moves that keep what a rank holds, on seeded random
 transfer functions behind a filter whose output changes: the serial image, bitwise that of a
-mapper that reads every new piece whole, with fewer slices read. Prints OK on rank 0."""
+mapper that reads every new piece whole, with fewer slices read, pre-integrated too (the held
+pieces' ghost layers deepened). Prints OK on rank 0."""
 import sys
 
 from mpi4py import MPI  # noqa: F401  (initialises MPI before vtkMPIController)
@@ -127,6 +130,28 @@ for k in range(7):
 if method == "pipeline" and not all(pipelined[1:]):
     print(f"MISMATCH rank {rank}: orbit frames pipelined {pipelined} (expected all but the first)", flush=True)
 
+# Pre-integration: segments that cross a slab cut are integrated once, by the rank of their back
+# sample, from its ghost layer.
+mappers = (parallel_mapper,) + ((serial_mapper,) if rank == 0 else ())
+for mapper in mappers:
+    mapper.PreIntegrationOn()
+    mapper.SetSampleDistance(2.0)
+for k, (offset, up, parallel, shade) in enumerate([((0, 0, 150), (0, 1, 0), False, False),
+                                                  ((150, 0, 0), (0, 0, 1), True, False),
+                                                  ((90, 70, 110), (0, 0, 1), False, True),
+                                                  ((-60, 80, -90), (0, 0, 1), False, False)]):
+    prop.SetShade(shade)
+    images = render_both(offset, up, parallel, 30)
+    if rank == 0:
+        err = float(np.abs(images[0][0] - images[1][0]).max())
+        worst = max(worst, err)
+        print(f"N={size} {method} pre-integrated view {k}: max |parallel - serial| = {err:.2e}, "
+              f"alpha max {float(images[1][0][:, 3].max()):.2f}", flush=True)
+prop.SetShade(False)
+for mapper in mappers:
+    mapper.PreIntegrationOff()
+    mapper.SetSampleDistance(-1)
+
 # View-dependent costs (issue 10): VIEW, then MEASURED, over views far apart, with a hysteresis
 # that lets every gain through, so the slabs move between frames; the image must still be the
 # serial one, and every rank must hold its part of one partition of all the slabs.
@@ -173,9 +198,10 @@ if rank == 0 and moves == 0:
     print("MISMATCH: no frame re-balanced for its view", flush=True)
 
 # Moves that keep what a rank holds (KeepHeldSlices, the default) on seeded random transfer
-# functions, shaded and not, behind a filter whose output changes in the last frame: the image
-# is the serial one, bitwise the one of a mapper that reads every new piece whole (wherever
-# both hold the same slabs), with fewer slices read; after the change nothing kept is stale.
+# functions, shaded and not, one pre-integrated, behind a filter whose output changes in the
+# last frame: the image is the serial one, bitwise the one of a mapper that reads every new
+# piece whole (wherever both hold the same slabs), with fewer slices read; after the change
+# nothing kept is stale.
 shift = vtkImageShiftScale()
 shift.SetInputConnection(parallel_reader.GetOutputPort())
 shift.SetOutputScalarTypeToFloat()
@@ -200,13 +226,20 @@ for mapper in (parallel_mapper, whole_mapper):
     mapper.SetRebalanceThreshold(0.0)
     mapper.SetRebalanceHorizon(1e6)
 kept_moves, slices = 0, [0, 0]
-for seed in (3, 8):
+kept_mappers = (parallel_mapper, whole_mapper) + ((serial_mapper,) if rank == 0 else ())
+for seed in (3, 5, 8):
     tf = random_transfer_function(seed, (0, 275))
-    tf["shade"] = seed == 8
+    tf["shade"] = seed != 3
     prop.DeepCopy(volume_property_from(tf))
     offsets = [(150, 0, 0), (90, 70, 110), (0, 0, 150), (-60, 80, -90), (0, 150, 10)]
     for k, offset in enumerate(offsets):
         changed = k == len(offsets) - 1
+        # Seed 5 pre-integrated (step 2 voxels) from its second frame: the pieces held with a
+        # one-sample ghost layer read the deeper one pre-integration needs, and its moves too.
+        preint = seed == 5 and k >= 1
+        for m in kept_mappers:
+            m.SetPreIntegration(preint)
+            m.SetSampleDistance(2.0 if preint else -1)
         # A finer lattice in the second seed's last frames: the slabs held were the old one's.
         for m in (parallel_mapper, whole_mapper):
             m.SetPARCLevel(5 if seed == 8 and k >= 3 else -1)
@@ -235,7 +268,8 @@ for seed in (3, 8):
                     " MISMATCH: not the whole-read mapper's image"
             worst = max(worst, err if "MISMATCH" not in same else 1.0)
             print(f"N={size} {method} kept seed {seed} {k}: max |parallel - serial| = {err:.2e}, slabs {cuts}"
-                  f"{' (re-balanced)' if moved else ''}{' (data changed)' if changed else ''}{same}", flush=True)
+                  f"{' (re-balanced)' if moved else ''}{' (data changed)' if changed else ''}"
+                  f"{' (pre-integrated)' if preint else ''}{same}", flush=True)
 if rank == 0:
     print(f"N={size} {method} kept: slices read in moves {slices[0]}, reading whole pieces {slices[1]}",
           flush=True)

@@ -1,7 +1,8 @@
 // SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
 // SPDX-License-Identifier: BSD-3-Clause
 // A piece that moves keeps what it holds (vtkPARCPieceMove.h): on seeded random volumes
-// (unsigned short and float with NaNs), lattices, slab axes, ghost layers and moves (one end,
+// (unsigned short and float with NaNs), lattices, slab axes, ghost layers (one sample, and
+// pre-integration's deeper ones, deeper or thinner than the held piece's) and moves (one end,
 // both ends, shrinking, growing, disjoint), the cube ranges, gradients, per-slice gradient
 // maxima and cell mask carried from the old piece equal, bit for bit, those computed afresh
 // for the new piece; ComputeGradientSlices over all slices is ComputeGradients; and copying
@@ -216,8 +217,19 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
         e2 = f2 + 1 + static_cast<int>(rng() % (slabs - f2));
         break;
     }
-    const int ghost = rng() % 4 ? 1 : 0;
-    const int ghost2 = rng() % 8 ? ghost : 1 - ghost;
+    int ghost = rng() % 4 ? 1 : 0;
+    int ghost2 = rng() % 8 ? ghost : 1 - ghost;
+    // Pre-integration reads ghost layers two steps deep (PreIntegrationGhost), so a held piece's
+    // may be thinner or deeper than the new one's. Drawn from n, not rng: the draws above and
+    // below stay those of the cases without it.
+    if (n % 3 == 0)
+    {
+      ghost2 += 1 + n / 3 % 5;
+    }
+    if (n % 7 == 0)
+    {
+      ghost += 1 + n / 7 % 4;
+    }
     const bool store = rng() % 5 != 0;
 
     Piece<T> before = Cut(layout, data, dims, f, e, ghost);
