@@ -34,6 +34,7 @@ set(mapper_classes
   vtkPARCSampleWindow
   vtkPARCControllerTransport
   vtkPARCFrameProtocol
+  vtkPARCPieceMove
   vtkPARCRankStatistics
   vtkPARCRayCastImage
   vtkPARCSceneBridge

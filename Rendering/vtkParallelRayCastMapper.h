@@ -336,6 +336,20 @@ public:
   vtkGetMacro(RebalanceHorizon, double);
   ///@}
 
+  ///@{
+  /**
+   * When a rank's slab range changes (a re-balance), keep what it holds (default on): the
+   * slices both ranges share are copied, only the others are read from the input (one extent
+   * request per end that grew), and the cube ranges, gradients and cell mask of the shared
+   * slabs carry over; the result is bitwise that of reading the piece anew. Off: the new piece
+   * is read whole and everything derived from it computed again (for an input whose every
+   * extent request costs a whole execution upstream).
+   */
+  vtkSetMacro(KeepHeldSlices, bool);
+  vtkGetMacro(KeepHeldSlices, bool);
+  vtkBooleanMacro(KeepHeldSlices, bool);
+  ///@}
+
   /// Whether the last parallel frame moved slabs for its view cost (VIEW or MEASURED).
   vtkGetMacro(LastFrameRebalanced, bool);
   /// Slices (sample planes along SlabAxis) this rank read in the last frame's re-balance.
@@ -344,6 +358,12 @@ public:
   vtkGetMacro(RebalanceBytesRead, vtkIdType);
   /// Milliseconds of the last frame's view-cost stage: estimate, decision and data movement.
   vtkGetMacro(RebalanceTime, double);
+  /**
+   * The part of RebalanceTime this rank spent in the stage's collectives (its one reduction,
+   * and a move's agreement), waiting for the other ranks included: RebalanceTime less this is
+   * its own work (the estimate, the decision and moving its piece).
+   */
+  vtkGetMacro(RebalanceWaitTime, double);
   /// This rank's predicted cost (its slabs' summed cost under CostModel) in the last frame.
   vtkGetMacro(PredictedCost, double);
 
@@ -460,10 +480,12 @@ protected:
   int CostModel = CUBES;
   double RebalanceThreshold = 0.05;
   double RebalanceHorizon = 4;
+  bool KeepHeldSlices = true;
   bool LastFrameRebalanced = false;
   vtkIdType RebalanceSlicesRead = 0;
   vtkIdType RebalanceBytesRead = 0;
   double RebalanceTime = 0;
+  double RebalanceWaitTime = 0;
   double PredictedCost = 0;
   int SlabAxis = 2;
 
