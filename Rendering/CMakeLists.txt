@@ -12,9 +12,10 @@ set(raycaster_classes
   vtkPARCPreIntegration
   vtkPARCReferenceIntegrator)
 # Header-only: the cube walk and the pre-integrated ray (inlined into the fast integrator's
-# loop) and the umbrella header of the pieces above.
+# loop), the baseline/AVX2 dispatch of hot loops, and the umbrella header of the pieces above.
 set(raycaster_headers
   vtkPARCCubeWalk.h
+  vtkPARCInstructionSets.h
   vtkPARCPreIntegratedRay.h
   vtkPARCRayCaster.h)
 
@@ -45,3 +46,9 @@ vtk_module_add_module(PARC::Rendering
   NOWRAP_CLASSES ${raycaster_classes} ${compositing_classes} ${mapper_classes}
   NOWRAP_HEADERS ${raycaster_headers} ${compositing_headers})
 vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)
+
+# The rays' square roots only ever see sums of squares: without errno they vectorise (the
+# results are the same bits).
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(vtkPARCRayGeometry.cxx PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif ()

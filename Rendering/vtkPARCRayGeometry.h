@@ -137,6 +137,15 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   Matrix4 NDCFromIndex{};
   std::vector<float> Origins, Directions;
   void Prepare();
+
+  /// Prepare() with the baseline instruction set even where the CPU has AVX2 (the rays are
+  /// the same bits either way; tests compare them).
+  bool BaselineInstructionsOnly = false;
+
+  /// The inputs (camera, transform, viewport) the derived members were last computed for:
+  /// Prepare() leaves them as they are while these are unchanged, as when a still camera
+  /// renders again (a changed transfer function, a window expose).
+  std::vector<double> PreparedFor;
 };
 
 } // namespace vtkparc
