@@ -4,7 +4,8 @@
 // projection or the forward one), sub-rectangles of the viewport and index transforms with
 // anisotropic spacing, shear and translation: every pixel's prepared ray is the ray IndexRay
 // computes by its own (double precision, per pixel) path, to float rounding, and the AVX2 and
-// baseline copies of Prepare's row passes give the same bits.
+// baseline copies of Prepare's row passes give the same bits; a geometry prepared again after
+// one of its inputs changed has the changed rays.
 #include "PARCTestCheck.h"
 #include "PARCTestGeometry.h"
 #include "vtkPARCInstructionSets.h"
@@ -26,7 +27,7 @@ int Run()
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double worstDirection = 0, worstOrigin = 0;
-  int differentBits = 0;
+  int differentBits = 0, stale = 0;
   for (int round = 0; round < 48; ++round)
   {
     const bool perspective = round % 2 == 0;
@@ -67,6 +68,19 @@ int Run()
     {
       ++differentBits;
     }
+    // Prepared again after a change of one input: the rays of a fresh geometry, not the last.
+    {
+      RayGeometry moved = g;
+      const int which = round % 3;
+      (which == 0      ? moved.IndexFromWorld[3]
+          : which == 1 ? moved.Eye[1]
+                       : moved.WorldFromNDC[5]) += 0.25;
+      moved.Prepare();
+      RayGeometry fresh = moved;
+      fresh.PreparedFor.clear();
+      fresh.Prepare();
+      stale += moved.Origins != fresh.Origins || moved.Directions != fresh.Directions ? 1 : 0;
+    }
     for (int j = 0; j < g.Height; ++j)
     {
       for (int i = 0; i < g.Width; ++i)
@@ -95,6 +109,7 @@ int Run()
   PARC_CHECK(worstOrigin <= 1e-5, "prepared origins differ from IndexRay's by %g", worstOrigin);
   PARC_CHECK(
     differentBits == 0, "%d cameras' rays differ between AVX2 and baseline", differentBits);
+  PARC_CHECK(stale == 0, "%d cameras kept their rays after an input changed", stale);
   return parctest::Failures();
 }
 } // namespace
