@@ -443,35 +443,6 @@ inline std::int64_t FirstSampleAt(double t, double step)
   return static_cast<std::int64_t>(std::ceil(t / step));
 }
 
-// The positions k in [a, b) at z(k) = z0 + k dz along the slab axis, counted `weight` each into
-// the slabs of `planes` (CastOptions::SlabPlanes; outside them, into the end slabs).
-void CountInSlabs(const std::vector<double>& planes, double z0, double dz, std::int64_t a,
-  std::int64_t b, double weight, double* counts)
-{
-  const int n = static_cast<int>(planes.size()) - 1;
-  while (a < b)
-  {
-    const double z = z0 + static_cast<double>(a) * dz;
-    const int s = static_cast<int>(
-      std::upper_bound(planes.begin() + 1, planes.end() - 1, z) - (planes.begin() + 1));
-    std::int64_t end = b;
-    if (dz > 0 && s < n - 1)
-    {
-      // The first position at or past the slab's upper plane.
-      const double k = std::ceil((planes[s + 1] - z0) / dz);
-      end = k < static_cast<double>(b) ? std::max(a + 1, static_cast<std::int64_t>(k)) : b;
-    }
-    else if (dz < 0 && s > 0)
-    {
-      // The first position below the slab's lower plane.
-      const double k = std::floor((planes[s] - z0) / dz) + 1;
-      end = k < static_cast<double>(b) ? std::max(a + 1, static_cast<std::int64_t>(k)) : b;
-    }
-    counts[s] += weight * static_cast<double>(end - a);
-    a = end;
-  }
-}
-
 // One thread's integrator, from the per-cast state (each kind takes what it needs).
 template <typename T, bool Offset>
 RayIntegrator<T, Offset> MakeRay(RayIntegrator<T, Offset>*, const Sampler<T, Offset>& sampler,
@@ -544,10 +515,6 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   const int ry0 = bounded ? bounds->Y0 : 0, ry1 = bounded ? bounds->Y1 : H;
   std::vector<std::array<std::int64_t, 5>> rowStats(
     static_cast<std::size_t>(H), { { 0, 0, 0, 0, 0 } });
-  // Samples per slab, per row (summed in row order: the same whatever the threads).
-  const bool countSlabs = options.SlabPlanes.size() >= 2;
-  const std::size_t slabs = countSlabs ? options.SlabPlanes.size() - 1 : 0;
-  std::vector<double> rowSlabs(slabs * static_cast<std::size_t>(H), 0.0);
   Shader shader(shading);
   shader.MinLength =
     static_cast<float>(MinimumNormalGradient(tables.ScalarMin, tables.ScalarMax, volume.Spacing) /
@@ -563,16 +530,6 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
         volume, needGradient, coordinate, gradientScale,
         static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get());
-      std::vector<std::array<std::int64_t, 2>> runs; // the ray's sample runs, for countSlabs
-      // The runs [k0, k1) the ray was given, in order; true once it is opaque enough to stop.
-      const auto add = [&ray, &runs, countSlabs](std::int64_t k0, std::int64_t k1)
-      {
-        if (countSlabs)
-        {
-          runs.push_back({ { k0, k1 } });
-        }
-        return ray.Add(k0, k1);
-      };
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -649,13 +606,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             }
           }
           ++stats[0];
-          runs.clear();
           ray.Begin(o, d, step, options.EarlyTermination);
           RayTraits<Ray>::Enter(ray, e0, kEntry);
           bool done = false;
           if (!walk)
           {
-            add(kLo, kHi);
+            ray.Add(kLo, kHi);
             if (kHi == kExit)
             {
               RayTraits<Ray>::Leave(ray, e1, kExit);
@@ -672,7 +628,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             std::int64_t nextK = kLo; // never sample an index twice
             if (crossesIn)
             {
-              done = add(kLo, kLo + 1); // the segment into the window (see `crossesIn`)
+              done = ray.Add(kLo, kLo + 1); // the segment into the window (see `crossesIn`)
               nextK = kLo + 1;
             }
             CubeWalk cubes(L, latticeOrigin, dd, t0, t1);
@@ -712,7 +668,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                   (segments ? 1 : 0));
               if (k0 < k1)
               {
-                done = add(k0, k1);
+                done = ray.Add(k0, k1);
                 nextK = k1;
               }
               more = !endsInside && !cubes.IsLast();
@@ -731,26 +687,6 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           stats[2] += ray.Visible;
           stats[3] += done ? 1 : 0;
           stats[4] += ray.Positions;
-          if (countSlabs && ray.Samples > 0)
-          {
-            // The positions the ray visited are the first ray.Positions of its runs.
-            std::int64_t left = ray.Positions, visited = 0;
-            for (const auto& r : runs)
-            {
-              visited += std::min(left - visited, r[1] - r[0]);
-            }
-            const double weight =
-              static_cast<double>(ray.Samples) / std::max<std::int64_t>(visited, 1);
-            const int a = options.SlabAxis;
-            std::int64_t counted = 0;
-            for (const auto& r : runs)
-            {
-              const std::int64_t b = std::min(r[1], r[0] + (visited - counted));
-              CountInSlabs(options.SlabPlanes, o[a], static_cast<double>(d[a]) * step, r[0], b,
-                weight, &rowSlabs[slabs * static_cast<std::size_t>(j)]);
-              counted += b - r[0];
-            }
-          }
           float* out = &rgba[4 * p];
           for (int c = 0; c < 4; ++c)
           {
@@ -760,14 +696,6 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         }
       }
     });
-  if (countSlabs)
-  {
-    statistics.SlabSamples.assign(slabs, 0.0);
-    for (std::size_t r = 0; r < rowSlabs.size(); ++r)
-    {
-      statistics.SlabSamples[r % slabs] += rowSlabs[r];
-    }
-  }
   for (const auto& r : rowStats)
   {
     statistics.Rays += r[0];

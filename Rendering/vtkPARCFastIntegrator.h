@@ -63,14 +63,6 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    * The cell mask is not used: its bits hold per sample, not along a segment.
    */
   const PreIntegrationTable* PreIntegration = nullptr;
-  /**
-   * Optional: count the samples per slab (CastStatistics::SlabSamples), for costs measured by
-   * slab (vtkParallelRayCastMapper's MEASURED model). Slab s spans the sample positions with
-   * SlabPlanes[s] <= index coordinate SlabAxis < SlabPlanes[s + 1] (ascending; positions
-   * outside count in the end slabs). Empty: no counts.
-   */
-  std::vector<double> SlabPlanes;
-  int SlabAxis = 2;
 };
 
 struct VTKPARCRENDERING_EXPORT CastStatistics
@@ -81,12 +73,6 @@ struct VTKPARCRENDERING_EXPORT CastStatistics
   std::int64_t EarlyTerminated = 0;
   /// Sample positions the rays visited: Samples plus those the cell mask dropped unread.
   std::int64_t SamplePositions = 0;
-  /**
-   * With CastOptions::SlabPlanes, the samples per slab: each ray's Samples spread over the
-   * slabs of the positions it visited (where the cell mask dropped some unread, in proportion
-   * to its positions there); they sum to Samples, to rounding.
-   */
-  std::vector<double> SlabSamples;
 };
 
 /**

@@ -375,28 +375,6 @@ std::vector<double> ScaleToMeasured(
 }
 
 //------------------------------------------------------------------------------
-std::vector<double> CorrectBySlabSamples(const std::vector<double>& estimate,
-  const std::vector<double>& lastEstimate, const std::vector<double>& measured, int first, int end)
-{
-  std::vector<double> out(estimate.size(), 0.0);
-  first = std::max(first, 0);
-  end = std::min({ end, static_cast<int>(estimate.size()), static_cast<int>(lastEstimate.size()),
-    static_cast<int>(measured.size()) });
-  double lastSum = 0, measuredSum = 0;
-  for (int s = first; s < end; ++s)
-  {
-    lastSum += lastEstimate[s];
-    measuredSum += measured[s];
-  }
-  const double rank = lastSum > 0 ? measuredSum / lastSum : 1.0;
-  for (int s = first; s < end; ++s)
-  {
-    out[s] = estimate[s] * (lastEstimate[s] > 0 ? measured[s] / lastEstimate[s] : rank);
-  }
-  return out;
-}
-
-//------------------------------------------------------------------------------
 std::vector<int> NewSlabsPerPiece(const std::vector<int>& from, const std::vector<int>& to)
 {
   std::vector<int> out;

@@ -60,18 +60,6 @@ VTKPARCRENDERING_EXPORT std::vector<double> EstimateSlabSamples(
 VTKPARCRENDERING_EXPORT std::vector<double> ScaleToMeasured(
   const std::vector<double>& estimate, int first, int end, double measured);
 
-/**
- * The MEASURED correction with samples counted per slab (CastOptions::SlabPlanes): each of
- * this rank's slabs [first, end) gets this view's `estimate` times its `measured` over its
- * `lastEstimate` samples of the last frame, so what the estimate cannot see (early
- * termination above all) is corrected where it happens, slab by slab, and the view's change
- * comes from the estimate. A slab the last estimate gave nothing gets the rank's own
- * measured-over-estimated ratio. Other slabs are left at zero.
- */
-VTKPARCRENDERING_EXPORT std::vector<double> CorrectBySlabSamples(
-  const std::vector<double>& estimate, const std::vector<double>& lastEstimate,
-  const std::vector<double>& measured, int first, int end);
-
 /// Per piece, how many slabs of `to` it did not hold in `from` (what it must read to move).
 VTKPARCRENDERING_EXPORT std::vector<int> NewSlabsPerPiece(
   const std::vector<int>& from, const std::vector<int>& to);

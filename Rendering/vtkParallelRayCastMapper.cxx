@@ -321,7 +321,6 @@ public:
   std::vector<double> ViewEstimate;
   std::vector<int> EstimateCuts;
   double LastCastSamples = -1;
-  std::vector<double> LastSlabSamples; // per slab of the whole lattice, this rank's, counted
   double MsPerSample = 0, MsPerSlab = 0;
   std::vector<double> ViewCosts;
   vtkNew<vtkDoubleArray> SlabCostArray;
@@ -974,17 +973,6 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
     options.Bounds[2 * a + 1] = ext[2 * a + 1] - ext[2 * a];
     this->ComputeSampleWindow(vol);
     options.SampleWindow = this->SampleWindow.data();
-    if (self->CostModel == MEASURED && this->HaveLayout)
-    {
-      // Count the samples per slab (whole-extent slab planes in the piece's index space).
-      const int width = this->Layout.GetSlabWidth();
-      const double offset = ext[2 * a] - this->Layout.WholeExtent[2 * a];
-      for (int s = this->Cuts[this->Rank]; s <= this->Cuts[this->Rank + 1]; ++s)
-      {
-        options.SlabPlanes.push_back(static_cast<double>(s) * width - offset);
-      }
-      options.SlabAxis = a;
-    }
   }
   const bool emptyPiece =
     this->PieceExtent[2 * self->SlabAxis] > this->PieceExtent[2 * self->SlabAxis + 1];
@@ -1028,16 +1016,6 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
   self->CastingTime = Milliseconds(stageStart);
   self->NumberOfRays = stats.Rays;
   self->NumberOfSamples = stats.Samples;
-  // (MEASURED) This rank's samples per slab, in the whole lattice's slab indices.
-  this->LastSlabSamples.clear();
-  if (!options.SlabPlanes.empty() && stats.SlabSamples.size() + 1 == options.SlabPlanes.size())
-  {
-    this->LastSlabSamples.assign(static_cast<std::size_t>(this->Layout.GetNumberOfSlabs()), 0.0);
-    for (std::size_t i = 0; i < stats.SlabSamples.size(); ++i)
-    {
-      this->LastSlabSamples[this->Cuts[this->Rank] + i] = stats.SlabSamples[i];
-    }
-  }
   self->NumberOfVisibleSamples = stats.VisibleSamples;
   self->NumberOfSamplePositions = stats.SamplePositions;
   self->NumberOfEarlyTerminatedRays = stats.EarlyTerminated;
@@ -1087,20 +1065,15 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     this->EstimateCuts == this->Cuts && this->ViewEstimate.size() == estimate.size())
   {
     // The last frame's work as the kernel counted it (early termination included), carried to
-    // this view by the estimate: each of this rank's slabs scaled by its own measured over
-    // estimated samples (counted per slab by the cast), or, where the cast did not count them
-    // (the reference integrator), all of them by the rank's.
+    // this view by the estimate: this rank's slabs scaled by measured over estimated.
     double lastSum = 0, nowSum = 0;
     for (int s = first; s < end; ++s)
     {
       lastSum += this->ViewEstimate[s];
       nowSum += estimate[s];
     }
-    costs = this->LastSlabSamples.size() == estimate.size()
-      ? vtkparc::CorrectBySlabSamples(
-          estimate, this->ViewEstimate, this->LastSlabSamples, first, end)
-      : vtkparc::ScaleToMeasured(estimate, first, end,
-          lastSum > 0 ? this->LastCastSamples * (nowSum / lastSum) : this->LastCastSamples);
+    costs = vtkparc::ScaleToMeasured(estimate, first, end,
+      lastSum > 0 ? this->LastCastSamples * (nowSum / lastSum) : this->LastCastSamples);
   }
   // One reduction a frame. Each rank's costs and estimates are zero outside its own slabs, so
   // their largest over the ranks is their sum, exactly (the costs: what vtkSlabBalancer

@@ -306,13 +306,13 @@ public:
    * when the data, transfer function or partition method change. VIEW: the samples the
    * current view takes in each slab, estimated before casting from the projected area and
    * depth of each rank's non-empty cubes (vtkPARCViewCost.h), summed over the ranks. MEASURED: the
-   * samples each slab really took in the last frame (counted per slab by the cast, early
-   * termination included), carried to the current view by the estimate (each slab's estimate
-   * scaled by its measured over its estimated samples); the first frame uses VIEW. Where the cubes
-   * are balanced anew (the first frame, a transfer function change), VIEW and MEASURED partition
-   * the estimated samples of the frame's view instead; after that they are evaluated every frame,
-   * and the slabs move only as RebalanceThreshold and RebalanceHorizon allow. Such frames are never
-   * pipelined (the check is a collective).
+   * samples each rank really took in the last frame (early termination included), carried to
+   * the current view by the estimate (each rank's slabs scaled by its measured over its
+   * estimated samples); the first frame uses VIEW. Where the cubes are balanced anew (the first
+   * frame, a transfer function change), VIEW and MEASURED partition the estimated samples of
+   * the frame's view instead; after that they are evaluated every frame, and the slabs move
+   * only as RebalanceThreshold and RebalanceHorizon allow. Such frames are never pipelined
+   * (the check is a collective).
    */
   vtkSetClampMacro(CostModel, int, CUBES, MEASURED);
   vtkGetMacro(CostModel, int);

@@ -1001,79 +1001,6 @@ void TestPreIntegratedPieces()
   }
 }
 
-// Samples per slab (CastOptions::SlabPlanes): with termination off and no cell mask, each
-// slab's count is what a caster windowed to that slab (vtkPARCSampleWindow.h) takes, on
-// seeded random views from either side, steps and planes; the counts sum to the samples, also
-// with termination on and with the cell mask.
-void TestSlabSamples()
-{
-  std::mt19937 rng(41);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  double worst = 0, worstSum = 0;
-  for (int round = 0; round < 8; ++round)
-  {
-    const double step = std::uniform_real_distribution<double>(0.4, 1.5)(rng);
-    Setup s(3, step);
-    RandomizeTables(s, rng, step);
-    const double target[3] = { 24, 20, 18 };
-    double eye[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      eye[a] = target[a] + 70 * unit(rng);
-    }
-    const RayGeometry g = MakeGeometry(round % 2 == 0, eye, target, 40);
-    RayBounds bounds;
-    ScanConvert(s.Occ, g, bounds);
-    // Three slabs along z, cut at random planes (not on cube planes: any plane works).
-    const double c1 = std::uniform_real_distribution<double>(4, 16)(rng);
-    const double c2 = std::uniform_real_distribution<double>(18, 30)(rng);
-    CastOptions o;
-    o.SampleDistance = step;
-    o.EarlyTermination = false;
-    o.SlabPlanes = { 0, c1, c2, 35 };
-    o.SlabAxis = 2;
-    std::vector<float> img, d;
-    CastStatistics whole;
-    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, whole);
-    const double cuts[4] = { -INFINITY, c1, c2, INFINITY }, row[4] = { 0, 0, 1, 0 };
-    double sum = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      std::vector<std::int64_t> window;
-      ComputeSampleWindow(g, row, cuts[k], cuts[k + 1], step, window);
-      CastOptions piece = o;
-      piece.SlabPlanes.clear();
-      piece.SampleWindow = window.data();
-      CastStatistics stats;
-      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, piece, nullptr, img, d, stats);
-      const double counted = whole.SlabSamples.size() == 3 ? whole.SlabSamples[k] : -1;
-      worst = std::max(worst,
-        std::fabs(counted - static_cast<double>(stats.Samples)) /
-          std::max<double>(1, whole.Samples));
-      sum += counted;
-    }
-    worstSum =
-      std::max(worstSum, std::fabs(sum - whole.Samples) / std::max<double>(1, whole.Samples));
-    // With termination and with the cell mask the counts still sum to the samples.
-    o.EarlyTermination = true;
-    BuildCellMask(s.Volume, s.Tables, s.Occ, s.Occ.Cells);
-    CastStatistics terminated;
-    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, terminated);
-    double tsum = 0;
-    for (const double c : terminated.SlabSamples)
-    {
-      tsum += c;
-    }
-    worstSum = std::max(
-      worstSum, std::fabs(tsum - terminated.Samples) / std::max<double>(1, terminated.Samples));
-  }
-  std::printf(
-    "samples per slab vs windowed casts: worst %.3g of the samples; sums %.3g\n", worst, worstSum);
-  PARC_CHECK(
-    worst <= 1e-3, "samples per slab differ from windowed casts by %g of the samples", worst);
-  PARC_CHECK(worstSum <= 1e-9, "samples per slab do not sum to the samples (%g)", worstSum);
-}
-
 // Closer to the reference than the plain integrator at the same coarse step, on narrow bands.
 void TestPreIntegratedAccuracy()
 {
@@ -1213,7 +1140,6 @@ int TestPARCRayCaster(int, char*[])
   TestPreIntegratedSkipping();
   TestPreIntegratedThreads();
   TestPreIntegratedPieces();
-  TestSlabSamples();
   TestPreIntegratedAccuracy();
   TestPreIntegratedNumerics();
   std::printf("%d failures\n", parctest::Failures());
