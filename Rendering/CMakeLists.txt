@@ -8,6 +8,7 @@ set(raycaster_classes
   vtkPARCScanConversion
   vtkPARCCellMask
   vtkPARCSampling
+  vtkPARCBrickSampling
   vtkPARCFastIntegrator
   vtkPARCPreIntegration
   vtkPARCReferenceIntegrator)

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCFastIntegrator.h"
 
+#include "vtkPARCBrickSampling.h"
 #include "vtkPARCCellMask.h"
 #include "vtkPARCCubeWalk.h"
 #include "vtkPARCPreIntegratedRay.h"
@@ -61,7 +62,34 @@ namespace
 // The arithmetic is the Sampler's and the lookups', operation for operation (Sampler::Locate,
 // Sampler::Value, Lookup, LookupColor), so the picture is the same bit for bit as sampling one
 // by one, whatever the chunking.
-template <typename T, bool Offset>
+//
+// Sparse (float only): the corners are read from a brick store through BrickSampling instead of
+// the dense array: the same values, so the same bits; gradients at the samples only.
+template <typename T>
+inline const T* BrickCell(const BrickSampling*, int, int, int)
+{
+  return nullptr;
+}
+template <>
+inline const float* BrickCell<float>(const BrickSampling* bricks, int x, int y, int z)
+{
+  return bricks->Cell(x, y, z);
+}
+
+template <typename T>
+inline void SparseGradient(
+  const BrickSampling*, const VolumeSamples<T>&, const T*, const int*, const float*, float g[3])
+{
+  g[0] = g[1] = g[2] = 0;
+}
+template <>
+inline void SparseGradient<float>(const BrickSampling* bricks, const VolumeSamples<float>& volume,
+  const float* p, const int* corner, const float* f, float g[3])
+{
+  bricks->Gradient(volume, p, corner, f, g);
+}
+
+template <typename T, bool Offset, bool Sparse = false>
 struct RayIntegrator
 {
   // Integer samples are never NaN: their lookups skip the NaN guard.
@@ -72,7 +100,7 @@ struct RayIntegrator
   RayIntegrator(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
     bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-    std::uint64_t offsetBits, const CellMask* cells, bool avx2)
+    std::uint64_t offsetBits, const CellMask* cells, bool avx2, const BrickSampling* bricks)
     : S(sampler)
     , Tables(tables)
     , Shading(shading)
@@ -85,6 +113,7 @@ struct RayIntegrator
     , OffsetBits(offsetBits)
     , Cells(cells)
     , AVX2(avx2)
+    , Bricks(bricks)
   {
   }
 
@@ -98,9 +127,10 @@ struct RayIntegrator
   TableCoordinate<T> Coordinate; // a sample value's table coordinate
   float GradientScale;           // gradient opacity table coordinate per stored gradient unit
   float Terminate;
-  std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
-  const CellMask* Cells;    // the second skipping level, or null
-  bool AVX2;                // take chunks with the AVX2 copy of the passes
+  std::uint64_t OffsetBits;    // Offset: what integer samples are taken relative to
+  const CellMask* Cells;       // the second skipping level, or null
+  bool AVX2;                   // take chunks with the AVX2 copy of the passes
+  const BrickSampling* Bricks; // Sparse: where the samples are
 
   // Per ray.
   float O[3], D[3];
@@ -253,7 +283,12 @@ private:
     const SampleGrid& grid = this->S.GetGrid();
     const T* data = V.Data;
     const bool linear = V.Linear;
-    const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
+    const std::int64_t sy = grid.Sy, sz = grid.Sz;
+    // Sparse: the corners' offsets in a brick (0 along a flat axis, as the grid's).
+    const std::int64_t dx = Sparse ? this->Bricks->GetStrides()[0] * grid.Step[0] : grid.Dx;
+    const std::int64_t dy = Sparse ? this->Bricks->GetStrides()[1] * grid.Step[1] : grid.Dy;
+    const std::int64_t dz = Sparse ? this->Bricks->GetStrides()[2] * grid.Step[2] : grid.Dz;
+    const BrickSampling* bricks = this->Bricks;
     const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
     const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
     const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
@@ -269,6 +304,7 @@ private:
     float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
     int Entry[Chunk];
     std::int64_t Base[Chunk];
+    const T* Corner[Sparse ? Chunk : 1]; // Sparse: each kept sample's cell corner in its brick
     T Raw[8][Chunk];
 
     // Where: positions, clamped into the volume (Sampler::Locate).
@@ -310,13 +346,20 @@ private:
       Fx[j] = X[i];
       Fy[j] = Y[i];
       Fz[j] = Z[i];
-      Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+      if (Sparse)
+      {
+        Corner[j] = BrickCell<T>(bricks, Xi[i], Yi[i], Zi[i]);
+      }
+      else
+      {
+        Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+      }
     }
     if (linear)
     {
       for (int j = 0; j < kept; ++j)
       {
-        const T* q = data + Base[j];
+        const T* q = Sparse ? Corner[j] : data + Base[j];
         Raw[0][j] = q[0];
         Raw[1][j] = q[dx];
         Raw[2][j] = q[dy];
@@ -331,8 +374,16 @@ private:
     {
       for (int j = 0; j < kept; ++j)
       {
-        Raw[0][j] = data[Base[j] + (Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
-          (Fz[j] >= 0.5f ? dz : 0)];
+        if (Sparse)
+        {
+          Raw[0][j] = Corner[j][(Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
+            (Fz[j] >= 0.5f ? dz : 0)];
+        }
+        else
+        {
+          Raw[0][j] = data[Base[j] + (Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
+            (Fz[j] >= 0.5f ? dz : 0)];
+        }
       }
     }
     // What: the value, its table entry and the fraction past it (Lookup's). NaN (a NaN voxel,
@@ -386,16 +437,25 @@ private:
         e[2] + f * (e[5] - e[2]) };
       if (Gradient)
       {
-        Cell cell;
-        cell.Base = Base[j];
-        cell.F[0] = Fx[j];
-        cell.F[1] = Fy[j];
-        cell.F[2] = Fz[j];
-        cell.Corner[0] = Xi[Kept[j]];
-        cell.Corner[1] = Yi[Kept[j]];
-        cell.Corner[2] = Zi[Kept[j]];
         float g[3];
-        this->S.Gradient(cell, g);
+        if (Sparse)
+        {
+          const int corner[3] = { Xi[Kept[j]], Yi[Kept[j]], Zi[Kept[j]] };
+          const float fraction[3] = { Fx[j], Fy[j], Fz[j] };
+          SparseGradient(bricks, V, Corner[j], corner, fraction, g);
+        }
+        else
+        {
+          Cell cell;
+          cell.Base = Base[j];
+          cell.F[0] = Fx[j];
+          cell.F[1] = Fy[j];
+          cell.F[2] = Fz[j];
+          cell.Corner[0] = Xi[Kept[j]];
+          cell.Corner[1] = Yi[Kept[j]];
+          cell.Corner[2] = Zi[Kept[j]];
+          this->S.Gradient(cell, g);
+        }
         if (gradientSize > 1)
         {
           const float m = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
@@ -444,15 +504,15 @@ inline std::int64_t FirstSampleAt(double t, double step)
 }
 
 // One thread's integrator, from the per-cast state (each kind takes what it needs).
-template <typename T, bool Offset>
-RayIntegrator<T, Offset> MakeRay(RayIntegrator<T, Offset>*, const Sampler<T, Offset>& sampler,
-  const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
-  const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
-  const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*)
+template <typename T, bool Offset, bool Sparse>
+RayIntegrator<T, Offset, Sparse> MakeRay(RayIntegrator<T, Offset, Sparse>*,
+  const Sampler<T, Offset>& sampler, const ClassificationTables& tables, const CastOptions& options,
+  const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
+  bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
+  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*, const BrickSampling* bricks)
 {
-  return RayIntegrator<T, Offset>(sampler, tables, shading, lighting, volume, needGradient,
-    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options));
+  return RayIntegrator<T, Offset, Sparse>(sampler, tables, shading, lighting, volume, needGradient,
+    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options), bricks);
 }
 
 template <typename T, bool Offset>
@@ -460,7 +520,7 @@ PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<
   const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
   const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes)
+  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes, const BrickSampling*)
 {
   return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
     volume, needGradient, coordinate, gradientScale, terminate, offsetBits, *cubes);
@@ -473,7 +533,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& g, const CastOptions& options, const float* maxDistance,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics,
-  const SampleOffset& offset)
+  const SampleOffset& offset, const BrickSampling* bricks = nullptr)
 {
   const int W = g.Width, H = g.Height;
   const bool skip = options.SkipEmptySpace && bounds && bounds->Width == W && bounds->Height == H;
@@ -501,7 +561,9 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   // The second level, where it was built for this volume (see vtkPARCCellMask.h), for samples
   // only: a clear bit says nothing about the line between two samples.
   // (below 2^31 words: the sample loop indexes it with ints)
-  const CellMask* cells = !segments && walk && occupancy.Cells.Fits(volume.Dims) &&
+  // Not on bricks: the mask is built from dense samples (and a brick store has its own first
+  // level: uniform cubes).
+  const CellMask* cells = !segments && !bricks && walk && occupancy.Cells.Fits(volume.Dims) &&
       occupancy.Cells.Words.size() < static_cast<std::size_t>(std::numeric_limits<int>::max())
     ? &occupancy.Cells
     : nullptr;
@@ -529,7 +591,8 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     {
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
         volume, needGradient, coordinate, gradientScale,
-        static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get());
+        static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get(),
+        bricks);
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -725,12 +788,9 @@ void CastRaysFor(const VolumeSamples<T>& volume, const ClassificationTables& tab
       options, maxDistance, rgba, depth, statistics, offset);
   }
 }
-} // anonymous namespace
 
-template <typename T>
-void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
-  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
-  const RayGeometry& g, const CastOptions& options, const float* maxDistance,
+// The outputs cleared and the inputs every cast needs checked.
+void BeginCast(const ClassificationTables& tables, const RayGeometry& g, const CastOptions& options,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
 {
   const int W = g.Width, H = g.Height;
@@ -755,6 +815,16 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
     throw std::invalid_argument(
       "vtkparc: the pre-integration table is not built for these tables and this step");
   }
+}
+} // anonymous namespace
+
+template <typename T>
+void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& g, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
+{
+  BeginCast(tables, g, options, rgba, depth, statistics);
   constexpr bool integral = std::is_integral<T>::value;
   const SampleOffset offset = ChooseSampleOffset<T>(tables);
   if (integral && offset.Bits != 0)
@@ -776,5 +846,33 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
     std::vector<float>&, CastStatistics&);
 VTKPARC_FOR_EACH_SCALAR_TYPE(VTKPARC_INSTANTIATE);
 #undef VTKPARC_INSTANTIATE
+
+void CastRaysSparse(const BrickSampling& bricks, const VolumeSamples<float>& volume,
+  const ClassificationTables& tables, const ShadingParameters& shading, const Occupancy& occupancy,
+  const RayBounds* bounds, const RayGeometry& g, const CastOptions& options,
+  const float* maxDistance, std::vector<float>& rgba, std::vector<float>& depth,
+  CastStatistics& statistics)
+{
+  BeginCast(tables, g, options, rgba, depth, statistics);
+  if (options.PreIntegration)
+  {
+    // PreIntegratedRay reads the samples through the dense Sampler (and a segment's front
+    // sample may lie in the cube before its back sample's).
+    throw std::invalid_argument("vtkparc: pre-integration is not available on the sparse path "
+                                "(bricks): cast the dense samples, or the plain integrator");
+  }
+  if (volume.Dims != bricks.GetDims())
+  {
+    throw std::invalid_argument(
+      "vtkparc: the sparse volume's dimensions differ from the bricks' box");
+  }
+  // Gradients at the samples, from the bricks (stored gradients are per voxel of a dense box).
+  VolumeSamples<float> v = volume;
+  v.Data = nullptr;
+  v.Gradient = nullptr;
+  v.GradientAtSamples = true;
+  CastRaysWith<float, false, RayIntegrator<float, false, true>>(v, tables, shading, occupancy,
+    bounds, g, options, maxDistance, rgba, depth, statistics, SampleOffset(), &bricks);
+}
 
 } // namespace vtkparc

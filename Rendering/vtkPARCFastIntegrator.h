@@ -87,6 +87,24 @@ void CastRays(const VolumeSamples<T>& volume, const ClassificationTables& tables
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
 
+class BrickSampling;
+
+/**
+ * CastRays of the float samples a sparse brick store holds (vtkPARCBrickSampling.h) without a
+ * dense copy: the same picture, bit for bit, and the same counts, as CastRays of the dense
+ * samples over the same box with the plain integrator and gradients at the samples.
+ * `volume` gives the box's index space (Dims must be bricks.GetDims()), Spacing, Linear and
+ * GradientUnit; its Data and Gradient are not used (gradients are computed at the samples,
+ * from the bricks). The occupancy's cell mask is not used (it is built from dense samples).
+ * Pre-integration is not available here (std::invalid_argument): PreIntegratedRay samples
+ * through the dense Sampler.
+ */
+VTKPARCRENDERING_EXPORT void CastRaysSparse(const BrickSampling& bricks,
+  const VolumeSamples<float>& volume, const ClassificationTables& tables,
+  const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
+  const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
+  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
+
 } // namespace vtkparc
 
 #endif

@@ -1,5 +1,6 @@
 vtk_add_test_cxx(vtkPARCRenderingCxxTests tests
   TestPARCRayCaster.cxx,NO_VALID,NO_DATA,NO_OUTPUT
+  TestPARCSparseCast.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCPreIntegration.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestPARCCompositor.cxx,NO_VALID,NO_DATA,NO_OUTPUT
   TestParallelRayCastMapperErrors.cxx,NO_VALID,NO_DATA,NO_OUTPUT
