@@ -1,5 +1,6 @@
 set(classes
   vtkPARCCubeFilter
+  vtkPARCSparseVolume
   vtkSlabBalancer)
 
 # The algorithms in plain C++ (no VTK object model): the cube lattice and its min/max pass,

@@ -13,6 +13,7 @@
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
 #include "vtkPARCSparseCubes.h"
+#include "vtkPARCSparseVolume.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkSmartPointer.h"
@@ -31,6 +32,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -472,9 +474,23 @@ int vtkPARCOpenVDBReader::RequestData(
   output->SetExtent(ext);
   output->SetOrigin(in.Map.Origin);
   output->SetSpacing(in.Map.Spacing);
+  vtkPARCSparseVolume::SetData(output, nullptr);
+  // The request is for this execution (the consumer asks again when it updates).
+  int cubeSize[3] = { 0, 0, 0 };
+  const bool sparse =
+    this->SparseOutput && !in.IsDouble && outInfo->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+  if (sparse)
+  {
+    outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), cubeSize);
+  }
+  outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
   {
     return 1; // an empty request (a rank with nothing to do) gets an empty image
+  }
+  if (sparse)
+  {
+    return this->RequestSparseData(outInfo, ext, cubeSize);
   }
   // The dense box can be far larger than the memory (a 2048^3 grid is 32 GiB of float): a
   // failed allocation is an error naming the size, never a write through a null pointer.
@@ -545,6 +561,79 @@ int vtkPARCOpenVDBReader::RequestData(
                   << "': " << e.what());
     return 0;
   }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkPARCOpenVDBReader::RequestSparseData(
+  vtkInformation* outInfo, const int ext[6], const int cubeSize[3])
+{
+  Internals& in = *this->Internal;
+  vtkImageData* output = vtkImageData::GetData(outInfo);
+  output->GetPointData()->Initialize(); // no dense samples
+  const openvdb::CoordBBox box(
+    openvdb::Coord(ext[0], ext[2], ext[4]), openvdb::Coord(ext[1], ext[3], ext[5]));
+  bool whole = true;
+  for (int a = 0; a < 6; ++a)
+  {
+    whole = whole && ext[a] == this->ActiveBoundingBox[a];
+  }
+  const int dims[3] = { ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1 };
+  vtkNew<vtkPARCSparseVolume> volume;
+  try
+  {
+    const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromCubeSize(dims, cubeSize);
+    const int brickCube[3] = { this->BrickCubeSize, this->BrickCubeSize, this->BrickCubeSize };
+    const vtkparc::CubeLattice bricks = vtkparc::CubeLattice::FromCubeSize(dims, brickCube);
+    // Clipped on read to the box (a rank's slab and ghost layer): only its bricks are built.
+    const openvdb::GridBase::Ptr grid = in.Read(this->FileName, whole ? nullptr : &box);
+    const auto& tree = AsGrid<openvdb::FloatGrid>(grid)->tree();
+    vtkparc::ComputeSparseCubeRanges(tree, box, lattice, volume->Ranges);
+    // Every varying cube (the classification changes with the transfer function, the store
+    // does not); an apron of 1 for gradients at the samples.
+    vtkparc::BuildBrickStore(tree, box, bricks, 1, nullptr, volume->Store);
+  }
+  catch (const ReadError& e)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< e.Message);
+    return 0;
+  }
+  catch (const std::bad_alloc&)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< "Cannot allocate the bricks of grid '" << in.Selected << "' over extent ["
+                  << ext[0] << ", " << ext[1] << "] x [" << ext[2] << ", " << ext[3] << "] x ["
+                  << ext[4] << ", " << ext[5] << "]: read it in pieces (one per rank).");
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    output->Initialize();
+    vtkErrorMacro(<< "Cannot read grid '" << in.Selected << "' of '" << this->FileName
+                  << "' sparse: " << e.what());
+    return 0;
+  }
+  // The finite range of the samples: the cubes' (NaN ignored, as FiniteScalarRange does; an
+  // infinite value is no finite bound, so the ranges of cubes holding one are not used).
+  double range[2] = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  for (std::size_t c = 0; c < volume->Ranges.Minimum.size(); ++c)
+  {
+    const double lo = volume->Ranges.Minimum[c], hi = volume->Ranges.Maximum[c];
+    if (std::isfinite(lo))
+    {
+      range[0] = std::min(range[0], lo);
+    }
+    if (std::isfinite(hi))
+    {
+      range[1] = std::max(range[1], hi);
+    }
+  }
+  volume->SetExtent(const_cast<int*>(ext));
+  volume->SetScalarRange(range);
+  volume->SetScalarName(in.Selected.c_str());
+  vtkPARCSparseVolume::SetData(output, volume);
   return 1;
 }
 
@@ -656,4 +745,6 @@ void vtkPARCOpenVDBReader::PrintSelf(ostream& os, vtkIndent indent)
      << this->ActiveBoundingBox[1] << " " << this->ActiveBoundingBox[2] << " "
      << this->ActiveBoundingBox[3] << " " << this->ActiveBoundingBox[4] << " "
      << this->ActiveBoundingBox[5] << "\n";
+  os << indent << "SparseOutput: " << this->SparseOutput << "\n";
+  os << indent << "BrickCubeSize: " << this->BrickCubeSize << "\n";
 }

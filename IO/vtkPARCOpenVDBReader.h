@@ -100,6 +100,27 @@ public:
    */
   vtkImageData* ComputeSparseCubeRanges(int level, vtkPiecewiseFunction* opacity);
 
+  /**
+   * Whether a consumer that asks for a sparse volume (vtkPARCSparseVolume::REQUEST_CUBE_SIZE,
+   * as vtkParallelRayCastMapper does when it renders serially) gets one: an image with the
+   * requested extent, no point scalars, and the cube bricks of the float grid in its
+   * information (vtkPARCSparseVolume), so memory grows with the varying cubes, not with the
+   * box. On by default; off, or for a double grid (bricks hold float), every consumer gets
+   * the dense samples. Consumers that do not ask always get dense samples.
+   */
+  vtkSetMacro(SparseOutput, bool);
+  vtkGetMacro(SparseOutput, bool);
+  vtkBooleanMacro(SparseOutput, bool);
+
+  /**
+   * Cells per cube of the sparse output's bricks (at least 1; default 8, a VDB leaf): a brick
+   * holds its cube's (c + 1)^3 samples and an apron of one sample around them, (c + 3)^3 floats,
+   * so small cubes multiply the memory of each varying sample ((c + 3)^3 / c^3: 2.6 at 8, 1.6
+   * at 16) while large ones hold more samples that do not vary.
+   */
+  vtkSetClampMacro(BrickCubeSize, int, 1, 1024);
+  vtkGetMacro(BrickCubeSize, int);
+
 protected:
   vtkPARCOpenVDBReader();
   ~vtkPARCOpenVDBReader() override;
@@ -112,6 +133,11 @@ protected:
   double BackgroundValue = 0.0;
   vtkIdType ActiveVoxelCount = 0;
   int ActiveBoundingBox[6] = { 0, -1, 0, -1, 0, -1 };
+  bool SparseOutput = true;
+  int BrickCubeSize = 8;
+
+  /// RequestData's sparse answer (see SparseOutput) for the box `ext`.
+  int RequestSparseData(vtkInformation* outInfo, const int ext[6], const int cubeSize[3]);
 
 private:
   vtkPARCOpenVDBReader(const vtkPARCOpenVDBReader&) = delete;

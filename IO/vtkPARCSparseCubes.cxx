@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <set>
@@ -345,6 +346,24 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
               *out++ = static_cast<float>(acc.getValue(openvdb::Coord(gx, gy, gz)));
             }
           }
+        }
+        // A brick of one value (inside a leaf, e.g. a level set's inactive -background
+        // voxels) is uniform after all: one float instead of a brick (the same bits).
+        const float* brick = store.Bricks.data() + b * brickSize;
+        std::uint32_t bits0;
+        std::memcpy(&bits0, brick, sizeof bits0);
+        bool constant = true;
+        for (std::size_t n = 1; constant && n < brickSize; ++n)
+        {
+          std::uint32_t bits;
+          std::memcpy(&bits, brick + n, sizeof bits);
+          constant = bits == bits0;
+        }
+        if (constant)
+        {
+          store.UniformValue[c] = brick[0];
+          store.BrickOf[c] = BrickStore::Uniform;
+          store.Bricks.resize(b * brickSize);
         }
       }
 }

@@ -126,6 +126,87 @@ void BrickSampling::Prepare(const BrickStore& store, const std::array<int, 3>& o
   }
 }
 
+void ComputeBrickGradientMaximum(const BrickStore& store, const std::array<int, 3>& origin,
+  const std::array<int, 3>& dims, const std::array<double, 3>& spacing, double lo, double hi,
+  double& maxMagnitude, double& unit)
+{
+  if (store.Apron < 1)
+  {
+    throw std::invalid_argument("ComputeBrickGradientMaximum: the bricks need an apron of 1");
+  }
+  VolumeSamples<float> v;
+  v.Dims = dims;
+  v.Spacing = spacing;
+  std::vector<double> none;
+  ComputeGradientSlices(v, lo, hi, 2, 0, -1, nullptr, none, unit); // the unit only
+  const double perUnit = 1.0 / unit;
+  BrickSampling b;
+  b.Prepare(store, origin, dims, true);
+  const std::array<std::int64_t, 3>& stride = b.GetStrides();
+  const CubeLattice& L = store.Lattice;
+  const std::size_t brickSize = store.BrickSize();
+  double m = 0;
+  for (std::size_t c = 0; c < store.BrickOf.size(); ++c)
+  {
+    const std::int32_t brick = store.BrickOf[c];
+    if (brick == BrickStore::NotLoaded)
+    {
+      throw std::invalid_argument(
+        "ComputeBrickGradientMaximum: the store has cubes not loaded; their gradients are unknown");
+    }
+    if (brick < 0)
+    {
+      continue;
+    }
+    const int cube[3] = { static_cast<int>(c % L.CubeDims[0]),
+      static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
+      static_cast<int>(c / (static_cast<std::size_t>(L.CubeDims[0]) * L.CubeDims[1])) };
+    // The cube's samples within the box (box coordinates).
+    int s0[3], s1[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      s0[a] = std::max(L.FirstSample(a, cube[a]) - origin[a], 0);
+      s1[a] = std::min(L.LastSample(a, cube[a]) - origin[a], dims[a] - 1);
+      inside = inside && s0[a] <= s1[a];
+    }
+    if (!inside)
+    {
+      continue;
+    }
+    const float* data = store.Bricks.data() + static_cast<std::size_t>(brick) * brickSize;
+    for (int z = s0[2]; z <= s1[2]; ++z)
+    {
+      for (int y = s0[1]; y <= s1[1]; ++y)
+      {
+        for (int x = s0[0]; x <= s1[0]; ++x)
+        {
+          const int p[3] = { x, y, z };
+          std::int64_t at = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            at += (p[a] + origin[a] - L.FirstSample(a, cube[a]) + store.Apron) * stride[a];
+          }
+          // VoxelGradient in the brick (one-sided at the box's faces).
+          double g[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            const int l = std::max(p[a] - 1, 0), h = std::min(p[a] + 1, dims[a] - 1);
+            const double span = (h - l) * spacing[a];
+            const double ga = span > 0
+              ? Difference(data[at + (h - p[a]) * stride[a]], data[at + (l - p[a]) * stride[a]]) /
+                span * perUnit
+              : 0.0;
+            g[a] = std::isfinite(ga) ? static_cast<double>(static_cast<float>(ga)) : 0.0;
+          }
+          m = std::max(m, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+        }
+      }
+    }
+  }
+  maxMagnitude = m * unit;
+}
+
 std::size_t BrickSampling::GetMemoryBytes() const
 {
   std::size_t n = this->Cubes.size() * sizeof(const float*);

@@ -91,6 +91,18 @@ private:
   std::vector<std::vector<float>> Constant; ///< the shared constant bricks
 };
 
+/**
+ * ComputeGradients' `maxMagnitude` and `unit` (store off) for the samples of the box `dims` at
+ * lattice sample `origin` of `store`, from its bricks, whose samples are finite within [lo, hi]
+ * (the box's finite range): the same numbers as ComputeGradients on the dense box. A sample
+ * whose central difference is not 0 has a neighbour of another value within one sample, so it
+ * lies in a cube that is not uniform: a brick. Throws std::invalid_argument for a store with
+ * cubes not loaded (their gradients are unknown) or an apron below 1.
+ */
+VTKPARCRENDERING_EXPORT void ComputeBrickGradientMaximum(const BrickStore& store,
+  const std::array<int, 3>& origin, const std::array<int, 3>& dims,
+  const std::array<double, 3>& spacing, double lo, double hi, double& maxMagnitude, double& unit);
+
 inline void BrickSampling::CornerGradient(
   const VolumeSamples<float>& v, const float* p, const int c[3], double perUnit, float g[3]) const
 {

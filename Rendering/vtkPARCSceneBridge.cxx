@@ -3,17 +3,25 @@
 #include "vtkPARCSceneBridge.h"
 
 #include "vtkAbstractVolumeMapper.h"
+#include "vtkAlgorithm.h"
 #include "vtkCollection.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
+#include "vtkPARCBrickSampling.h"
+#include "vtkPARCSlabLayout.h"
+#include "vtkPARCSparseVolume.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkVolume.h"
 #include "vtkVolumeMapper.h"
 #include "vtkVolumeProperty.h"
@@ -463,6 +471,34 @@ void CastScene(const Scene& scene, const ClassificationTables& tables,
   const float* gradient, double gradientUnit, bool reference, double referenceStep,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
 {
+  if (scene.Sparse)
+  {
+    if (reference)
+    {
+      throw std::invalid_argument("the reference integrator samples dense scalars; a sparse "
+                                  "input (vtkPARCSparseVolume) renders with the fast one only");
+    }
+    if (scene.BricksOf != scene.Sparse || scene.BricksTime != scene.Sparse->GetMTime() ||
+      !scene.Bricks ||
+      scene.Bricks->GetDims() !=
+        std::array<int, 3>{ { scene.Dims[0], scene.Dims[1], scene.Dims[2] } })
+    {
+      scene.Bricks = std::make_shared<BrickSampling>();
+      scene.Bricks->Prepare(scene.Sparse->Store, { { 0, 0, 0 } },
+        { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } }, true);
+      scene.BricksOf = scene.Sparse;
+      scene.BricksTime = scene.Sparse->GetMTime();
+    }
+    VolumeSamples<float> volume;
+    volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
+    volume.Spacing = { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } };
+    volume.GradientUnit = gradientUnit > 0 ? gradientUnit : 1.0;
+    volume.GradientAtSamples = gradientUnit > 0;
+    volume.Linear = scene.Property->GetInterpolationType() != VTK_NEAREST_INTERPOLATION;
+    CastRaysSparse(*scene.Bricks, volume, tables, shading, occupancy, bounds, geometry, options,
+      maxDistance, rgba, depth, stats);
+    return;
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options,
@@ -473,6 +509,20 @@ void CastScene(const Scene& scene, const ClassificationTables& tables,
 void ComputeSceneCubeRanges(
   const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges)
 {
+  if (scene.Sparse)
+  {
+    // The ranges the source computed from its tree, on the lattice it was asked for.
+    const CubeRanges& r = scene.Sparse->Ranges;
+    if (origin != std::array<int, 3>{ { 0, 0, 0 } } || r.Lattice != ranges.Lattice ||
+      r.Lattice.CubeDims != ranges.Lattice.CubeDims)
+    {
+      throw std::invalid_argument("the sparse input's cubes (" +
+        std::to_string(r.Lattice.CubeSize[0]) + " cells) are not the lattice asked for (" +
+        std::to_string(ranges.Lattice.CubeSize[0]) + " cells): update the source");
+    }
+    ranges = r;
+    return;
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(RangesTyped<VTK_TT>(scene.Scalars, scene.Dims, origin, ranges));
@@ -482,6 +532,10 @@ void ComputeSceneCubeRanges(
 void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
   const std::array<int, 3>& begin, const std::array<int, 3>& end, CubeRanges& ranges)
 {
+  if (scene.Sparse)
+  {
+    throw std::invalid_argument("moving pieces of a sparse input is not available");
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(BlockRangesTyped<VTK_TT>(
@@ -492,6 +546,13 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
 std::int64_t BuildSceneCellMask(const Scene& scene, const ClassificationTables& tables,
   Occupancy& occupancy, int firstPlane, int lastPlane)
 {
+  if (scene.Sparse)
+  {
+    // The mask is one bit per cell of dense samples; a sparse volume keeps its first level
+    // only (CastRaysSparse does not use a mask: the picture is the same).
+    occupancy.Cells = CellMask();
+    return 0;
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(return CellMaskTyped<VTK_TT>(scene, tables, occupancy, firstPlane, lastPlane));
@@ -502,6 +563,11 @@ std::int64_t BuildSceneCellMask(const Scene& scene, const ClassificationTables& 
 void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int axis, int first,
   int last, float* gradient, std::vector<double>& sliceMax, double& unit, const int* maxBox)
 {
+  if (scene.Sparse)
+  {
+    throw std::invalid_argument("pieces of a sparse input are not available in parallel yet: "
+                                "the parallel mapper reads dense slabs");
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(GradientSlicesTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, lo, hi,
@@ -512,6 +578,21 @@ void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int ax
 void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude,
   double& unit, const int* maxBox, bool store)
 {
+  if (scene.Sparse)
+  {
+    if (maxBox)
+    {
+      throw std::invalid_argument("gradient maxima over a box of a sparse input are not available");
+    }
+    // Never stored: computed at the samples from the bricks (the same bits).
+    gradient = std::vector<float>();
+    const double* range = scene.Sparse->GetScalarRange();
+    ComputeBrickGradientMaximum(scene.Sparse->Store, { { 0, 0, 0 } },
+      { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } },
+      { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } }, range[0], range[1],
+      maxMagnitude, unit);
+    return;
+  }
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(GradientsTyped<VTK_TT>(
@@ -569,6 +650,22 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
   {
     return "The input has an empty extent.";
   }
+  scene.Sparse = vtkPARCSparseVolume::GetData(scene.Input);
+  if (scene.Sparse)
+  {
+    const int* box = scene.Sparse->GetExtent();
+    if (!std::equal(ext, ext + 6, box))
+    {
+      return "The input's sparse volume does not cover its extent.";
+    }
+    scene.Scalars = scene.Sparse->GetScalarsStandIn();
+    scene.Input->GetSpacing(scene.Spacing);
+    if (!(scene.Spacing[0] > 0 && scene.Spacing[1] > 0 && scene.Spacing[2] > 0))
+    {
+      return "The input's spacing must be positive.";
+    }
+    return std::string();
+  }
   int cellFlag = 0;
   scene.Scalars = vtkAbstractMapper::GetScalars(scene.Input, mapper->GetScalarMode(),
     mapper->GetArrayAccessMode(), mapper->GetArrayId(), mapper->GetArrayName(), cellFlag);
@@ -607,6 +704,48 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
     return os.str();
   }
   return std::string();
+}
+
+void RequestSparseInput(vtkInformation* info, int level, int axis)
+{
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return;
+  }
+  int whole[6];
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  try
+  {
+    const CubeLattice lattice = SlabLayout::FromLevel(whole, level, axis).Lattice;
+    info->Set(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), lattice.CubeSize.data(), 3);
+  }
+  catch (const std::exception&)
+  {
+    // An empty whole extent: nothing to ask (rendering reports it).
+  }
+}
+
+void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis)
+{
+  if (!producer)
+  {
+    return;
+  }
+  producer->UpdateInformation();
+  vtkInformation* info = producer->GetOutputInformation(port);
+  RequestSparseInput(info, level, axis);
+  vtkPARCSparseVolume* sparse = vtkPARCSparseVolume::GetData(producer->GetOutputDataObject(port));
+  if (sparse && info->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE()))
+  {
+    const int* c = info->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+    if (c[0] != sparse->GetCubeSize(0) || c[1] != sparse->GetCubeSize(1) ||
+      c[2] != sparse->GetCubeSize(2))
+    {
+      producer->Modified();
+    }
+  }
+  producer->Update();
+  info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
 }
 
 void BuildTables(const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& t)

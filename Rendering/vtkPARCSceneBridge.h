@@ -17,10 +17,14 @@
 #include "vtkType.h"          // for vtkMTimeType
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 class vtkAbstractVolumeMapper;
+class vtkAlgorithm;
+class vtkInformation;
+class vtkPARCSparseVolume;
 class vtkColorTransferFunction;
 class vtkDataArray;
 class vtkImageData;
@@ -32,11 +36,24 @@ class vtkVolumeProperty;
 
 namespace vtkparc
 {
+class BrickSampling;
+
 /// Everything a render needs from the volume and its input, gathered and validated first.
 struct Scene
 {
   vtkImageData* Input = nullptr;
+  /// The scalars; for a sparse input, the sparse volume's stand-in (an empty float array).
   vtkDataArray* Scalars = nullptr;
+  /**
+   * The input's sparse volume (vtkPARCSparseVolume.h), or null: then the scene's functions
+   * below read its bricks instead of Scalars (the cube ranges it carries, gradient maxima from
+   * its bricks, no cell mask, CastRaysSparse), for the same numbers and picture.
+   */
+  vtkPARCSparseVolume* Sparse = nullptr;
+  /// CastScene's addressing of the sparse bricks, kept while the sparse volume and box last.
+  mutable std::shared_ptr<BrickSampling> Bricks;
+  mutable const void* BricksOf = nullptr;
+  mutable vtkMTimeType BricksTime = 0;
   vtkVolumeProperty* Property = nullptr;
   vtkPiecewiseFunction* Opacity = nullptr;
   vtkColorTransferFunction* Color = nullptr;
@@ -46,6 +63,22 @@ struct Scene
   double Spacing[3] = { 1, 1, 1 };
   double WorldSpacing[3] = { 1, 1, 1 };
 };
+
+/**
+ * Serial rendering: ask the producer's output information `info` for a sparse volume on the
+ * lattice vtkParallelRayCastMapper uses at `level` along `axis` (vtkPARCSparseVolume's
+ * REQUEST_CUBE_SIZE, from the WHOLE_EXTENT it holds). A producer that does not answer it
+ * outputs dense scalars as before. Nothing is asked without a whole extent.
+ */
+VTKPARCRENDERING_EXPORT void RequestSparseInput(vtkInformation* info, int level, int axis);
+/**
+ * Serial rendering: update `producer` asking its output `port` for a sparse volume
+ * (RequestSparseInput); producer->Modified() first when its current sparse output has other
+ * cubes than asked (the level or axis changed). The request is withdrawn afterwards, so that
+ * consumers that do not ask get dense scalars from the next execution on.
+ */
+VTKPARCRENDERING_EXPORT void UpdateSparseInput(
+  vtkAlgorithm* producer, int port, int level, int axis);
 
 /// The property's transfer functions into `scene`; an empty string, or what is wrong.
 VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);

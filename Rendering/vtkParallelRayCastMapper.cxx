@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkParallelRayCastMapper.h"
 
+#include "vtkAlgorithmOutput.h"
 #include "vtkPARCCompositeImage.h"
 #include "vtkPARCCompositeTags.h"
 #include "vtkPARCCompositor.h"
@@ -18,6 +19,7 @@
 #include "vtkPARCSceneBridge.h"
 #include "vtkPARCSlabLayout.h"
 #include "vtkPARCSlabPartition.h"
+#include "vtkPARCSparseVolume.h"
 #include "vtkPARCViewCost.h"
 
 #include "vtkAlgorithm.h"
@@ -477,6 +479,14 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
     info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
     return 1;
   }
+  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) &&
+    !(this->Controller && this->Controller->GetNumberOfProcesses() > 1) &&
+    inInfo[0]->GetNumberOfInformationObjects() > 0)
+  {
+    // Serially, a sparse source may answer with its cube bricks instead of dense samples.
+    vtkparc::RequestSparseInput(
+      inInfo[0]->GetInformationObject(0), this->PARCLevel, this->SlabAxis);
+  }
   return this->Superclass::ProcessRequest(request, inInfo, outInfo);
 }
 
@@ -841,7 +851,8 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
     if (vtkAlgorithm* producer = self->GetInputAlgorithm())
     {
       this->Producer.Watch(producer);
-      producer->Update();
+      vtkparc::UpdateSparseInput(
+        producer, self->GetInputConnection(0, 0)->GetIndex(), self->PARCLevel, self->SlabAxis);
       problem = this->Producer.Problem();
     }
     if (problem.empty())
@@ -1876,7 +1887,12 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::GlobalScalarRange()
 {
   double range[2] = { std::numeric_limits<double>::infinity(),
     -std::numeric_limits<double>::infinity() };
-  if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
+  if (this->Scene.Sparse)
+  {
+    range[0] = this->Scene.Sparse->GetScalarRange()[0];
+    range[1] = this->Scene.Sparse->GetScalarRange()[1];
+  }
+  else if (this->Scene.Scalars && this->Scene.Scalars->GetNumberOfTuples() > 0)
   {
     // Finite values only: one NaN or infinite voxel must not collapse the tables' range.
     // Computed once per array and modification (VTK caches its own the same way); a piece a
@@ -1979,7 +1995,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
       // Stored within the memory limit; beyond it the caster computes them at the shaded
       // samples by the same rule (the same picture; see VolumeSamples::GradientAtSamples).
       const double bytes = 3.0 * sizeof(float) * scene.Dims[0] * scene.Dims[1] * scene.Dims[2];
-      const bool store = bytes <= self->MaximumGradientMemory * 1024 * 1024;
+      const bool store = !scene.Sparse && bytes <= self->MaximumGradientMemory * 1024 * 1024;
       if (needGradient && (inputChanged || !this->HaveGradient || store != !this->Gradient.empty()))
       {
         int owned[6];

@@ -1,6 +1,6 @@
 # Plain unittest scripts run by /usr/bin/python3 against the build tree's vtkparc package; they
 # write their .vdb files with pyopenvdb (Debian's python3-openvdb) into the temporary directory.
-foreach (test IN ITEMS TestPARCOpenVDBReaderPy)
+foreach (test IN ITEMS TestPARCOpenVDBReaderPy TestPARCSparseRenderPy)
   add_test(NAME PARC::IOPython-${test}
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/${test}.py"
       "${CMAKE_BINARY_DIR}/Testing/Temporary")

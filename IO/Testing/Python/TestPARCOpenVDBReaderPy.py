@@ -244,7 +244,9 @@ class TestPARCOpenVDBReaderPy(unittest.TestCase):
             r = reader_of(name)
             tf = random_transfer_function(seed, r.GetOutput().GetScalarRange())
             a = render(r.GetOutputPort(), volume_property_from(tf))
-            b = render(as_image_data(r.GetOutput()), volume_property_from(tf))
+            # The mapper asked the reader for its sparse volume: the dense samples come from
+            # a reader nobody asked (see TestPARCSparseRenderPy for the sparse/dense checks).
+            b = render(as_image_data(reader_of(name).GetOutput()), volume_property_from(tf))
             self.assertGreater(float(a[..., 3].max()), 0.05, name)
             np.testing.assert_array_equal(a, b, err_msg=name)
 

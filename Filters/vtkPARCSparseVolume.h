@@ -1,0 +1,115 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkPARCSparseVolume
+ * @brief   A sparse scalar volume travelling with a vtkImageData: PARC cube bricks and cube
+ *          ranges instead of a dense point array.
+ *
+ * How a sparse source (vtkPARCOpenVDBReader) hands vtkParallelRayCastMapper a volume whose
+ * bounding box does not fit in memory. The consumer asks for it during the pipeline's
+ * REQUEST_UPDATE_EXTENT pass by setting REQUEST_CUBE_SIZE() (the cube size of its lattice) on
+ * the producer's output information; a producer that understands the request outputs a
+ * vtkImageData with the requested extent, origin and spacing but **no point scalars**, and this
+ * object in the image's information under DATA_OBJECT(): the brick store
+ * (vtkparc::BrickStore, every varying cube loaded, apron 1, on a lattice of the source's
+ * choosing) and the per-cube [min, max] on the lattice asked for (CubeLattice::FromCubeSize
+ * over the extent, sample 0 at the extent's first sample; the two lattices need not agree:
+ * the ray caster reads bricks by their own lattice),
+ * the finite scalar range and the scalar array's name. Producers that do not understand the
+ * request ignore it and output dense scalars as usual; consumers that do not ask get dense
+ * scalars, so the rest of VTK is unaffected.
+ *
+ * The values are float (a brick store holds float).
+ */
+#ifndef vtkPARCSparseVolume_h
+#define vtkPARCSparseVolume_h
+
+#include "vtkObject.h"
+#include "vtkPARCFiltersModule.h" // for export macro
+
+#include "vtkPARCBrickStore.h" // for BrickStore
+#include "vtkPARCCubeGrid.h"   // for CubeRanges
+
+#include <string>
+
+class vtkDataObject;
+class vtkFloatArray;
+class vtkInformationIntegerVectorKey;
+class vtkInformationObjectBaseKey;
+
+class VTKPARCFILTERS_EXPORT vtkPARCSparseVolume : public vtkObject
+{
+public:
+  static vtkPARCSparseVolume* New();
+  vtkTypeMacro(vtkPARCSparseVolume, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Request key (3 ints, on a producer's output information): the consumer's cube size.
+  static vtkInformationIntegerVectorKey* REQUEST_CUBE_SIZE();
+  /// Data key (on a vtkImageData's information): the vtkPARCSparseVolume of its samples.
+  static vtkInformationObjectBaseKey* DATA_OBJECT();
+
+  /// The sparse volume `data` carries, or null.
+  static vtkPARCSparseVolume* GetData(vtkDataObject* data);
+  /// Attach `volume` to `data` (null: detach).
+  static void SetData(vtkDataObject* data, vtkPARCSparseVolume* volume);
+
+  /// The extent (index space) whose first sample is the lattice's sample 0.
+  vtkSetVector6Macro(Extent, int);
+  vtkGetVector6Macro(Extent, int);
+
+  /// The least and greatest finite value of the samples (what the dense array's finite range is).
+  vtkSetVector2Macro(ScalarRange, double);
+  vtkGetVector2Macro(ScalarRange, double);
+
+  /// Name of the scalars the volume stands for (the grid's).
+  vtkSetStdStringFromCharMacro(ScalarName);
+  vtkGetCharFromStdStringMacro(ScalarName);
+
+  /// Cells per cube along `axis` of the cube ranges' lattice (the size the consumer asked for).
+  int GetCubeSize(int axis) const { return this->Ranges.Lattice.CubeSize[axis % 3]; }
+  /// Cells per cube along `axis` of the bricks' lattice (the source's choice: a brick is a cube
+  /// and its apron, so small cubes cost more per varying sample).
+  int GetBrickCubeSize(int axis) const { return this->Store.Lattice.CubeSize[axis % 3]; }
+  /// Bricks held (varying cubes).
+  vtkIdType GetNumberOfBricks() const
+  {
+    return static_cast<vtkIdType>(this->Store.GetNumberOfBricks());
+  }
+  /// Cubes of the lattice.
+  vtkIdType GetNumberOfCubes() const
+  {
+    return static_cast<vtkIdType>(this->Store.Lattice.GetNumberOfCubes());
+  }
+  /// Bytes held: bricks, per-cube index and value, cube ranges.
+  double GetMemoryBytes() const;
+
+  /**
+   * An empty float array named like the scalars, standing for them where a consumer compares
+   * arrays (its pointer and modification time change when the samples do: Modified()).
+   */
+  vtkFloatArray* GetScalarsStandIn();
+
+  void Modified() override;
+
+  ///@{
+  /// The data (plain C++).
+  vtkparc::BrickStore Store;
+  vtkparc::CubeRanges Ranges;
+  ///@}
+
+protected:
+  vtkPARCSparseVolume();
+  ~vtkPARCSparseVolume() override;
+
+  int Extent[6] = { 0, -1, 0, -1, 0, -1 };
+  double ScalarRange[2] = { 0, -1 };
+  std::string ScalarName;
+  vtkFloatArray* StandIn = nullptr;
+
+private:
+  vtkPARCSparseVolume(const vtkPARCSparseVolume&) = delete;
+  void operator=(const vtkPARCSparseVolume&) = delete;
+};
+
+#endif
