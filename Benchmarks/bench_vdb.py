@@ -15,7 +15,9 @@ includes). 2048^3:
               this machine has, so the dense path over 2048^3 does not fit on 1 or 4 ranks
 256^3 (the dense comparison):
   render-N    the mapper on the reader's output at 512^2 on N ranks (each reads its slab):
-              load (first frame, reading included) and median frame time of the next frames
+              load (first frame, reading included) and median frame time of the next frames;
+              dense (SparseOutput off) on 1 and 4 ranks, sparse on 1 rank
+2048^3 sparse: render-1 through the bricks (the mapper's serial path, PARC level 8)
 Writes vdb.csv (one row per measurement) and prints a table."""
 import csv
 import json
@@ -103,10 +105,13 @@ def worker(kind, path, arg):
         controller = vtkMPIController()
         controller.Initialize()
         rank = controller.GetLocalProcessId()
+        frames, mode, level = arg.split(",")
         r = vtkparc.vtkPARCOpenVDBReader()
         r.SetFileName(path)
+        r.SetSparseOutput(mode == "sparse")
         m = vtkparc.vtkParallelRayCastMapper()
         m.SetController(controller)
+        m.SetPARCLevel(int(level))
         m.SetInputConnection(r.GetOutputPort())
         vol = vtkVolume()
         vol.SetMapper(m)
@@ -120,7 +125,7 @@ def worker(kind, path, arg):
         rw.SetOffScreenRendering(1)
         rw.AddRenderer(ren)
         times = []
-        for k in range(int(arg)):
+        for k in range(int(frames)):
             ren.ResetCamera()
             ren.GetActiveCamera().Azimuth(20 + 7 * k)
             ren.GetActiveCamera().Elevation(15)
@@ -129,7 +134,14 @@ def worker(kind, path, arg):
             rw.Render()
             times.append(time.perf_counter() - t)
         peaks = MPI.COMM_WORLD.gather(rss_mib(), root=0)
-        held = MPI.COMM_WORLD.gather(r.GetOutput().GetNumberOfPoints(), root=0)
+        sparse = vtkparc.vtkPARCSparseVolume.GetData(r.GetOutput())
+        scalars = r.GetOutput().GetPointData().GetScalars()
+        held = MPI.COMM_WORLD.gather(scalars.GetNumberOfTuples() if scalars else 0, root=0)
+        if sparse:
+            out.update(sparse_mib=round(sparse.GetMemoryBytes() / 2**20, 1), bricks=sparse.GetNumberOfBricks(),
+                       brick_cubes=sparse.GetNumberOfCubes(), brick_cube_size=sparse.GetBrickCubeSize(0))
+        out.update(mode="sparse" if sparse else "dense", parc_level=int(level), box_samples=r.GetOutput().GetNumberOfPoints(),
+                   nonempty_cubes=m.GetNumberOfNonEmptyCubes(), samples=m.GetNumberOfSamples())
         if rank != 0:
             controller.Finalize(1)
             return
@@ -173,8 +185,14 @@ def main():
         rows.append(run(py + ["slab", big, str(planes)], env))
     rows.append(run(py + ["info", small, "0"], env))
     rows.append(run(py + ["sparse", small, "5"], env))
-    for ranks in (1, 4):
-        rows.append(run(bench_common.XVFB + bench_common.mpirun(ranks) + py + ["render", small, "6"], env))
+    # The dense path (per-slab dense samples), 1 and 4 ranks, and the sparse path (bricks; serial
+    # only: under MPI the mapper reads dense slabs) on the same 256^3 shell.
+    for ranks, mode in ((1, "dense"), (4, "dense"), (1, "sparse")):
+        rows.append(run(bench_common.XVFB + bench_common.mpirun(ranks) + py
+                        + ["render", small, f"6,{mode},-1"], env))
+    # 2048^3 sparse on one rank, cubes of 8 (level 8; the automatic level's cubes of 4 would
+    # make 127M cube ranges, 2 GB of doubles each in the reader and the mapper).
+    rows.append(run(bench_common.XVFB + bench_common.mpirun(1) + py + ["render", big, "4,sparse,8"], env))
     keys = sorted({k for r in rows for k in r})
     with open(os.path.join(args.out, "vdb.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
