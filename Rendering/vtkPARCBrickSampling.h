@@ -142,13 +142,39 @@ inline void BrickSampling::Gradient(const VolumeSamples<float>& v, const float* 
     (1 - f[0]) * f[1] * (1 - f[2]), f[0] * f[1] * (1 - f[2]), (1 - f[0]) * (1 - f[1]) * f[2],
     f[0] * (1 - f[1]) * f[2], (1 - f[0]) * f[1] * f[2], f[0] * f[1] * f[2] };
   float gk[8][3];
-  for (int k = 0; k < 8; ++k)
+  // Away from the box's faces, two loads and one difference per axis (the dense sampler's
+  // interior case, the same operations); at a face, the one-sided rule corner by corner.
+  bool interior = true;
+  for (int a = 0; a < 3; ++a)
   {
-    const int d[3] = { (k & 1) * step[0], ((k >> 1) & 1) * step[1], ((k >> 2) & 1) * step[2] };
-    const int c[3] = { corner[0] + d[0], corner[1] + d[1], corner[2] + d[2] };
-    this->CornerGradient(v,
-      p + d[0] * this->Stride[0] + d[1] * this->Stride[1] + d[2] * this->Stride[2], c, perUnit,
-      gk[k]);
+    interior = interior && (v.Dims[a] == 1 || (corner[a] >= 1 && corner[a] + 2 <= v.Dims[a] - 1));
+  }
+  if (interior)
+  {
+    const std::int64_t s[3] = { this->Stride[0] * step[0], this->Stride[1] * step[1],
+      this->Stride[2] * step[2] };
+    const double span[3] = { 2 * v.Spacing[0], 2 * v.Spacing[1], 2 * v.Spacing[2] };
+    for (int k = 0; k < 8; ++k)
+    {
+      const float* d =
+        p + ((k & 1) ? s[0] : 0) + (((k >> 1) & 1) ? s[1] : 0) + (((k >> 2) & 1) ? s[2] : 0);
+      for (int a = 0; a < 3; ++a)
+      {
+        const double ga = s[a] != 0 ? Difference(d[s[a]], d[-s[a]]) / span[a] * perUnit : 0.0;
+        gk[k][a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+      }
+    }
+  }
+  else
+  {
+    for (int k = 0; k < 8; ++k)
+    {
+      const int d[3] = { (k & 1) * step[0], ((k >> 1) & 1) * step[1], ((k >> 2) & 1) * step[2] };
+      const int c[3] = { corner[0] + d[0], corner[1] + d[1], corner[2] + d[2] };
+      this->CornerGradient(v,
+        p + d[0] * this->Stride[0] + d[1] * this->Stride[1] + d[2] * this->Stride[2], c, perUnit,
+        gk[k]);
+    }
   }
   g[0] = g[1] = g[2] = 0;
   for (int k = 0; k < 8; ++k)
