@@ -5,6 +5,7 @@
 #include "vtkPARCBrickSampling.h"
 #include "vtkPARCCellMask.h"
 #include "vtkPARCCubeWalk.h"
+#include "vtkPARCInstructionSets.h"
 #include "vtkPARCPreIntegratedRay.h"
 #include "vtkPARCScalarTypes.h"
 #include "vtkSMPTools.h"
@@ -23,27 +24,13 @@ namespace
 constexpr double Inf = std::numeric_limits<double>::infinity();
 constexpr float InfF = std::numeric_limits<float>::infinity();
 
-// The sample passes are compiled twice where the compiler can (GCC or Clang on x86-64): for
-// the baseline instruction set and for AVX2, picked per cast by the CPU. AVX2 gives them
-// 8-wide vectors. Not FMA: a fused multiply-add rounds once where the baseline rounds twice,
-// and the picture must not depend on the machine (TestPARCRayCaster casts random scenes both
-// ways and compares bits). The walk is the same scalar code either way.
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
-#define VTKPARC_HAVE_AVX2_KERNEL 1
-#define VTKPARC_KERNEL_INLINE __attribute__((always_inline)) inline
-#else
-#define VTKPARC_HAVE_AVX2_KERNEL 0
-#define VTKPARC_KERNEL_INLINE inline
-#endif
-
+// The sample passes are compiled twice, for the baseline instruction set and for AVX2, and
+// picked per cast by the CPU (vtkPARCInstructionSets.h: the same bits either way;
+// TestPARCRayCaster casts random scenes both ways and compares them). The walk is the same
+// scalar code either way.
 bool UseAVX2(const CastOptions& options)
 {
-#if VTKPARC_HAVE_AVX2_KERNEL
-  return !options.BaselineInstructionsOnly && __builtin_cpu_supports("avx2");
-#else
-  (void)options;
-  return false;
-#endif
+  return !options.BaselineInstructionsOnly && HaveAVX2();
 }
 
 } // anonymous namespace
@@ -231,7 +218,7 @@ private:
   template <bool Gradient, bool Masked>
   void TakeChunkFor()
   {
-#if VTKPARC_HAVE_AVX2_KERNEL
+#if VTKPARC_HAVE_AVX2
     if (this->AVX2)
     {
       this->TakeChunkAVX2<Gradient, Masked>();
@@ -247,7 +234,7 @@ private:
     this->TakeChunk<Gradient, Masked>();
   }
 
-#if VTKPARC_HAVE_AVX2_KERNEL
+#if VTKPARC_HAVE_AVX2
   template <bool Gradient, bool Masked>
   __attribute__((target("avx2"))) void TakeChunkAVX2()
   {
@@ -256,7 +243,7 @@ private:
 #endif
 
   template <bool Gradient, bool Masked>
-  VTKPARC_KERNEL_INLINE void TakeChunk()
+  VTKPARC_SIMD_INLINE void TakeChunk()
   {
     const int n = this->Pending;
     const float* gradientOpacity = this->Tables.GradientOpacity.data();
