@@ -34,7 +34,7 @@ cd "$build"
 # checks stay on. The plain C++ algorithm tests below open no window and are leak-checked.
 algorithms="TestPARCCubeGrid|TestPARCSlabPartition|TestPARCSlabLayout|TestPARCCubeFilter|TestSlabBalancer"
 algorithms="$algorithms|TestPARCEXRWriter|TestPARCEXRRoundTrip|TestPARCBrickStore|TestPARCRayCaster|TestPARCPreIntegration"
-algorithms="$algorithms|TestPARCCompositor|TestPARCPieceMove"
+algorithms="$algorithms|TestPARCCompositor|TestPARCPieceMove|TestPARCRayGeometry|TestPARCSparseCast"
 echo "== sanitizers: C++ algorithm tests (leaks checked too)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "${xvfb[@]}" ctest --output-on-failure -j2 -R "$algorithms"
 echo "== sanitizers: C++ tests that draw (leak checking off, see above)"
