@@ -21,7 +21,6 @@ import pyopenvdb as vdb
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import vtkparc
@@ -29,6 +28,8 @@ import vtkparc
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "Scripts"))
 from parc_datasets import random_transfer_function, volume_property_from  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
+from parc_test_scene import offscreen_scene  # noqa: E402
 TEMP = os.path.abspath(sys.argv[1])
 del sys.argv[1]  # the rest is for unittest
 PATH = os.path.join(TEMP, "TestPARCSparseRenderPy.vdb")
@@ -94,16 +95,7 @@ def render(reader, prop, size=80, azimuth=30.0, elevation=20.0, mapper_setup=Non
         mapper_setup(mapper)
     if errors is not None:
         mapper.AddObserver(vtkCommand.ErrorEvent, lambda o, e: errors.append(e))
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.AddVolume(volume)
-    rw = vtkRenderWindow()
-    rw.SetSize(size, size)
-    rw.SetMultiSamples(0)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
+    ren, rw = offscreen_scene(mapper, prop, size, size)
     ren.ResetCamera()
     cam = ren.GetActiveCamera()
     cam.Azimuth(azimuth)
