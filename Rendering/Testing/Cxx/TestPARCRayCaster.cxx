@@ -362,14 +362,10 @@ void TestWorldFixedLattice()
     static_cast<long long>(sw.Samples));
 }
 
-// Fast path against the independent reference on the same scene.
-void TestAgainstReference()
+// The functions `s`'s tables sample (as they are now), evaluated exactly: linear between the
+// integer nodes, for the reference integrator.
+ReferenceFunctions TableFunctions(const Setup& s)
 {
-  Setup s(3, 0.25);
-  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
-  const RayGeometry g = MakeGeometry(false, eye, target, 48);
-  ReferenceFunctions fn;
-  // The same functions the tables sample, evaluated exactly (linear between integer nodes).
   auto lerp = [](const std::vector<float>& t, int stride, int c, double v)
   {
     v = std::min(std::max(v, 0.0), 1300.0);
@@ -377,14 +373,26 @@ void TestAgainstReference()
     const double f = v - i;
     return t[stride * i + c] * (1 - f) + t[stride * (i + 1) + c] * f;
   };
-  fn.Opacity = [&](double v) { return lerp(s.Tables.Opacity, 1, 0, v); };
-  fn.Color = [&](double v, double c[3])
+  const std::vector<float> opacity = s.Tables.Opacity, color = s.Tables.Color;
+  ReferenceFunctions fn;
+  fn.Opacity = [lerp, opacity](double v) { return lerp(opacity, 1, 0, v); };
+  fn.Color = [lerp, color](double v, double c[3])
   {
     for (int k = 0; k < 3; ++k)
     {
-      c[k] = lerp(s.Tables.Color, 3, k, v);
+      c[k] = lerp(color, 3, k, v);
     }
   };
+  return fn;
+}
+
+// Fast path against the independent reference on the same scene.
+void TestAgainstReference()
+{
+  Setup s(3, 0.25);
+  const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(false, eye, target, 48);
+  const ReferenceFunctions fn = TableFunctions(s);
   std::vector<float> ref;
   ReferenceCast(s.Volume, fn, s.Shading, g, 1.0 / 16, nullptr, ref);
   RayBounds bounds;
@@ -1009,22 +1017,7 @@ void TestPreIntegratedAccuracy()
   RandomizeTables(s, rng, 0.5);
   const double eye[3] = { -30, 50, -60 }, target[3] = { 24, 20, 18 };
   const RayGeometry g = MakeGeometry(false, eye, target, 48);
-  ReferenceFunctions fn;
-  auto lerp = [](const std::vector<float>& t, int stride, int c, double v)
-  {
-    v = std::min(std::max(v, 0.0), 1300.0);
-    const int i = std::min(static_cast<int>(v), 1299);
-    const double f = v - i;
-    return t[stride * i + c] * (1 - f) + t[stride * (i + 1) + c] * f;
-  };
-  fn.Opacity = [&](double v) { return lerp(s.Tables.Opacity, 1, 0, v); };
-  fn.Color = [&](double v, double c[3])
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      c[k] = lerp(s.Tables.Color, 3, k, v);
-    }
-  };
+  const ReferenceFunctions fn = TableFunctions(s);
   std::vector<float> ref;
   ReferenceCast(s.Volume, fn, s.Shading, g, 1.0 / 16, nullptr, ref);
   RayBounds bounds;
