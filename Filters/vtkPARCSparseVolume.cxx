@@ -11,6 +11,7 @@
 
 vtkStandardNewMacro(vtkPARCSparseVolume);
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_SIZE, IntegerVector, 3);
+vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_EXTENT, IntegerVector, 6);
 vtkInformationKeyMacro(vtkPARCSparseVolume, DATA_OBJECT, ObjectBase);
 
 vtkPARCSparseVolume::vtkPARCSparseVolume() = default;
@@ -76,6 +77,9 @@ void vtkPARCSparseVolume::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Extent: " << this->Extent[0] << " " << this->Extent[1] << " " << this->Extent[2]
      << " " << this->Extent[3] << " " << this->Extent[4] << " " << this->Extent[5] << "\n";
+  os << indent << "CubeExtent: " << this->CubeExtent[0] << " " << this->CubeExtent[1] << " "
+     << this->CubeExtent[2] << " " << this->CubeExtent[3] << " " << this->CubeExtent[4] << " "
+     << this->CubeExtent[5] << "\n";
   os << indent << "ScalarRange: " << this->ScalarRange[0] << " " << this->ScalarRange[1] << "\n";
   os << indent << "ScalarName: " << this->ScalarName << "\n";
   os << indent << "CubeSize: " << this->GetCubeSize(0) << " " << this->GetCubeSize(1) << " "

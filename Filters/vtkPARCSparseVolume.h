@@ -19,6 +19,11 @@
  * request ignore it and output dense scalars as usual; consumers that do not ask get dense
  * scalars, so the rest of VTK is unaffected.
  *
+ * The cube extent is the update extent unless the consumer also sets REQUEST_CUBE_EXTENT():
+ * a rank of vtkParallelRayCastMapper asks for its slab plus a ghost layer (the update extent:
+ * the bricks hold it, for the samples and gradients next to its planes) and for cube ranges
+ * over its slab alone (the cubes it was balanced on and skips with).
+ *
  * The values are float (a brick store holds float).
  */
 #ifndef vtkPARCSparseVolume_h
@@ -46,6 +51,12 @@ public:
 
   /// Request key (3 ints, on a producer's output information): the consumer's cube size.
   static vtkInformationIntegerVectorKey* REQUEST_CUBE_SIZE();
+  /**
+   * Request key (6 ints, on a producer's output information, with REQUEST_CUBE_SIZE): the
+   * extent, within the update extent, whose cube ranges the consumer wants (its lattice's
+   * sample 0 is the extent's first sample). Absent: the update extent.
+   */
+  static vtkInformationIntegerVectorKey* REQUEST_CUBE_EXTENT();
   /// Data key (on a vtkImageData's information): the vtkPARCSparseVolume of its samples.
   static vtkInformationObjectBaseKey* DATA_OBJECT();
 
@@ -54,11 +65,19 @@ public:
   /// Attach `volume` to `data` (null: detach).
   static void SetData(vtkDataObject* data, vtkPARCSparseVolume* volume);
 
-  /// The extent (index space) whose first sample is the lattice's sample 0.
+  /// The extent (index space) of the samples the bricks hold (the image's extent).
   vtkSetVector6Macro(Extent, int);
   vtkGetVector6Macro(Extent, int);
 
-  /// The least and greatest finite value of the samples (what the dense array's finite range is).
+  /**
+   * The extent (index space, within Extent) the cube ranges' lattice spans: its first sample is
+   * the lattice's sample 0. Extent, unless the consumer asked for another (REQUEST_CUBE_EXTENT).
+   */
+  vtkSetVector6Macro(CubeExtent, int);
+  vtkGetVector6Macro(CubeExtent, int);
+
+  /// The least and greatest finite value of the samples of CubeExtent (what the dense array's
+  /// finite range over it is).
   vtkSetVector2Macro(ScalarRange, double);
   vtkGetVector2Macro(ScalarRange, double);
 
@@ -103,6 +122,7 @@ protected:
   ~vtkPARCSparseVolume() override;
 
   int Extent[6] = { 0, -1, 0, -1, 0, -1 };
+  int CubeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   double ScalarRange[2] = { 0, -1 };
   std::string ScalarName;
   vtkFloatArray* StandIn = nullptr;

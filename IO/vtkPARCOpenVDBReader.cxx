@@ -477,20 +477,27 @@ int vtkPARCOpenVDBReader::RequestData(
   vtkPARCSparseVolume::SetData(output, nullptr);
   // The request is for this execution (the consumer asks again when it updates).
   int cubeSize[3] = { 0, 0, 0 };
+  int cubeExt[6];
+  std::copy(ext, ext + 6, cubeExt);
   const bool sparse =
     this->SparseOutput && !in.IsDouble && outInfo->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   if (sparse)
   {
     outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), cubeSize);
+    if (outInfo->Has(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT()))
+    {
+      outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExt);
+    }
   }
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+  outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
   if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
   {
     return 1; // an empty request (a rank with nothing to do) gets an empty image
   }
   if (sparse)
   {
-    return this->RequestSparseData(outInfo, ext, cubeSize);
+    return this->RequestSparseData(outInfo, ext, cubeSize, cubeExt);
   }
   // The dense box can be far larger than the memory (a 2048^3 grid is 32 GiB of float): a
   // failed allocation is an error naming the size, never a write through a null pointer.
@@ -566,11 +573,29 @@ int vtkPARCOpenVDBReader::RequestData(
 
 //------------------------------------------------------------------------------
 int vtkPARCOpenVDBReader::RequestSparseData(
-  vtkInformation* outInfo, const int ext[6], const int cubeSize[3])
+  vtkInformation* outInfo, const int ext[6], const int cubeSize[3], const int cubeExt[6])
 {
   Internals& in = *this->Internal;
   vtkImageData* output = vtkImageData::GetData(outInfo);
   output->GetPointData()->Initialize(); // no dense samples
+  for (int a = 0; a < 3; ++a)
+  {
+    if (cubeExt[2 * a] > cubeExt[2 * a + 1] || cubeExt[2 * a] < ext[2 * a] ||
+      cubeExt[2 * a + 1] > ext[2 * a + 1])
+    {
+      output->Initialize();
+      vtkErrorMacro(<< "The cube extent asked for (" << cubeExt[0] << " " << cubeExt[1] << " "
+                    << cubeExt[2] << " " << cubeExt[3] << " " << cubeExt[4] << " " << cubeExt[5]
+                    << ") is empty or does not lie in the extent read (" << ext[0] << " " << ext[1]
+                    << " " << ext[2] << " " << ext[3] << " " << ext[4] << " " << ext[5]
+                    << ") of grid '" << in.Selected << "'.");
+      return 0;
+    }
+  }
+  const openvdb::CoordBBox cubeBox(openvdb::Coord(cubeExt[0], cubeExt[2], cubeExt[4]),
+    openvdb::Coord(cubeExt[1], cubeExt[3], cubeExt[5]));
+  const int cubeDims[3] = { cubeExt[1] - cubeExt[0] + 1, cubeExt[3] - cubeExt[2] + 1,
+    cubeExt[5] - cubeExt[4] + 1 };
   const openvdb::CoordBBox box(
     openvdb::Coord(ext[0], ext[2], ext[4]), openvdb::Coord(ext[1], ext[3], ext[5]));
   bool whole = true;
@@ -582,13 +607,13 @@ int vtkPARCOpenVDBReader::RequestSparseData(
   vtkNew<vtkPARCSparseVolume> volume;
   try
   {
-    const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromCubeSize(dims, cubeSize);
+    const vtkparc::CubeLattice lattice = vtkparc::CubeLattice::FromCubeSize(cubeDims, cubeSize);
     const int brickCube[3] = { this->BrickCubeSize, this->BrickCubeSize, this->BrickCubeSize };
     const vtkparc::CubeLattice bricks = vtkparc::CubeLattice::FromCubeSize(dims, brickCube);
     // Clipped on read to the box (a rank's slab and ghost layer): only its bricks are built.
     const openvdb::GridBase::Ptr grid = in.Read(this->FileName, whole ? nullptr : &box);
     const auto& tree = AsGrid<openvdb::FloatGrid>(grid)->tree();
-    vtkparc::ComputeSparseCubeRanges(tree, box, lattice, volume->Ranges);
+    vtkparc::ComputeSparseCubeRanges(tree, cubeBox, lattice, volume->Ranges);
     // Every varying cube (the classification changes with the transfer function, the store
     // does not); an apron of 1 for gradients at the samples.
     vtkparc::BuildBrickStore(tree, box, bricks, 1, nullptr, volume->Store);
@@ -614,8 +639,9 @@ int vtkPARCOpenVDBReader::RequestSparseData(
                   << "' sparse: " << e.what());
     return 0;
   }
-  // The finite range of the samples: the cubes' (NaN ignored, as FiniteScalarRange does; an
-  // infinite value is no finite bound, so the ranges of cubes holding one are not used).
+  // The finite range of the samples of the cube extent: the cubes' (NaN ignored, as
+  // FiniteScalarRange does; an infinite value is no finite bound, so the ranges of cubes holding
+  // one are not used).
   double range[2] = { std::numeric_limits<double>::infinity(),
     -std::numeric_limits<double>::infinity() };
   for (std::size_t c = 0; c < volume->Ranges.Minimum.size(); ++c)
@@ -631,6 +657,7 @@ int vtkPARCOpenVDBReader::RequestSparseData(
     }
   }
   volume->SetExtent(const_cast<int*>(ext));
+  volume->SetCubeExtent(const_cast<int*>(cubeExt));
   volume->SetScalarRange(range);
   volume->SetScalarName(in.Selected.c_str());
   vtkPARCSparseVolume::SetData(output, volume);

@@ -102,11 +102,12 @@ public:
 
   /**
    * Whether a consumer that asks for a sparse volume (vtkPARCSparseVolume::REQUEST_CUBE_SIZE,
-   * as vtkParallelRayCastMapper does when it renders serially) gets one: an image with the
-   * requested extent, no point scalars, and the cube bricks of the float grid in its
-   * information (vtkPARCSparseVolume), so memory grows with the varying cubes, not with the
-   * box. On by default; off, or for a double grid (bricks hold float), every consumer gets
-   * the dense samples. Consumers that do not ask always get dense samples.
+   * as vtkParallelRayCastMapper does, serially and per rank) gets one: an image with the
+   * requested extent (clipped on read: only the leaves of that box are loaded), no point scalars,
+   * and the cube bricks of the float grid in its information (vtkPARCSparseVolume), so memory grows
+   * with the varying cubes, not with the box. On by default; off, or for a double grid (bricks hold
+   * float), every consumer gets the dense samples. Consumers that do not ask always get dense
+   * samples.
    */
   vtkSetMacro(SparseOutput, bool);
   vtkGetMacro(SparseOutput, bool);
@@ -136,8 +137,10 @@ protected:
   bool SparseOutput = true;
   int BrickCubeSize = 8;
 
-  /// RequestData's sparse answer (see SparseOutput) for the box `ext`.
-  int RequestSparseData(vtkInformation* outInfo, const int ext[6], const int cubeSize[3]);
+  /// RequestData's sparse answer (see SparseOutput) for the box `ext`, cube ranges over
+  /// `cubeExt` (within `ext`).
+  int RequestSparseData(
+    vtkInformation* outInfo, const int ext[6], const int cubeSize[3], const int cubeExt[6]);
 
 private:
   vtkPARCOpenVDBReader(const vtkPARCOpenVDBReader&) = delete;

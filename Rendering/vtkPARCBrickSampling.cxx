@@ -126,33 +126,50 @@ void BrickSampling::Prepare(const BrickStore& store, const std::array<int, 3>& o
   }
 }
 
-void ComputeBrickGradientMaximum(const BrickStore& store, const std::array<int, 3>& origin,
+void ComputeBrickGradientSlices(const BrickStore& store, const std::array<int, 3>& origin,
   const std::array<int, 3>& dims, const std::array<double, 3>& spacing, double lo, double hi,
-  double& maxMagnitude, double& unit)
+  int axis, int first, int last, const int* maxBox, std::vector<double>& sliceMax, double& unit)
 {
   if (store.Apron < 1)
   {
-    throw std::invalid_argument("ComputeBrickGradientMaximum: the bricks need an apron of 1");
+    throw std::invalid_argument("ComputeBrickGradientSlices: the bricks need an apron of 1");
+  }
+  if (axis < 0 || axis > 2 || first < 0 || last >= dims[axis % 3])
+  {
+    throw std::invalid_argument("ComputeBrickGradientSlices: slices " + std::to_string(first) +
+      ".." + std::to_string(last) + " along axis " + std::to_string(axis) + " do not fit the box");
   }
   VolumeSamples<float> v;
   v.Dims = dims;
   v.Spacing = spacing;
   std::vector<double> none;
   ComputeGradientSlices(v, lo, hi, 2, 0, -1, nullptr, none, unit); // the unit only
+  sliceMax.assign(static_cast<std::size_t>(std::max(last - first + 1, 0)), 0.0);
+  if (first > last)
+  {
+    return;
+  }
+  // The samples measured: those of maxBox (or all) on the slices asked for.
+  int box[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  if (maxBox)
+  {
+    std::copy(maxBox, maxBox + 6, box);
+  }
+  box[2 * axis] = std::max(box[2 * axis], first);
+  box[2 * axis + 1] = std::min(box[2 * axis + 1], last);
   const double perUnit = 1.0 / unit;
   BrickSampling b;
   b.Prepare(store, origin, dims, true);
   const std::array<std::int64_t, 3>& stride = b.GetStrides();
   const CubeLattice& L = store.Lattice;
   const std::size_t brickSize = store.BrickSize();
-  double m = 0;
   for (std::size_t c = 0; c < store.BrickOf.size(); ++c)
   {
     const std::int32_t brick = store.BrickOf[c];
     if (brick == BrickStore::NotLoaded)
     {
       throw std::invalid_argument(
-        "ComputeBrickGradientMaximum: the store has cubes not loaded; their gradients are unknown");
+        "ComputeBrickGradientSlices: the store has cubes not loaded; their gradients are unknown");
     }
     if (brick < 0)
     {
@@ -161,13 +178,13 @@ void ComputeBrickGradientMaximum(const BrickStore& store, const std::array<int, 
     const int cube[3] = { static_cast<int>(c % L.CubeDims[0]),
       static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
       static_cast<int>(c / (static_cast<std::size_t>(L.CubeDims[0]) * L.CubeDims[1])) };
-    // The cube's samples within the box (box coordinates).
+    // The cube's samples within the measured box (box coordinates).
     int s0[3], s1[3];
     bool inside = true;
     for (int a = 0; a < 3; ++a)
     {
-      s0[a] = std::max(L.FirstSample(a, cube[a]) - origin[a], 0);
-      s1[a] = std::min(L.LastSample(a, cube[a]) - origin[a], dims[a] - 1);
+      s0[a] = std::max(L.FirstSample(a, cube[a]) - origin[a], box[2 * a]);
+      s1[a] = std::min(L.LastSample(a, cube[a]) - origin[a], box[2 * a + 1]);
       inside = inside && s0[a] <= s1[a];
     }
     if (!inside)
@@ -199,12 +216,30 @@ void ComputeBrickGradientMaximum(const BrickStore& store, const std::array<int, 
               : 0.0;
             g[a] = std::isfinite(ga) ? static_cast<double>(static_cast<float>(ga)) : 0.0;
           }
-          m = std::max(m, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
+          double& slot = sliceMax[p[axis] - first];
+          slot = std::max(slot, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));
         }
       }
     }
   }
-  maxMagnitude = m * unit;
+  for (double& m : sliceMax)
+  {
+    m *= unit; // a power of two: exact, as the dense rule scales its maxima
+  }
+}
+
+void ComputeBrickGradientMaximum(const BrickStore& store, const std::array<int, 3>& origin,
+  const std::array<int, 3>& dims, const std::array<double, 3>& spacing, double lo, double hi,
+  double& maxMagnitude, double& unit)
+{
+  std::vector<double> sliceMax;
+  ComputeBrickGradientSlices(
+    store, origin, dims, spacing, lo, hi, 2, 0, dims[2] - 1, nullptr, sliceMax, unit);
+  maxMagnitude = 0;
+  for (double m : sliceMax)
+  {
+    maxMagnitude = std::max(maxMagnitude, m);
+  }
 }
 
 std::size_t BrickSampling::GetMemoryBytes() const

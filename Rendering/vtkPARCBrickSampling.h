@@ -103,6 +103,20 @@ VTKPARCRENDERING_EXPORT void ComputeBrickGradientMaximum(const BrickStore& store
   const std::array<int, 3>& origin, const std::array<int, 3>& dims,
   const std::array<double, 3>& spacing, double lo, double hi, double& maxMagnitude, double& unit);
 
+/**
+ * ComputeGradientSlices' maxima (no store) from the bricks: in the unit ComputeGradients picks
+ * for finite data within [lo, hi] (given, so that every rank's piece takes the whole volume's),
+ * per slice [first, last] along `axis` of the box, the largest magnitude (world units) over the
+ * box's samples in `maxBox` (inclusive box-local ranges x0 x1 y0 y1 z0 z1; null: all) — a
+ * rank's owned samples, not its ghost layers, whose one-sided differences the whole volume
+ * does not have. The same numbers as ComputeGradientSlices on the dense box. Throws as
+ * ComputeBrickGradientMaximum, and for slices that do not fit the box.
+ */
+VTKPARCRENDERING_EXPORT void ComputeBrickGradientSlices(const BrickStore& store,
+  const std::array<int, 3>& origin, const std::array<int, 3>& dims,
+  const std::array<double, 3>& spacing, double lo, double hi, int axis, int first, int last,
+  const int* maxBox, std::vector<double>& sliceMax, double& unit);
+
 inline void BrickSampling::CornerGradient(
   const VolumeSamples<float>& v, const float* p, const int c[3], double perUnit, float g[3]) const
 {

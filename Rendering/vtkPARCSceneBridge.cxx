@@ -511,9 +511,13 @@ void ComputeSceneCubeRanges(
 {
   if (scene.Sparse)
   {
-    // The ranges the source computed from its tree, on the lattice it was asked for.
+    // The ranges the source computed from its tree, on the lattice it was asked for (over its
+    // cube extent: a rank's slab, without the ghost layer the bricks hold).
     const CubeRanges& r = scene.Sparse->Ranges;
-    if (origin != std::array<int, 3>{ { 0, 0, 0 } } || r.Lattice != ranges.Lattice ||
+    const int* ext = scene.Sparse->GetExtent();
+    const int* cubes = scene.Sparse->GetCubeExtent();
+    const std::array<int, 3> at{ { cubes[0] - ext[0], cubes[2] - ext[2], cubes[4] - ext[4] } };
+    if (origin != at || r.Lattice != ranges.Lattice ||
       r.Lattice.CubeDims != ranges.Lattice.CubeDims)
     {
       throw std::invalid_argument("the sparse input's cubes (" +
@@ -534,7 +538,37 @@ void ComputeBlockCubeRanges(const Scene& scene, const int wholeExtent[6],
 {
   if (scene.Sparse)
   {
-    throw std::invalid_argument("moving pieces of a sparse input is not available");
+    // The block must be the cubes the source computed (a rank's slabs of the whole lattice):
+    // copied, with the cube index offset of the cube extent in the whole extent.
+    const CubeRanges& r = scene.Sparse->Ranges;
+    const int* cubes = scene.Sparse->GetCubeExtent();
+    const CubeLattice& L = ranges.Lattice;
+    bool same = L.CubeSize == r.Lattice.CubeSize;
+    for (int a = 0; same && a < 3; ++a)
+    {
+      same = begin[a] < end[a] && cubes[2 * a] - wholeExtent[2 * a] == L.FirstSample(a, begin[a]) &&
+        cubes[2 * a + 1] - wholeExtent[2 * a] == L.LastSample(a, end[a] - 1) &&
+        r.Lattice.CubeDims[a] == end[a] - begin[a];
+    }
+    if (!same)
+    {
+      throw std::invalid_argument("the sparse input's cubes are not the block of the lattice "
+                                  "asked for (a piece of a sparse input cannot move in place)");
+    }
+    for (int k = begin[2]; k < end[2]; ++k)
+    {
+      for (int j = begin[1]; j < end[1]; ++j)
+      {
+        for (int i = begin[0]; i < end[0]; ++i)
+        {
+          const std::int64_t from = r.Lattice.CubeIndex(i - begin[0], j - begin[1], k - begin[2]);
+          const std::int64_t to = L.CubeIndex(i, j, k);
+          ranges.Minimum[to] = r.Minimum[from];
+          ranges.Maximum[to] = r.Maximum[from];
+        }
+      }
+    }
+    return;
   }
   switch (scene.Scalars->GetDataType())
   {
@@ -565,8 +599,16 @@ void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int ax
 {
   if (scene.Sparse)
   {
-    throw std::invalid_argument("pieces of a sparse input are not available in parallel yet: "
-                                "the parallel mapper reads dense slabs");
+    if (gradient)
+    {
+      throw std::invalid_argument("the gradients of a sparse input are computed at the samples, "
+                                  "never stored");
+    }
+    ComputeBrickGradientSlices(scene.Sparse->Store, { { 0, 0, 0 } },
+      { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } },
+      { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } }, lo, hi, axis, first, last,
+      maxBox, sliceMax, unit);
+    return;
   }
   switch (scene.Scalars->GetDataType())
   {
@@ -706,8 +748,12 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
   return std::string();
 }
 
-void RequestSparseInput(vtkInformation* info, int level, int axis)
+void RequestSparseInput(vtkInformation* info, int level, int axis, const int* cubeExtent)
 {
+  if (info)
+  {
+    info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+  }
   if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
     return;
@@ -718,6 +764,10 @@ void RequestSparseInput(vtkInformation* info, int level, int axis)
   {
     const CubeLattice lattice = SlabLayout::FromLevel(whole, level, axis).Lattice;
     info->Set(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), lattice.CubeSize.data(), 3);
+    if (cubeExtent)
+    {
+      info->Set(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExtent, 6);
+    }
   }
   catch (const std::exception&)
   {
@@ -725,7 +775,8 @@ void RequestSparseInput(vtkInformation* info, int level, int axis)
   }
 }
 
-void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis)
+void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
+  const int* updateExtent, const int* cubeExtent)
 {
   if (!producer)
   {
@@ -733,19 +784,30 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis)
   }
   producer->UpdateInformation();
   vtkInformation* info = producer->GetOutputInformation(port);
-  RequestSparseInput(info, level, axis);
+  RequestSparseInput(info, level, axis, cubeExtent);
   vtkPARCSparseVolume* sparse = vtkPARCSparseVolume::GetData(producer->GetOutputDataObject(port));
   if (sparse && info->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE()))
   {
+    // Other cubes than it holds (the level, the axis or the piece changed): read again.
     const int* c = info->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+    const int* held = sparse->GetCubeExtent();
     if (c[0] != sparse->GetCubeSize(0) || c[1] != sparse->GetCubeSize(1) ||
-      c[2] != sparse->GetCubeSize(2))
+      c[2] != sparse->GetCubeSize(2) ||
+      (cubeExtent && !std::equal(cubeExtent, cubeExtent + 6, held)))
     {
       producer->Modified();
     }
   }
-  producer->Update();
+  if (updateExtent)
+  {
+    producer->UpdateExtent(updateExtent);
+  }
+  else
+  {
+    producer->Update();
+  }
   info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+  info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
 }
 
 void BuildTables(const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& t)

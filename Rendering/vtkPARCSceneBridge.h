@@ -65,20 +65,24 @@ struct Scene
 };
 
 /**
- * Serial rendering: ask the producer's output information `info` for a sparse volume on the
- * lattice vtkParallelRayCastMapper uses at `level` along `axis` (vtkPARCSparseVolume's
- * REQUEST_CUBE_SIZE, from the WHOLE_EXTENT it holds). A producer that does not answer it
- * outputs dense scalars as before. Nothing is asked without a whole extent.
+ * Ask the producer's output information `info` for a sparse volume on the lattice
+ * vtkParallelRayCastMapper uses at `level` along `axis` (vtkPARCSparseVolume's
+ * REQUEST_CUBE_SIZE, from the WHOLE_EXTENT it holds), with cube ranges over `cubeExtent`
+ * (REQUEST_CUBE_EXTENT: a rank's slab, whose update extent adds a ghost layer; null: the
+ * update extent, as serially). A producer that does not answer it outputs dense scalars as
+ * before. Nothing is asked without a whole extent.
  */
-VTKPARCRENDERING_EXPORT void RequestSparseInput(vtkInformation* info, int level, int axis);
+VTKPARCRENDERING_EXPORT void RequestSparseInput(
+  vtkInformation* info, int level, int axis, const int* cubeExtent = nullptr);
 /**
- * Serial rendering: update `producer` asking its output `port` for a sparse volume
- * (RequestSparseInput); producer->Modified() first when its current sparse output has other
- * cubes than asked (the level or axis changed). The request is withdrawn afterwards, so that
- * consumers that do not ask get dense scalars from the next execution on.
+ * Update `producer` (its whole extent, or `updateExtent`) asking its output `port` for a
+ * sparse volume (RequestSparseInput, cube ranges over `cubeExtent`); producer->Modified()
+ * first when its current sparse output has other cubes than asked (the level, the axis or the
+ * cube extent changed). The request is withdrawn afterwards, so that consumers that do not ask
+ * get dense scalars from the next execution on.
  */
-VTKPARCRENDERING_EXPORT void UpdateSparseInput(
-  vtkAlgorithm* producer, int port, int level, int axis);
+VTKPARCRENDERING_EXPORT void UpdateSparseInput(vtkAlgorithm* producer, int port, int level,
+  int axis, const int* updateExtent = nullptr, const int* cubeExtent = nullptr);
 
 /// The property's transfer functions into `scene`; an empty string, or what is wrong.
 VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);

@@ -287,7 +287,8 @@ public:
   double LocalBounds[6] = { 0, -1, 0, -1, 0, -1 };
   bool LastPiece = true;
   int RequestExtent[6] = { 0, -1, 0, -1, 0, -1 };
-  int ProducerExtent[6] = { 0, -1, 0, -1, 0, -1 }; // what the producer was last asked for
+  int RequestCubeExtent[6] = { 0, -1, 0, -1, 0, -1 }; // its slab, without the ghost layer
+  int ProducerExtent[6] = { 0, -1, 0, -1, 0, -1 };    // what the producer was last asked for
   bool HaveRequest = false;
 
   // ---- (parallel) the piece this rank holds: the image it rendered last (the producer's
@@ -368,6 +369,7 @@ public:
   bool ReadWholeExtent(std::string& problem);
   bool UpdatePiece(int ghost, std::string& problem);
   void ReadPiece(int first, int end, int ghost, std::string& problem);
+  void UpdateProducer(vtkAlgorithm* producer, const int request[6]);
   bool MovePiece(vtkRenderer* ren, vtkVolume* vol);
   bool HeldIsCurrent(vtkAlgorithm* producer);
   bool TakeHeldPiece(const int request[6], int first, int end, std::string& problem);
@@ -457,6 +459,7 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
         layout.EvenSlabs(this->Controller->GetLocalProcessId(),
           this->Controller->GetNumberOfProcesses(), first, end);
         RequestExtentOf(layout, first, end, 1, in.RequestExtent);
+        layout.SampleExtent(first, end, 0, in.RequestCubeExtent);
         in.HaveRequest = true;
       }
       catch (const std::exception&)
@@ -477,6 +480,14 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
     info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
     info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
     info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
+    // A sparse source may answer with the cube bricks of the piece (ghost layer included) and
+    // the cube ranges of its slab; an assembled piece is dense (moves of sparse pieces read
+    // the piece whole: TakeHeldPiece).
+    const int* cubes = in.RequestCubeExtent;
+    if (!in.HeldAssembled && cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
+    {
+      vtkparc::RequestSparseInput(info, this->PARCLevel, this->SlabAxis, cubes);
+    }
     return 1;
   }
   if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) &&
@@ -1589,6 +1600,7 @@ void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
   std::copy(this->PieceExtent, this->PieceExtent + 6, this->LocalBounds);
   problem.clear();
   std::copy(request, request + 6, this->RequestExtent);
+  std::copy(this->PieceExtent, this->PieceExtent + 6, this->RequestCubeExtent);
   this->HaveRequest = true;
   vtkAlgorithm* producer = self->GetInputAlgorithm();
   // Keep what this rank holds and read only the slices it lacks, where it can; else read the
@@ -1607,7 +1619,7 @@ void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
       const vtkMTimeType before = current ? current->GetMTime() : 0;
       this->Producer.Watch(producer);
       std::copy(request, request + 6, this->ProducerExtent);
-      producer->UpdateExtent(request);
+      this->UpdateProducer(producer, request);
       problem = this->Producer.Problem();
       current = vtkImageData::SafeDownCast(self->GetInput());
       if (current && current->GetMTime() != before)
@@ -1623,6 +1635,27 @@ void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
     {
       this->HoldInput(producer, first, end);
     }
+  }
+}
+
+//------------------------------------------------------------------------------
+// (Parallel) Update the producer for this rank's piece `request` (its slab, RequestCubeExtent,
+// and ghost layer), asking a sparse source for the piece's bricks and the slab's cube ranges
+// (vtkPARCSparseVolume): a rank then holds the active data of its piece only. A rank without
+// slabs reads its one-slice request dense.
+void vtkParallelRayCastMapper::vtkInternals::UpdateProducer(
+  vtkAlgorithm* producer, const int request[6])
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const int* cubes = this->RequestCubeExtent;
+  if (cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
+  {
+    vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
+      self->PARCLevel, self->SlabAxis, request, cubes);
+  }
+  else
+  {
+    producer->UpdateExtent(request);
   }
 }
 
@@ -1725,7 +1758,10 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
     overlaps = b == a || (request[2 * b] == held[2 * b] && request[2 * b + 1] == held[2 * b + 1]);
   }
   vtkDataArray* heldScalars = this->HeldScalars;
-  if (!overlaps || !heldScalars ||
+  // A sparse piece (its scalars a stand-in without samples) is not moved in place: the new
+  // piece is read whole, clipped on read to its box (the bricks and cube ranges are the
+  // source's, per piece).
+  if (!overlaps || !heldScalars || vtkPARCSparseVolume::GetData(this->Held) ||
     heldScalars->GetNumberOfTuples() != this->Held->GetNumberOfPoints() ||
     heldScalars->GetNumberOfComponents() != 1 || !heldScalars->HasStandardMemoryLayout())
   {
@@ -2531,7 +2567,7 @@ bool vtkParallelRayCastMapper::vtkInternals::PipelineReady(vtkRenderer* ren, vtk
   else
   {
     this->Producer.Watch(producer);
-    producer->UpdateExtent(this->RequestExtent);
+    this->UpdateProducer(producer, this->RequestExtent);
     if (!this->Producer.Problem().empty())
     {
       return false; // the synchronous path reads again, and every rank hears of the failure

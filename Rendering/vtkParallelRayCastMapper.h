@@ -39,7 +39,9 @@
  * non-empty cube counts are summed over the ranks and balanced with vtkSlabBalancer's
  * PartitionMethod, and each rank asks its input pipeline only for its slab's extent (plus one
  * sample of ghost overlap when gradients are needed), so a reader upstream reads only those
- * slices. The partial images are composited in visibility order (BinarySwap for any N,
+ * slices; a sparse source (vtkPARCOpenVDBReader) is asked for the bricks of that extent and
+ * the cube ranges of the slab (vtkPARCSparseVolume), so a rank holds its slab's active data
+ * only. The partial images are composited in visibility order (BinarySwap for any N,
  * DirectSend, or Pipeline, which overlaps frames of an orbit) onto rank 0, which draws the
  * result; the other ranks draw nothing. All ranks must render the same view and the same
  * picture (checked: camera, image size, volume matrix, mapper settings, clipping and cropping,
@@ -343,7 +345,9 @@ public:
    * request per end that grew), and the cube ranges, gradients and cell mask of the shared
    * slabs carry over; the result is bitwise that of reading the piece anew. Off: the new piece
    * is read whole and everything derived from it computed again (for an input whose every
-   * extent request costs a whole execution upstream).
+   * extent request costs a whole execution upstream). A sparse input (vtkPARCSparseVolume,
+   * e.g. vtkPARCOpenVDBReader's) is always read whole: its bricks and cube ranges are the
+   * source's, per piece.
    */
   vtkSetMacro(KeepHeldSlices, bool);
   vtkGetMacro(KeepHeldSlices, bool);

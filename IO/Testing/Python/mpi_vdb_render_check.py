@@ -2,13 +2,21 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """mpirun -np N python3 mpi_vdb_render_check.py <temp dir>
 
-A fog shell (from a pyopenvdb level-set sphere, written by rank 0) rendered by
-vtkParallelRayCastMapper straight from vtkPARCOpenVDBReader on N ranks: every rank's reader
-densifies only the slab (plus ghost layer) its piece asks for, never the whole bounding box,
-and rank 0's composited image equals the serial render of the whole grid in the same run
-(early termination off: to 1e-5 per channel) for several views, with a seeded random transfer
-function. Prints OK on rank 0."""
+vtkParallelRayCastMapper on N ranks renders straight from vtkPARCOpenVDBReader, sparse: every
+rank's reader answers the rank's piece request with the cube bricks of its slab plus ghost
+layer only (clipped on read), never the whole grid and never dense samples. Rank 0's composited
+image equals the serial (sparse) render of the whole grid in the same run (early termination
+off: to 1e-5 per channel) on grids pyopenvdb writes here (a narrow-band level set whose inside
+is an inactive tile, blobs with a constant active tile and a non-unit voxel size), several views
+with seeded random transfer functions (parc_datasets; some shaded), a transfer function that
+makes the background visible, and the dense path (SparseOutput off) once. Checked on every
+rank, every case: its sparse volume covers its slab plus at most one ghost sample, with cube
+ranges over its slab alone, it holds fewer bricks than the serial volume and the ranks together
+under 3/4 of N times as many (a rank that read the whole grid fails), and the non-empty cubes
+summed over the ranks are the serial count. Prints OK on rank 0."""
+import math
 import os
+import random
 import sys
 
 from mpi4py import MPI
@@ -30,16 +38,39 @@ controller = vtkMPIController()
 controller.Initialize()
 rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
 path = os.path.join(os.path.abspath(sys.argv[1]), f"mpi_vdb_render_check_{size}.vdb")
+# name: (world centre, scalar range of the random transfer functions, background)
+GRIDS = {"shell": ((1.0, 2.0, -3.0), (-3.0, 3.0), 3.0),
+         "blobs": ((0.0, 0.0, 0.0), (0.0, 1.6), 0.05)}
 if rank == 0:
-    sphere = vdb.createLevelSetSphere(radius=14.0, center=(1.0, 2.0, -3.0), voxelSize=1.0, halfWidth=3.0)
-    sphere.name = "sphere"
-    vdb.write(path, grids=[sphere])
+    sphere = vdb.createLevelSetSphere(radius=14.0, center=GRIDS["shell"][0], voxelSize=1.0,
+                                      halfWidth=3.0)
+    sphere.name = "shell"
+    blobs = vdb.FloatGrid(GRIDS["blobs"][2])
+    blobs.name = "blobs"
+    blobs.fill((-18, -16, -14), (-9, -8, -3), 0.6, True)  # a constant active tile
+    acc = blobs.getAccessor()
+    rng = random.Random(7)
+    for _ in range(4):
+        c = [rng.uniform(-14, 14) for _ in range(3)]
+        r = rng.uniform(2.0, 3.5)
+        peak = rng.uniform(0.5, 1.0)
+        R = int(math.ceil(3 * r))
+        for z in range(int(c[2]) - R, int(c[2]) + R + 1):
+            for y in range(int(c[1]) - R, int(c[1]) + R + 1):
+                for x in range(int(c[0]) - R, int(c[0]) + R + 1):
+                    v = peak * math.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / (2 * r * r))
+                    if v > 1e-3:
+                        acc.setValueOn((x, y, z), acc.getValue((x, y, z)) + v)
+    blobs.transform = vdb.createLinearTransform(voxelSize=0.75)
+    vdb.write(path, grids=[sphere, blobs])
 comm.Barrier()
 
 
-def scene(controller):
+def scene(controller, grid, sparse):
     reader = vtkparc.vtkPARCOpenVDBReader()
     reader.SetFileName(path)
+    reader.SetGridName(grid)
+    reader.SetSparseOutput(sparse)
     mapper = vtkparc.vtkParallelRayCastMapper()
     mapper.SetController(controller)
     mapper.SetInputConnection(reader.GetOutputPort())
@@ -55,40 +86,95 @@ def scene(controller):
     return reader, mapper, volume, ren, rw
 
 
-preader, pmapper, pvolume, pren, prw = scene(controller)
-if rank == 0:
-    sreader, smapper, svolume, sren, srw = scene(None)
+def background_visible(lo, hi, background):
+    """Unshaded; the background (inactive space) gets a little opacity, so it must render."""
+    return {"opacity": [(lo, 0.0), (0.5 * (lo + hi), 0.35), (background, 0.02), (hi, 0.02)],
+            "color": [(lo, 0.9, 0.2, 0.1), (hi, 0.1, 0.4, 0.9)], "shade": False}
 
-worst = 0.0
+
 views = [(0, 0, 1), (1, 0, 0), (0.6, 0.5, 0.7), (-0.3, 0.8, -0.5)]
-for k, direction in enumerate(views):
-    tf = random_transfer_function(40 + k, (-3.0, 3.0))
-    scenes = [(preader, pmapper, pvolume, pren, prw)] + ([(sreader, smapper, svolume, sren, srw)] if rank == 0 else [])
-    images = []
-    for reader, mapper, volume, ren, rw in scenes:
+cases = []  # (grid, sparse, view, transfer function)
+for g, (grid, (centre, trange, background)) in enumerate(GRIDS.items()):
+    for k, direction in enumerate(views):
+        cases.append((grid, True, direction, random_transfer_function(40 + 10 * g + k, trange)))
+    tf = background_visible(trange[0], trange[1], background)
+    if grid == "blobs":
+        tf["opacity"] = [(trange[0], 0.03), (trange[1], 0.5)]
+    cases.append((grid, True, views[2], tf))
+cases.append(("shell", False, views[2], random_transfer_function(44, GRIDS["shell"][1])))
+
+scenes = {}
+worst = 0.0
+failures = []
+for n, (grid, sparse, direction, tf) in enumerate(cases):
+    key = (grid, sparse)
+    if key not in scenes:
+        scenes[key] = (scene(controller, grid, sparse), scene(None, grid, sparse) if rank == 0 else None)
+    images, counts = [], []
+    for s in [scenes[key][0]] + ([scenes[key][1]] if rank == 0 else []):
+        reader, mapper, volume, ren, rw = s
         volume.SetProperty(volume_property_from(tf))
         cam = ren.GetActiveCamera()
-        centre = (1.0, 2.0, -3.0)
+        centre = GRIDS[grid][0]
         cam.SetFocalPoint(*centre)
         cam.SetPosition(*(c + 80 * d for c, d in zip(centre, direction)))
         cam.SetViewUp(*((0, 1, 0) if abs(direction[1]) < 0.7 else (0, 0, 1)))
         cam.SetClippingRange(0.1, 500)
         rw.Render()
-        images.append(vtk_to_numpy(mapper.GetLastImage().GetPointData().GetArray("RGBA")).copy() if rank == 0 else None)
-    # What each rank's reader produced: its slab, not the whole box.
-    ext = preader.GetOutput().GetExtent()
-    whole = preader.GetActiveBoundingBox()
-    extents = comm.gather(ext, root=0)
+        if rank == 0:
+            images.append(vtk_to_numpy(mapper.GetLastImage().GetPointData().GetArray("RGBA")).copy())
+        counts.append(mapper.GetNumberOfNonEmptyCubes())
+    # What this rank's reader produced: its slab and ghost layer, sparse, not the whole grid.
+    preader, pmapper = scenes[key][0][0], scenes[key][0][1]
+    out = preader.GetOutput()
+    piece = [0] * 6
+    pmapper.GetPieceExtent(piece)
+    axis = pmapper.GetSlabAxis()
+    volume = vtkparc.vtkPARCSparseVolume.GetData(out)
+    ext = list(out.GetExtent())
+    mine = {"piece": piece, "extent": ext, "arrays": out.GetPointData().GetNumberOfArrays(),
+            "sparse": volume is not None,
+            "bricks": volume.GetNumberOfBricks() if volume is not None else 0,
+            "cube extent": list(volume.GetCubeExtent()) if volume is not None else None,
+            "cubes": counts[0]}
+    ranks = comm.gather(mine, root=0)
     if rank == 0:
         err = float(np.abs(images[0] - images[1]).max())
         worst = max(worst, err)
-        points = [(e[1] - e[0] + 1) * (e[3] - e[2] + 1) * (e[5] - e[4] + 1) for e in extents]
-        box = (whole[1] - whole[0] + 1) * (whole[3] - whole[2] + 1) * (whole[5] - whole[4] + 1)
-        if size > 1 and max(points) >= box:
-            print(f"MISMATCH view {k}: a rank densified the whole box: extents {extents}", flush=True)
-            worst = 1.0
-        print(f"N={size} view {k}: max |parallel - serial| = {err:.2e}, max alpha "
-              f"{float(images[1][:, 3].max()):.3f}; samples per rank {points} of {box}", flush=True)
+        serial = vtkparc.vtkPARCSparseVolume.GetData(scenes[key][1][0].GetOutput())
+        serial_bricks = serial.GetNumberOfBricks() if serial is not None else 0
+        problems = []
+        if sum(r["cubes"] for r in ranks) != counts[1]:
+            problems.append(f"non-empty cubes {[r['cubes'] for r in ranks]} sum to "
+                            f"{sum(r['cubes'] for r in ranks)}, serial {counts[1]}")
+        for i, r in enumerate(ranks):
+            p, e = r["piece"], r["extent"]
+            if p[2 * axis] > p[2 * axis + 1]:
+                continue  # a rank without slabs reads one slice
+            if sparse != r["sparse"] or (sparse and r["arrays"] != 0) or (sparse and serial is None):
+                problems.append(f"rank {i}: sparse {r['sparse']} (asked {sparse}), "
+                                f"{r['arrays']} point arrays")
+            if not (p[2 * axis] - 1 <= e[2 * axis] <= p[2 * axis] and
+                    p[2 * axis + 1] <= e[2 * axis + 1] <= p[2 * axis + 1] + 1):
+                problems.append(f"rank {i}: read {e} for its piece {p}")
+            if sparse and r["cube extent"] != p:
+                problems.append(f"rank {i}: cube ranges over {r['cube extent']}, piece {p}")
+            if sparse and size > 1 and r["bricks"] >= serial_bricks:
+                problems.append(f"rank {i}: {r['bricks']} bricks, the whole grid has {serial_bricks}")
+        # A rank that read the whole grid holds all its bricks: N times them together. A ghost
+        # layer (shaded) adds a layer of bricks at each inner plane (up to 2x on these thin slabs).
+        total = sum(r["bricks"] for r in ranks)
+        if sparse and size > 1 and total >= 0.75 * size * serial_bricks:
+            problems.append(f"the ranks hold {total} bricks together, the whole grid {serial_bricks}")
+        if problems:
+            failures.append(f"case {n}: " + "; ".join(problems))
+        print(f"N={size} case {n} ({grid}, {'sparse' if sparse else 'dense'}, shade {tf['shade']}):"
+              f" max |parallel - serial| = {err:.2e}, max alpha {float(images[1][:, 3].max()):.3f};"
+              f" bricks per rank {[r['bricks'] for r in ranks]} of {serial_bricks}; slabs "
+              f"{[r['piece'][2 * axis:2 * axis + 2] for r in ranks]} read "
+              f"{[r['extent'][2 * axis:2 * axis + 2] for r in ranks]}", flush=True)
 if rank == 0:
-    print("OK" if worst <= 1e-5 else f"MISMATCH {worst}", flush=True)
+    for f in failures:
+        print("MISMATCH", f, flush=True)
+    print("OK" if worst <= 1e-5 and not failures else f"MISMATCH worst {worst}", flush=True)
 controller.Finalize(1)
