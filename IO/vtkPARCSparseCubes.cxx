@@ -281,6 +281,10 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
   };
   auto same = [](float a, float b) { return a == b || (std::isnan(a) && std::isnan(b)); };
   const std::size_t brickSize = store.BrickSize();
+  // Two passes: which cubes need a brick first, so that the bricks are allocated once, at their
+  // size (a growing vector would hold up to twice the bricks while it reallocates).
+  constexpr std::int32_t Pending = 0;
+  std::size_t pending = 0;
   for (int k = 0; k < lattice.CubeDims[2]; ++k)
     for (int j = 0; j < lattice.CubeDims[1]; ++j)
       for (int i = 0; i < lattice.CubeDims[0]; ++i)
@@ -318,20 +322,35 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
         if (uniform)
         {
           store.UniformValue[c] = value;
-          continue;
         }
-        if (load && !(*load)[c])
+        else if (load && !(*load)[c])
         {
           store.BrickOf[c] = BrickStore::NotLoaded;
+        }
+        else
+        {
+          store.BrickOf[c] = Pending;
+          ++pending;
+        }
+      }
+  if (pending > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) ||
+    pending > std::numeric_limits<std::size_t>::max() / (brickSize ? brickSize : 1))
+  {
+    throw std::bad_alloc();
+  }
+  store.Bricks.reserve(pending * brickSize);
+  for (int k = 0; k < lattice.CubeDims[2]; ++k)
+    for (int j = 0; j < lattice.CubeDims[1]; ++j)
+      for (int i = 0; i < lattice.CubeDims[0]; ++i)
+      {
+        const std::int64_t c = lattice.CubeIndex(i, j, k);
+        if (store.BrickOf[c] != Pending)
+        {
           continue;
         }
         const std::size_t b = store.Bricks.size() / brickSize;
-        if (b > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-        {
-          throw std::bad_alloc();
-        }
         store.BrickOf[c] = static_cast<std::int32_t>(b);
-        store.Bricks.resize(store.Bricks.size() + brickSize);
+        store.Bricks.resize(store.Bricks.size() + brickSize); // within the reserve: no copy
         float* out = store.Bricks.data() + b * brickSize;
         const int d0 = store.BrickDim(0), d1 = store.BrickDim(1), d2 = store.BrickDim(2);
         for (int lz = 0; lz < d2; ++lz)
@@ -366,6 +385,8 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
           store.Bricks.resize(b * brickSize);
         }
       }
+  // The reserve's end that constant bricks left unused was never written: those pages are not
+  // resident (no shrink_to_fit, which would copy every brick).
 }
 
 template void BuildBrickStore<openvdb::FloatTree>(const openvdb::FloatTree&,
