@@ -9,7 +9,8 @@ image equals the serial (sparse) render of the whole grid in the same run (early
 off: to 1e-5 per channel) on grids pyopenvdb writes here (a narrow-band level set whose inside
 is an inactive tile, blobs with a constant active tile and a non-unit voxel size), several views
 with seeded random transfer functions (parc_datasets; some shaded), a transfer function that
-makes the background visible, and the dense path (SparseOutput off) once. Checked on every
+makes the background visible, the dense path (SparseOutput off) once, and the view-dependent
+cost model (slabs move with the camera: a sparse piece that moves is read again). Checked on every
 rank, every case: its sparse volume covers its slab plus at most one ghost sample, with cube
 ranges over its slab alone, it holds fewer bricks than the serial volume and the ranks together
 under 3/4 of N times as many (a rank that read the whole grid fails), and the non-empty cubes
@@ -66,7 +67,7 @@ if rank == 0:
 comm.Barrier()
 
 
-def scene(controller, grid, sparse):
+def scene(controller, grid, sparse, cost):
     reader = vtkparc.vtkPARCOpenVDBReader()
     reader.SetFileName(path)
     reader.SetGridName(grid)
@@ -75,6 +76,7 @@ def scene(controller, grid, sparse):
     mapper.SetController(controller)
     mapper.SetInputConnection(reader.GetOutputPort())
     mapper.EarlyRayTerminationOff()
+    mapper.SetCostModel(cost)
     volume = vtkVolume()
     volume.SetMapper(mapper)
     ren = vtkRenderer()
@@ -93,23 +95,28 @@ def background_visible(lo, hi, background):
 
 
 views = [(0, 0, 1), (1, 0, 0), (0.6, 0.5, 0.7), (-0.3, 0.8, -0.5)]
-cases = []  # (grid, sparse, view, transfer function)
+CUBES, VIEW = vtkparc.vtkParallelRayCastMapper.CUBES, vtkparc.vtkParallelRayCastMapper.VIEW
+cases = []  # (grid, sparse, view, transfer function, cost model)
 for g, (grid, (centre, trange, background)) in enumerate(GRIDS.items()):
     for k, direction in enumerate(views):
-        cases.append((grid, True, direction, random_transfer_function(40 + 10 * g + k, trange)))
+        cases.append((grid, True, direction, random_transfer_function(40 + 10 * g + k, trange), CUBES))
     tf = background_visible(trange[0], trange[1], background)
     if grid == "blobs":
         tf["opacity"] = [(trange[0], 0.03), (trange[1], 0.5)]
-    cases.append((grid, True, views[2], tf))
-cases.append(("shell", False, views[2], random_transfer_function(44, GRIDS["shell"][1])))
+    cases.append((grid, True, views[2], tf, CUBES))
+cases.append(("shell", False, views[2], random_transfer_function(44, GRIDS["shell"][1]), CUBES))
+# Balanced for the view: slabs move with the camera, and a sparse piece is read again whole.
+tf = random_transfer_function(61, GRIDS["blobs"][1])
+cases += [("blobs", True, direction, tf, VIEW) for direction in views[:3]]
 
 scenes = {}
 worst = 0.0
 failures = []
-for n, (grid, sparse, direction, tf) in enumerate(cases):
-    key = (grid, sparse)
+for n, (grid, sparse, direction, tf, cost) in enumerate(cases):
+    key = (grid, sparse, cost)
     if key not in scenes:
-        scenes[key] = (scene(controller, grid, sparse), scene(None, grid, sparse) if rank == 0 else None)
+        scenes[key] = (scene(controller, grid, sparse, cost),
+                       scene(None, grid, sparse, cost) if rank == 0 else None)
     images, counts = [], []
     for s in [scenes[key][0]] + ([scenes[key][1]] if rank == 0 else []):
         reader, mapper, volume, ren, rw = s
@@ -168,7 +175,8 @@ for n, (grid, sparse, direction, tf) in enumerate(cases):
             problems.append(f"the ranks hold {total} bricks together, the whole grid {serial_bricks}")
         if problems:
             failures.append(f"case {n}: " + "; ".join(problems))
-        print(f"N={size} case {n} ({grid}, {'sparse' if sparse else 'dense'}, shade {tf['shade']}):"
+        print(f"N={size} case {n} ({grid}, {'sparse' if sparse else 'dense'}, shade {tf['shade']}, "
+              f"cost model {cost}):"
               f" max |parallel - serial| = {err:.2e}, max alpha {float(images[1][:, 3].max()):.3f};"
               f" bricks per rank {[r['bricks'] for r in ranks]} of {serial_bricks}; slabs "
               f"{[r['piece'][2 * axis:2 * axis + 2] for r in ranks]} read "
