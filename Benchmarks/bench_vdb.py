@@ -16,8 +16,11 @@ includes). 2048^3:
 256^3 (the dense comparison):
   render-N    the mapper on the reader's output at 512^2 on N ranks (each reads its slab):
               load (first frame, reading included) and median frame time of the next frames;
-              dense (SparseOutput off) on 1 and 4 ranks, sparse on 1 rank
-2048^3 sparse: render-1 through the bricks (the mapper's serial path, PARC level 8)
+              dense (SparseOutput off) on 1 and 4 ranks, sparse on 1 and 4 ranks
+2048^3 sparse: render-1 and render-4 through the bricks (PARC level 8); under MPI each rank's
+              reader clips on read to its slab and ghost layer and builds only its bricks.
+Per rank (render rows): peak resident memory, the reader's executions and their seconds (a
+re-balance that moves a rank's slab reads it again), the sparse volume's MiB and bricks.
 Writes vdb.csv (one row per measurement) and prints a table."""
 import csv
 import json
@@ -124,6 +127,9 @@ def worker(kind, path, arg):
         rw.SetSize(512, 512)
         rw.SetOffScreenRendering(1)
         rw.AddRenderer(ren)
+        reads = []  # the reader's executions on this rank: (start, seconds)
+        r.AddObserver("StartEvent", lambda o, e: reads.append([time.perf_counter(), None]))
+        r.AddObserver("EndEvent", lambda o, e: reads[-1].__setitem__(1, time.perf_counter() - reads[-1][0]))
         times = []
         for k in range(int(frames)):
             ren.ResetCamera()
@@ -137,6 +143,11 @@ def worker(kind, path, arg):
         sparse = vtkparc.vtkPARCSparseVolume.GetData(r.GetOutput())
         scalars = r.GetOutput().GetPointData().GetScalars()
         held = MPI.COMM_WORLD.gather(scalars.GetNumberOfTuples() if scalars else 0, root=0)
+        mine = {"reads": len(reads), "read_s": round(sum(x[1] or 0 for x in reads), 2),
+                "sparse_mib": round(sparse.GetMemoryBytes() / 2**20, 1) if sparse else 0,
+                "bricks": sparse.GetNumberOfBricks() if sparse else 0,
+                "extent": list(r.GetOutput().GetExtent())}
+        ranks_info = MPI.COMM_WORLD.gather(mine, root=0)
         if sparse:
             out.update(sparse_mib=round(sparse.GetMemoryBytes() / 2**20, 1), bricks=sparse.GetNumberOfBricks(),
                        brick_cubes=sparse.GetNumberOfCubes(), brick_cube_size=sparse.GetBrickCubeSize(0))
@@ -147,7 +158,11 @@ def worker(kind, path, arg):
             return
         out.update(ranks=controller.GetNumberOfProcesses(), load_seconds=times[0],
                    frame_seconds=statistics.median(times[1:]), frames=len(times) - 1,
-                   rank_rss_mib=[round(p, 1) for p in peaks], rank_samples=held)
+                   rank_rss_mib=[round(p, 1) for p in peaks], rank_samples=held,
+                   rank_reads=[x["reads"] for x in ranks_info], rank_read_seconds=[x["read_s"] for x in ranks_info],
+                   rank_sparse_mib=[x["sparse_mib"] for x in ranks_info],
+                   rank_bricks=[x["bricks"] for x in ranks_info],
+                   rank_z=[x["extent"][4:6] for x in ranks_info])
         controller.Finalize(1)
     out["rss_mib"] = round(rss_mib(), 1)
     out["process_seconds"] = time.perf_counter() - t0
@@ -185,14 +200,16 @@ def main():
         rows.append(run(py + ["slab", big, str(planes)], env))
     rows.append(run(py + ["info", small, "0"], env))
     rows.append(run(py + ["sparse", small, "5"], env))
-    # The dense path (per-slab dense samples), 1 and 4 ranks, and the sparse path (bricks; serial
-    # only: under MPI the mapper reads dense slabs) on the same 256^3 shell.
-    for ranks, mode in ((1, "dense"), (4, "dense"), (1, "sparse")):
+    # The dense path (per-slab dense samples) and the sparse path (bricks of each rank's slab),
+    # 1 and 4 ranks, on the same 256^3 shell.
+    for ranks, mode in ((1, "dense"), (4, "dense"), (1, "sparse"), (4, "sparse")):
         rows.append(run(bench_common.XVFB + bench_common.mpirun(ranks) + py
                         + ["render", small, f"6,{mode},-1"], env))
     # 2048^3 sparse on one rank, cubes of 8 (level 8; the automatic level's cubes of 4 would
     # make 127M cube ranges, 2 GB of doubles each in the reader and the mapper).
-    rows.append(run(bench_common.XVFB + bench_common.mpirun(1) + py + ["render", big, "4,sparse,8"], env))
+    # 4 ranks: each holds the bricks of its slab and ghost layer only.
+    for ranks in (1, 4):
+        rows.append(run(bench_common.XVFB + bench_common.mpirun(ranks) + py + ["render", big, "4,sparse,8"], env))
     keys = sorted({k for r in rows for k in r})
     with open(os.path.join(args.out, "vdb.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
