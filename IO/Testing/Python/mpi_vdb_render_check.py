@@ -8,13 +8,13 @@ layer only (clipped on read), never the whole grid and never dense samples. Rank
 image equals the serial (sparse) render of the whole grid in the same run (early termination
 off: to 1e-5 per channel) on grids pyopenvdb writes here (a narrow-band level set whose inside
 is an inactive tile, blobs with a constant active tile and a non-unit voxel size), several views
-with seeded random transfer functions (parc_datasets; some shaded), a transfer function that
-makes the background visible, the dense path (SparseOutput off) once, and the view-dependent
-cost model (slabs move with the camera: a sparse piece that moves is read again). Checked on every
-rank, every case: its sparse volume covers its slab plus at most one ghost sample, with cube
-ranges over its slab alone, it holds fewer bricks than the serial volume and the ranks together
-under 3/4 of N times as many (a rank that read the whole grid fails), and the non-empty cubes
-summed over the ranks are the serial count. Prints OK on rank 0."""
+with seeded random transfer functions (parc_datasets; some shaded, one with gradient opacity),
+a transfer function that makes the background visible, the dense path (SparseOutput off) once,
+and the view-dependent cost model (slabs move with the camera: a sparse piece that moves is
+read again). Checked on every rank, every case: its sparse volume covers its slab plus at most
+one ghost sample, with cube ranges over its slab alone, it holds fewer bricks than the serial
+volume and the ranks together under 3/4 of N times as many (a rank that read the whole grid
+fails), and the non-empty cubes summed over the ranks are the serial count. Prints OK on rank 0."""
 import math
 import os
 import random
@@ -24,6 +24,7 @@ from mpi4py import MPI
 import numpy as np
 import pyopenvdb as vdb
 from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 from vtkmodules.vtkParallelMPI import vtkMPIController
 from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
@@ -105,6 +106,10 @@ for g, (grid, (centre, trange, background)) in enumerate(GRIDS.items()):
         tf["opacity"] = [(trange[0], 0.03), (trange[1], 0.5)]
     cases.append((grid, True, views[2], tf, CUBES))
 cases.append(("shell", False, views[2], random_transfer_function(44, GRIDS["shell"][1]), CUBES))
+# Shaded with gradient opacity: its table spans [0, the largest gradient], which the ranks
+# reduce from the samples they own (their ghost layers' one-sided differences left out).
+tf = dict(random_transfer_function(62, GRIDS["shell"][1]), shade=True, gradient=[(0.0, 0.1), (0.6, 1.0)])
+cases.append(("shell", True, views[2], tf, CUBES))
 # Balanced for the view: slabs move with the camera, and a sparse piece is read again whole.
 tf = random_transfer_function(61, GRIDS["blobs"][1])
 cases += [("blobs", True, direction, tf, VIEW) for direction in views[:3]]
@@ -120,7 +125,13 @@ for n, (grid, sparse, direction, tf, cost) in enumerate(cases):
     images, counts = [], []
     for s in [scenes[key][0]] + ([scenes[key][1]] if rank == 0 else []):
         reader, mapper, volume, ren, rw = s
-        volume.SetProperty(volume_property_from(tf))
+        prop = volume_property_from(tf)
+        if "gradient" in tf:
+            gradient = vtkPiecewiseFunction()
+            for x, a in tf["gradient"]:
+                gradient.AddPoint(x, a)
+            prop.SetGradientOpacity(gradient)
+        volume.SetProperty(prop)
         cam = ren.GetActiveCamera()
         centre = GRIDS[grid][0]
         cam.SetFocalPoint(*centre)
