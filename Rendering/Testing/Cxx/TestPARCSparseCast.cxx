@@ -403,6 +403,75 @@ void TestSparseErrors()
   PARC_CHECK(bricks.GetNumberOfConstantBricks() == 1,
     "a store of one value needs one constant brick, got %zu", bricks.GetNumberOfConstantBricks());
 }
+// ComputeBrickGradientSlices (a rank's gradient maxima from its bricks) equals the dense
+// ComputeGradientSlices of the same box, bit for bit: per slice along each axis, over a random
+// box of owned samples (a slab without its ghost layers, or any box), in the unit of a given
+// range, on boxes that are the whole lattice or a slab of it with ghost layers.
+void TestBrickGradientSlices()
+{
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0, 1);
+  int cases = 0;
+  for (int round = 0; round < 24; ++round)
+  {
+    const std::array<int, 3> d = { { 20 + static_cast<int>(rng() % 12),
+      18 + static_cast<int>(rng() % 12), 19 + static_cast<int>(rng() % 12) } };
+    const float background = static_cast<float>(u(rng) * 0.2);
+    const std::vector<float> grid = MakeSparseGrid(d, background, 0.5f, rng);
+    const int c = 3 + round % 6;
+    const int cubeSize[3] = { c, c, c };
+    BrickStore store;
+    StoreFromDense(grid, CubeLattice::FromCubeSize(d.data(), cubeSize), 1, nullptr, store);
+    const int axis = round % 3;
+    std::array<int, 3> origin = { { 0, 0, 0 } }, dims = d;
+    if (round % 2)
+    {
+      origin[axis] = static_cast<int>(rng() % (d[axis] / 3));
+      dims[axis] = d[axis] / 2;
+    }
+    std::vector<float> dense(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+    for (int z = 0; z < dims[2]; ++z)
+      for (int y = 0; y < dims[1]; ++y)
+        for (int x = 0; x < dims[0]; ++x)
+        {
+          dense[At(dims, x, y, z)] = grid[At(d, x + origin[0], y + origin[1], z + origin[2])];
+        }
+    VolumeSamples<float> volume;
+    volume.Data = dense.data();
+    volume.Dims = dims;
+    volume.Spacing = { { 0.7 + 0.6 * u(rng), 0.7 + 0.6 * u(rng), 0.7 + 0.6 * u(rng) } };
+    // The range of the whole volume, wider than the box's: the unit every rank takes.
+    const double lo = background - u(rng), hi = 2.0 + 3 * u(rng);
+    int box[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      box[2 * a] = a == axis ? 1 : static_cast<int>(rng() % 3);
+      box[2 * a + 1] = dims[a] - 1 - (a == axis ? 1 : static_cast<int>(rng() % 3));
+    }
+    const int first = static_cast<int>(rng() % 3),
+              last = dims[axis] - 1 - static_cast<int>(rng() % 3);
+    for (int withBox = 0; withBox < 2; ++withBox)
+    {
+      std::vector<double> want, got;
+      double unitWant = 0, unitGot = 0;
+      ComputeGradientSlices(
+        volume, lo, hi, axis, first, last, nullptr, want, unitWant, withBox ? box : nullptr);
+      ComputeBrickGradientSlices(store, origin, dims, volume.Spacing, lo, hi, axis, first, last,
+        withBox ? box : nullptr, got, unitGot);
+      double most = 0;
+      for (double m : want)
+      {
+        most = std::max(most, m);
+      }
+      PARC_CHECK(want == got && unitWant == unitGot && most > 0,
+        "round %d (axis %d, box %d): brick gradient slices differ from the dense ones (unit %g vs "
+        "%g, %zu vs %zu slices, largest %g)",
+        round, axis, withBox, unitGot, unitWant, got.size(), want.size(), most);
+      ++cases;
+    }
+  }
+  std::printf("%d brick gradient slice cases compared with the dense ones\n", cases);
+}
 } // anonymous namespace
 
 int TestPARCSparseCast(int, char*[])
@@ -410,6 +479,7 @@ int TestPARCSparseCast(int, char*[])
   vtkSMPTools::SetBackend("STDThread");
   TestSparseEqualsDense();
   TestSparseErrors();
+  TestBrickGradientSlices();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;
 }
