@@ -442,6 +442,16 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
   vtkInformation* request, vtkInformationVector** inInfo, vtkInformationVector* outInfo)
 {
   vtkInternals& in = *this->Internals;
+  if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
+  {
+    // Watch the producer before its first execution (the renderer's bounds update, before
+    // Render()): a watch begun in Render() marks it modified, and the first frame would read
+    // the input twice (a whole slab of a large VDB grid, per rank).
+    if (vtkAlgorithm* producer = this->GetInputAlgorithm())
+    {
+      in.Producer.Watch(producer);
+    }
+  }
   if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()) && this->Controller &&
     this->Controller->GetNumberOfProcesses() > 1 && inInfo[0]->GetNumberOfInformationObjects() > 0)
   {
