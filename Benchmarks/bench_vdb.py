@@ -15,7 +15,8 @@ includes). 2048^3:
               this machine has, so the dense path over 2048^3 does not fit on 1 or 4 ranks
 256^3 (the dense comparison):
   render-N    the mapper on the reader's output at 512^2 on N ranks (each reads its slab):
-              load (first frame, reading included) and median frame time of the next frames;
+              load (first frame from ResetCamera on, reading included) and median frame time of
+              the next frames;
               dense (SparseOutput off) on 1 and 4 ranks, sparse on 1 and 4 ranks
 2048^3 sparse: render-1 and render-4 through the bricks (PARC level 8); under MPI each rank's
               reader clips on read to its slab and ghost layer and builds only its bricks.
@@ -132,11 +133,12 @@ def worker(kind, path, arg):
         r.AddObserver("EndEvent", lambda o, e: reads[-1].__setitem__(1, time.perf_counter() - reads[-1][0]))
         times = []
         for k in range(int(frames)):
+            # Timed from ResetCamera: serially its bounds update reads the input (the load).
+            t = time.perf_counter()
             ren.ResetCamera()
             ren.GetActiveCamera().Azimuth(20 + 7 * k)
             ren.GetActiveCamera().Elevation(15)
             ren.ResetCameraClippingRange()
-            t = time.perf_counter()
             rw.Render()
             times.append(time.perf_counter() - t)
         peaks = MPI.COMM_WORLD.gather(rss_mib(), root=0)
