@@ -521,8 +521,11 @@ void ComputeSceneCubeRanges(
       r.Lattice.CubeDims != ranges.Lattice.CubeDims)
     {
       throw std::invalid_argument("the sparse input's cubes (" +
-        std::to_string(r.Lattice.CubeSize[0]) + " cells) are not the lattice asked for (" +
-        std::to_string(ranges.Lattice.CubeSize[0]) + " cells): update the source");
+        std::to_string(r.Lattice.CubeSize[0]) + " cells, from sample " + std::to_string(at[0]) +
+        " " + std::to_string(at[1]) + " " + std::to_string(at[2]) +
+        ") are not the lattice asked for (" + std::to_string(ranges.Lattice.CubeSize[0]) +
+        " cells, from sample " + std::to_string(origin[0]) + " " + std::to_string(origin[1]) + " " +
+        std::to_string(origin[2]) + "): update the source");
     }
     ranges = r;
     return;
