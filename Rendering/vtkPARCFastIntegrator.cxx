@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -87,7 +88,8 @@ struct RayIntegrator
   RayIntegrator(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
     bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-    std::uint64_t offsetBits, const CellMask* cells, bool avx2, const BrickSampling* bricks)
+    std::uint64_t offsetBits, const CellMask* cells, bool avx2, const BrickSampling* bricks,
+    const float* colorRGB1)
     : S(sampler)
     , Tables(tables)
     , Shading(shading)
@@ -101,6 +103,7 @@ struct RayIntegrator
     , Cells(cells)
     , AVX2(avx2)
     , Bricks(bricks)
+    , ColorRGB1(colorRGB1)
   {
   }
 
@@ -118,6 +121,7 @@ struct RayIntegrator
   const CellMask* Cells;       // the second skipping level, or null
   bool AVX2;                   // take chunks with the AVX2 copy of the passes
   const BrickSampling* Bricks; // Sparse: where the samples are
+  const float* ColorRGB1;      // the colour table as (r, g, b, 1) per entry (PadColors)
 
   // Per ray.
   float O[3], D[3];
@@ -173,9 +177,13 @@ struct RayIntegrator
     while (k0 < k1 && !this->Done)
     {
       const int n = static_cast<int>(std::min<std::int64_t>(Chunk - this->Pending, k1 - k0));
+      // k0 + i as k0's double plus i's: the same exact value (below 2^53), in a loop of
+      // 32-bit conversions and adds that vectorises (64-bit conversions do not before AVX-512).
+      const double first = static_cast<double>(k0);
+      double* queue = this->K + this->Pending;
       for (int i = 0; i < n; ++i)
       {
-        this->K[this->Pending + i] = static_cast<double>(k0 + i);
+        queue[i] = first + static_cast<double>(i);
       }
       this->Pending += n;
       k0 += n;
@@ -254,7 +262,7 @@ private:
     const float* opacity = gradientSize > 1 && Gradient ? this->Tables.Opacity.data()
                                                         : this->Tables.CorrectedOpacity.data();
     const float exponent = static_cast<float>(this->Tables.CorrectionExponent);
-    const float* color = this->Tables.Color.data();
+    const float* color = this->ColorRGB1;
     const int size = this->Tables.Size;
     const float sizeLast = static_cast<float>(size - 1);
     const TableCoordinate<T> coordinate = this->Coordinate;
@@ -283,6 +291,10 @@ private:
     // pass over positions computes them in vector registers.
     const int maskRow = Masked ? this->Cells->WordsPerRow : 0;
     const int maskPlane = Masked ? maskRow * V.Dims[1] : 0;
+    // Voxel offsets in 32 bits where the volume has fewer than 2^31 voxels, so that the pass
+    // over positions computes them in vector registers too.
+    const bool narrow = !Sparse && sz * V.Dims[2] <= std::numeric_limits<int>::max();
+    const int sy32 = narrow ? static_cast<int>(sy) : 0, sz32 = narrow ? static_cast<int>(sz) : 0;
     const std::uint64_t offsetBits = this->OffsetBits;
     const auto load = [offsetBits](T v) { return LoadSample<T, Offset>(v, offsetBits); };
 
@@ -291,6 +303,7 @@ private:
     float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
     int Entry[Chunk];
     std::int64_t Base[Chunk];
+    int Base32[Chunk];
     const T* Corner[Sparse ? Chunk : 1]; // Sparse: each kept sample's cell corner in its brick
     T Raw[8][Chunk];
 
@@ -317,6 +330,13 @@ private:
         Word[i] = Zi[i] * maskPlane + Yi[i] * maskRow + (Xi[i] >> 6);
       }
     }
+    if (narrow)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        Base32[i] = Xi[i] + sy32 * Yi[i] + sz32 * Zi[i];
+      }
+    }
     // Which: a clear bit means every value of the cell is transparent (the kept indices are
     // written unconditionally and advanced when kept: no branch).
     int kept = 0;
@@ -339,7 +359,7 @@ private:
       }
       else
       {
-        Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+        Base[j] = narrow ? Base32[i] : Xi[i] + sy * Yi[i] + sz * Zi[i];
       }
     }
     if (linear)
@@ -404,8 +424,12 @@ private:
       const float* a = opacity + Entry[j];
       A[j] = a[0] + Fr[j] * (a[1] - a[0]);
     }
-    // In order: shading, compositing, termination.
-    float c0 = this->C[0], c1 = this->C[1], c2 = this->C[2], c3 = this->C[3];
+    // In order: shading, compositing, termination. The colour and the accumulated colour are
+    // four lanes (r, g, b and 1 or alpha): one lerp and one update per sample, each lane the
+    // same operations as LookupColor and the compositing written out per channel (the entries'
+    // 1s lerp to exactly 1, so alpha += w * 1 is alpha += w): the same bits.
+    using Float4 = float __attribute__((vector_size(16)));
+    Float4 c = { this->C[0], this->C[1], this->C[2], this->C[3] };
     float depth = this->Depth;
     std::int64_t visible = 0;
     bool done = false;
@@ -418,10 +442,10 @@ private:
         continue;
       }
       // LookupColor at the same entry and fraction (a > 0: the value is not NaN).
-      const float* e = color + 3 * Entry[j];
-      const float f = Fr[j];
-      float rgb[3] = { e[0] + f * (e[3] - e[0]), e[1] + f * (e[4] - e[1]),
-        e[2] + f * (e[5] - e[2]) };
+      Float4 e0, e1;
+      std::memcpy(&e0, color + 4 * Entry[j], sizeof(e0));
+      std::memcpy(&e1, color + 4 * Entry[j] + 4, sizeof(e1));
+      Float4 rgb = e0 + Fr[j] * (e1 - e0);
       if (Gradient)
       {
         float g[3];
@@ -455,26 +479,25 @@ private:
         }
         if (shade)
         {
-          this->Lighting.Shade(g, this->Half, rgb);
+          float shaded[3] = { rgb[0], rgb[1], rgb[2] };
+          this->Lighting.Shade(g, this->Half, shaded);
+          rgb = Float4{ shaded[0], shaded[1], shaded[2], 1.0f };
         }
       }
       ++visible;
       depth = depth == InfF ? Tk[Kept[j]] : depth;
-      const float w = (1.0f - c3) * a;
-      c0 += w * rgb[0];
-      c1 += w * rgb[1];
-      c2 += w * rgb[2];
-      c3 += w;
-      if (c3 >= stop)
+      const float w = (1.0f - c[3]) * a;
+      c += w * rgb;
+      if (c[3] >= stop)
       {
         done = true;
         break;
       }
     }
-    this->C[0] = c0;
-    this->C[1] = c1;
-    this->C[2] = c2;
-    this->C[3] = c3;
+    this->C[0] = c[0];
+    this->C[1] = c[1];
+    this->C[2] = c[2];
+    this->C[3] = c[3];
     this->Depth = depth;
     this->Done = done;
     // Counted up to the sample that stopped the ray, as if the samples were taken one by one.
@@ -483,6 +506,21 @@ private:
     this->Visible += visible;
   }
 };
+
+// The colour table as (r, g, b, 1) per entry, for RayIntegrator's four-lane lerp and
+// compositing (a few KiB: 4 floats per table entry, made once per cast).
+void PadColors(const ClassificationTables& tables, std::vector<float>& rgb1)
+{
+  const std::size_t n = static_cast<std::size_t>(tables.Size);
+  rgb1.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rgb1[4 * i] = tables.Color[3 * i];
+    rgb1[4 * i + 1] = tables.Color[3 * i + 1];
+    rgb1[4 * i + 2] = tables.Color[3 * i + 2];
+    rgb1[4 * i + 3] = 1.0f;
+  }
+}
 
 // First sample index at or after t (samples at k * step).
 inline std::int64_t FirstSampleAt(double t, double step)
@@ -496,10 +534,11 @@ RayIntegrator<T, Offset, Sparse> MakeRay(RayIntegrator<T, Offset, Sparse>*,
   const Sampler<T, Offset>& sampler, const ClassificationTables& tables, const CastOptions& options,
   const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
   bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*, const BrickSampling* bricks)
+  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*, const BrickSampling* bricks,
+  const float* colorRGB1)
 {
   return RayIntegrator<T, Offset, Sparse>(sampler, tables, shading, lighting, volume, needGradient,
-    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options), bricks);
+    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options), bricks, colorRGB1);
 }
 
 template <typename T, bool Offset>
@@ -507,7 +546,8 @@ PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<
   const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
   const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes, const BrickSampling*)
+  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes, const BrickSampling*,
+  const float*)
 {
   return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
     volume, needGradient, coordinate, gradientScale, terminate, offsetBits, *cubes);
@@ -572,6 +612,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   // Segments: which cube each cell lies in (PreIntegratedRay's midpoint rule).
   std::unique_ptr<CubeOfCell> cubeOfCell(
     segments ? new CubeOfCell(occupancy, volume.Dims) : nullptr);
+  // Samples: the colour table in four lanes (RayIntegrator's compositing).
+  std::vector<float> colorRGB1;
+  if (!segments)
+  {
+    PadColors(tables, colorRGB1);
+  }
 
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
@@ -579,7 +625,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
         volume, needGradient, coordinate, gradientScale,
         static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get(),
-        bricks);
+        bricks, colorRGB1.data());
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
