@@ -77,6 +77,26 @@ inline void SparseGradient<float>(const BrickSampling* bricks, const VolumeSampl
   bricks->Gradient(volume, p, corner, f, g);
 }
 
+// Two neighbours along x of 8- or 16-bit integer data read as one integer: four loads per
+// trilinear cell instead of eight. Little-endian: the lower address is in the low bits.
+template <typename T, bool = std::is_integral<T>::value && sizeof(T) <= 2>
+struct XPair
+{
+  static constexpr bool Enabled = false;
+  using Type = std::uint32_t;
+  static T Low(Type) { return T(); }
+  static T High(Type) { return T(); }
+};
+template <typename T>
+struct XPair<T, true>
+{
+  static constexpr bool Enabled = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+  using Type = typename std::conditional<sizeof(T) == 1, std::uint16_t, std::uint32_t>::type;
+  static constexpr unsigned Bits = 8 * sizeof(T);
+  static T Low(Type p) { return static_cast<T>(p & ((1u << Bits) - 1)); }
+  static T High(Type p) { return static_cast<T>(p >> Bits); }
+};
+
 template <typename T, bool Offset, bool Sparse = false>
 struct RayIntegrator
 {
@@ -303,9 +323,14 @@ private:
     float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
     int Entry[Chunk];
     std::int64_t Base[Chunk];
-    int Base32[Chunk];
+    int Base32[Chunk], Packed32[Chunk];
     const T* Corner[Sparse ? Chunk : 1]; // Sparse: each kept sample's cell corner in its brick
     T Raw[8][Chunk];
+    // The corners along x in pairs (XPair), where x is not flat.
+    using Pair = typename XPair<T>::Type;
+    constexpr bool Pairs = XPair<T>::Enabled && !Sparse;
+    const bool paired = Pairs && linear && dx == 1;
+    Pair P[4][Pairs ? Chunk : 1];
 
     // Where: positions, clamped into the volume (Sampler::Locate).
     for (int i = 0; i < n; ++i)
@@ -346,27 +371,55 @@ private:
       Kept[kept] = i;
       kept += keep ? 1 : 0;
     }
-    // The kept samples packed to the front: their cells and fractions.
-    for (int j = 0; j < kept; ++j)
-    {
-      const int i = Kept[j];
-      Fx[j] = X[i];
-      Fy[j] = Y[i];
-      Fz[j] = Z[i];
-      if (Sparse)
-      {
-        Corner[j] = BrickCell<T>(bricks, Xi[i], Yi[i], Zi[i]);
-      }
-      else
-      {
-        Base[j] = narrow ? Base32[i] : Xi[i] + sy * Yi[i] + sz * Zi[i];
-      }
-    }
-    if (linear)
+    // The kept samples packed to the front: their cells and fractions. Where every position
+    // is kept (a chunk inside visible matter, most of them on dense scenes) they are already
+    // in place.
+    const bool inPlace = narrow && kept == n;
+    const float* fx = inPlace ? X : Fx;
+    const float* fy = inPlace ? Y : Fy;
+    const float* fz = inPlace ? Z : Fz;
+    const int* base32 = inPlace ? Base32 : Packed32;
+    if (!inPlace)
     {
       for (int j = 0; j < kept; ++j)
       {
-        const T* q = Sparse ? Corner[j] : data + Base[j];
+        const int i = Kept[j];
+        Fx[j] = X[i];
+        Fy[j] = Y[i];
+        Fz[j] = Z[i];
+        if (Sparse)
+        {
+          Corner[j] = BrickCell<T>(bricks, Xi[i], Yi[i], Zi[i]);
+        }
+        else if (narrow)
+        {
+          Packed32[j] = Base32[i];
+        }
+        else
+        {
+          Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+        }
+      }
+    }
+    // The kept sample j's low corner, as a voxel offset.
+    const auto base = [narrow, base32, &Base](int j)
+    { return narrow ? static_cast<std::int64_t>(base32[j]) : Base[j]; };
+    if (paired)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const T* q = data + base(j);
+        std::memcpy(&P[0][j], q, sizeof(Pair));
+        std::memcpy(&P[1][j], q + dy, sizeof(Pair));
+        std::memcpy(&P[2][j], q + dz, sizeof(Pair));
+        std::memcpy(&P[3][j], q + dy + dz, sizeof(Pair));
+      }
+    }
+    else if (linear)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const T* q = Sparse ? Corner[j] : data + base(j);
         Raw[0][j] = q[0];
         Raw[1][j] = q[dx];
         Raw[2][j] = q[dy];
@@ -383,13 +436,13 @@ private:
       {
         if (Sparse)
         {
-          Raw[0][j] = Corner[j][(Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
-            (Fz[j] >= 0.5f ? dz : 0)];
+          Raw[0][j] = Corner[j][(fx[j] >= 0.5f ? dx : 0) + (fy[j] >= 0.5f ? dy : 0) +
+            (fz[j] >= 0.5f ? dz : 0)];
         }
         else
         {
-          Raw[0][j] = data[Base[j] + (Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
-            (Fz[j] >= 0.5f ? dz : 0)];
+          Raw[0][j] = data[base(j) + (fx[j] >= 0.5f ? dx : 0) + (fy[j] >= 0.5f ? dy : 0) +
+            (fz[j] >= 0.5f ? dz : 0)];
         }
       }
     }
@@ -402,14 +455,25 @@ private:
       Entry[j] = e;
       Fr[j] = u - static_cast<float>(e);
     };
-    if (linear)
+    if (paired)
+    {
+      using X = XPair<T>;
+      for (int j = 0; j < kept; ++j)
+      {
+        entry(j,
+          Trilinear(load(X::Low(P[0][j])), load(X::High(P[0][j])), load(X::Low(P[1][j])),
+            load(X::High(P[1][j])), load(X::Low(P[2][j])), load(X::High(P[2][j])),
+            load(X::Low(P[3][j])), load(X::High(P[3][j])), fx[j], fy[j], fz[j]));
+      }
+    }
+    else if (linear)
     {
       for (int j = 0; j < kept; ++j)
       {
         entry(j,
           Trilinear(load(Raw[0][j]), load(Raw[1][j]), load(Raw[2][j]), load(Raw[3][j]),
-            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), Fx[j], Fy[j],
-            Fz[j]));
+            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), fx[j], fy[j],
+            fz[j]));
       }
     }
     else
@@ -452,16 +516,16 @@ private:
         if (Sparse)
         {
           const int corner[3] = { Xi[Kept[j]], Yi[Kept[j]], Zi[Kept[j]] };
-          const float fraction[3] = { Fx[j], Fy[j], Fz[j] };
+          const float fraction[3] = { fx[j], fy[j], fz[j] };
           SparseGradient(bricks, V, Corner[j], corner, fraction, g);
         }
         else
         {
           Cell cell;
-          cell.Base = Base[j];
-          cell.F[0] = Fx[j];
-          cell.F[1] = Fy[j];
-          cell.F[2] = Fz[j];
+          cell.Base = base(j);
+          cell.F[0] = fx[j];
+          cell.F[1] = fy[j];
+          cell.F[2] = fz[j];
           cell.Corner[0] = Xi[Kept[j]];
           cell.Corner[1] = Yi[Kept[j]];
           cell.Corner[2] = Zi[Kept[j]];
