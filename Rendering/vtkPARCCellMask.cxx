@@ -187,6 +187,78 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
 }
 } // anonymous namespace
 
+namespace
+{
+// Whether the bits x0..x1 (inclusive) of a row are all set.
+bool AllSet(const std::uint64_t* row, int x0, int x1)
+{
+  for (int x = x0; x <= x1;)
+  {
+    const int last = std::min(x1, x | 63); // the last bit in x's word
+    const int length = last - x + 1;
+    const std::uint64_t bits = (length == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << length) - 1)
+      << (x & 63);
+    if ((row[x >> 6] & bits) != bits)
+    {
+      return false;
+    }
+    x = last + 1;
+  }
+  return true;
+}
+
+// CellMask::FullCubes: cube (i, j, k) holds the cells with low corners i c + Origin ..
+// (i + 1) c - 1 + Origin in the caster's index space, clipped to the cells samples fall in
+// (0 .. max(dims - 2, 0), the samplers' clamp); a cube with none of them is not full.
+void FindFullCubes(const Occupancy& cubes, CellMask& mask)
+{
+  const CubeLattice& L = cubes.Lattice;
+  mask.FullCubes.assign(static_cast<std::size_t>(L.GetNumberOfCubes()), 0);
+  int last[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    last[a] = std::max(mask.Dims[a] - 2, 0);
+  }
+  vtkSMPTools::For(0, L.CubeDims[2],
+    [&](vtkIdType k0, vtkIdType k1)
+    {
+      for (int k = static_cast<int>(k0); k < k1; ++k)
+      {
+        for (int j = 0; j < L.CubeDims[1]; ++j)
+        {
+          for (int i = 0; i < L.CubeDims[0]; ++i)
+          {
+            const std::int64_t cube = L.CubeIndex(i, j, k);
+            if (!cubes.NonEmpty[cube])
+            {
+              continue;
+            }
+            const int c[3] = { i, j, k };
+            int lo[3], hi[3];
+            bool some = true;
+            for (int a = 0; a < 3; ++a)
+            {
+              lo[a] = std::max(c[a] * L.CubeSize[a] + cubes.Origin[a], 0);
+              hi[a] = std::min((c[a] + 1) * L.CubeSize[a] - 1 + cubes.Origin[a], last[a]);
+              some = some && lo[a] <= hi[a];
+            }
+            bool full = some;
+            for (int z = lo[2]; full && z <= hi[2]; ++z)
+            {
+              for (int y = lo[1]; full && y <= hi[1]; ++y)
+              {
+                const std::int64_t row = y + static_cast<std::int64_t>(mask.Dims[1]) * z;
+                full = AllSet(mask.Words.data() + row * mask.WordsPerRow, lo[0], hi[0]);
+              }
+            }
+            mask.FullCubes[cube] = full ? 1 : 0;
+          }
+        }
+      }
+    });
+}
+} // anonymous namespace
+
 //------------------------------------------------------------------------------
 template <typename T>
 std::int64_t BuildCellMask(const VolumeSamples<T>& volume, const ClassificationTables& tables,
@@ -200,11 +272,14 @@ std::int64_t BuildCellMask(const VolumeSamples<T>& volume, const ClassificationT
     return 0;
   }
   const SampleOffset offset = ChooseSampleOffset<T>(tables);
-  if (std::is_integral<T>::value && offset.Bits != 0)
+  const std::int64_t set = std::is_integral<T>::value && offset.Bits != 0
+    ? Build<T, std::is_integral<T>::value>(volume, tables, cubes, mask, offset)
+    : Build<T, false>(volume, tables, cubes, mask, SampleOffset());
+  if (!mask.IsEmpty())
   {
-    return Build<T, std::is_integral<T>::value>(volume, tables, cubes, mask, offset);
+    FindFullCubes(cubes, mask);
   }
-  return Build<T, false>(volume, tables, cubes, mask, SampleOffset());
+  return set;
 }
 
 #define VTKPARC_INSTANTIATE(T)                                                                     \

@@ -43,6 +43,14 @@ struct VTKPARCRENDERING_EXPORT CellMask
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   int WordsPerRow = 0;
   std::vector<std::uint64_t> Words;
+  /**
+   * Per cube of the lattice the mask was built with (in Occupancy::NonEmpty's order): 1 where
+   * every cell that a sample in the cube falls in has its bit set. The fast integrator does not
+   * test the bits of samples in runs of such cubes (on dense scenes, most non-empty cubes):
+   * testing fewer bits never changes the picture, since a clear bit only drops samples of zero
+   * opacity. One byte per cube (a 64th of a byte per voxel with cubes of 4^3 cells).
+   */
+  std::vector<std::uint8_t> FullCubes;
 
   bool IsEmpty() const { return this->Words.empty(); }
 
@@ -59,7 +67,10 @@ struct VTKPARCRENDERING_EXPORT CellMask
   /// Cells whose bit is set.
   std::int64_t CountSet() const;
 
-  std::size_t GetMemorySize() const { return this->Words.size() * sizeof(std::uint64_t); }
+  std::size_t GetMemorySize() const
+  {
+    return this->Words.size() * sizeof(std::uint64_t) + this->FullCubes.size();
+  }
 };
 
 /**
@@ -68,7 +79,7 @@ struct VTKPARCRENDERING_EXPORT CellMask
  * the cells in and next to the non-empty cubes of `cubes` (their lattice placed at
  * cubes.Origin) are examined; every other cell lies in empty cubes and stays clear, which is
  * exact for it too. Threaded over z with vtkSMPTools; the result does not depend on the
- * thread count. Returns the number of cells set.
+ * thread count. Also finds the mask's FullCubes. Returns the number of cells set.
  */
 template <typename T>
 std::int64_t BuildCellMask(const VolumeSamples<T>& volume, const ClassificationTables& tables,

@@ -154,6 +154,7 @@ struct RayIntegrator
   std::int64_t Positions, Samples, Visible;
   bool Done;
   int Pending;
+  bool Tested; // whether a sample queued is to be tested against the cell mask
   // The sample indices queued, as doubles (exact below 2^53; converted once, where they are
   // queued, so that the pass over positions has no 64-bit conversion to hold it scalar).
   double K[Chunk];
@@ -172,6 +173,7 @@ struct RayIntegrator
     this->Positions = this->Samples = this->Visible = 0;
     this->Done = false;
     this->Pending = 0;
+    this->Tested = false;
     if (this->Shading.Enabled)
     {
       // Towards the eye, in the data frame.
@@ -191,11 +193,13 @@ struct RayIntegrator
     }
   }
 
-  // Queue the samples [k0, k1); true once the ray is opaque enough to stop.
-  bool Add(std::int64_t k0, std::int64_t k1)
+  // Queue the samples [k0, k1); true once the ray is opaque enough to stop. `tested`: whether
+  // their cell mask bits are to be tested (not where every cell they fall in is set).
+  bool Add(std::int64_t k0, std::int64_t k1, bool tested = true)
   {
     while (k0 < k1 && !this->Done)
     {
+      this->Tested = this->Tested || tested;
       const int n = static_cast<int>(std::min<std::int64_t>(Chunk - this->Pending, k1 - k0));
       // k0 + i as k0's double plus i's: the same exact value (below 2^53), in a loop of
       // 32-bit conversions and adds that vectorises (64-bit conversions do not before AVX-512).
@@ -228,15 +232,17 @@ struct RayIntegrator
 private:
   void Take()
   {
+    const bool masked = this->Cells && this->Tested;
     if (this->NeedGradient)
     {
-      this->Cells ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
+      masked ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
     }
     else
     {
-      this->Cells ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
+      masked ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
     }
     this->Pending = 0;
+    this->Tested = false;
   }
 
   // One copy per (gradient needed, cell mask present), so that neither test is in a loop.
@@ -659,6 +665,11 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     ? &occupancy.Cells
     : nullptr;
 
+  // Where every cell of a cube is set, its samples need no test (CellMask::FullCubes).
+  const std::uint8_t* fullCubes = cells && cells->FullCubes.size() == occupancy.NonEmpty.size()
+    ? cells->FullCubes.data()
+    : nullptr;
+
   // Segments under a sample window: the segment that crosses into the window has its front in
   // the piece before, whose non-empty cubes this piece does not know; every ray that enters the
   // window from there takes it, whatever this piece's own bounds say.
@@ -808,8 +819,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               {
                 break;
               }
-              // ... then through a run of non-empty ones, to the first empty cube or the end.
+              // ... then through a run of non-empty ones, to the first empty cube or the end,
+              // noting whether every one of them is full (CellMask::FullCubes).
               const double runStart = cubes.GetEntry();
+              std::uint8_t full = fullCubes ? fullCubes[cubes.GetCubeIndex()] : 0;
               while (!cubes.IsLast())
               {
                 cubes.Advance();
@@ -817,6 +830,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 {
                   break;
                 }
+                full &= full ? fullCubes[cubes.GetCubeIndex()] : 0;
               }
               const bool endsInside = filled(); // the run reached the ray's last cube
               const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
@@ -828,7 +842,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                   (segments ? 1 : 0));
               if (k0 < k1)
               {
-                done = ray.Add(k0, k1);
+                done = ray.Add(k0, k1, !full);
                 nextK = k1;
               }
               more = !endsInside && !cubes.IsLast();

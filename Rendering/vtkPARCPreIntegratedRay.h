@@ -239,7 +239,8 @@ struct PreIntegratedRay
   // The segments ending at samples [k0, k1); true once the ray is opaque enough to stop.
   // They are queued (with the samples before a run that its first segment needs) and taken a
   // chunk at a time, chunks filling across runs, as RayIntegrator does with samples.
-  bool Add(std::int64_t k0, std::int64_t k1)
+  // (the cell mask is for samples: `tested` is not used here)
+  bool Add(std::int64_t k0, std::int64_t k1, bool /*tested*/ = true)
   {
     for (std::int64_t k = k0; k < k1 && !this->Done; ++k)
     {

@@ -531,6 +531,71 @@ void CheckInstructionSets(const char* name, const VolumeSamples<T>& volume,
     MaxDifference(b, image));
 }
 
+// CellMask::FullCubes against its meaning: every sample position in a full cube (random points
+// of its box in the lattice, moved to the caster's index space by the occupancy's Origin and
+// clamped as the samplers clamp) falls in a cell whose bit is set; and a cube that is not full
+// has a clear cell among those its positions fall in.
+void CheckFullCubes(const char* name, const Occupancy& occ, std::mt19937& rng)
+{
+  const CellMask& mask = occ.Cells;
+  const CubeLattice& L = occ.Lattice;
+  PARC_CHECK(mask.FullCubes.size() == occ.NonEmpty.size(), "%s: %zu full-cube flags for %zu cubes",
+    name, mask.FullCubes.size(), occ.NonEmpty.size());
+  if (mask.FullCubes.size() != occ.NonEmpty.size())
+  {
+    return;
+  }
+  const SampleGrid grid(mask.Dims);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int full = 0, notFull = 0, wrong = 0;
+  for (int k = 0; k < L.CubeDims[2]; ++k)
+  {
+    for (int j = 0; j < L.CubeDims[1]; ++j)
+    {
+      for (int i = 0; i < L.CubeDims[0]; ++i)
+      {
+        const int c[3] = { i, j, k };
+        const bool isFull = mask.FullCubes[L.CubeIndex(i, j, k)] != 0;
+        // The cells of the cube's positions, found by visiting positions on a fine grid plus
+        // random ones (every cell of a cube of a few cells is met).
+        bool allSet = true, any = false;
+        for (int r = 0; r < 400; ++r)
+        {
+          int cell[3];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a)
+          {
+            const double f = r < 343 ? ((r /
+                                          (a == 0      ? 1
+                                              : a == 1 ? 7
+                                                       : 49)) %
+                                           7 +
+                                         0.5) /
+                7
+                                     : unit(rng);
+            const double x = (c[a] + f) * L.CubeSize[a] + occ.Origin[a];
+            inside = inside && x >= 0 && x <= grid.Max[a];
+            cell[a] =
+              grid.Corner(static_cast<float>(std::min<double>(std::max(x, 0.0), grid.Max[a])), a);
+          }
+          if (!inside)
+          {
+            continue;
+          }
+          any = true;
+          allSet = allSet && mask.Get(cell[0], cell[1], cell[2]);
+        }
+        wrong += isFull && !(any && allSet) ? 1 : 0;
+        wrong += !isFull && any && allSet && occ.NonEmpty[L.CubeIndex(i, j, k)] ? 1 : 0;
+        full += isFull ? 1 : 0;
+        notFull += isFull ? 0 : 1;
+      }
+    }
+  }
+  PARC_CHECK(wrong == 0, "%s: %d cubes flagged full (or not) wrongly (%d full, %d not)", name,
+    wrong, full, notFull);
+}
+
 template <typename T>
 void CheckCellMask(const char* name, const std::vector<T>& samples, const int dims[3], double lo,
   double hi, std::mt19937& rng)
@@ -568,6 +633,14 @@ void CheckCellMask(const char* name, const std::vector<T>& samples, const int di
   PARC_CHECK(wrong == 0, "%s: %d samples with opacity > 0 in cells the mask clears", name, wrong);
   PARC_CHECK(set == occ.Cells.CountSet(), "%s: %lld cells reported set, %lld are", name,
     static_cast<long long>(set), static_cast<long long>(occ.Cells.CountSet()));
+  CheckFullCubes(name, occ, rng);
+  {
+    // A piece's lattice placed off the caster's sample 0, as a rank's is.
+    Occupancy shifted = occ;
+    shifted.Origin = { { -1, 2, -3 } };
+    BuildCellMask(volume, tables, shifted, shifted.Cells);
+    CheckFullCubes(name, shifted, rng);
+  }
 
   const double eye[3] = { dims[0] * 0.5 + 7, dims[1] * 0.5 - 40, dims[2] * 0.5 - 60 };
   const double target[3] = { dims[0] * 0.5, dims[1] * 0.5, dims[2] * 0.5 };
