@@ -500,6 +500,7 @@ private:
     // 1s lerp to exactly 1, so alpha += w * 1 is alpha += w): the same bits.
     using Float4 = float __attribute__((vector_size(16)));
     Float4 c = { this->C[0], this->C[1], this->C[2], this->C[3] };
+    float alpha = this->C[3];
     float depth = this->Depth;
     std::int64_t visible = 0;
     bool done = false;
@@ -555,10 +556,16 @@ private:
         }
       }
       ++visible;
-      depth = depth == InfF ? Tk[Kept[j]] : depth;
-      const float w = (1.0f - c[3]) * a;
+      if (__builtin_expect(depth == InfF, 0)) // the ray's first visible sample only
+      {
+        depth = Tk[Kept[j]];
+      }
+      // alpha is c's last lane, kept as a scalar too (the same add), so that the loop does not
+      // take it out of the vector twice per sample.
+      const float w = (1.0f - alpha) * a;
       c += w * rgb;
-      if (c[3] >= stop)
+      alpha += w;
+      if (alpha >= stop)
       {
         done = true;
         break;
@@ -567,7 +574,7 @@ private:
     this->C[0] = c[0];
     this->C[1] = c[1];
     this->C[2] = c[2];
-    this->C[3] = c[3];
+    this->C[3] = alpha;
     this->Depth = depth;
     this->Done = done;
     // Counted up to the sample that stopped the ray, as if the samples were taken one by one.
