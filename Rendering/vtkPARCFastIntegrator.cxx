@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -76,6 +77,26 @@ inline void SparseGradient<float>(const BrickSampling* bricks, const VolumeSampl
   bricks->Gradient(volume, p, corner, f, g);
 }
 
+// Two neighbours along x of 8- or 16-bit integer data read as one integer: four loads per
+// trilinear cell instead of eight. Little-endian: the lower address is in the low bits.
+template <typename T, bool = std::is_integral<T>::value && sizeof(T) <= 2>
+struct XPair
+{
+  static constexpr bool Enabled = false;
+  using Type = std::uint32_t;
+  static T Low(Type) { return T(); }
+  static T High(Type) { return T(); }
+};
+template <typename T>
+struct XPair<T, true>
+{
+  static constexpr bool Enabled = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+  using Type = typename std::conditional<sizeof(T) == 1, std::uint16_t, std::uint32_t>::type;
+  static constexpr unsigned Bits = 8 * sizeof(T);
+  static T Low(Type p) { return static_cast<T>(p & ((1u << Bits) - 1)); }
+  static T High(Type p) { return static_cast<T>(p >> Bits); }
+};
+
 template <typename T, bool Offset, bool Sparse = false>
 struct RayIntegrator
 {
@@ -87,7 +108,8 @@ struct RayIntegrator
   RayIntegrator(const Sampler<T, Offset>& sampler, const ClassificationTables& tables,
     const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
     bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-    std::uint64_t offsetBits, const CellMask* cells, bool avx2, const BrickSampling* bricks)
+    std::uint64_t offsetBits, const CellMask* cells, bool avx2, const BrickSampling* bricks,
+    const float* colorRGB1)
     : S(sampler)
     , Tables(tables)
     , Shading(shading)
@@ -101,6 +123,7 @@ struct RayIntegrator
     , Cells(cells)
     , AVX2(avx2)
     , Bricks(bricks)
+    , ColorRGB1(colorRGB1)
   {
   }
 
@@ -118,6 +141,7 @@ struct RayIntegrator
   const CellMask* Cells;       // the second skipping level, or null
   bool AVX2;                   // take chunks with the AVX2 copy of the passes
   const BrickSampling* Bricks; // Sparse: where the samples are
+  const float* ColorRGB1;      // the colour table as (r, g, b, 1) per entry (PadColors)
 
   // Per ray.
   float O[3], D[3];
@@ -130,6 +154,7 @@ struct RayIntegrator
   std::int64_t Positions, Samples, Visible;
   bool Done;
   int Pending;
+  bool Tested; // whether a sample queued is to be tested against the cell mask
   // The sample indices queued, as doubles (exact below 2^53; converted once, where they are
   // queued, so that the pass over positions has no 64-bit conversion to hold it scalar).
   double K[Chunk];
@@ -148,6 +173,7 @@ struct RayIntegrator
     this->Positions = this->Samples = this->Visible = 0;
     this->Done = false;
     this->Pending = 0;
+    this->Tested = false;
     if (this->Shading.Enabled)
     {
       // Towards the eye, in the data frame.
@@ -167,15 +193,21 @@ struct RayIntegrator
     }
   }
 
-  // Queue the samples [k0, k1); true once the ray is opaque enough to stop.
-  bool Add(std::int64_t k0, std::int64_t k1)
+  // Queue the samples [k0, k1); true once the ray is opaque enough to stop. `tested`: whether
+  // their cell mask bits are to be tested (not where every cell they fall in is set).
+  bool Add(std::int64_t k0, std::int64_t k1, bool tested = true)
   {
     while (k0 < k1 && !this->Done)
     {
+      this->Tested = this->Tested || tested;
       const int n = static_cast<int>(std::min<std::int64_t>(Chunk - this->Pending, k1 - k0));
+      // k0 + i as k0's double plus i's: the same exact value (below 2^53), in a loop of
+      // 32-bit conversions and adds that vectorises (64-bit conversions do not before AVX-512).
+      const double first = static_cast<double>(k0);
+      double* queue = this->K + this->Pending;
       for (int i = 0; i < n; ++i)
       {
-        this->K[this->Pending + i] = static_cast<double>(k0 + i);
+        queue[i] = first + static_cast<double>(i);
       }
       this->Pending += n;
       k0 += n;
@@ -200,15 +232,17 @@ struct RayIntegrator
 private:
   void Take()
   {
+    const bool masked = this->Cells && this->Tested;
     if (this->NeedGradient)
     {
-      this->Cells ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
+      masked ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
     }
     else
     {
-      this->Cells ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
+      masked ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
     }
     this->Pending = 0;
+    this->Tested = false;
   }
 
   // One copy per (gradient needed, cell mask present), so that neither test is in a loop.
@@ -254,7 +288,7 @@ private:
     const float* opacity = gradientSize > 1 && Gradient ? this->Tables.Opacity.data()
                                                         : this->Tables.CorrectedOpacity.data();
     const float exponent = static_cast<float>(this->Tables.CorrectionExponent);
-    const float* color = this->Tables.Color.data();
+    const float* color = this->ColorRGB1;
     const int size = this->Tables.Size;
     const float sizeLast = static_cast<float>(size - 1);
     const TableCoordinate<T> coordinate = this->Coordinate;
@@ -283,6 +317,10 @@ private:
     // pass over positions computes them in vector registers.
     const int maskRow = Masked ? this->Cells->WordsPerRow : 0;
     const int maskPlane = Masked ? maskRow * V.Dims[1] : 0;
+    // Voxel offsets in 32 bits where the volume has fewer than 2^31 voxels, so that the pass
+    // over positions computes them in vector registers too.
+    const bool narrow = !Sparse && sz * V.Dims[2] <= std::numeric_limits<int>::max();
+    const int sy32 = narrow ? static_cast<int>(sy) : 0, sz32 = narrow ? static_cast<int>(sz) : 0;
     const std::uint64_t offsetBits = this->OffsetBits;
     const auto load = [offsetBits](T v) { return LoadSample<T, Offset>(v, offsetBits); };
 
@@ -291,8 +329,14 @@ private:
     float Fx[Chunk], Fy[Chunk], Fz[Chunk], Fr[Chunk], A[Chunk];
     int Entry[Chunk];
     std::int64_t Base[Chunk];
+    int Base32[Chunk], Packed32[Chunk];
     const T* Corner[Sparse ? Chunk : 1]; // Sparse: each kept sample's cell corner in its brick
     T Raw[8][Chunk];
+    // The corners along x in pairs (XPair), where x is not flat.
+    using Pair = typename XPair<T>::Type;
+    constexpr bool Pairs = XPair<T>::Enabled && !Sparse;
+    const bool paired = Pairs && linear && dx == 1;
+    Pair P[4][Pairs ? Chunk : 1];
 
     // Where: positions, clamped into the volume (Sampler::Locate).
     for (int i = 0; i < n; ++i)
@@ -317,6 +361,13 @@ private:
         Word[i] = Zi[i] * maskPlane + Yi[i] * maskRow + (Xi[i] >> 6);
       }
     }
+    if (narrow)
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        Base32[i] = Xi[i] + sy32 * Yi[i] + sz32 * Zi[i];
+      }
+    }
     // Which: a clear bit means every value of the cell is transparent (the kept indices are
     // written unconditionally and advanced when kept: no branch).
     int kept = 0;
@@ -326,27 +377,55 @@ private:
       Kept[kept] = i;
       kept += keep ? 1 : 0;
     }
-    // The kept samples packed to the front: their cells and fractions.
-    for (int j = 0; j < kept; ++j)
-    {
-      const int i = Kept[j];
-      Fx[j] = X[i];
-      Fy[j] = Y[i];
-      Fz[j] = Z[i];
-      if (Sparse)
-      {
-        Corner[j] = BrickCell<T>(bricks, Xi[i], Yi[i], Zi[i]);
-      }
-      else
-      {
-        Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
-      }
-    }
-    if (linear)
+    // The kept samples packed to the front: their cells and fractions. Where every position
+    // is kept (a chunk inside visible matter, most of them on dense scenes) they are already
+    // in place.
+    const bool inPlace = narrow && kept == n;
+    const float* fx = inPlace ? X : Fx;
+    const float* fy = inPlace ? Y : Fy;
+    const float* fz = inPlace ? Z : Fz;
+    const int* base32 = inPlace ? Base32 : Packed32;
+    if (!inPlace)
     {
       for (int j = 0; j < kept; ++j)
       {
-        const T* q = Sparse ? Corner[j] : data + Base[j];
+        const int i = Kept[j];
+        Fx[j] = X[i];
+        Fy[j] = Y[i];
+        Fz[j] = Z[i];
+        if (Sparse)
+        {
+          Corner[j] = BrickCell<T>(bricks, Xi[i], Yi[i], Zi[i]);
+        }
+        else if (narrow)
+        {
+          Packed32[j] = Base32[i];
+        }
+        else
+        {
+          Base[j] = Xi[i] + sy * Yi[i] + sz * Zi[i];
+        }
+      }
+    }
+    // The kept sample j's low corner, as a voxel offset.
+    const auto base = [narrow, base32, &Base](int j)
+    { return narrow ? static_cast<std::int64_t>(base32[j]) : Base[j]; };
+    if (paired)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const T* q = data + base(j);
+        std::memcpy(&P[0][j], q, sizeof(Pair));
+        std::memcpy(&P[1][j], q + dy, sizeof(Pair));
+        std::memcpy(&P[2][j], q + dz, sizeof(Pair));
+        std::memcpy(&P[3][j], q + dy + dz, sizeof(Pair));
+      }
+    }
+    else if (linear)
+    {
+      for (int j = 0; j < kept; ++j)
+      {
+        const T* q = Sparse ? Corner[j] : data + base(j);
         Raw[0][j] = q[0];
         Raw[1][j] = q[dx];
         Raw[2][j] = q[dy];
@@ -363,13 +442,13 @@ private:
       {
         if (Sparse)
         {
-          Raw[0][j] = Corner[j][(Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
-            (Fz[j] >= 0.5f ? dz : 0)];
+          Raw[0][j] = Corner[j][(fx[j] >= 0.5f ? dx : 0) + (fy[j] >= 0.5f ? dy : 0) +
+            (fz[j] >= 0.5f ? dz : 0)];
         }
         else
         {
-          Raw[0][j] = data[Base[j] + (Fx[j] >= 0.5f ? dx : 0) + (Fy[j] >= 0.5f ? dy : 0) +
-            (Fz[j] >= 0.5f ? dz : 0)];
+          Raw[0][j] = data[base(j) + (fx[j] >= 0.5f ? dx : 0) + (fy[j] >= 0.5f ? dy : 0) +
+            (fz[j] >= 0.5f ? dz : 0)];
         }
       }
     }
@@ -382,14 +461,25 @@ private:
       Entry[j] = e;
       Fr[j] = u - static_cast<float>(e);
     };
-    if (linear)
+    if (paired)
+    {
+      using X = XPair<T>;
+      for (int j = 0; j < kept; ++j)
+      {
+        entry(j,
+          Trilinear(load(X::Low(P[0][j])), load(X::High(P[0][j])), load(X::Low(P[1][j])),
+            load(X::High(P[1][j])), load(X::Low(P[2][j])), load(X::High(P[2][j])),
+            load(X::Low(P[3][j])), load(X::High(P[3][j])), fx[j], fy[j], fz[j]));
+      }
+    }
+    else if (linear)
     {
       for (int j = 0; j < kept; ++j)
       {
         entry(j,
           Trilinear(load(Raw[0][j]), load(Raw[1][j]), load(Raw[2][j]), load(Raw[3][j]),
-            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), Fx[j], Fy[j],
-            Fz[j]));
+            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), fx[j], fy[j],
+            fz[j]));
       }
     }
     else
@@ -404,8 +494,13 @@ private:
       const float* a = opacity + Entry[j];
       A[j] = a[0] + Fr[j] * (a[1] - a[0]);
     }
-    // In order: shading, compositing, termination.
-    float c0 = this->C[0], c1 = this->C[1], c2 = this->C[2], c3 = this->C[3];
+    // In order: shading, compositing, termination. The colour and the accumulated colour are
+    // four lanes (r, g, b and 1 or alpha): one lerp and one update per sample, each lane the
+    // same operations as LookupColor and the compositing written out per channel (the entries'
+    // 1s lerp to exactly 1, so alpha += w * 1 is alpha += w): the same bits.
+    using Float4 = float __attribute__((vector_size(16)));
+    Float4 c = { this->C[0], this->C[1], this->C[2], this->C[3] };
+    float alpha = this->C[3];
     float depth = this->Depth;
     std::int64_t visible = 0;
     bool done = false;
@@ -418,26 +513,26 @@ private:
         continue;
       }
       // LookupColor at the same entry and fraction (a > 0: the value is not NaN).
-      const float* e = color + 3 * Entry[j];
-      const float f = Fr[j];
-      float rgb[3] = { e[0] + f * (e[3] - e[0]), e[1] + f * (e[4] - e[1]),
-        e[2] + f * (e[5] - e[2]) };
+      Float4 e0, e1;
+      std::memcpy(&e0, color + 4 * Entry[j], sizeof(e0));
+      std::memcpy(&e1, color + 4 * Entry[j] + 4, sizeof(e1));
+      Float4 rgb = e0 + Fr[j] * (e1 - e0);
       if (Gradient)
       {
         float g[3];
         if (Sparse)
         {
           const int corner[3] = { Xi[Kept[j]], Yi[Kept[j]], Zi[Kept[j]] };
-          const float fraction[3] = { Fx[j], Fy[j], Fz[j] };
+          const float fraction[3] = { fx[j], fy[j], fz[j] };
           SparseGradient(bricks, V, Corner[j], corner, fraction, g);
         }
         else
         {
           Cell cell;
-          cell.Base = Base[j];
-          cell.F[0] = Fx[j];
-          cell.F[1] = Fy[j];
-          cell.F[2] = Fz[j];
+          cell.Base = base(j);
+          cell.F[0] = fx[j];
+          cell.F[1] = fy[j];
+          cell.F[2] = fz[j];
           cell.Corner[0] = Xi[Kept[j]];
           cell.Corner[1] = Yi[Kept[j]];
           cell.Corner[2] = Zi[Kept[j]];
@@ -455,26 +550,31 @@ private:
         }
         if (shade)
         {
-          this->Lighting.Shade(g, this->Half, rgb);
+          float shaded[3] = { rgb[0], rgb[1], rgb[2] };
+          this->Lighting.Shade(g, this->Half, shaded);
+          rgb = Float4{ shaded[0], shaded[1], shaded[2], 1.0f };
         }
       }
       ++visible;
-      depth = depth == InfF ? Tk[Kept[j]] : depth;
-      const float w = (1.0f - c3) * a;
-      c0 += w * rgb[0];
-      c1 += w * rgb[1];
-      c2 += w * rgb[2];
-      c3 += w;
-      if (c3 >= stop)
+      if (__builtin_expect(depth == InfF, 0)) // the ray's first visible sample only
+      {
+        depth = Tk[Kept[j]];
+      }
+      // alpha is c's last lane, kept as a scalar too (the same add), so that the loop does not
+      // take it out of the vector twice per sample.
+      const float w = (1.0f - alpha) * a;
+      c += w * rgb;
+      alpha += w;
+      if (alpha >= stop)
       {
         done = true;
         break;
       }
     }
-    this->C[0] = c0;
-    this->C[1] = c1;
-    this->C[2] = c2;
-    this->C[3] = c3;
+    this->C[0] = c[0];
+    this->C[1] = c[1];
+    this->C[2] = c[2];
+    this->C[3] = alpha;
     this->Depth = depth;
     this->Done = done;
     // Counted up to the sample that stopped the ray, as if the samples were taken one by one.
@@ -483,6 +583,21 @@ private:
     this->Visible += visible;
   }
 };
+
+// The colour table as (r, g, b, 1) per entry, for RayIntegrator's four-lane lerp and
+// compositing (a few KiB: 4 floats per table entry, made once per cast).
+void PadColors(const ClassificationTables& tables, std::vector<float>& rgb1)
+{
+  const std::size_t n = static_cast<std::size_t>(tables.Size);
+  rgb1.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rgb1[4 * i] = tables.Color[3 * i];
+    rgb1[4 * i + 1] = tables.Color[3 * i + 1];
+    rgb1[4 * i + 2] = tables.Color[3 * i + 2];
+    rgb1[4 * i + 3] = 1.0f;
+  }
+}
 
 // First sample index at or after t (samples at k * step).
 inline std::int64_t FirstSampleAt(double t, double step)
@@ -496,10 +611,11 @@ RayIntegrator<T, Offset, Sparse> MakeRay(RayIntegrator<T, Offset, Sparse>*,
   const Sampler<T, Offset>& sampler, const ClassificationTables& tables, const CastOptions& options,
   const ShadingParameters& shading, const Shader& lighting, const VolumeSamples<T>& volume,
   bool needGradient, const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*, const BrickSampling* bricks)
+  std::uint64_t offsetBits, const CellMask* cells, const CubeOfCell*, const BrickSampling* bricks,
+  const float* colorRGB1)
 {
   return RayIntegrator<T, Offset, Sparse>(sampler, tables, shading, lighting, volume, needGradient,
-    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options), bricks);
+    coordinate, gradientScale, terminate, offsetBits, cells, UseAVX2(options), bricks, colorRGB1);
 }
 
 template <typename T, bool Offset>
@@ -507,7 +623,8 @@ PreIntegratedRay<T, Offset> MakeRay(PreIntegratedRay<T, Offset>*, const Sampler<
   const ClassificationTables& tables, const CastOptions& options, const ShadingParameters& shading,
   const Shader& lighting, const VolumeSamples<T>& volume, bool needGradient,
   const TableCoordinate<T>& coordinate, float gradientScale, float terminate,
-  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes, const BrickSampling*)
+  std::uint64_t offsetBits, const CellMask*, const CubeOfCell* cubes, const BrickSampling*,
+  const float*)
 {
   return PreIntegratedRay<T, Offset>(sampler, tables, *options.PreIntegration, shading, lighting,
     volume, needGradient, coordinate, gradientScale, terminate, offsetBits, *cubes);
@@ -555,6 +672,11 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     ? &occupancy.Cells
     : nullptr;
 
+  // Where every cell of a cube is set, its samples need no test (CellMask::FullCubes).
+  const std::uint8_t* fullCubes = cells && cells->FullCubes.size() == occupancy.NonEmpty.size()
+    ? cells->FullCubes.data()
+    : nullptr;
+
   // Segments under a sample window: the segment that crosses into the window has its front in
   // the piece before, whose non-empty cubes this piece does not know; every ray that enters the
   // window from there takes it, whatever this piece's own bounds say.
@@ -572,6 +694,12 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   // Segments: which cube each cell lies in (PreIntegratedRay's midpoint rule).
   std::unique_ptr<CubeOfCell> cubeOfCell(
     segments ? new CubeOfCell(occupancy, volume.Dims) : nullptr);
+  // Samples: the colour table in four lanes (RayIntegrator's compositing).
+  std::vector<float> colorRGB1;
+  if (!segments)
+  {
+    PadColors(tables, colorRGB1);
+  }
 
   vtkSMPTools::For(ry0, ry1, 1,
     [&](vtkIdType j0, vtkIdType j1)
@@ -579,7 +707,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
         volume, needGradient, coordinate, gradientScale,
         static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get(),
-        bricks);
+        bricks, colorRGB1.data());
       for (vtkIdType j = j0; j < j1; ++j)
       {
         auto& stats = rowStats[j];
@@ -698,8 +826,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               {
                 break;
               }
-              // ... then through a run of non-empty ones, to the first empty cube or the end.
+              // ... then through a run of non-empty ones, to the first empty cube or the end,
+              // noting whether every one of them is full (CellMask::FullCubes).
               const double runStart = cubes.GetEntry();
+              std::uint8_t full = fullCubes ? fullCubes[cubes.GetCubeIndex()] : 0;
               while (!cubes.IsLast())
               {
                 cubes.Advance();
@@ -707,6 +837,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 {
                   break;
                 }
+                full &= full ? fullCubes[cubes.GetCubeIndex()] : 0;
               }
               const bool endsInside = filled(); // the run reached the ray's last cube
               const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
@@ -718,7 +849,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                   (segments ? 1 : 0));
               if (k0 < k1)
               {
-                done = ray.Add(k0, k1);
+                done = ray.Add(k0, k1, !full);
                 nextK = k1;
               }
               more = !endsInside && !cubes.IsLast();
