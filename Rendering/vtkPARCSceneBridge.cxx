@@ -646,6 +646,33 @@ void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, dou
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// Whether `f` is 1 at every gradient magnitude: clamped, with every node at 1 (between two
+// nodes of 1 the curve is 1 whatever its midpoint and sharpness). That is VTK's default gradient
+// opacity, which vtkVolumeProperty::GetGradientOpacity() creates whenever anyone asks for it (VTK's
+// fixed-point and GPU mappers do): it changes no opacity, and taking it would cost a gradient and
+// an opacity correction per sample (3x the casting time of an unshaded scene), so it is taken
+// as none.
+bool IsOneEverywhere(vtkPiecewiseFunction* f)
+{
+  if (!f || !f->GetClamping() || f->GetSize() < 1)
+  {
+    return false;
+  }
+  double node[4];
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    f->GetNodeValue(i, node);
+    if (node[1] != 1.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // anonymous namespace
+
 std::string GatherProperty(vtkVolume* vol, int blendMode, Scene& scene)
 {
   if (blendMode != vtkVolumeMapper::COMPOSITE_BLEND)
@@ -675,7 +702,8 @@ std::string GatherProperty(vtkVolume* vol, int blendMode, Scene& scene)
   {
     return "The colour transfer function is missing or has no points.";
   }
-  if (!scene.Property->GetDisableGradientOpacity() && scene.Property->HasGradientOpacity())
+  if (!scene.Property->GetDisableGradientOpacity() && scene.Property->HasGradientOpacity() &&
+    !IsOneEverywhere(scene.Property->GetGradientOpacity()))
   {
     scene.GradientOpacity = scene.Property->GetGradientOpacity();
   }

@@ -146,6 +146,32 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         vtkSMPTools.Initialize(0)
         self.assertTrue(np.array_equal(images[0], images[1]) and np.array_equal(images[0], images[2]))
 
+    def test_default_gradient_opacity_is_no_gradient_opacity(self):
+        # vtkVolumeProperty.GetGradientOpacity() creates a function of 1 everywhere (VTK's own
+        # mappers call it): the same picture, bit for bit, without gradients, as no function; a
+        # function that is not 1 everywhere (or not clamped) still counts. Curated and seeded
+        # random transfer functions.
+        data = neghip()
+        for seed in (-1, 0, 1, 2):
+            prop = scene_property("neghip", seed, data.GetPointData().GetScalars().GetRange())
+            prop.ShadeOff()
+            mapper, ren, rw = scene(data, prop, 96)
+            ren.ResetCamera()
+            ren.GetActiveCamera().Azimuth(25 + 40 * seed)
+            plain = self.render_rgba(mapper, rw)
+            self.assertGreater(plain[:, 3].max(), 0.05)
+            default = prop.GetGradientOpacity()
+            self.assertEqual(default.GetSize(), 2)  # VTK's default: what the rule has to catch
+            self.assertTrue(np.array_equal(plain, self.render_rgba(mapper, rw)), f"seed {seed}")
+            self.assertEqual(mapper.GetGradientMemory(), 0)
+            default.ClampingOff()
+            unclamped = self.render_rgba(mapper, rw)
+            self.assertFalse(np.array_equal(plain, unclamped), f"seed {seed}: clamping off ignored")
+            default.ClampingOn()
+            default.AddPoint(3.0, 0.4)
+            self.assertFalse(np.array_equal(plain, self.render_rgba(mapper, rw)),
+                             f"seed {seed}: a gradient opacity of 0.4 ignored")
+
     def test_gradients_at_the_samples_give_the_stored_picture(self):
         # Shaded, with gradient opacity: the table kept (default limit) and computed at the
         # samples (limit 0) are the same bits; the limit switches between them both ways.
