@@ -8,7 +8,6 @@ mapper renders the reader's output exactly as it renders the same samples handed
 vtkImageData; a transfer function that makes the background visible renders it.
 
     python3 TestPARCOpenVDBReaderPy.py <temp dir>"""
-import math
 import os
 import random
 import sys
@@ -27,6 +26,8 @@ import vtkparc
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "Scripts"))
 from parc_datasets import random_transfer_function, volume_property_from  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
+from parc_test_vdb import add_gaussian_blobs  # noqa: E402
 TEMP = os.path.abspath(sys.argv[1])
 del sys.argv[1]  # the rest is for unittest
 PATH = os.path.join(TEMP, "TestPARCOpenVDBReaderPy.vdb")
@@ -54,19 +55,7 @@ def make_grids(seed=3):
     rng = random.Random(seed)
     blobs = vdb.FloatGrid(0.0)
     blobs.name = "blobs"
-    acc = blobs.getAccessor()
-    for _ in range(4):
-        c = [rng.uniform(-15, 15) for _ in range(3)]
-        r = rng.uniform(2.0, 4.0)
-        peak = rng.uniform(0.5, 2.0)
-        R = int(math.ceil(3 * r))
-        for z in range(int(c[2]) - R, int(c[2]) + R + 1):
-            for y in range(int(c[1]) - R, int(c[1]) + R + 1):
-                for x in range(int(c[0]) - R, int(c[0]) + R + 1):
-                    d2 = (x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2
-                    v = peak * math.exp(-d2 / (2 * r * r))
-                    if v > 1e-3:
-                        acc.setValueOn((x, y, z), acc.getValue((x, y, z)) + v)
+    add_gaussian_blobs(blobs, rng, 4, 15, (2.0, 4.0), (0.5, 2.0))
     blobs.transform = vdb.createLinearTransform(voxelSize=0.75)
     return {"sphere": sphere, "fog": fog, "blobs": blobs}
 

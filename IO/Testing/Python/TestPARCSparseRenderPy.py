@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(ROOT, "Scripts"))
 from parc_datasets import random_transfer_function, volume_property_from  # noqa: E402
 sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
 from parc_test_scene import offscreen_scene  # noqa: E402
+from parc_test_vdb import add_gaussian_blobs  # noqa: E402
 TEMP = os.path.abspath(sys.argv[1])
 del sys.argv[1]  # the rest is for unittest
 PATH = os.path.join(TEMP, "TestPARCSparseRenderPy.vdb")
@@ -44,19 +45,7 @@ def make_grids(seed=12):
     blobs.name = "blobs"
     # A constant active tile (a uniform cube value other than the background) ...
     blobs.fill((-20, -20, -20), (-9, -12, -5), 0.6, True)
-    acc = blobs.getAccessor()
-    for _ in range(4):
-        c = [rng.uniform(-18, 18) for _ in range(3)]
-        r = rng.uniform(2.0, 4.0)
-        peak = rng.uniform(0.5, 1.5)
-        R = int(math.ceil(3 * r))
-        for z in range(int(c[2]) - R, int(c[2]) + R + 1):
-            for y in range(int(c[1]) - R, int(c[1]) + R + 1):
-                for x in range(int(c[0]) - R, int(c[0]) + R + 1):
-                    d2 = (x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2
-                    v = peak * math.exp(-d2 / (2 * r * r))
-                    if v > 1e-3:
-                        acc.setValueOn((x, y, z), acc.getValue((x, y, z)) + v)
+    add_gaussian_blobs(blobs, rng, 4, 18, (2.0, 4.0), (0.5, 1.5))
     blobs.transform = vdb.createLinearTransform(voxelSize=0.75)
     fog = vdb.FloatGrid(0.0)
     fog.name = "fog"

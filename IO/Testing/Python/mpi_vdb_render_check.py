@@ -15,7 +15,6 @@ read again). Checked on every rank, every case: its sparse volume covers its sla
 one ghost sample, with cube ranges over its slab alone, it holds fewer bricks than the serial
 volume and the ranks together under 3/4 of N times as many (a rank that read the whole grid
 fails), and the non-empty cubes summed over the ranks are the serial count. Prints OK on rank 0."""
-import math
 import os
 import random
 import sys
@@ -34,6 +33,8 @@ import vtkparc
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "Scripts"))
 from parc_datasets import random_transfer_function, volume_property_from  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "Testing", "Python"))
+from parc_test_vdb import add_gaussian_blobs  # noqa: E402
 
 comm = MPI.COMM_WORLD
 controller = vtkMPIController()
@@ -50,19 +51,7 @@ if rank == 0:
     blobs = vdb.FloatGrid(GRIDS["blobs"][2])
     blobs.name = "blobs"
     blobs.fill((-18, -16, -14), (-9, -8, -3), 0.6, True)  # a constant active tile
-    acc = blobs.getAccessor()
-    rng = random.Random(7)
-    for _ in range(4):
-        c = [rng.uniform(-14, 14) for _ in range(3)]
-        r = rng.uniform(2.0, 3.5)
-        peak = rng.uniform(0.5, 1.0)
-        R = int(math.ceil(3 * r))
-        for z in range(int(c[2]) - R, int(c[2]) + R + 1):
-            for y in range(int(c[1]) - R, int(c[1]) + R + 1):
-                for x in range(int(c[0]) - R, int(c[0]) + R + 1):
-                    v = peak * math.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / (2 * r * r))
-                    if v > 1e-3:
-                        acc.setValueOn((x, y, z), acc.getValue((x, y, z)) + v)
+    add_gaussian_blobs(blobs, random.Random(7), 4, 14, (2.0, 3.5), (0.5, 1.0))
     blobs.transform = vdb.createLinearTransform(voxelSize=0.75)
     vdb.write(path, grids=[sphere, blobs])
 comm.Barrier()
