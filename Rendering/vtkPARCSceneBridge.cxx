@@ -651,7 +651,7 @@ namespace
 // Whether `f` is 1 at every gradient magnitude: clamped, with every node at 1 (between two
 // nodes of 1 the curve is 1 whatever its midpoint and sharpness). That is VTK's default gradient
 // opacity, which vtkVolumeProperty::GetGradientOpacity() creates whenever anyone asks for it (VTK's
-// fixed-point and GPU mappers do): it changes no opacity, and taking it would cost a gradient and
+// fixed-point mapper does): it changes no opacity, and taking it would cost a gradient and
 // an opacity correction per sample (3x the casting time of an unshaded scene), so it is taken
 // as none.
 bool IsOneEverywhere(vtkPiecewiseFunction* f)

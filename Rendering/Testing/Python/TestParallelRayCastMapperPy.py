@@ -171,6 +171,12 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
             default.AddPoint(3.0, 0.4)
             self.assertFalse(np.array_equal(plain, self.render_rgba(mapper, rw)),
                              f"seed {seed}: a gradient opacity of 0.4 ignored")
+            # Turned off again (or back to 1 everywhere), the last render's function is gone.
+            prop.DisableGradientOpacityOn()
+            self.assertTrue(np.array_equal(plain, self.render_rgba(mapper, rw)), f"seed {seed}: disabled")
+            prop.DisableGradientOpacityOff()
+            default.RemovePoint(3.0)
+            self.assertTrue(np.array_equal(plain, self.render_rgba(mapper, rw)), f"seed {seed}: back to 1")
 
     def test_gradients_at_the_samples_give_the_stored_picture(self):
         # Shaded, with gradient opacity: the table kept (default limit) and computed at the
