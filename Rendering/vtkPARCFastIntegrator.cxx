@@ -585,7 +585,7 @@ private:
 };
 
 // The colour table as (r, g, b, 1) per entry, for RayIntegrator's four-lane lerp and
-// compositing (a few KiB: 4 floats per table entry, made once per cast).
+// compositing (4 floats per table entry: up to 1 MiB for 16-bit data; made once per cast).
 void PadColors(const ClassificationTables& tables, std::vector<float>& rgb1)
 {
   const std::size_t n = static_cast<std::size_t>(tables.Size);
