@@ -73,7 +73,7 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   if (store)
   {
-    gradient.resize(3 * n);
+    gradient.resize(3 * n + 1); // + 1: Sampler::Gradient reads four floats a voxel
   }
   else
   {

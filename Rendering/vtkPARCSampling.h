@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -430,13 +431,19 @@ public:
       c.F[0] * (1 - c.F[1]) * (1 - c.F[2]), (1 - c.F[0]) * c.F[1] * (1 - c.F[2]),
       c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
       c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
-    g[0] = g[1] = g[2] = 0;
+    // Four lanes, the fourth a neighbour's component (never used; the stores are padded by one
+    // float): per component the same multiply-adds in the same order, so the same bits.
+    using Float4 = float __attribute__((vector_size(16)));
+    Float4 sum = { 0, 0, 0, 0 };
     for (int k = 0; k < 8; ++k)
     {
-      g[0] += w[k] * G[3 * o[k]];
-      g[1] += w[k] * G[3 * o[k] + 1];
-      g[2] += w[k] * G[3 * o[k] + 2];
+      Float4 gk;
+      std::memcpy(&gk, G + 3 * o[k], sizeof(gk));
+      sum += w[k] * gk;
     }
+    g[0] = sum[0];
+    g[1] = sum[1];
+    g[2] = sum[2];
   }
 
 private:

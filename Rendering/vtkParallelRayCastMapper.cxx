@@ -2103,7 +2103,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
                   storeLast = hi;
                 }
               }
-              next.resize((storeLast - storeFirst + 1) * slice);
+              next.resize((storeLast - storeFirst + 1) * slice + 1); // + 1: see Sampler::Gradient
               to = next.data() + (ext[2 * axis] - storeFirst) * slice;
             }
           }
