@@ -115,6 +115,11 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
     double X[5], Y[5];
     int Box[4];        // pixel bounding box, inclusive
     double Edge[5][3]; // inward edge functions a x + b y + c, unit normals, widened
+    // Where each edge crosses row y, x = Cross[k][0] + Cross[k][1] y, and which side is
+    // inside: +1 right of it (a > 0), -1 left of it, 0 for an edge too near horizontal to
+    // divide by (it bounds rows, not x).
+    double Cross[5][2];
+    int Side[5];
   };
   std::vector<Face> faces(nf);
   const double wMin = 1e-6;
@@ -205,6 +210,12 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
           F.Edge[k][0] = -ey * inv;
           F.Edge[k][1] = ex * inv;
           F.Edge[k][2] = -(F.Edge[k][0] * F.X[k] + F.Edge[k][1] * F.Y[k]) + 0.01;
+          // |a| >= 1e-4 keeps the crossing's rounding (about 1e-16 (|b y| + |c|) / |a|) far
+          // below the 0.01 pixel the edge is widened by, for vertices up to ~1e9 pixels away.
+          const double a = F.Edge[k][0];
+          F.Side[k] = a >= 1e-4 ? 1 : (a <= -1e-4 ? -1 : 0);
+          F.Cross[k][0] = F.Side[k] ? -F.Edge[k][2] / a : 0;
+          F.Cross[k][1] = F.Side[k] ? -F.Edge[k][1] / a : 0;
         }
         // One pixel of margin around the bounding box (clamped: far-away vertices of a face
         // clipped close to the eye can lie far outside the image).
@@ -251,30 +262,42 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
         {
           const Face& F = faces[f];
           const int y0 = std::max(F.Box[2], r0), y1 = std::min(F.Box[3], r1 - 1);
-          const auto inside = [&F](int x, int y)
-          {
-            bool in = true;
-            for (int k = 0; k < F.N && in; ++k)
-            {
-              in = F.Edge[k][0] * x + F.Edge[k][1] * y + F.Edge[k][2] >= 0;
-            }
-            return in;
-          };
           for (int y = y0; y <= y1; ++y)
           {
-            // The face is convex and each edge function, evaluated in double at integer x,
-            // is monotone along the row: the covered pixels of a row are one run, found from
-            // its ends, and every pixel between them is covered (the same pixels as testing
-            // each one).
-            int xa = F.Box[0], xb = F.Box[1];
-            while (xa <= xb && !inside(xa, y))
+            // The face is convex: the covered pixels of a row are one run, between where its
+            // edges cross the row. The run is computed, not searched for, so a row costs a few
+            // operations an edge whatever the face's box (the faces are small: a few pixels a
+            // row). It is conservative as the edge test is: an edge's crossing is exact to far
+            // less than the hundredth of a pixel it is widened by.
+            double lo = F.Box[0], hi = F.Box[1];
+            bool empty = false;
+            for (int k = 0; k < F.N; ++k)
             {
-              ++xa;
+              const double x = F.Cross[k][0] + F.Cross[k][1] * y;
+              if (F.Side[k] > 0)
+              {
+                lo = std::max(lo, x);
+              }
+              else if (F.Side[k] < 0)
+              {
+                hi = std::min(hi, x);
+              }
+              else
+              {
+                // Linear in x: outside at both ends of the box is outside along all of it.
+                const double r = F.Edge[k][1] * y + F.Edge[k][2];
+                empty =
+                  empty || (F.Edge[k][0] * F.Box[0] + r < 0 && F.Edge[k][0] * F.Box[1] + r < 0);
+              }
             }
-            while (xb > xa && !inside(xb, y))
+            if (empty || !(lo <= hi)) // also false for NaN
             {
-              --xb;
+              continue;
             }
+            // lo, hi lie in [Box[0], Box[1]], so they convert to int; both are >= 0, so the
+            // conversion truncates as floor does.
+            const int xa = static_cast<int>(lo) + (static_cast<int>(lo) < lo ? 1 : 0);
+            const int xb = static_cast<int>(hi);
             for (int x = xa; x <= xb; ++x)
             {
               const std::size_t p = static_cast<std::size_t>(y) * W + x;

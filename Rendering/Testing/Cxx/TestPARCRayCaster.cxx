@@ -247,6 +247,117 @@ void TestCubeWalk()
   PARC_CHECK(rays > 1000, "only %d random rays met the volume", rays);
 }
 
+// Scan conversion against a brute-force ray/box test of every non-empty cube, on seeded random
+// occupancies and views (parallel and perspective, far, near and inside): every ray that crosses
+// a non-empty cube gets bounds around that crossing (conservative), and a pixel whose ray meets
+// none is covered only next to one that does (the edges are widened by a hundredth of a pixel,
+// not by the face's bounding box).
+void TestScanConversionBounds()
+{
+  std::mt19937 rng(1613);
+  const int dims[3] = { 41, 34, 29 };
+  long long crossing = 0, widened = 0;
+  for (int round = 0; round < 24; ++round)
+  {
+    Occupancy occ;
+    occ.Lattice = CubeLattice::FromLevel(dims, 2 + round % 3);
+    occ.Origin = { { static_cast<int>(rng() % 3) - 1, 0, static_cast<int>(rng() % 2) } };
+    const CubeLattice& L = occ.Lattice;
+    const double density = std::uniform_real_distribution<double>(0.05, 0.6)(rng);
+    occ.NonEmpty.assign(static_cast<std::size_t>(L.GetNumberOfCubes()), 0);
+    for (auto& c : occ.NonEmpty)
+    {
+      c = std::uniform_real_distribution<double>(0, 1)(rng) < density;
+    }
+    occ.BuildFaces();
+    std::uniform_real_distribution<double> unit(-1, 1);
+    const double target[3] = { 20 + 8 * unit(rng), 17 + 6 * unit(rng), 14 + 5 * unit(rng) };
+    double dir[3] = { unit(rng), unit(rng), unit(rng) };
+    const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    const double distance = round % 4 == 3 ? 0.0 : (round % 4 == 2 ? 30.0 : 90.0);
+    const double eye[3] = { target[0] + distance * dir[0] / len,
+      target[1] + distance * dir[1] / len, target[2] + distance * dir[2] / len };
+    const bool perspective = round % 2 == 1 || distance == 0;
+    const double lookAt[3] = { target[0] + (distance == 0 ? dir[0] : 0),
+      target[1] + (distance == 0 ? dir[1] : 0), target[2] + (distance == 0 ? dir[2] : 0) };
+    const RayGeometry g = MakeGeometry(perspective, eye, distance == 0 ? lookAt : target, 72);
+    RayBounds bounds;
+    ScanConvert(occ, g, bounds);
+    const int W = g.Width, H = g.Height;
+    std::vector<std::uint8_t> hit(static_cast<std::size_t>(W) * H, 0);
+    for (int p = 0; p < W * H; ++p)
+    {
+      const float* o = &g.Origins[3 * p];
+      const float* d = &g.Directions[3 * p];
+      double first = INFINITY, last = -INFINITY;
+      for (std::int64_t c = 0; c < L.GetNumberOfCubes(); ++c)
+      {
+        if (!occ.NonEmpty[c])
+        {
+          continue;
+        }
+        const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]),
+          static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
+          static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
+        double t0 = perspective ? 0.0 : -INFINITY, t1 = INFINITY;
+        for (int a = 0; a < 3 && t0 <= t1; ++a)
+        {
+          const double lo = occ.Origin[a] + L.FirstSample(a, ijk[a]);
+          const double hi = occ.Origin[a] + L.LastSample(a, ijk[a]);
+          if (d[a] == 0)
+          {
+            t1 = (o[a] < lo || o[a] > hi) ? -INFINITY : t1;
+            continue;
+          }
+          const double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+          t0 = std::max(t0, std::min(ta, tb));
+          t1 = std::min(t1, std::max(ta, tb));
+        }
+        if (t1 > t0 + 1e-3) // a real crossing, not a graze along an edge
+        {
+          first = std::min(first, t0);
+          last = std::max(last, t1);
+        }
+      }
+      if (first <= last)
+      {
+        hit[p] = 1;
+        ++crossing;
+        const double tol = 1e-4 * (1 + std::fabs(first) + std::fabs(last));
+        PARC_CHECK(bounds.Front[p] <= first + tol && bounds.Back[p] >= last - tol,
+          "round %d pixel %d: bounds [%g, %g] clip the crossing [%g, %g]", round, p,
+          bounds.Front[p], bounds.Back[p], first, last);
+      }
+    }
+    for (int y = 0; y < H; ++y)
+    {
+      for (int x = 0; x < W; ++x)
+      {
+        const int p = y * W + x;
+        if (hit[p] || bounds.Front[p] > bounds.Back[p])
+        {
+          continue;
+        }
+        ++widened;
+        bool nextToHit = false;
+        for (int dy = -1; dy <= 1; ++dy)
+        {
+          for (int dx = -1; dx <= 1; ++dx)
+          {
+            const int xx = x + dx, yy = y + dy;
+            nextToHit = nextToHit || (xx >= 0 && yy >= 0 && xx < W && yy < H && hit[yy * W + xx]);
+          }
+        }
+        PARC_CHECK(nextToHit, "round %d pixel (%d, %d): covered, but no ray near it meets a cube",
+          round, x, y);
+      }
+    }
+  }
+  std::printf("scan conversion: %lld rays cross non-empty cubes, %lld more covered at edges\n",
+    crossing, widened);
+  PARC_CHECK(crossing > 20000, "only %lld rays met a non-empty cube", crossing);
+}
+
 void TestSkippingIsExact()
 {
   const double eyes[][3] = { { 24, 20, -80 }, { 24, -70, 18 }, { -60, 70, 90 }, { 130, 20, 18 },
@@ -1196,6 +1307,7 @@ int TestPARCRayCaster(int, char*[])
 {
   vtkSMPTools::SetBackend("STDThread");
   TestCubeWalk();
+  TestScanConversionBounds();
   TestSkippingIsExact();
   TestThreadsAndTermination();
   TestWorldFixedLattice();
