@@ -72,31 +72,83 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
   const double exactLimit = std::is_same<V, float>::value ? 16777216.0 : 9007199254740992.0;
   const double ulps = 8.0 * std::numeric_limits<V>::epsilon() * std::fabs(coordinate.Scale);
 
-  // The boxes of cells to examine, one per non-empty cube: its cells and one more on every
-  // side (a sample within rounding of a cube face may locate into the neighbouring cell).
+  // The cells to examine: those of the non-empty cubes and one more on every side (a sample
+  // within rounding of a cube face may locate into the neighbouring cell). Per row of cubes
+  // (j, k), a bit per cell x of the cells its non-empty cubes' boxes cover; a row of cells
+  // (y, z) ORs the cube rows whose boxes hold it, so every cell is examined once, however
+  // many boxes overlap it.
   const CubeLattice& L = cubes.Lattice;
-  std::vector<CellBox> boxes;
+  const int words = mask.WordsPerRow;
+  std::vector<std::uint64_t> cubeRowCells(
+    static_cast<std::size_t>(L.CubeDims[1]) * L.CubeDims[2] * words, 0);
   for (int kc = 0; kc < L.CubeDims[2]; ++kc)
   {
     for (int jc = 0; jc < L.CubeDims[1]; ++jc)
     {
+      std::uint64_t* bitsOfRow =
+        &cubeRowCells[(jc + static_cast<std::size_t>(L.CubeDims[1]) * kc) * words];
       for (int ic = 0; ic < L.CubeDims[0]; ++ic)
       {
         if (!cubes.NonEmpty[L.CubeIndex(ic, jc, kc)])
         {
           continue;
         }
-        const int c[3] = { ic, jc, kc };
-        int lo[3], hi[3];
-        for (int a = 0; a < 3; ++a)
+        const int x0 = std::max(L.FirstSample(0, ic) + cubes.Origin[0] - 1, 0);
+        const int x1 = std::min(L.LastSample(0, ic) + cubes.Origin[0], last[0]);
+        for (int x = x0; x <= x1; ++x)
         {
-          lo[a] = std::max(L.FirstSample(a, c[a]) + cubes.Origin[a] - 1, 0);
-          hi[a] = std::min(L.LastSample(a, c[a]) + cubes.Origin[a], last[a]);
+          bitsOfRow[x >> 6] |= std::uint64_t(1) << (x & 63);
         }
-        if (lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2])
-        {
-          boxes.push_back({ lo[0], hi[0], lo[1], hi[1], lo[2], hi[2] });
-        }
+      }
+    }
+  }
+  // Per cell coordinate along y and z, the cubes whose boxes hold it: [first, last].
+  auto cubesHolding = [&](int axis)
+  {
+    std::vector<std::array<int, 2>> holding(
+      static_cast<std::size_t>(last[axis]) + 1, { { L.CubeDims[axis], -1 } });
+    for (int c = 0; c < L.CubeDims[axis]; ++c)
+    {
+      const int lo = std::max(L.FirstSample(axis, c) + cubes.Origin[axis] - 1, 0);
+      const int hi = std::min(L.LastSample(axis, c) + cubes.Origin[axis], last[axis]);
+      for (int x = lo; x <= hi; ++x)
+      {
+        holding[x][0] = std::min(holding[x][0], c);
+        holding[x][1] = std::max(holding[x][1], c);
+      }
+    }
+    return holding;
+  };
+  const std::vector<std::array<int, 2>> holdingY = cubesHolding(1), holdingZ = cubesHolding(2);
+
+  // 8- and 16-bit samples: whether a cell is visible depends only on its lowest and highest
+  // raw value (the conversion to the sampler's values is increasing), so the test below is
+  // tabulated per raw value: visible when VisibleAbove[highest] > VisibleBelow[lowest]. The
+  // same numbers as the test, which for these types never widens (every value is exact).
+  constexpr bool tabulated = integral && sizeof(T) <= 2;
+  const std::int64_t rawMin =
+    tabulated ? static_cast<std::int64_t>(std::numeric_limits<T>::min()) : 0;
+  std::vector<int> visibleBelow, visibleAbove;
+  if (tabulated)
+  {
+    const std::size_t count = static_cast<std::size_t>(
+      static_cast<std::int64_t>(std::numeric_limits<T>::max()) - rawMin + 1);
+    visibleBelow.resize(count);
+    visibleAbove.resize(count);
+    for (std::size_t r = 0; r < count; ++r)
+    {
+      const T raw = static_cast<T>(static_cast<std::int64_t>(r) + rawMin);
+      const double u = static_cast<double>(coordinate(LoadSample<T, Offset>(raw, offset.Bits)));
+      if (u == u)
+      {
+        const double clamped = std::min(std::max(u, 0.0), size - 1.0);
+        visibleBelow[r] = before[static_cast<int>(std::floor(clamped))];
+        visibleAbove[r] = before[static_cast<int>(std::ceil(clamped)) + 1];
+      }
+      else // NaN coordinates: kept
+      {
+        visibleBelow[r] = std::numeric_limits<int>::min();
+        visibleAbove[r] = std::numeric_limits<int>::max();
       }
     }
   }
@@ -108,25 +160,61 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
   vtkSMPTools::For(0, last[2] + 1, 1,
     [&](vtkIdType z0, vtkIdType z1)
     {
-      std::vector<V> lowest, highest; // per column of the row: min and max of its 4 corners
+      std::vector<V> lowest(last[0] + 2), highest(last[0] + 2); // per column: its 4 corners
+      std::vector<T> rawLowest(tabulated ? last[0] + 2 : 0), rawHighest(rawLowest.size());
+      std::vector<std::uint64_t> need(words);
       for (vtkIdType z = z0; z < z1; ++z)
       {
         std::int64_t set = 0;
-        for (const CellBox& b : boxes)
+        const std::array<int, 2>& kz = holdingZ[z];
+        for (int y = 0; y <= last[1]; ++y)
         {
-          if (z < b.Z0 || z > b.Z1)
+          const std::array<int, 2>& jy = holdingY[y];
+          std::fill(need.begin(), need.end(), 0);
+          bool any = false;
+          for (int kc = kz[0]; kc <= kz[1]; ++kc)
+          {
+            for (int jc = jy[0]; jc <= jy[1]; ++jc)
+            {
+              const std::uint64_t* bitsOfRow =
+                &cubeRowCells[(jc + static_cast<std::size_t>(L.CubeDims[1]) * kc) * words];
+              for (int w = 0; w < words; ++w)
+              {
+                need[w] |= bitsOfRow[w];
+                any = any || bitsOfRow[w];
+              }
+            }
+          }
+          if (!any)
           {
             continue;
           }
-          const int columns = b.X1 - b.X0 + 2;
-          lowest.resize(columns);
-          highest.resize(columns);
-          for (int y = b.Y0; y <= b.Y1; ++y)
+          const T* r = volume.Data + y * sy + z * sz;
+          std::uint64_t* row =
+            &mask.Words[(y + static_cast<std::size_t>(dims[1]) * z) * mask.WordsPerRow];
+          // Each run of needed cells [xa, xb]: its columns xa .. xb + 1, then its cells.
+          for (int xa = 0; xa <= last[0];)
           {
-            const T* r = volume.Data + y * sy + z * sz;
-            for (int i = 0; i < columns; ++i)
+            if (!((need[xa >> 6] >> (xa & 63)) & 1))
             {
-              const std::int64_t x = std::min<std::int64_t>(b.X0 + i, dims[0] - 1);
+              ++xa;
+              continue;
+            }
+            int xb = xa;
+            while (xb + 1 <= last[0] && ((need[(xb + 1) >> 6] >> ((xb + 1) & 63)) & 1))
+            {
+              ++xb;
+            }
+            for (int c = xa; c <= xb + 1; ++c)
+            {
+              const std::int64_t x = std::min<std::int64_t>(c, dims[0] - 1);
+              if (tabulated)
+              {
+                const T v[4] = { r[x], r[x + dy], r[x + dz], r[x + dy + dz] };
+                rawLowest[c] = std::min(std::min(v[0], v[1]), std::min(v[2], v[3]));
+                rawHighest[c] = std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
+                continue;
+              }
               const V v[4] = { LoadSample<T, Offset>(r[x], bits),
                 LoadSample<T, Offset>(r[x + dy], bits), LoadSample<T, Offset>(r[x + dz], bits),
                 LoadSample<T, Offset>(r[x + dy + dz], bits) };
@@ -138,41 +226,48 @@ std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& t
                 mn = w < mn ? w : mn;
                 mx = w > mx ? w : mx;
               }
-              lowest[i] = mn;
-              highest[i] = mx;
+              lowest[c] = mn;
+              highest[c] = mx;
             }
-            std::uint64_t* row =
-              &mask.Words[(y + static_cast<std::size_t>(dims[1]) * z) * mask.WordsPerRow];
-            for (int x = b.X0; x <= b.X1; ++x)
+            for (int x = xa; x <= xb; ++x)
             {
-              const int i = x - b.X0;
-              const V mn = std::min(lowest[i], lowest[i + dx]);
-              const V mx = std::max(highest[i], highest[i + dx]);
-              if (!(mn <= mx))
+              bool visible = true;
+              if (tabulated)
               {
-                continue; // every corner NaN
+                const T mn = std::min(rawLowest[x], rawLowest[x + dx]);
+                const T mx = std::max(rawHighest[x], rawHighest[x + dx]);
+                visible = visibleAbove[static_cast<std::size_t>(mx - rawMin)] >
+                  visibleBelow[static_cast<std::size_t>(mn - rawMin)];
               }
-              const double extent =
-                std::max(std::fabs(static_cast<double>(mn)), std::fabs(static_cast<double>(mx)));
-              const double widen = integral && extent < exactLimit ? 0.0 : 1.0 + ulps * extent;
-              const double u0 = static_cast<double>(coordinate(mn)) - widen;
-              const double u1 = static_cast<double>(coordinate(mx)) + widen;
-              bool visible = true; // NaN coordinates: kept
-              if (u0 == u0 && u1 == u1)
+              else
               {
-                const int e0 =
-                  static_cast<int>(std::floor(std::min(std::max(u0, 0.0), size - 1.0)));
-                const int e1 = static_cast<int>(std::ceil(std::min(std::max(u1, 0.0), size - 1.0)));
-                visible = before[e1 + 1] > before[e0];
+                const V mn = std::min(lowest[x], lowest[x + dx]);
+                const V mx = std::max(highest[x], highest[x + dx]);
+                if (!(mn <= mx))
+                {
+                  continue; // every corner NaN
+                }
+                const double extent =
+                  std::max(std::fabs(static_cast<double>(mn)), std::fabs(static_cast<double>(mx)));
+                const double widen = integral && extent < exactLimit ? 0.0 : 1.0 + ulps * extent;
+                const double u0 = static_cast<double>(coordinate(mn)) - widen;
+                const double u1 = static_cast<double>(coordinate(mx)) + widen;
+                if (u0 == u0 && u1 == u1) // NaN coordinates: kept
+                {
+                  const int e0 =
+                    static_cast<int>(std::floor(std::min(std::max(u0, 0.0), size - 1.0)));
+                  const int e1 =
+                    static_cast<int>(std::ceil(std::min(std::max(u1, 0.0), size - 1.0)));
+                  visible = before[e1 + 1] > before[e0];
+                }
               }
               if (visible)
               {
-                std::uint64_t& w = row[x >> 6];
-                const std::uint64_t bit = std::uint64_t(1) << (x & 63);
-                set += (w & bit) ? 0 : 1;
-                w |= bit;
+                row[x >> 6] |= std::uint64_t(1) << (x & 63);
+                ++set;
               }
             }
+            xa = xb + 1;
           }
         }
         setPerPlane[z] = set;

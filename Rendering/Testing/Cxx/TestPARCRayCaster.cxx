@@ -752,6 +752,90 @@ void CheckCellMask(const char* name, const std::vector<T>& samples, const int di
     BuildCellMask(volume, tables, shifted, shifted.Cells);
     CheckFullCubes(name, shifted, rng);
   }
+  if (std::is_integral<T>::value && sizeof(T) <= 2)
+  {
+    // Exact for 8- and 16-bit samples (no widening): a cell is set when a table entry with
+    // opacity > 0 lies between its corners' lowest and highest table coordinates.
+    const TableCoordinate<T> coordinate(tables, offset.Value);
+    const SampleGrid grid(volume.Dims);
+    int wrongBits = 0;
+    for (int z = 0; z <= grid.Last[2]; ++z)
+    {
+      for (int y = 0; y <= grid.Last[1]; ++y)
+      {
+        for (int x = 0; x <= grid.Last[0]; ++x)
+        {
+          double mn = INFINITY, mx = -INFINITY;
+          for (int k = 0; k < 8; ++k)
+          {
+            const std::int64_t i = x + (k & 1 ? grid.Dx : 0) + grid.Sy * y + (k & 2 ? grid.Dy : 0) +
+              grid.Sz * z + (k & 4 ? grid.Dz : 0);
+            const double u = coordinate(offset.Bits ? LoadSample<T, true>(samples[i], offset.Bits)
+                                                    : LoadSample<T, false>(samples[i], 0));
+            mn = std::min(mn, u);
+            mx = std::max(mx, u);
+          }
+          const int e0 =
+            static_cast<int>(std::floor(std::min(std::max(mn, 0.0), tables.Size - 1.0)));
+          const int e1 =
+            static_cast<int>(std::ceil(std::min(std::max(mx, 0.0), tables.Size - 1.0)));
+          bool visible = false;
+          for (int e = e0; e <= e1; ++e)
+          {
+            visible = visible || tables.Opacity[e] > 0;
+          }
+          wrongBits += visible != occ.Cells.Get(x, y, z) ? 1 : 0;
+        }
+      }
+    }
+    PARC_CHECK(
+      wrongBits == 0, "%s: %d cells set (or clear) against their corners' range", name, wrongBits);
+  }
+  {
+    // Only some cubes non-empty: a cell of a non-empty cube, or one cell beside it, has the
+    // bit it has with every cube non-empty; every other cell is clear.
+    Occupancy some = occ;
+    for (auto& c : some.NonEmpty)
+    {
+      c = rng() % 2;
+    }
+    some.Origin = { { static_cast<int>(rng() % 3) - 1, 0, 1 } };
+    BuildCellMask(volume, tables, some, some.Cells);
+    Occupancy all = occ;
+    all.Origin = some.Origin;
+    BuildCellMask(volume, tables, all, all.Cells);
+    const CubeLattice& L = some.Lattice;
+    int wrongBits = 0;
+    for (int z = 0; z < some.Cells.Dims[2]; ++z)
+    {
+      for (int y = 0; y < some.Cells.Dims[1]; ++y)
+      {
+        for (int x = 0; x < some.Cells.Dims[0]; ++x)
+        {
+          bool inBox = false;
+          for (std::int64_t c = 0; c < L.GetNumberOfCubes() && !inBox; ++c)
+          {
+            const int ijk[3] = { static_cast<int>(c % L.CubeDims[0]),
+              static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),
+              static_cast<int>(c / (static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1])) };
+            const int p[3] = { x, y, z };
+            bool in = some.NonEmpty[c] != 0;
+            for (int a = 0; a < 3 && in; ++a)
+            {
+              in = p[a] >= L.FirstSample(a, ijk[a]) + some.Origin[a] - 1 &&
+                p[a] <= L.LastSample(a, ijk[a]) + some.Origin[a];
+            }
+            inBox = in;
+          }
+          const bool expected = inBox && all.Cells.Get(x, y, z);
+          wrongBits += expected != some.Cells.Get(x, y, z) ? 1 : 0;
+        }
+      }
+    }
+    PARC_CHECK(wrongBits == 0 && some.Cells.CountSet() > 0,
+      "%s, some cubes non-empty: %d cells wrong (%lld set)", name, wrongBits,
+      static_cast<long long>(some.Cells.CountSet()));
+  }
 
   const double eye[3] = { dims[0] * 0.5 + 7, dims[1] * 0.5 - 40, dims[2] * 0.5 - 60 };
   const double target[3] = { dims[0] * 0.5, dims[1] * 0.5, dims[2] * 0.5 };
