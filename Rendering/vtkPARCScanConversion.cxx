@@ -33,16 +33,27 @@ void Occupancy::BuildFaces()
       }
     }
   }
-  // Walk each line of cubes along a side's first in-plane axis u and merge its runs.
+  // Walk each line of cubes along a side's first in-plane axis u and merge its runs into
+  // strips; a strip with the same start and length as one of the line before (along v) grows
+  // that one's rectangle instead.
   this->Faces.clear();
+  struct Open
+  {
+    int Start, Count;
+    std::size_t Face;
+  };
+  std::vector<Open> before, now;
   for (int side = 0; side < 6; ++side)
   {
     const int u = (side / 2 + 1) % 3, v = (u + 1) % 3, w = (u + 2) % 3;
     int c[3];
     for (c[w] = 0; c[w] < L.CubeDims[w]; ++c[w])
     {
+      before.clear();
       for (c[v] = 0; c[v] < L.CubeDims[v]; ++c[v])
       {
+        now.clear();
+        std::size_t match = 0; // `before` is ordered by Start
         for (c[u] = 0; c[u] < L.CubeDims[u];)
         {
           if (!((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
@@ -50,6 +61,7 @@ void Occupancy::BuildFaces()
             ++c[u];
             continue;
           }
+          const int start = c[u];
           const std::int64_t first = L.CubeIndex(c[0], c[1], c[2]);
           int count = 0;
           while (c[u] < L.CubeDims[u] && ((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
@@ -57,8 +69,22 @@ void Occupancy::BuildFaces()
             ++count;
             ++c[u];
           }
-          this->Faces.push_back({ first, side, count });
+          while (match < before.size() && before[match].Start < start)
+          {
+            ++match;
+          }
+          if (match < before.size() && before[match].Start == start && before[match].Count == count)
+          {
+            ++this->Faces[before[match].Face].Rows;
+            now.push_back(before[match]);
+          }
+          else
+          {
+            this->Faces.push_back({ first, side, count, 1 });
+            now.push_back({ start, count, this->Faces.size() - 1 });
+          }
         }
+        before.swap(now);
       }
     }
   }
@@ -143,8 +169,9 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
         F.Axis = side / 2;
         F.Plane = static_cast<float>(side % 2 ? hi[F.Axis] : lo[F.Axis]);
         const int u = (F.Axis + 1) % 3, v = (F.Axis + 2) % 3;
-        // A strip: to the last cube along u.
+        // A rectangle: to the last cube along u and along v.
         hi[u] = occupancy.Origin[u] + L.LastSample(u, ijk[u] + occupancy.Faces[f].Count - 1);
+        hi[v] = occupancy.Origin[v] + L.LastSample(v, ijk[v] + occupancy.Faces[f].Rows - 1);
         // Corners in clip space, then Sutherland-Hodgman against w = wMin.
         double quad[4][4];
         for (int k = 0; k < 4; ++k)

@@ -36,15 +36,17 @@ struct VTKPARCRENDERING_EXPORT RayBounds
 };
 
 /**
- * Boundary faces (vtkparc::BoundaryFaces) of `Count` neighbouring cubes along the face's first
- * in-plane axis ((axis + 1) % 3), merged into one rectangle: the same plane and the same pixels,
- * projected and set up once.
+ * Boundary faces (vtkparc::BoundaryFaces) of `Count` x `Rows` neighbouring cubes along the
+ * face's in-plane axes ((axis + 1) % 3, then (axis + 2) % 3), merged into one rectangle: the
+ * same plane and the same pixels, projected and set up once, and each pixel row of it walked
+ * once (the faces are small on screen, so a row's set-up is much of their cost).
  */
 struct FaceStrip
 {
   std::int64_t Cube; ///< the first cube (CubeLattice::CubeIndex)
   int Side;          ///< 0..5 as -x, +x, -y, +y, -z, +z
   int Count;         ///< cubes along (Side / 2 + 1) % 3
+  int Rows = 1;      ///< cubes along (Side / 2 + 2) % 3
 };
 
 /// The occupancy of the cube lattice: what the ray walk consults.
@@ -57,7 +59,8 @@ struct VTKPARCRENDERING_EXPORT Occupancy
    */
   std::array<int, 3> Origin{ { 0, 0, 0 } };
   std::vector<std::uint8_t> NonEmpty;
-  /// Boundary faces of the non-empty cubes, merged into strips, ordered by first cube and side.
+  /// Boundary faces of the non-empty cubes, merged into rectangles, ordered by first cube and
+  /// side.
   std::vector<FaceStrip> Faces;
   /**
    * The second level, inside the non-empty cubes (see vtkPARCCellMask.h): one bit per
