@@ -34,17 +34,20 @@ import bench_common
 
 MODELS = [("naive", 0, 0, None), ("cubes", 1, 0, None), ("view", 1, 1, None), ("measured", 1, 2, None),
           ("view-horizon16", 1, 1, (0.05, 16.0)), ("measured-horizon16", 1, 2, (0.05, 16.0)),
-          ("view-every-frame", 1, 1, (0.0, 1e6)), ("measured-every-frame", 1, 2, (0.0, 1e6))]
+          ("view-every-frame", 1, 1, (0.0, 1e6)), ("measured-every-frame", 1, 2, (0.0, 1e6)),
+          ("termination", 1, 3, None), ("termination-every-frame", 1, 3, (0.0, 1e6))]
 """(name, PartitionMethod, CostModel, (RebalanceThreshold, RebalanceHorizon) or None for the
 mapper's defaults). The "horizon16" variants weigh a move against 16 frames of gain (the
 default: 4); the "every-frame" variants move the slabs for any predicted gain: what the cost
-model could give if moving slabs were free, and what moving them costs now."""
+model could give if moving slabs were free, and what moving them costs now. "termination" is
+the TERMINATION cost model (VIEW with early ray termination). Builds without it skip it."""
 
-PLOTTED = ("naive", "cubes", "view", "measured", "measured-horizon16", "measured-every-frame")
+PLOTTED = ("naive", "cubes", "view", "measured", "measured-horizon16", "measured-every-frame", "termination",
+           "termination-every-frame")
 """The models drawn in the plots (the others are in the CSV files)."""
 
 FIELDS = ["build", "dataset", "level", "slabs", "ranks", "model", "frame", "samples_max_over_mean",
-          "time_max_over_mean", "predicted_max_over_mean", "prediction_error", "rebalanced", "slices_read",
+          "time_max_over_mean", "predicted_max_over_mean", "prediction_error", "busiest_error", "rebalanced", "slices_read",
           "bytes_read", "whole_piece_bytes", "rebalance_ms", "rebalance_own_ms", "frame_ms", "samples_max",
           "samples_total"]
 
@@ -76,6 +79,10 @@ def worker(args):
     centre = [0.5 * (d - 1) * s for d, s in zip(ds.dims, ds.spacing)]
     radius = 1.2 * max((d - 1) * s for d, s in zip(ds.dims, ds.spacing))
     for name, method, model, hysteresis in MODELS:
+        if args.models and name not in args.models.split(","):
+            continue
+        if model == 3 and not hasattr(vtkparc.vtkParallelRayCastMapper, "SetCostModelToTermination"):
+            continue  # a build before the TERMINATION cost model
         # A fresh mapper per model: each orbit starts from the same state (the naive split).
         reader = raw_reader(args.dataset, path)
         mapper = vtkparc.vtkParallelRayCastMapper()
@@ -139,13 +146,18 @@ def worker(args):
                 # How far the prediction is from the work done, as a share of the frame's work.
                 err = sum(abs(p * (sum(samples) / total_p) - s) for p, s in zip(predicted, samples)) / sum(samples) \
                     if total_p > 0 and sum(samples) > 0 else float("nan")
+                # The busiest rank's predicted share of the frame's work over its real share, less 1
+                # (what the balance of the frame's slowest rank rests on).
+                busiest = max(range(ranks), key=lambda r: samples[r])
+                busiest_err = (predicted[busiest] / total_p) / (samples[busiest] / sum(samples)) - 1 \
+                    if total_p > 0 and samples[busiest] > 0 else float("nan")
                 rows.append({
                     "build": args.label, "dataset": args.dataset, "level": args.level,
                     "slabs": mapper.GetSlabCosts().GetNumberOfTuples(), "ranks": ranks, "model": name, "frame": k,
                     "samples_max_over_mean": max(samples) / mean if mean > 0 else 1.0,
                     "time_max_over_mean": max(render) / statistics.mean(render) if statistics.mean(render) > 0 else 1,
                     "predicted_max_over_mean": max(predicted) / pmean if pmean > 0 else 1.0,
-                    "prediction_error": err,
+                    "prediction_error": err, "busiest_error": busiest_err,
                     "rebalanced": int(max(col("Rebalanced"))), "slices_read": int(sum(col("SlicesRead"))),
                     "bytes_read": int(sum(col("BytesRead"))), "whole_piece_bytes": whole_bytes,
                     "rebalance_ms": max(col("RebalanceMs")), "rebalance_own_ms": max(own),
@@ -215,6 +227,7 @@ def summarize(rows, configs):
             s = [float(r["samples_max_over_mean"]) for r in fr]
             tm = [float(r["time_max_over_mean"]) for r in fr]
             err = [float(r["prediction_error"]) for r in fr if r["prediction_error"] not in ("nan", "")]
+            busy = [float(r["busiest_error"]) for r in fr if r.get("busiest_error") not in (None, "nan", "")]
             frame = [float(r["frame_ms"]) for r in fr]
             moved = [r for r in fr if int(r["rebalanced"])]
             summary.append({
@@ -223,6 +236,8 @@ def summarize(rows, configs):
                 "samples_max_over_mean_worst": round(max(s), 4),
                 "time_max_over_mean_median": round(statistics.median(tm), 4),
                 "prediction_error_median": round(statistics.median(err), 4) if err else "",
+                "busiest_error_median": round(statistics.median(abs(x) for x in busy), 4) if busy else "",
+                "busiest_error_worst": round(max(abs(x) for x in busy), 4) if busy else "",
                 "rebalanced_frames": len(moved),
                 "slices_read": sum(int(r["slices_read"]) for r in fr),
                 "bytes_read": sum(int(r["bytes_read"]) for r in fr),
@@ -246,6 +261,7 @@ def main():
     p.add_argument("--datasets", default="neghip:5,neghip:6,cthead,engine")
     p.add_argument("--ranks", default="4,8")
     p.add_argument("--frames", type=int, default=16)
+    p.add_argument("--models", default="", help="the models to run (comma-separated names); default: all")
     p.add_argument("--size", type=int, default=256)
     p.add_argument("--baseline", default="", help="another build tree, run right after each dataset and N")
     p.add_argument("--baseline-datasets", default="",
@@ -280,7 +296,7 @@ def main():
                 cmd = bench_common.XVFB + bench_common.mpirun(n) + [
                     sys.executable, os.path.abspath(__file__), "--worker", "--build", build, "--dataset", dataset,
                     "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size),
-                    "--level", str(level), "--label", label]
+                    "--level", str(level), "--label", label] + (["--models", args.models] if args.models else [])
                 t = time.perf_counter()
                 subprocess.run(cmd, env=env, check=True)
                 print(f"{config_name(dataset, level)} N={n} {label}: {time.perf_counter() - t:.0f} s", flush=True)

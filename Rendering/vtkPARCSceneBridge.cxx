@@ -19,6 +19,7 @@
 #include "vtkPARCBrickSampling.h"
 #include "vtkPARCSlabLayout.h"
 #include "vtkPARCSparseVolume.h"
+#include "vtkPARCViewCost.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkRenderer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -273,6 +274,32 @@ std::int64_t CellMaskTyped(const Scene& scene, const ClassificationTables& table
     volume.Dims[2] = lastPlane - firstPlane + 1;
   }
   return BuildCellMask(volume, tables, occupancy, occupancy.Cells);
+}
+
+template <typename T>
+std::vector<float> CubeDensityTyped(
+  const Scene& scene, const ClassificationTables& t, const Occupancy& occupancy)
+{
+  const T* data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
+  // -ln(1 - alpha) per table entry, looked up as the opacity is; alpha clamped below 1, where
+  // one opaque voxel would make its whole cube's mean infinite.
+  std::vector<float> depth(t.Size);
+  for (int i = 0; i < t.Size; ++i)
+  {
+    depth[i] =
+      static_cast<float>(-std::log1p(-std::min(static_cast<double>(t.Opacity[i]), 0.9999)));
+  }
+  const double unit = scene.Property->GetScalarOpacityUnitDistance();
+  const double perUnit = unit > 0 ? 1.0 / unit : 1.0;
+  const double range = t.ScalarMax - t.ScalarMin;
+  const double scale = range > 0 ? (t.Size - 1) / range : 0.0;
+  const double offset = t.ScalarMin;
+  return CubeOpticalDensity(occupancy, scene.Dims,
+    [&](std::int64_t i)
+    {
+      const float d = Lookup(depth.data(), t.Size, static_cast<float>((data[i] - offset) * scale));
+      return d > 0 ? d * perUnit : 0.0; // NaN samples are transparent
+    });
 }
 
 template <typename T>
@@ -595,6 +622,20 @@ std::int64_t BuildSceneCellMask(const Scene& scene, const ClassificationTables& 
     vtkTemplateMacro(return CellMaskTyped<VTK_TT>(scene, tables, occupancy, firstPlane, lastPlane));
   }
   return 0;
+}
+
+std::vector<float> ComputeSceneCubeOpticalDensity(
+  const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy)
+{
+  if (scene.Sparse || !scene.Scalars || !scene.Property || tables.Size < 2)
+  {
+    return {};
+  }
+  switch (scene.Scalars->GetDataType())
+  {
+    vtkTemplateMacro(return CubeDensityTyped<VTK_TT>(scene, tables, occupancy));
+  }
+  return {};
 }
 
 void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int axis, int first,

@@ -149,6 +149,14 @@ VTKPARCRENDERING_EXPORT void ComputeBlockCubeRanges(const Scene& scene, const in
 /// placed in that block).
 VTKPARCRENDERING_EXPORT std::int64_t BuildSceneCellMask(const Scene& scene,
   const ClassificationTables& tables, Occupancy& occupancy, int firstPlane = 0, int lastPlane = -1);
+/**
+ * Per cube of `occupancy` (non-empty ones; placed in the scene's index space by its Origin) the
+ * optical depth per world unit of its voxels under the scalar opacity of `tables` (raw, for
+ * the property's unit distance): CubeOpticalDensity (vtkPARCViewCost.h). Empty for a sparse
+ * input (its bricks are not read here: the estimate then leaves termination out).
+ */
+VTKPARCRENDERING_EXPORT std::vector<float> ComputeSceneCubeOpticalDensity(
+  const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy);
 /// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
 /// over `maxBox` (the samples a piece owns; null: all); without `store` only the magnitude and
 /// the unit (see ComputeGradients).

@@ -352,6 +352,327 @@ std::vector<double> EstimateSlabSamples(
 }
 
 //------------------------------------------------------------------------------
+// Within one slab, the cubes in an order in which a cube comes before every cube it hides
+// (for rays from the eye): along each of the two other axes, away from the eye's cube.
+namespace
+{
+std::vector<int> AwayFromEye(int n, double eye, int cubeSize, bool perspective, double view)
+{
+  std::vector<int> order;
+  order.reserve(n);
+  int e = 0;
+  if (perspective)
+  {
+    const double c = std::floor(eye / cubeSize);
+    e = c < 0 ? -1 : (c >= n ? n : static_cast<int>(c));
+  }
+  else
+  {
+    e = view >= 0 ? -1 : n; // the eye far behind, against the view direction
+  }
+  for (int i = std::min(e, n - 1); i >= 0; --i)
+  {
+    order.push_back(i);
+  }
+  for (int i = std::max(e + 1, 0); i < n; ++i)
+  {
+    order.push_back(i);
+  }
+  return order;
+}
+
+// The samples of a slab's pixel (its Values) until the rays' optical depth within the slab
+// reaches `depth` (below the slab's own optical depth): linear between the levels.
+double SamplesToDepth(const float* v, double depth, double stop)
+{
+  double x0 = 0, y0 = 0;
+  for (int k = 1; k <= SlabImages::Knots; ++k)
+  {
+    double x1 = stop * k / SlabImages::Knots, y1 = v[1 + k];
+    if (!(x1 < v[1]))
+    {
+      x1 = v[1];
+      y1 = v[0];
+    }
+    if (depth <= x1)
+    {
+      return x1 > x0 ? y0 + (y1 - y0) * (depth - x0) / (x1 - x0) : y1;
+    }
+    x0 = x1;
+    y0 = y1;
+  }
+  return v[0];
+}
+} // anonymous namespace
+
+SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& density,
+  const RayGeometry& g, const ViewCostOptions& options, int coarse, bool termination,
+  double terminationOpacity)
+{
+  // The same checks and counting as EstimateSlabSamples.
+  if (!(options.SampleDistance > 0) || !std::isfinite(options.SampleDistance))
+  {
+    throw std::invalid_argument("vtkparc: the sample distance for a view cost is " +
+      std::to_string(options.SampleDistance) + "; it must be positive and finite");
+  }
+  const CubeLattice& L = occupancy.Lattice;
+  const int axis = options.Axis;
+  if (axis < 0 || axis > 2 || options.FirstSlab < 0 ||
+    options.FirstSlab + L.CubeDims[axis] > options.NumberOfSlabs)
+  {
+    throw std::invalid_argument("vtkparc: the occupancy's " + std::to_string(L.CubeDims[axis]) +
+      " slabs from slab " + std::to_string(options.FirstSlab) + " do not fit in " +
+      std::to_string(options.NumberOfSlabs) + " slabs");
+  }
+  SlabImages im;
+  im.NumberOfSlabs = options.NumberOfSlabs;
+  im.Width = std::max(1, std::min(coarse, g.Width));
+  im.Height = std::max(1, std::min(coarse, g.Height));
+  im.Depth = termination && terminationOpacity < 1
+    ? -std::log(1 - std::max(terminationOpacity, 1e-6))
+    : std::numeric_limits<double>::infinity();
+  const std::size_t pixels = static_cast<std::size_t>(im.Width) * im.Height;
+  im.Data.assign(static_cast<std::size_t>(im.NumberOfSlabs) * pixels * SlabImages::Values, 0.0f);
+  im.Direction.assign(pixels, 1.0f);
+  if (g.Width < 1 || g.Height < 1)
+  {
+    return im;
+  }
+  for (int y = 0; y < im.Height; ++y)
+  {
+    for (int x = 0; x < im.Width; ++x)
+    {
+      double o[3], d[3];
+      g.IndexRay(std::min(g.Width - 1, static_cast<int>((x + 0.5) * g.Width / im.Width)),
+        std::min(g.Height - 1, static_cast<int>((y + 0.5) * g.Height / im.Height)), o, d);
+      im.Direction[x + static_cast<std::size_t>(im.Width) * y] = d[axis] < 0 ? -1.0f : 1.0f;
+    }
+  }
+  const bool haveCubes =
+    occupancy.NonEmpty.size() == static_cast<std::size_t>(L.GetNumberOfCubes());
+  const bool haveDensity = density.size() == occupancy.NonEmpty.size();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!haveCubes || !(L.LastSample(a, 0) > L.FirstSample(a, 0)))
+    {
+      return im;
+    }
+  }
+  double worldFromIndex[9];
+  InvertLinear(g.IndexFromWorld, worldFromIndex);
+  const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
+  const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
+  double eye[4], view[4];
+  Transform(g.IndexFromWorld, eye4, eye);
+  Transform(g.IndexFromWorld, view4, view);
+  BoxCost box{ g, worldFromIndex, { { eye[0], eye[1], eye[2] } }, { { view[0], view[1], view[2] } },
+    options.SampleDistance };
+  const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
+  const std::vector<int> order1 = AwayFromEye(
+    L.CubeDims[a1], eye[a1] - occupancy.Origin[a1], L.CubeSize[a1], g.Perspective, view[a1]);
+  const std::vector<int> order2 = AwayFromEye(
+    L.CubeDims[a2], eye[a2] - occupancy.Origin[a2], L.CubeSize[a2], g.Perspective, view[a2]);
+  // Coarse pixel coordinates: the viewport [-0.5, size - 0.5] onto [0, coarse size].
+  const double su = static_cast<double>(im.Width) / g.Width;
+  const double sv = static_cast<double>(im.Height) / g.Height;
+  const double raysPerPixel = 1.0 / (su * sv);
+  const float unset = -1.0f;
+  for (int sl = 0; sl < L.CubeDims[axis]; ++sl)
+  {
+    float* slab = im.Data.data() +
+      static_cast<std::size_t>(options.FirstSlab + sl) * pixels * SlabImages::Values;
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      std::fill(slab + q * SlabImages::Values + 2, slab + (q + 1) * SlabImages::Values, unset);
+    }
+    for (int i2 : order2)
+    {
+      for (int i1 : order1)
+      {
+        int idx[3];
+        idx[axis] = sl;
+        idx[a1] = i1;
+        idx[a2] = i2;
+        const std::int64_t cube = L.CubeIndex(idx[0], idx[1], idx[2]);
+        if (!occupancy.NonEmpty[cube])
+        {
+          continue;
+        }
+        double c[3], h[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          const double lo = occupancy.Origin[a] + L.FirstSample(a, idx[a]);
+          const double hi = occupancy.Origin[a] + L.LastSample(a, idx[a]);
+          c[a] = 0.5 * (lo + hi);
+          h[a] = 0.5 * (hi - lo);
+        }
+        bool take = true;
+        for (const ClipPlane& q : options.ClippingPlanes)
+        {
+          take = take && !(q[0] * c[0] + q[1] * c[1] + q[2] * c[2] + q[3] < 0);
+        }
+        if (!take)
+        {
+          continue;
+        }
+        double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
+        bool projected = true;
+        for (int o = 0; o < 8 && projected; ++o)
+        {
+          const double p[3] = { c[0] + ((o & 1) ? h[0] : -h[0]), c[1] + ((o & 2) ? h[1] : -h[1]),
+            c[2] + ((o & 4) ? h[2] : -h[2]) };
+          double u, v;
+          projected = g.ProjectIndexPoint(p, u, v);
+          uMin = std::min(uMin, u);
+          uMax = std::max(uMax, u);
+          vMin = std::min(vMin, v);
+          vMax = std::max(vMax, v);
+        }
+        if (!projected)
+        {
+          continue; // astride or behind the eye: no footprint to spread over (rare)
+        }
+        const double u0 = std::max(0.0, (uMin + 0.5) * su),
+                     u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
+        const double v0 = std::max(0.0, (vMin + 0.5) * sv),
+                     v1 = std::min(1.0 * im.Height, (vMax + 0.5) * sv);
+        if (!(u1 > u0) || !(v1 > v0))
+        {
+          continue;
+        }
+        const double samples = box.Samples(c, h, 4);
+        if (!(samples > 0))
+        {
+          continue;
+        }
+        const double perArea = samples / ((u1 - u0) * (v1 - v0));
+        const double depthPerSample =
+          haveDensity ? density[cube] * options.SampleDistance / raysPerPixel : 0.0;
+        for (int y = static_cast<int>(v0); y < im.Height && y < v1; ++y)
+        {
+          const double oy = std::min(v1, y + 1.0) - std::max(v0, 1.0 * y);
+          for (int x = static_cast<int>(u0); x < im.Width && x < u1; ++x)
+          {
+            const double ox = std::min(u1, x + 1.0) - std::max(u0, 1.0 * x);
+            const double s = perArea * ox * oy;
+            const double tau = s * depthPerSample;
+            float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * SlabImages::Values;
+            for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
+            {
+              const double level = im.Depth * k / SlabImages::Knots;
+              if (v[1 + k] == unset && v[1] + tau >= level)
+              {
+                v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
+              }
+            }
+            v[0] = static_cast<float>(v[0] + s);
+            v[1] = static_cast<float>(v[1] + tau);
+          }
+        }
+      }
+    }
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      float* v = slab + q * SlabImages::Values;
+      for (int k = 1; k <= SlabImages::Knots; ++k)
+      {
+        v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
+      }
+    }
+  }
+  return im;
+}
+
+//------------------------------------------------------------------------------
+std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vector<int>& cuts)
+{
+  const int n = images.NumberOfSlabs;
+  std::vector<double> costs(n, 0.0);
+  const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
+  if (images.Data.size() != static_cast<std::size_t>(n) * pixels * SlabImages::Values ||
+    images.Direction.size() != pixels)
+  {
+    throw std::invalid_argument("vtkparc: slab images of the wrong size");
+  }
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
+  {
+    const int a = std::max(0, cuts[p]), b = std::min(n, cuts[p + 1]);
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      const bool up = images.Direction[q] >= 0;
+      double left = images.Depth; // the optical depth the rays may still cross
+      for (int t = 0; t < b - a && left > 0; ++t)
+      {
+        const int s = up ? a + t : b - 1 - t;
+        const float* v = images.Data.data() + (s * pixels + q) * SlabImages::Values;
+        if (!(v[0] > 0))
+        {
+          continue;
+        }
+        if (!(v[1] > left))
+        {
+          costs[s] += v[0];
+          left -= v[1];
+        }
+        else
+        {
+          costs[s] += SamplesToDepth(v, left, images.Depth);
+          left = 0;
+        }
+      }
+    }
+  }
+  return costs;
+}
+
+//------------------------------------------------------------------------------
+SlabPartition PartitionTerminated(
+  const SlabImages& images, const std::vector<int>& start, PartitionMethod method, int iterations)
+{
+  const int pieces = static_cast<int>(start.size()) - 1;
+  if (pieces < 1 || start.front() != 0 || start.back() != images.NumberOfSlabs)
+  {
+    throw std::invalid_argument("vtkparc: the starting partition does not cut the " +
+      std::to_string(images.NumberOfSlabs) + " slabs");
+  }
+  auto evaluate = [&](const std::vector<int>& cuts)
+  {
+    SlabPartition out;
+    out.Cuts = cuts;
+    out.PieceCosts = PieceCostsOf(TerminatedSlabCosts(images, cuts), cuts);
+    return out;
+  };
+  auto objective = [&](const SlabPartition& p)
+  {
+    return method == PartitionMethod::MinSquaredDeviation ? p.GetSquaredDeviation()
+                                                          : p.GetMaximumCost();
+  };
+  if (method == PartitionMethod::Naive)
+  {
+    return evaluate(
+      PartitionSlabs(std::vector<double>(images.NumberOfSlabs, 0.0), pieces, method).Cuts);
+  }
+  SlabPartition best = evaluate(start);
+  std::vector<int> cuts = start;
+  for (int it = 0; it < iterations; ++it)
+  {
+    const std::vector<int> next =
+      PartitionSlabs(TerminatedSlabCosts(images, cuts), pieces, method).Cuts;
+    if (next == cuts)
+    {
+      break;
+    }
+    SlabPartition candidate = evaluate(next);
+    if (objective(candidate) < objective(best))
+    {
+      best = std::move(candidate);
+    }
+    cuts = next;
+  }
+  return best;
+}
+
+//------------------------------------------------------------------------------
 std::vector<double> ScaleToMeasured(
   const std::vector<double>& estimate, int first, int end, double measured)
 {
@@ -392,6 +713,26 @@ std::vector<int> NewSlabsPerPiece(const std::vector<int>& from, const std::vecto
 }
 
 //------------------------------------------------------------------------------
+// The hysteresis rule of PlanRebalance, on a plan whose Cuts, CurrentMax and NewMax are set.
+static void DecideRebalance(const std::vector<int>& current, double threshold, double msPerCost,
+  double msPerSlab, double horizon, RebalancePlan& plan)
+{
+  const std::vector<int> moved = NewSlabsPerPiece(current, plan.Cuts);
+  for (int m : moved)
+  {
+    plan.MostNewSlabs = std::max(plan.MostNewSlabs, m);
+    plan.NewSlabs += m;
+  }
+  const double gain = plan.CurrentMax - plan.NewMax;
+  bool worth = plan.NewSlabs > 0 && gain > threshold * plan.CurrentMax;
+  if (worth && msPerCost > 0 && msPerSlab > 0)
+  {
+    worth = gain * msPerCost * horizon > plan.MostNewSlabs * msPerSlab;
+  }
+  plan.Rebalance = worth;
+}
+
+//------------------------------------------------------------------------------
 RebalancePlan PlanRebalance(const std::vector<double>& costs, const std::vector<int>& current,
   PartitionMethod method, double threshold, double msPerCost, double msPerSlab, double horizon)
 {
@@ -407,19 +748,27 @@ RebalancePlan PlanRebalance(const std::vector<double>& costs, const std::vector<
   const std::vector<double> now = PieceCostsOf(costs, current);
   plan.CurrentMax = *std::max_element(now.begin(), now.end());
   plan.NewMax = next.GetMaximumCost();
-  const std::vector<int> moved = NewSlabsPerPiece(current, next.Cuts);
-  for (int m : moved)
+  DecideRebalance(current, threshold, msPerCost, msPerSlab, horizon, plan);
+  return plan;
+}
+
+//------------------------------------------------------------------------------
+RebalancePlan PlanTerminatedRebalance(const SlabImages& images, const std::vector<int>& current,
+  PartitionMethod method, double threshold, double msPerCost, double msPerSlab, double horizon)
+{
+  RebalancePlan plan;
+  const int pieces = static_cast<int>(current.size()) - 1;
+  if (pieces < 1 || current.back() != images.NumberOfSlabs)
   {
-    plan.MostNewSlabs = std::max(plan.MostNewSlabs, m);
-    plan.NewSlabs += m;
+    throw std::invalid_argument("vtkparc: the current partition does not cut the " +
+      std::to_string(images.NumberOfSlabs) + " slabs");
   }
-  const double gain = plan.CurrentMax - plan.NewMax;
-  bool worth = plan.NewSlabs > 0 && gain > threshold * plan.CurrentMax;
-  if (worth && msPerCost > 0 && msPerSlab > 0)
-  {
-    worth = gain * msPerCost * horizon > plan.MostNewSlabs * msPerSlab;
-  }
-  plan.Rebalance = worth;
+  const std::vector<double> now = PieceCostsOf(TerminatedSlabCosts(images, current), current);
+  const SlabPartition next = PartitionTerminated(images, current, method);
+  plan.Cuts = next.Cuts;
+  plan.CurrentMax = *std::max_element(now.begin(), now.end());
+  plan.NewMax = next.GetMaximumCost();
+  DecideRebalance(current, threshold, msPerCost, msPerSlab, horizon, plan);
   return plan;
 }
 

@@ -29,6 +29,8 @@
 #include "vtkPARCScanConversion.h" // for Occupancy
 #include "vtkPARCSlabPartition.h"  // for PartitionMethod
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace vtkparc
@@ -50,6 +52,116 @@ struct VTKPARCRENDERING_EXPORT ViewCostOptions
  */
 VTKPARCRENDERING_EXPORT std::vector<double> EstimateSlabSamples(
   const Occupancy& occupancy, const RayGeometry& geometry, const ViewCostOptions& options);
+
+/**
+ * Early ray termination in the estimate (the TERMINATION cost model). A rank's rays start
+ * transparent at the front of its piece and stop once their opacity reaches the termination
+ * opacity: the samples a piece takes depend on the opacity in front of each sample within the
+ * piece, so on the partition itself. What the estimate keeps per slab and coarse pixel is
+ * enough to evaluate any partition: the samples of the slab's non-empty cubes there, their
+ * optical depth along the rays (mean per ray) and, for Knots levels of optical depth, the
+ * samples taken until the rays' optical depth within the slab reaches it (the cubes splatted
+ * front to back within the slab). A piece's cost is then, per coarse pixel, a walk over its
+ * slabs front to back, each slab entered with the optical depth the piece's earlier slabs left
+ * (TerminatedSlabCosts). Within a coarse pixel the rays are taken alike (their mean optical
+ * depth), and within a slab and pixel the samples between two levels linear in optical depth.
+ */
+struct VTKPARCRENDERING_EXPORT SlabImages
+{
+  static constexpr int Knots = 4;          ///< levels of optical depth, Depth k / Knots, k >= 1
+  static constexpr int Values = 2 + Knots; ///< per slab and pixel: samples, depth, knots
+  int NumberOfSlabs = 0;
+  int Width = 0, Height = 0; ///< the coarse image
+  /// The optical depth at which a ray stops: -ln(1 - termination opacity) (infinite: never).
+  double Depth = 0;
+  /// Values per slab (slab-major), then pixel: samples, optical depth, samples at each level
+  /// (the slab's samples where the level is not reached).
+  std::vector<float> Data;
+  /// Per pixel, +1 where its rays cross the slabs in increasing order, -1 in decreasing order.
+  std::vector<float> Direction;
+};
+
+/**
+ * Per non-empty cube the mean over its samples of -ln(1 - alpha) / unitDistance, alpha the
+ * scalar opacity at the sample's value (alpha clamped below 1): the optical depth per world
+ * unit of the cube's voxels. `alphaDepth(value)` gives -ln(1 - alpha) per sample index;
+ * `occupancy`'s lattice and origin place the cubes. Zero for empty cubes.
+ */
+template <typename Depth>
+std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth)
+{
+  const CubeLattice& L = occupancy.Lattice;
+  std::vector<float> out(occupancy.NonEmpty.size(), 0.0f);
+  if (occupancy.NonEmpty.size() != static_cast<std::size_t>(L.GetNumberOfCubes()))
+  {
+    return out;
+  }
+  for (int k = 0; k < L.CubeDims[2]; ++k)
+  {
+    for (int j = 0; j < L.CubeDims[1]; ++j)
+    {
+      for (int i = 0; i < L.CubeDims[0]; ++i)
+      {
+        const std::int64_t c = L.CubeIndex(i, j, k);
+        if (!occupancy.NonEmpty[c])
+        {
+          continue;
+        }
+        int lo[3], hi[3];
+        const int idx[3] = { i, j, k };
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = std::max(0, occupancy.Origin[a] + L.FirstSample(a, idx[a]));
+          hi[a] = std::min(dims[a] - 1, occupancy.Origin[a] + L.LastSample(a, idx[a]));
+        }
+        double sum = 0;
+        std::int64_t n = 0;
+        for (int z = lo[2]; z <= hi[2]; ++z)
+        {
+          for (int y = lo[1]; y <= hi[1]; ++y)
+          {
+            for (int x = lo[0]; x <= hi[0]; ++x, ++n)
+            {
+              sum += depth(x +
+                static_cast<std::int64_t>(dims[0]) * (y + static_cast<std::int64_t>(dims[1]) * z));
+            }
+          }
+        }
+        out[c] = n > 0 ? static_cast<float>(sum / n) : 0.0f;
+      }
+    }
+  }
+  return out;
+}
+
+/**
+ * The slab images (SlabImages) of this rank's slabs for the rays of `geometry`: each
+ * non-empty cube's samples (as EstimateSlabSamples counts them) spread over the coarse pixels
+ * its projection covers, its optical depth `density` (per world unit, per cube: from
+ * CubeOpticalDensity) times the samples per ray times the sample distance. `coarse`: the
+ * coarse image's width and height (at most the image's). `terminationOpacity` >= 1 or
+ * `termination` false: rays never stop.
+ */
+VTKPARCRENDERING_EXPORT SlabImages EstimateSlabImages(const Occupancy& occupancy,
+  const std::vector<float>& density, const RayGeometry& geometry, const ViewCostOptions& options,
+  int coarse, bool termination, double terminationOpacity);
+
+/**
+ * Per slab, the samples the slab's rays take when the slabs are cut into pieces at `cuts`
+ * (every piece's rays start transparent at its front and stop at the images' Depth). Their sum
+ * over a piece is its estimated cost.
+ */
+VTKPARCRENDERING_EXPORT std::vector<double> TerminatedSlabCosts(
+  const SlabImages& images, const std::vector<int>& cuts);
+
+/**
+ * A partition for the terminated costs, which depend on the partition: starting from
+ * `start`, partition (`method`) the slab costs that the last partition gives, a few times,
+ * and keep the partition whose largest terminated piece cost is least (ties: the earlier).
+ * Returns that partition with its terminated piece costs.
+ */
+VTKPARCRENDERING_EXPORT SlabPartition PartitionTerminated(const SlabImages& images,
+  const std::vector<int>& start, PartitionMethod method, int iterations = 4);
 
 /**
  * The MEASURED correction: `estimate` (per slab, this rank's slabs [first, end) non-zero)
@@ -84,6 +196,11 @@ struct VTKPARCRENDERING_EXPORT RebalancePlan
  * (the pieces read in parallel; the slowest sets the time).
  */
 VTKPARCRENDERING_EXPORT RebalancePlan PlanRebalance(const std::vector<double>& costs,
+  const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
+  double msPerSlab, double horizon);
+
+/// PlanRebalance for the terminated costs of `images` (PartitionTerminated from `current`).
+VTKPARCRENDERING_EXPORT RebalancePlan PlanTerminatedRebalance(const SlabImages& images,
   const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
   double msPerSlab, double horizon);
 

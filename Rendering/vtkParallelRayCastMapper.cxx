@@ -326,6 +326,9 @@ public:
   double LastCastSamples = -1;
   double MsPerSample = 0, MsPerSlab = 0;
   std::vector<double> ViewCosts;
+  // (TERMINATION) the optical depth per world unit of this piece's cubes, for the occupancy it
+  // was computed for (cleared when the cubes are classified again)
+  std::vector<float> CubeDensity;
   vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
@@ -360,6 +363,8 @@ public:
   bool CompositePieces(vtkVolume* vol);
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
+  bool RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol);
+  bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
   void RecordCast();
 
@@ -1080,6 +1085,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     }
     return true;
   }
+  if (self->CostModel == TERMINATION)
+  {
+    return this->RebalanceTerminated(ren, vol);
+  }
   const auto start = Clock::now();
   vtkMultiProcessController* controller = self->Controller;
   std::string problem;
@@ -1161,31 +1170,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   this->ViewCosts = costs;
   if (plan.Rebalance)
   {
-    const std::vector<int> before = this->Cuts;
-    this->Cuts = plan.Cuts;
-    this->SlicesRead = 0;
-    const auto moveStart = Clock::now();
-    // The new piece, its classification, and the view in its index space.
-    if (!this->MovePiece(ren, vol))
+    if (!this->ApplyRebalance(ren, vol, plan))
     {
       return false;
     }
-    // The move ends in an agreement, so every rank's time is the slowest one's: per slab of
-    // the piece that took over the most (what PlanRebalance multiplies the rate by).
-    if (plan.MostNewSlabs > 0)
-    {
-      this->MsPerSlab = Milliseconds(moveStart) / plan.MostNewSlabs;
-    }
-    const int a = this->Layout.Axis;
-    const int* whole = this->Layout.WholeExtent.data();
-    const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
-      (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
-    // The slices this rank read from the producer for its new piece (it keeps the others).
-    const vtkIdType slices = this->SlicesRead;
-    self->RebalanceSlicesRead = slices;
-    self->RebalanceBytesRead = static_cast<vtkIdType>(
-      slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
-    self->LastFrameRebalanced = true;
     // This view's estimate of the slabs it owns now, as their owners made it.
     std::fill(estimate.begin(), estimate.end(), 0.0);
     for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
@@ -1198,6 +1186,145 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
   {
     self->PredictedCost += costs[s];
+  }
+  self->RebalanceTime = Milliseconds(start);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// (A re-balance the plan asks for) The plan's partition: this rank's new piece read and
+// prepared (MovePiece), the move's rate and what it read. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
+  vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  this->Cuts = plan.Cuts;
+  this->SlicesRead = 0;
+  const auto moveStart = Clock::now();
+  // The new piece, its classification, and the view in its index space.
+  if (!this->MovePiece(ren, vol))
+  {
+    return false;
+  }
+  // The move ends in an agreement, so every rank's time is the slowest one's: per slab of
+  // the piece that took over the most (what PlanRebalance multiplies the rate by).
+  if (plan.MostNewSlabs > 0)
+  {
+    this->MsPerSlab = Milliseconds(moveStart) / plan.MostNewSlabs;
+  }
+  const int a = this->Layout.Axis;
+  const int* whole = this->Layout.WholeExtent.data();
+  const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
+    (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
+  // The slices this rank read from the producer for its new piece (it keeps the others).
+  const vtkIdType slices = this->SlicesRead;
+  self->RebalanceSlicesRead = slices;
+  self->RebalanceBytesRead = static_cast<vtkIdType>(
+    slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
+  self->LastFrameRebalanced = true;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// (Parallel, CostModel TERMINATION) RebalanceForView with early termination: every rank's
+// slab images (its own slabs; zero elsewhere, so their largest over the ranks is exact), the
+// rates and whether a rank failed, in two reductions; then on every rank the same plan from
+// the same numbers, and the terminated slab costs of the partition in use. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const auto start = Clock::now();
+  vtkMultiProcessController* controller = self->Controller;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
+  std::string problem;
+  vtkparc::SlabImages images;
+  vtkparc::ViewCostOptions options;
+  options.SampleDistance = self->SampleDistanceInUse;
+  options.Axis = this->Layout.Axis;
+  options.NumberOfSlabs = slabs;
+  try
+  {
+    vtkparc::Occupancy none; // a piece with no slabs: zero images of the same size
+    const vtkparc::Occupancy* cubes = &none;
+    vtkparc::Occupancy all;
+    if (first < end && this->Occupancy.Lattice.CubeDims[this->Layout.Axis] == end - first)
+    {
+      options.FirstSlab = first;
+      options.ClippingPlanes = this->IndexClippingPlanes(vol);
+      cubes = &this->Occupancy;
+      if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+      {
+        // Every cube is sampled then.
+        all = this->Occupancy;
+        std::fill(all.NonEmpty.begin(), all.NonEmpty.end(), 1);
+        cubes = &all;
+      }
+      if (this->CubeDensity.size() != cubes->NonEmpty.size())
+      {
+        this->CubeDensity =
+          vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, this->Tables, *cubes);
+      }
+    }
+    images = vtkparc::EstimateSlabImages(*cubes, this->CubeDensity, this->Geometry, options,
+      self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
+      self->EarlyTerminationOpacity);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot estimate the view's cost: ") + e.what();
+  }
+  bool valid = problem.empty();
+  for (float v : images.Data)
+  {
+    valid = valid && std::isfinite(v) && v >= 0;
+  }
+  double rates[3] = { this->MsPerSample, this->MsPerSlab, valid ? 0.0 : 1.0 }, agreed[3];
+  const auto waitStart = Clock::now();
+  controller->AllReduce(rates, agreed, 3, vtkCommunicator::MAX_OP);
+  if (agreed[2] == 0)
+  {
+    std::vector<float> summed(images.Data.size());
+    controller->AllReduce(images.Data.data(), summed.data(),
+      static_cast<vtkIdType>(images.Data.size()), vtkCommunicator::MAX_OP);
+    images.Data.swap(summed);
+    summed.resize(images.Direction.size());
+    controller->AllReduce(images.Direction.data(), summed.data(),
+      static_cast<vtkIdType>(images.Direction.size()), vtkCommunicator::MAX_OP);
+    images.Direction.swap(summed);
+  }
+  self->RebalanceWaitTime += Milliseconds(waitStart);
+  if (agreed[2] != 0)
+  {
+    vtkErrorWithObjectMacro(
+      self, << (!problem.empty()
+                ? problem
+                : (valid ? "Another rank cannot estimate the view's cost (see its error); nothing "
+                           "drawn."
+                         : "The view's cost estimate is negative or not finite; nothing drawn.")));
+    return false;
+  }
+  vtkparc::RebalancePlan plan;
+  try
+  {
+    plan = vtkparc::PlanTerminatedRebalance(images, this->Cuts,
+      static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), self->RebalanceThreshold,
+      agreed[0], agreed[1], self->RebalanceHorizon);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, << "Cannot re-balance: " << e.what());
+    return false;
+  }
+  if (plan.Rebalance && !this->ApplyRebalance(ren, vol, plan))
+  {
+    return false;
+  }
+  // The costs of the partition in use (the piece fronts are its own).
+  this->ViewCosts = vtkparc::TerminatedSlabCosts(images, this->Cuts);
+  for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
+  {
+    self->PredictedCost += this->ViewCosts[s];
   }
   self->RebalanceTime = Milliseconds(start);
   return true;
@@ -2204,6 +2331,7 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
       this->Occupancy.Origin = this->RangesOrigin;
       self->NumberOfNonEmptyCubes =
         vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
+      this->CubeDensity.clear();
       this->Occupancy.BuildFaces();
       // A move keeps the old mask's planes that nothing but kept cubes reaches.
       auto build = [&](vtkparc::Occupancy& cubes, int first, int last)
@@ -2785,6 +2913,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CompositeMethod: " << this->GetCompositeMethodAsString() << "\n";
   os << indent << "PartitionMethod: " << this->GetPartitionMethodAsString() << "\n";
   os << indent << "CostModel: " << this->GetCostModelAsString() << "\n";
+  os << indent << "TerminationImageSize: " << this->TerminationImageSize << "\n";
   os << indent << "RebalanceThreshold: " << this->RebalanceThreshold << "\n";
   os << indent << "RebalanceHorizon: " << this->RebalanceHorizon << "\n";
   os << indent << "RebalanceTime: " << this->RebalanceTime << " ms (waiting "
@@ -2837,6 +2966,8 @@ const char* vtkParallelRayCastMapper::GetCostModelAsString() const
       return "View";
     case MEASURED:
       return "Measured";
+    case TERMINATION:
+      return "Termination";
     default:
       return "Cubes";
   }

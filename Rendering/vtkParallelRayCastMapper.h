@@ -299,7 +299,8 @@ public:
   {
     CUBES = 0,
     VIEW = 1,
-    MEASURED = 2
+    MEASURED = 2,
+    TERMINATION = 3
   };
 
   ///@{
@@ -314,14 +315,31 @@ public:
    * frame, a transfer function change), VIEW and MEASURED partition the estimated samples of
    * the frame's view instead; after that they are evaluated every frame, and the slabs move
    * only as RebalanceThreshold and RebalanceHorizon allow. Such frames are never pipelined
-   * (the check is a collective).
+   * (the check is a collective). TERMINATION: VIEW with early ray termination: per slab and
+   * coarse pixel the estimated samples and the optical depth of each rank's cubes (from the
+   * scalar opacity of their voxels, computed when they are classified), exchanged among the
+   * ranks, and every piece's rays started transparent at its front and stopped at
+   * EarlyTerminationOpacity (vtkPARCViewCost.h: SlabImages); the partition is chosen for those
+   * costs, which depend on it (PartitionTerminated). The first balance of a transfer function
+   * is VIEW's.
    */
-  vtkSetClampMacro(CostModel, int, CUBES, MEASURED);
+  vtkSetClampMacro(CostModel, int, CUBES, TERMINATION);
   vtkGetMacro(CostModel, int);
   void SetCostModelToCubes() { this->SetCostModel(CUBES); }
   void SetCostModelToView() { this->SetCostModel(VIEW); }
   void SetCostModelToMeasured() { this->SetCostModel(MEASURED); }
+  void SetCostModelToTermination() { this->SetCostModel(TERMINATION); }
   const char* GetCostModelAsString() const;
+  ///@}
+
+  ///@{
+  /**
+   * With TERMINATION, the width and height of the coarse image the slabs' samples and optical
+   * depths are estimated over (default 32; at most the image's): finer follows the opacity
+   * better, at the price of a larger exchange per frame (slabs x size^2 x 6 floats).
+   */
+  vtkSetClampMacro(TerminationImageSize, int, 1, 1024);
+  vtkGetMacro(TerminationImageSize, int);
   ///@}
 
   ///@{
@@ -473,6 +491,7 @@ protected:
   bool SkipEmptySpace = true;
   bool EarlyRayTermination = true;
   double EarlyTerminationOpacity = 0.999;
+  int TerminationImageSize = 32;
   bool PreIntegration = false;
   double MaximumGradientMemory = 1024;
   vtkIdType GradientMemory = 0;

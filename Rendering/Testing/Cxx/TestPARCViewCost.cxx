@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <stdexcept>
@@ -196,6 +197,191 @@ void TestAgainstCounts()
     cases, worstTotal, worstSlabs, worstBalance);
 }
 
+// CountSamples with early termination over the pieces `cuts`: every piece's rays start
+// transparent where they enter it, each sample in a non-empty cube is taken while the ray's
+// transmittance in the piece is above 1 - opacity, then lowers it by exp(-density step).
+std::vector<double> CountTerminatedSamples(const Occupancy& occ, const std::vector<float>& density,
+  const RayGeometry& g, double step, int axis, const std::vector<int>& cuts, double opacity)
+{
+  const CubeLattice& L = occ.Lattice;
+  std::vector<double> out(L.CubeDims[axis], 0.0);
+  std::vector<int> pieceOf(L.CubeDims[axis], 0);
+  for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
+  {
+    for (int s = cuts[p]; s < cuts[p + 1]; ++s)
+    {
+      pieceOf[s] = static_cast<int>(p);
+    }
+  }
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = occ.Origin[a];
+    hi[a] = occ.Origin[a] + L.SampleDims[a] - 1;
+  }
+  std::vector<double> transmittance(cuts.size());
+  for (int p = 0; p < g.Width * g.Height; ++p)
+  {
+    const double o[3] = { g.Origins[3 * p], g.Origins[3 * p + 1], g.Origins[3 * p + 2] };
+    const double d[3] = { g.Directions[3 * p], g.Directions[3 * p + 1], g.Directions[3 * p + 2] };
+    double t0 = 0, t1 = 1e300;
+    if (!ClipToBox(o, d, lo, hi, t0, t1))
+    {
+      continue;
+    }
+    std::fill(transmittance.begin(), transmittance.end(), 1.0);
+    for (double k = std::ceil(t0 / step); k * step <= t1; k += 1)
+    {
+      int c[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x = o[a] + k * step * d[a] - occ.Origin[a];
+        c[a] =
+          std::min(std::max(static_cast<int>(std::floor(x / L.CubeSize[a])), 0), L.CubeDims[a] - 1);
+      }
+      const std::int64_t cube = L.CubeIndex(c[0], c[1], c[2]);
+      double& t = transmittance[pieceOf[c[axis]]];
+      if (occ.NonEmpty[cube] && t > 1 - opacity)
+      {
+        out[c[axis]] += 1;
+        t *= std::exp(-density[cube] * step);
+      }
+    }
+  }
+  return out;
+}
+
+// The terminated estimate against CountTerminatedSamples on seeded random occupancies and
+// opacities (thin and opaque media, shells), views from outside along, across and oblique to
+// the slab axis: the pieces' costs for random partitions, and the partition it chooses; the
+// estimate without termination (EstimateSlabSamples) is measured alike, and must be worse.
+void TestTermination()
+{
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worstPiece = 0, worstPieceView = 0, sumPiece = 0, sumPieceView = 0;
+  double worstImbalance = 0, sumImbalance = 0, sumImbalanceView = 0;
+  const int cases = 16;
+  for (int t = 0; t < cases; ++t)
+  {
+    const int cubeDims[3] = { 10 + static_cast<int>(rng() % 6), 8 + static_cast<int>(rng() % 6),
+      14 + static_cast<int>(rng() % 8) };
+    const int axis = static_cast<int>(rng() % 3);
+    Occupancy occ = RandomOccupancy(rng, cubeDims, 3);
+    // Per cube: thin (0.002 .. 0.05 per unit) or opaque (0.5 .. 5): opaque on one side of a
+    // seeded plane (a wall some rays meet first and others last) and in a seeded share of the
+    // other cubes, all scaled so that some scenes let many rays through.
+    const double opaqueShare = 0.3 * u(rng), scale = std::exp(std::log(0.3) * u(rng));
+    const double normal[3] = { u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5 };
+    const double offset = (u(rng) - 0.5) * 4;
+    std::vector<float> density(occ.NonEmpty.size(), 0.0f);
+    for (int k = 0; k < cubeDims[2]; ++k)
+    {
+      for (int j = 0; j < cubeDims[1]; ++j)
+      {
+        for (int i = 0; i < cubeDims[0]; ++i)
+        {
+          const std::int64_t c = occ.Lattice.CubeIndex(i, j, k);
+          const double side = normal[0] * (i - 0.5 * cubeDims[0]) +
+            normal[1] * (j - 0.5 * cubeDims[1]) + normal[2] * (k - 0.5 * cubeDims[2]);
+          const bool opaque = side > offset || u(rng) < opaqueShare;
+          density[c] = occ.NonEmpty[c]
+            ? static_cast<float>(
+                scale * (opaque ? 0.5 * std::pow(10.0, u(rng)) : 0.002 * std::pow(25.0, u(rng))))
+            : 0.0f;
+        }
+      }
+    }
+    const double centre[3] = { 1.5 * cubeDims[0], 1.5 * cubeDims[1], 1.5 * cubeDims[2] };
+    const int view = t % 3;
+    const double angle = 0.7 + 0.4 * t;
+    double dir[3] = { std::cos(angle), 0.4, std::sin(angle) };
+    if (view > 0)
+    {
+      dir[0] = dir[1] = dir[2] = 0;
+      dir[view == 1 ? axis : (axis + 1) % 3] = t % 2 ? 1 : -1;
+      dir[(axis + 2) % 3] = 0.05;
+    }
+    double eye[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      eye[a] = centre[a] + 90.0 * dir[a];
+    }
+    const RayGeometry g = parctest::MakeGeometry(t % 4 != 1, eye, centre, 128);
+    const double step = 0.5, opacity = 0.999;
+    const int slabs = cubeDims[axis];
+    ViewCostOptions options;
+    options.SampleDistance = step;
+    options.Axis = axis;
+    options.NumberOfSlabs = slabs;
+    const SlabImages images = EstimateSlabImages(occ, density, g, options, 32, true, opacity);
+    const std::vector<double> plain = EstimateSlabSamples(occ, g, options);
+    const int pieces = 4;
+    // Random partitions: the largest piece error, relative to the largest true piece.
+    for (int r = 0; r < 2; ++r)
+    {
+      std::vector<int> cuts(pieces + 1, 0);
+      for (int p = 1; p < pieces; ++p)
+      {
+        cuts[p] = static_cast<int>(rng() % (slabs + 1));
+      }
+      cuts[pieces] = slabs;
+      std::sort(cuts.begin(), cuts.end());
+      const std::vector<double> truth =
+        PieceCostsOf(CountTerminatedSamples(occ, density, g, step, axis, cuts, opacity), cuts);
+      const std::vector<double> estimate = PieceCostsOf(TerminatedSlabCosts(images, cuts), cuts);
+      const std::vector<double> view0 = PieceCostsOf(plain, cuts);
+      const double most = *std::max_element(truth.begin(), truth.end());
+      double e = 0, ev = 0;
+      for (int p = 0; p < pieces; ++p)
+      {
+        e = std::max(e, std::fabs(estimate[p] - truth[p]) / most);
+        ev = std::max(ev, std::fabs(view0[p] - truth[p]) / most);
+      }
+      worstPiece = std::max(worstPiece, e);
+      worstPieceView = std::max(worstPieceView, ev);
+      sumPiece += e;
+      sumPieceView += ev;
+      PARC_CHECK(e < 0.15, "case %d (view %d, axis %d): a piece off by %.3f of the largest", t,
+        view, axis, e);
+    }
+    // The partitions each estimate chooses, judged by the true terminated samples.
+    const std::vector<int> naive =
+      PartitionSlabs(std::vector<double>(slabs, 0.0), pieces, PartitionMethod::Naive).Cuts;
+    const SlabPartition chosen = PartitionTerminated(images, naive, PartitionMethod::MinMax);
+    const std::vector<int> fromView = PartitionSlabs(plain, pieces, PartitionMethod::MinMax).Cuts;
+    auto imbalance = [&](const std::vector<int>& cuts)
+    {
+      const std::vector<double> truth =
+        PieceCostsOf(CountTerminatedSamples(occ, density, g, step, axis, cuts, opacity), cuts);
+      const double mean = Sum(truth) / pieces;
+      return mean > 0 ? *std::max_element(truth.begin(), truth.end()) / mean : 1.0;
+    };
+    const double mine = imbalance(chosen.Cuts), theirs = imbalance(fromView);
+    worstImbalance = std::max(worstImbalance, mine);
+    sumImbalance += mine;
+    sumImbalanceView += theirs;
+    // Never worse than the partition without termination (a few slabs of 4 pieces: the
+    // granularity alone leaves some scenes at 1.3 or more whatever the estimate).
+    PARC_CHECK(mine < 1.02 * theirs,
+      "case %d (view %d, axis %d): the terminated partition's "
+      "samples max/mean %.3f, the view estimate's %.3f",
+      t, view, axis, mine, theirs);
+  }
+  PARC_CHECK(sumPiece < 0.5 * sumPieceView,
+    "termination does not improve the pieces' costs: mean error %.3f vs %.3f without",
+    sumPiece / (2 * cases), sumPieceView / (2 * cases));
+  PARC_CHECK(sumImbalance < sumImbalanceView - 0.02 * cases,
+    "termination does not improve the partition: mean "
+    "max/mean %.3f vs %.3f without",
+    sumImbalance / cases, sumImbalanceView / cases);
+  std::printf("termination: %d cases; largest piece error mean %.4f worst %.4f (without "
+              "termination %.4f, %.4f); partition samples max/mean mean %.4f worst %.4f (from the "
+              "estimate without termination: mean %.4f)\n",
+    cases, sumPiece / (2 * cases), worstPiece, sumPieceView / (2 * cases), worstPieceView,
+    sumImbalance / cases, worstImbalance, sumImbalanceView / cases);
+}
+
 void TestOffScreenAndOffsets()
 {
   std::mt19937 rng(7);
@@ -335,6 +521,7 @@ void TestPlanRebalance()
 int TestPARCViewCost(int, char*[])
 {
   TestAgainstCounts();
+  TestTermination();
   TestOffScreenAndOffsets();
   TestScaleToMeasured();
   TestPlanRebalance();
