@@ -35,7 +35,8 @@ import bench_common
 MODELS = [("naive", 0, 0, None), ("cubes", 1, 0, None), ("view", 1, 1, None), ("measured", 1, 2, None),
           ("view-horizon16", 1, 1, (0.05, 16.0)), ("measured-horizon16", 1, 2, (0.05, 16.0)),
           ("view-every-frame", 1, 1, (0.0, 1e6)), ("measured-every-frame", 1, 2, (0.0, 1e6)),
-          ("termination", 1, 3, None), ("termination-every-frame", 1, 3, (0.0, 1e6))]
+          ("termination", 1, 3, None), ("termination-horizon16", 1, 3, (0.05, 16.0)),
+          ("termination-every-frame", 1, 3, (0.0, 1e6))]
 """(name, PartitionMethod, CostModel, (RebalanceThreshold, RebalanceHorizon) or None for the
 mapper's defaults). The "horizon16" variants weigh a move against 16 frames of gain (the
 default: 4); the "every-frame" variants move the slabs for any predicted gain: what the cost
@@ -92,6 +93,8 @@ def worker(args):
         mapper.SetPARCLevel(args.level)
         mapper.SetPartitionMethod(method)
         mapper.SetCostModel(model)
+        if model == 3 and args.termination_size > 0:
+            mapper.SetTerminationImageSize(args.termination_size)
         if hysteresis:
             mapper.SetRebalanceThreshold(hysteresis[0])
             mapper.SetRebalanceHorizon(hysteresis[1])
@@ -261,6 +264,8 @@ def main():
     p.add_argument("--datasets", default="neghip:5,neghip:6,cthead,engine")
     p.add_argument("--ranks", default="4,8")
     p.add_argument("--frames", type=int, default=16)
+    p.add_argument("--termination-size", type=int, default=0,
+                   help="TERMINATION's coarse image size (default: the mapper's)")
     p.add_argument("--models", default="", help="the models to run (comma-separated names); default: all")
     p.add_argument("--size", type=int, default=256)
     p.add_argument("--baseline", default="", help="another build tree, run right after each dataset and N")
@@ -296,7 +301,8 @@ def main():
                 cmd = bench_common.XVFB + bench_common.mpirun(n) + [
                     sys.executable, os.path.abspath(__file__), "--worker", "--build", build, "--dataset", dataset,
                     "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size),
-                    "--level", str(level), "--label", label] + (["--models", args.models] if args.models else [])
+                    "--level", str(level), "--label", label] + (["--models", args.models] if args.models else []) + [
+                    "--termination-size", str(args.termination_size)]
                 t = time.perf_counter()
                 subprocess.run(cmd, env=env, check=True)
                 print(f"{config_name(dataset, level)} N={n} {label}: {time.perf_counter() - t:.0f} s", flush=True)

@@ -477,13 +477,30 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   const double sv = static_cast<double>(im.Height) / g.Height;
   const double raysPerPixel = 1.0 / (su * sv);
   const float unset = -1.0f;
+  // Pixel-major (a pixel's slabs together, for the walks of TerminatedSlabCosts).
+  const std::size_t pixelStride = static_cast<std::size_t>(im.NumberOfSlabs) * SlabImages::Values;
+  // The two vertex planes of a slab, each vertex projected once (cubes share corners, which are
+  // lattice vertices: c +- h of integer bounds is exact).
+  const int n1 = L.CubeDims[a1] + 1, n2 = L.CubeDims[a2] + 1;
+  struct Vertex
+  {
+    double U, V;
+    int Slab = -1; // the slab it was projected for
+    bool Projected;
+  };
+  std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
+  auto vertexAt = [&](int a, int i)
+  {
+    const int n = L.CubeDims[a];
+    return occupancy.Origin[a] + (i < n ? L.FirstSample(a, i) : L.LastSample(a, n - 1));
+  };
   for (int sl = 0; sl < L.CubeDims[axis]; ++sl)
   {
-    float* slab = im.Data.data() +
-      static_cast<std::size_t>(options.FirstSlab + sl) * pixels * SlabImages::Values;
+    float* slab =
+      im.Data.data() + static_cast<std::size_t>(options.FirstSlab + sl) * SlabImages::Values;
     for (std::size_t q = 0; q < pixels; ++q)
     {
-      std::fill(slab + q * SlabImages::Values + 2, slab + (q + 1) * SlabImages::Values, unset);
+      std::fill(slab + q * pixelStride + 2, slab + q * pixelStride + SlabImages::Values, unset);
     }
     for (int i2 : order2)
     {
@@ -515,32 +532,42 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
         {
           continue;
         }
+        double cu[8], cv[8];
         double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
         bool projected = true;
         for (int o = 0; o < 8 && projected; ++o)
         {
-          const double p[3] = { c[0] + ((o & 1) ? h[0] : -h[0]), c[1] + ((o & 2) ? h[1] : -h[1]),
-            c[2] + ((o & 4) ? h[2] : -h[2]) };
-          double u, v;
-          projected = g.ProjectIndexPoint(p, u, v);
-          uMin = std::min(uMin, u);
-          uMax = std::max(uMax, u);
-          vMin = std::min(vMin, v);
-          vMax = std::max(vMax, v);
+          int v[3] = { idx[0] + (o & 1), idx[1] + ((o >> 1) & 1), idx[2] + ((o >> 2) & 1) };
+          Vertex& x = vertices[((o >> axis) & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
+            static_cast<std::size_t>(n1) * v[a2]];
+          if (x.Slab != sl)
+          {
+            const double p[3] = { static_cast<double>(vertexAt(0, v[0])),
+              static_cast<double>(vertexAt(1, v[1])), static_cast<double>(vertexAt(2, v[2])) };
+            x.Projected = g.ProjectIndexPoint(p, x.U, x.V);
+            x.Slab = sl;
+          }
+          cu[o] = x.U;
+          cv[o] = x.V;
+          projected = x.Projected;
+          uMin = std::min(uMin, x.U);
+          uMax = std::max(uMax, x.U);
+          vMin = std::min(vMin, x.V);
+          vMax = std::max(vMax, x.V);
         }
         if (!projected)
         {
           continue; // astride or behind the eye: no footprint to spread over (rare)
         }
-        const double u0 = std::max(0.0, (uMin + 0.5) * su),
-                     u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
-        const double v0 = std::max(0.0, (vMin + 0.5) * sv),
-                     v1 = std::min(1.0 * im.Height, (vMax + 0.5) * sv);
+        const double u0 = std::max(0.0, (uMin + 0.5) * su);
+        const double u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
+        const double v0 = std::max(0.0, (vMin + 0.5) * sv);
+        const double v1 = std::min(1.0 * im.Height, (vMax + 0.5) * sv);
         if (!(u1 > u0) || !(v1 > v0))
         {
           continue;
         }
-        const double samples = box.Samples(c, h, 4);
+        const double samples = box.SamplesOf(c, h, 4, cu, cv, projected);
         if (!(samples > 0))
         {
           continue;
@@ -556,7 +583,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
             const double ox = std::min(u1, x + 1.0) - std::max(u0, 1.0 * x);
             const double s = perArea * ox * oy;
             const double tau = s * depthPerSample;
-            float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * SlabImages::Values;
+            float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * pixelStride;
             for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
             {
               const double level = im.Depth * k / SlabImages::Knots;
@@ -573,7 +600,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
     }
     for (std::size_t q = 0; q < pixels; ++q)
     {
-      float* v = slab + q * SlabImages::Values;
+      float* v = slab + q * pixelStride;
       for (int k = 1; k <= SlabImages::Knots; ++k)
       {
         v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
@@ -604,7 +631,7 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
       for (int t = 0; t < b - a && left > 0; ++t)
       {
         const int s = up ? a + t : b - 1 - t;
-        const float* v = images.Data.data() + (s * pixels + q) * SlabImages::Values;
+        const float* v = images.Data.data() + (q * n + s) * SlabImages::Values;
         if (!(v[0] > 0))
         {
           continue;
@@ -626,6 +653,50 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// PartitionTerminated with the terminated slab costs of `start` given.
+SlabPartition PartitionTerminatedFrom(const SlabImages& images, const std::vector<int>& start,
+  std::vector<double> slab, PartitionMethod method, int iterations)
+{
+  const int pieces = static_cast<int>(start.size()) - 1;
+  if (method == PartitionMethod::Naive)
+  {
+    SlabPartition out;
+    out.Cuts = PartitionSlabs(std::vector<double>(images.NumberOfSlabs, 0.0), pieces, method).Cuts;
+    out.PieceCosts = PieceCostsOf(TerminatedSlabCosts(images, out.Cuts), out.Cuts);
+    return out;
+  }
+  auto objective = [&](const SlabPartition& p)
+  {
+    return method == PartitionMethod::MinSquaredDeviation ? p.GetSquaredDeviation()
+                                                          : p.GetMaximumCost();
+  };
+  SlabPartition best;
+  best.Cuts = start;
+  best.PieceCosts = PieceCostsOf(slab, start);
+  std::vector<int> cuts = start;
+  for (int it = 0; it < iterations; ++it)
+  {
+    const std::vector<int> next = PartitionSlabs(slab, pieces, method).Cuts;
+    if (next == cuts)
+    {
+      break; // a fixed point: its own costs ask for it again
+    }
+    slab = TerminatedSlabCosts(images, next);
+    SlabPartition candidate;
+    candidate.Cuts = next;
+    candidate.PieceCosts = PieceCostsOf(slab, next);
+    if (objective(candidate) < objective(best))
+    {
+      best = std::move(candidate);
+    }
+    cuts = next;
+  }
+  return best;
+}
+} // anonymous namespace
+
 SlabPartition PartitionTerminated(
   const SlabImages& images, const std::vector<int>& start, PartitionMethod method, int iterations)
 {
@@ -635,41 +706,8 @@ SlabPartition PartitionTerminated(
     throw std::invalid_argument("vtkparc: the starting partition does not cut the " +
       std::to_string(images.NumberOfSlabs) + " slabs");
   }
-  auto evaluate = [&](const std::vector<int>& cuts)
-  {
-    SlabPartition out;
-    out.Cuts = cuts;
-    out.PieceCosts = PieceCostsOf(TerminatedSlabCosts(images, cuts), cuts);
-    return out;
-  };
-  auto objective = [&](const SlabPartition& p)
-  {
-    return method == PartitionMethod::MinSquaredDeviation ? p.GetSquaredDeviation()
-                                                          : p.GetMaximumCost();
-  };
-  if (method == PartitionMethod::Naive)
-  {
-    return evaluate(
-      PartitionSlabs(std::vector<double>(images.NumberOfSlabs, 0.0), pieces, method).Cuts);
-  }
-  SlabPartition best = evaluate(start);
-  std::vector<int> cuts = start;
-  for (int it = 0; it < iterations; ++it)
-  {
-    const std::vector<int> next =
-      PartitionSlabs(TerminatedSlabCosts(images, cuts), pieces, method).Cuts;
-    if (next == cuts)
-    {
-      break;
-    }
-    SlabPartition candidate = evaluate(next);
-    if (objective(candidate) < objective(best))
-    {
-      best = std::move(candidate);
-    }
-    cuts = next;
-  }
-  return best;
+  return PartitionTerminatedFrom(
+    images, start, TerminatedSlabCosts(images, start), method, iterations);
 }
 
 //------------------------------------------------------------------------------
@@ -763,8 +801,9 @@ RebalancePlan PlanTerminatedRebalance(const SlabImages& images, const std::vecto
     throw std::invalid_argument("vtkparc: the current partition does not cut the " +
       std::to_string(images.NumberOfSlabs) + " slabs");
   }
-  const std::vector<double> now = PieceCostsOf(TerminatedSlabCosts(images, current), current);
-  const SlabPartition next = PartitionTerminated(images, current, method);
+  const std::vector<double> slab = TerminatedSlabCosts(images, current);
+  const std::vector<double> now = PieceCostsOf(slab, current);
+  const SlabPartition next = PartitionTerminatedFrom(images, current, slab, method, 4);
   plan.Cuts = next.Cuts;
   plan.CurrentMax = *std::max_element(now.begin(), now.end());
   plan.NewMax = next.GetMaximumCost();

@@ -74,7 +74,7 @@ struct VTKPARCRENDERING_EXPORT SlabImages
   int Width = 0, Height = 0; ///< the coarse image
   /// The optical depth at which a ray stops: -ln(1 - termination opacity) (infinite: never).
   double Depth = 0;
-  /// Values per slab (slab-major), then pixel: samples, optical depth, samples at each level
+  /// Values per pixel (pixel-major), then slab: samples, optical depth, samples at each level
   /// (the slab's samples where the level is not reached).
   std::vector<float> Data;
   /// Per pixel, +1 where its rays cross the slabs in increasing order, -1 in decreasing order.
@@ -84,8 +84,10 @@ struct VTKPARCRENDERING_EXPORT SlabImages
 /**
  * Per non-empty cube the mean over its samples of -ln(1 - alpha) / unitDistance, alpha the
  * scalar opacity at the sample's value (alpha clamped below 1): the optical depth per world
- * unit of the cube's voxels. `alphaDepth(value)` gives -ln(1 - alpha) per sample index;
- * `occupancy`'s lattice and origin place the cubes. Zero for empty cubes.
+ * unit of the cube's voxels. `depth(i)` gives that of the voxel at linear index i of a volume
+ * of `dims`; `occupancy`'s lattice and origin place the cubes. Zero for empty cubes. Every
+ * other sample along each axis (and the last) stands for the cube: a quarter to an eighth of
+ * the voxels, for an estimate whose pixels are coarser than a cube anyway.
  */
 template <typename Depth>
 std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth)
@@ -116,11 +118,12 @@ std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims
         }
         double sum = 0;
         std::int64_t n = 0;
-        for (int z = lo[2]; z <= hi[2]; ++z)
+        auto next = [](int v, int last) { return v < last && v + 2 > last ? last : v + 2; };
+        for (int z = lo[2]; z <= hi[2]; z = next(z, hi[2]))
         {
-          for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int y = lo[1]; y <= hi[1]; y = next(y, hi[1]))
           {
-            for (int x = lo[0]; x <= hi[0]; ++x, ++n)
+            for (int x = lo[0]; x <= hi[0]; x = next(x, hi[0]), ++n)
             {
               sum += depth(x +
                 static_cast<std::int64_t>(dims[0]) * (y + static_cast<std::int64_t>(dims[1]) * z));
