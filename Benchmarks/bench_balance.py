@@ -36,15 +36,19 @@ MODELS = [("naive", 0, 0, None), ("cubes", 1, 0, None), ("view", 1, 1, None), ("
           ("view-horizon16", 1, 1, (0.05, 16.0)), ("measured-horizon16", 1, 2, (0.05, 16.0)),
           ("view-every-frame", 1, 1, (0.0, 1e6)), ("measured-every-frame", 1, 2, (0.0, 1e6)),
           ("termination", 1, 3, None), ("termination-horizon16", 1, 3, (0.05, 16.0)),
-          ("termination-every-frame", 1, 3, (0.0, 1e6))]
+          ("termination-every-frame", 1, 3, (0.0, 1e6)), ("measured-termination", 1, 4, None),
+          ("measured-termination-horizon16", 1, 4, (0.05, 16.0)), ("measured-termination-every-frame", 1, 4, (0.0, 1e6))]
 """(name, PartitionMethod, CostModel, (RebalanceThreshold, RebalanceHorizon) or None for the
 mapper's defaults). The "horizon16" variants weigh a move against 16 frames of gain (the
 default: 4); the "every-frame" variants move the slabs for any predicted gain: what the cost
 model could give if moving slabs were free, and what moving them costs now. "termination" is
-the TERMINATION cost model (VIEW with early ray termination). Builds without it skip it."""
+the TERMINATION cost model (VIEW with early ray termination), "measured-termination"
+MEASURED_TERMINATION (TERMINATION with MEASURED's per-rank correction). Builds without them skip
+them."""
 
 PLOTTED = ("naive", "cubes", "view", "measured", "measured-horizon16", "measured-every-frame", "termination",
-           "termination-every-frame")
+           "termination-every-frame", "measured-termination", "measured-termination-horizon16",
+           "measured-termination-every-frame")
 """The models drawn in the plots (the others are in the CSV files)."""
 
 FIELDS = ["build", "dataset", "level", "slabs", "ranks", "model", "frame", "samples_max_over_mean",
@@ -82,7 +86,7 @@ def worker(args):
     for name, method, model, hysteresis in MODELS:
         if args.models and name not in args.models.split(","):
             continue
-        if model == 3 and not hasattr(vtkparc.vtkParallelRayCastMapper, "SetCostModelToTermination"):
+        if model >= 3 and not hasattr(vtkparc.vtkParallelRayCastMapper, "SetCostModelToTermination"):
             continue  # a build before the TERMINATION cost model
         # A fresh mapper per model: each orbit starts from the same state (the naive split).
         reader = raw_reader(args.dataset, path)
@@ -93,7 +97,7 @@ def worker(args):
         mapper.SetPARCLevel(args.level)
         mapper.SetPartitionMethod(method)
         mapper.SetCostModel(model)
-        if model == 3 and args.termination_size > 0:
+        if model >= 3 and args.termination_size > 0:
             mapper.SetTerminationImageSize(args.termination_size)
         if hysteresis:
             mapper.SetRebalanceThreshold(hysteresis[0])

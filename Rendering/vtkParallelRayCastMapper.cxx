@@ -324,6 +324,9 @@ public:
   std::vector<double> ViewEstimate;
   std::vector<int> EstimateCuts;
   double LastCastSamples = -1;
+  // (MEASURED_TERMINATION) the cuts and this rank's terminated estimate of the last frame
+  std::vector<int> TerminatedCuts;
+  double LastOwnEstimate = -1;
   double MsPerSample = 0, MsPerSlab = 0;
   std::vector<double> ViewCosts;
   // (TERMINATION) the optical depth per world unit of this piece's cubes, for the occupancy it
@@ -1085,7 +1088,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     }
     return true;
   }
-  if (self->CostModel == TERMINATION)
+  if (self->CostModel == TERMINATION || self->CostModel == MEASURED_TERMINATION)
   {
     return this->RebalanceTerminated(ren, vol);
   }
@@ -1226,7 +1229,8 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 }
 
 //------------------------------------------------------------------------------
-// (Parallel, CostModel TERMINATION) RebalanceForView with early termination: every rank's
+// (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
+// termination: every rank's
 // slab images (its own slabs; zero elsewhere, so their largest over the ranks is exact), the
 // rates and whether a rank failed, in two reductions; then on every rank the same plan from
 // the same numbers, and the terminated slab costs of the partition in use. Collective.
@@ -1279,6 +1283,38 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   {
     valid = valid && std::isfinite(v) && v >= 0;
   }
+  // MEASURED_TERMINATION: this rank's slabs scaled by what its cast took in the last frame over
+  // what the estimate gave it, where the partition stayed (the piece's own estimate needs only its
+  // own slabs: every piece's rays start at its front).
+  double ownEstimate = -1;
+  if (valid && self->CostModel == MEASURED_TERMINATION && first < end)
+  {
+    const std::vector<double> own = vtkparc::TerminatedSlabCosts(images, this->Cuts);
+    ownEstimate = 0;
+    for (int s = first; s < end; ++s)
+    {
+      ownEstimate += own[s];
+    }
+    if (this->LastCastSamples >= 0 && this->TerminatedCuts == this->Cuts &&
+      this->LastOwnEstimate > 0)
+    {
+      const double ratio = this->LastCastSamples / this->LastOwnEstimate;
+      const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
+      for (std::size_t q = 0; q < pixels; ++q)
+      {
+        for (int s = first; s < end; ++s)
+        {
+          // The samples and the samples at each depth level; the optical depth stays.
+          float* v = images.Data.data() + (q * slabs + s) * vtkparc::SlabImages::Values;
+          v[0] = static_cast<float>(v[0] * ratio);
+          for (int k = 2; k < vtkparc::SlabImages::Values; ++k)
+          {
+            v[k] = static_cast<float>(v[k] * ratio);
+          }
+        }
+      }
+    }
+  }
   double rates[3] = { this->MsPerSample, this->MsPerSlab, valid ? 0.0 : 1.0 }, agreed[3];
   const auto waitStart = Clock::now();
   controller->AllReduce(rates, agreed, 3, vtkCommunicator::MAX_OP);
@@ -1320,6 +1356,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   {
     return false;
   }
+  // A moved piece has no estimate of its own yet: the next frame is not corrected.
+  this->TerminatedCuts = plan.Rebalance ? std::vector<int>() : this->Cuts;
+  this->LastOwnEstimate = ownEstimate;
+  this->ViewEstimate.clear(); // MEASURED's, should the model change
   // The costs of the partition in use (the piece fronts are its own).
   this->ViewCosts = vtkparc::TerminatedSlabCosts(images, this->Cuts);
   for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
@@ -2968,6 +3008,8 @@ const char* vtkParallelRayCastMapper::GetCostModelAsString() const
       return "Measured";
     case TERMINATION:
       return "Termination";
+    case MEASURED_TERMINATION:
+      return "MeasuredTermination";
     default:
       return "Cubes";
   }

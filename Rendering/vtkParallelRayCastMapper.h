@@ -300,7 +300,8 @@ public:
     CUBES = 0,
     VIEW = 1,
     MEASURED = 2,
-    TERMINATION = 3
+    TERMINATION = 3,
+    MEASURED_TERMINATION = 4
   };
 
   ///@{
@@ -320,15 +321,18 @@ public:
    * scalar opacity of their voxels, computed when they are classified), exchanged among the
    * ranks, and every piece's rays started transparent at its front and stopped at
    * EarlyTerminationOpacity (vtkPARCViewCost.h: SlabImages); the partition is chosen for those
-   * costs, which depend on it (PartitionTerminated). The first balance of a transfer function
-   * is VIEW's.
+   * costs, which depend on it (PartitionTerminated). MEASURED_TERMINATION: TERMINATION with
+   * MEASURED's correction, each rank's slabs scaled by the samples its cast took in the last
+   * frame over its estimate then, where the partition did not move in between. The first
+   * balance of a transfer function is VIEW's for both.
    */
-  vtkSetClampMacro(CostModel, int, CUBES, TERMINATION);
+  vtkSetClampMacro(CostModel, int, CUBES, MEASURED_TERMINATION);
   vtkGetMacro(CostModel, int);
   void SetCostModelToCubes() { this->SetCostModel(CUBES); }
   void SetCostModelToView() { this->SetCostModel(VIEW); }
   void SetCostModelToMeasured() { this->SetCostModel(MEASURED); }
   void SetCostModelToTermination() { this->SetCostModel(TERMINATION); }
+  void SetCostModelToMeasuredTermination() { this->SetCostModel(MEASURED_TERMINATION); }
   const char* GetCostModelAsString() const;
   ///@}
 

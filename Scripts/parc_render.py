@@ -4,7 +4,7 @@
 """The main job: a balanced parallel PARC render of a real volume, with a load report.
 
     mpirun -np 4 python3 Scripts/parc_render.py [--dataset neghip|hydrogen|cthead|engine]
-        [--method minmax|minsqdev|naive] [--cost-model cubes|view|measured]
+        [--method minmax|minsqdev|naive] [--cost-model cubes|view|measured|termination|measured-termination]
         [--compositor binary-swap|direct-send|pipeline] [--size 512] [--frames 8] [--repeats 1] [--out parc-output]
 
 Every rank reads only its slab of the volume (a vtkImageReader2 over the raw file, which reads
@@ -42,7 +42,7 @@ DATA = os.path.join(HERE, "..", "Data")
 from parc_datasets import DATASETS, raw_reader, volume_property  # noqa: E402  (next to this script)
 
 METHODS = {"naive": 0, "minmax": 1, "minsqdev": 2}
-COST_MODELS = {"cubes": 0, "view": 1, "measured": 2}
+COST_MODELS = {"cubes": 0, "view": 1, "measured": 2, "termination": 3, "measured-termination": 4}
 
 
 def main():

@@ -12,7 +12,7 @@ and the depth must match too. Then with pre-integration at a sample distance of 
 segment between samples integrated by the rank of its back sample, its front read from a ghost
 layer a step deep), along, across and oblique to the slab axis, shaded too: the serial image. Each rank's non-empty cubes must be the balanced slab costs of
 its slabs (the lattice it skips with is the one it was balanced on). Then with the VIEW,
-MEASURED and TERMINATION cost models over views far apart, re-balancing between frames: the same image, and
+MEASURED, TERMINATION and MEASURED_TERMINATION cost models over views far apart, re-balancing between frames: the same image, and
 one partition of all the slabs; then moves that keep what a rank holds, on seeded random
 transfer functions behind a filter whose output changes: the serial image, bitwise that of a
 mapper that reads every new piece whole, with fewer slices read, pre-integrated too (the held
@@ -152,11 +152,12 @@ for mapper in mappers:
     mapper.PreIntegrationOff()
     mapper.SetSampleDistance(-1)
 
-# View-dependent costs (issue 10): VIEW, MEASURED, then TERMINATION, over views far apart, with a
-# hysteresis that lets every gain through, so the slabs move between frames; the image must still
-# be the serial one, and every rank must hold its part of one partition of all the slabs.
+# View-dependent costs (issue 10): VIEW, MEASURED, TERMINATION and MEASURED_TERMINATION, over views
+# far apart, with a hysteresis that lets every gain through, so the slabs move between frames; the
+# image must still be the serial one, and every rank must hold its part of one partition of all
+# the slabs.
 moves = 0
-for model, label in ((1, "view"), (2, "measured"), (3, "termination")):
+for model, label in ((1, "view"), (2, "measured"), (3, "termination"), (4, "measured-termination")):
     parallel_mapper.SetCostModel(model)
     parallel_mapper.SetRebalanceThreshold(0.0)
     parallel_mapper.SetRebalanceHorizon(1e6)
@@ -173,7 +174,7 @@ for model, label in ((1, "view"), (2, "measured"), (3, "termination")):
                 cuts[r][1] == cuts[r + 1][0] for r in range(size - 1))
             moved = int(max(stats.GetValueByName(r, "Rebalanced").ToDouble() for r in range(size)))
             moves += moved
-            if moved and model != 3:
+            if moved and model < 3:
                 # The costs the mapper partitioned give a vtkSlabBalancer the same partition.
                 # (Not TERMINATION's: its costs are those of the partition chosen, each piece's
                 # rays starting transparent at its front; partitioned again they may ask for
