@@ -1230,9 +1230,8 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 
 //------------------------------------------------------------------------------
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
-// termination: every rank's
-// slab images (its own slabs; zero elsewhere, so their largest over the ranks is exact), the
-// rates and whether a rank failed, in two reductions; then on every rank the same plan from
+// termination: the rates, whether a rank failed and the rays' directions in one reduction, then
+// every rank's slab images of its own slabs gathered; then on every rank the same plan from
 // the same numbers, and the terminated slab costs of the partition in use. Collective.
 bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
 {
@@ -1278,10 +1277,21 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   {
     problem = std::string("Cannot estimate the view's cost: ") + e.what();
   }
-  bool valid = problem.empty();
-  for (float v : images.Data)
+  // Every rank's coarse image has this size (the same image and option everywhere).
+  const std::size_t pixels = static_cast<std::size_t>(std::max(
+                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
+    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  const std::size_t values = vtkparc::SlabImages::Values;
+  bool valid = problem.empty() && images.Direction.size() == pixels &&
+    images.Data.size() == pixels * slabs * values;
+  for (std::size_t q = 0; q < pixels && valid; ++q)
   {
-    valid = valid && std::isfinite(v) && v >= 0;
+    // Only this rank's slabs hold anything.
+    const float* v = images.Data.data() + (q * slabs + std::max(first, 0)) * values;
+    for (std::size_t i = 0; i < std::max(0, end - first) * values; ++i)
+    {
+      valid = valid && std::isfinite(v[i]) && v[i] >= 0;
+    }
   }
   // MEASURED_TERMINATION: this rank's slabs scaled by what its cast took in the last frame over
   // what the estimate gave it, where the partition stayed (the piece's own estimate needs only its
@@ -1315,19 +1325,53 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
       }
     }
   }
-  double rates[3] = { this->MsPerSample, this->MsPerSlab, valid ? 0.0 : 1.0 }, agreed[3];
+  // With the rates and whether a rank failed, the rays' directions (alike on every rank but for
+  // rounding; the largest is one choice for all).
+  std::vector<double> rates(3 + pixels, 1.0), agreed(3 + pixels);
+  rates[0] = this->MsPerSample;
+  rates[1] = this->MsPerSlab;
+  rates[2] = valid ? 0.0 : 1.0;
+  for (std::size_t q = 0; q < pixels && valid; ++q)
+  {
+    rates[3 + q] = images.Direction[q];
+  }
   const auto waitStart = Clock::now();
-  controller->AllReduce(rates, agreed, 3, vtkCommunicator::MAX_OP);
+  controller->AllReduce(
+    rates.data(), agreed.data(), static_cast<vtkIdType>(rates.size()), vtkCommunicator::MAX_OP);
   if (agreed[2] == 0)
   {
-    std::vector<float> summed(images.Data.size());
-    controller->AllReduce(images.Data.data(), summed.data(),
-      static_cast<vtkIdType>(images.Data.size()), vtkCommunicator::MAX_OP);
-    images.Data.swap(summed);
-    summed.resize(images.Direction.size());
-    controller->AllReduce(images.Direction.data(), summed.data(),
-      static_cast<vtkIdType>(images.Direction.size()), vtkCommunicator::MAX_OP);
-    images.Direction.swap(summed);
+    // Every rank's own slabs, gathered (each image value is only its owner's): slab-major for
+    // the exchange, pixel-major for the walks.
+    const std::size_t block = pixels * values; // one slab
+    std::vector<float> own(static_cast<std::size_t>(end - first) * block), all(slabs * block);
+    for (int s = first; s < end; ++s)
+    {
+      for (std::size_t q = 0; q < pixels; ++q)
+      {
+        std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
+          own.data() + (s - first) * block + q * values);
+      }
+    }
+    std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      lengths[r] = static_cast<vtkIdType>((this->Cuts[r + 1] - this->Cuts[r]) * block);
+      offsets[r] = static_cast<vtkIdType>(this->Cuts[r] * block);
+    }
+    controller->AllGatherV(
+      own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
+    for (int s = 0; s < slabs; ++s)
+    {
+      for (std::size_t q = 0; q < pixels; ++q)
+      {
+        std::copy_n(all.data() + s * block + q * values, values,
+          images.Data.data() + (q * slabs + s) * values);
+      }
+    }
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      images.Direction[q] = static_cast<float>(agreed[3 + q]);
+    }
   }
   self->RebalanceWaitTime += Milliseconds(waitStart);
   if (agreed[2] != 0)
