@@ -12,10 +12,12 @@
  * V |det d(u, v, t)/dx| / SampleDistance samples: the projected area times the depth, per
  * cube, from the camera's projection at the cube's centre, cut to the viewport. One pass over
  * the non-empty cubes, no rays, and no aliasing (a coarse grid of rays over- or under-counts
- * whole slabs seen edge-on). Early termination is left out: it depends on the opacity in front
- * of a slab, which a rank does not hold, and on the partition itself (every piece starts its
- * rays transparent); the MEASURED cost model corrects for it from the last frame
- * (ScaleToMeasured). Opaque geometry that ends rays early is not seen either.
+ * whole slabs seen edge-on). EstimateSlabSamples leaves early termination out: it depends on
+ * the opacity in front of a slab, which a rank does not hold, and on the partition itself
+ * (every piece starts its rays transparent); the MEASURED cost model corrects for it from the
+ * last frame (ScaleToMeasured), and the TERMINATION cost model estimates it (SlabImages: per
+ * slab and coarse pixel what any partition's walk needs, exchanged among the ranks). Opaque
+ * geometry that ends rays early is not seen either.
  *
  * A rank estimates its own slabs only (its occupancy); the sum over the ranks is the whole
  * volume's estimate, as for the cube counts.

@@ -1230,8 +1230,8 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 
 //------------------------------------------------------------------------------
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
-// termination: the rates, whether a rank failed and the rays' directions in one reduction, then
-// every rank's slab images of its own slabs gathered; then on every rank the same plan from
+// termination: the rates, whether a rank failed, the rays' directions and the slab images of its
+// own slabs gathered from every rank, in one collective; then on every rank the same plan from
 // the same numbers, and the terminated slab costs of the partition in use. Collective.
 bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
 {
@@ -1325,55 +1325,67 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
       }
     }
   }
-  // With the rates and whether a rank failed, the rays' directions (alike on every rank but for
-  // rounding; the largest is one choice for all).
-  std::vector<double> rates(3 + pixels, 1.0), agreed(3 + pixels);
-  rates[0] = this->MsPerSample;
-  rates[1] = this->MsPerSlab;
-  rates[2] = valid ? 0.0 : 1.0;
+  // One gather: from every rank its rates, whether it failed and its rays' directions (alike on
+  // every rank but for rounding), then the slab images of its own slabs (slab-major; each value
+  // is only its owner's). Every rank then takes the largest rates and directions, as all do.
+  const std::size_t head = 3 + pixels, block = pixels * values; // block: one slab
+  std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
+  own[0] = static_cast<float>(this->MsPerSample);
+  own[1] = static_cast<float>(this->MsPerSlab);
+  own[2] = valid ? 0.0f : 1.0f;
   for (std::size_t q = 0; q < pixels && valid; ++q)
   {
-    rates[3 + q] = images.Direction[q];
-  }
-  const auto waitStart = Clock::now();
-  controller->AllReduce(
-    rates.data(), agreed.data(), static_cast<vtkIdType>(rates.size()), vtkCommunicator::MAX_OP);
-  if (agreed[2] == 0)
-  {
-    // Every rank's own slabs, gathered (each image value is only its owner's): slab-major for
-    // the exchange, pixel-major for the walks.
-    const std::size_t block = pixels * values; // one slab
-    std::vector<float> own(static_cast<std::size_t>(end - first) * block), all(slabs * block);
+    own[3 + q] = images.Direction[q];
     for (int s = first; s < end; ++s)
     {
-      for (std::size_t q = 0; q < pixels; ++q)
-      {
-        std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
-          own.data() + (s - first) * block + q * values);
-      }
-    }
-    std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
-    for (int r = 0; r < this->Ranks; ++r)
-    {
-      lengths[r] = static_cast<vtkIdType>((this->Cuts[r + 1] - this->Cuts[r]) * block);
-      offsets[r] = static_cast<vtkIdType>(this->Cuts[r] * block);
-    }
-    controller->AllGatherV(
-      own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
-    for (int s = 0; s < slabs; ++s)
-    {
-      for (std::size_t q = 0; q < pixels; ++q)
-      {
-        std::copy_n(all.data() + s * block + q * values, values,
-          images.Data.data() + (q * slabs + s) * values);
-      }
-    }
-    for (std::size_t q = 0; q < pixels; ++q)
-    {
-      images.Direction[q] = static_cast<float>(agreed[3 + q]);
+      std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
+        own.data() + head + (s - first) * block + q * values);
     }
   }
+  std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
+    offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
+  }
+  std::vector<float> all(static_cast<std::size_t>(offsets.back() + lengths.back()));
+  const auto waitStart = Clock::now();
+  controller->AllGatherV(
+    own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
   self->RebalanceWaitTime += Milliseconds(waitStart);
+  double agreed[3] = { 0, 0, 0 };
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    const float* from = all.data() + offsets[r];
+    for (int i = 0; i < 3; ++i)
+    {
+      agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
+    }
+  }
+  if (agreed[2] == 0)
+  {
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      float d = -1;
+      for (int r = 0; r < this->Ranks; ++r)
+      {
+        d = std::max(d, all[offsets[r] + 3 + q]);
+      }
+      images.Direction[q] = d;
+    }
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      const float* from = all.data() + offsets[r] + head;
+      for (int s = this->Cuts[r]; s < this->Cuts[r + 1]; ++s)
+      {
+        for (std::size_t q = 0; q < pixels; ++q)
+        {
+          std::copy_n(from + (s - this->Cuts[r]) * block + q * values, values,
+            images.Data.data() + (q * slabs + s) * values);
+        }
+      }
+    }
+  }
   if (agreed[2] != 0)
   {
     vtkErrorWithObjectMacro(
