@@ -46,9 +46,8 @@ the TERMINATION cost model (VIEW with early ray termination), "measured-terminat
 MEASURED_TERMINATION (TERMINATION with MEASURED's per-rank correction). Builds without them skip
 them."""
 
-PLOTTED = ("naive", "cubes", "view", "measured", "measured-horizon16", "measured-every-frame", "termination",
-           "termination-every-frame", "measured-termination", "measured-termination-horizon16",
-           "measured-termination-every-frame")
+PLOTTED = ("naive", "cubes", "view", "measured", "measured-every-frame", "termination", "termination-every-frame",
+           "measured-termination", "measured-termination-every-frame")
 """The models drawn in the plots (the others are in the CSV files)."""
 
 FIELDS = ["build", "dataset", "level", "slabs", "ranks", "model", "frame", "samples_max_over_mean",
@@ -198,8 +197,11 @@ def plot(rows, configs, out):
                 if name not in PLOTTED:
                     continue
                 fr = [r for r in mine if int(r["ranks"]) == n and r["model"] == name]
+                if not fr:
+                    continue
                 ax.plot([int(r["frame"]) for r in fr], [float(r["samples_max_over_mean"]) for r in fr],
-                        marker="o", ms=3, label=name, ls="--" if "-" in name else "-")
+                        marker="o", ms=3, label=name, ls="--" if "every-frame" in name else "-",
+                        color=f"C{PLOTTED.index(name)}")
                 moved = [r for r in fr if int(r["rebalanced"])]
                 if moved:
                     ax.plot([int(r["frame"]) for r in moved], [float(r["samples_max_over_mean"]) for r in moved],
