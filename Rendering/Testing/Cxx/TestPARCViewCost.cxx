@@ -349,6 +349,20 @@ void TestTermination()
     const std::vector<int> naive =
       PartitionSlabs(std::vector<double>(slabs, 0.0), pieces, PartitionMethod::Naive).Cuts;
     const SlabPartition chosen = PartitionTerminated(images, naive, PartitionMethod::MinMax);
+    // Its costs are its own, and no worse than where it started; the plan moves only for a
+    // gain past the threshold, measured on the costs each partition gives itself.
+    const std::vector<double> ownCosts =
+      PieceCostsOf(TerminatedSlabCosts(images, chosen.Cuts), chosen.Cuts);
+    const std::vector<double> naiveCosts = PieceCostsOf(TerminatedSlabCosts(images, naive), naive);
+    PARC_CHECK(ownCosts == chosen.PieceCosts &&
+        chosen.GetMaximumCost() <= *std::max_element(naiveCosts.begin(), naiveCosts.end()),
+      "case %d: the terminated partition's costs are not its own or worse than the start's", t);
+    const RebalancePlan plan =
+      PlanTerminatedRebalance(images, naive, PartitionMethod::MinMax, 0.05, 0, 0, 4);
+    PARC_CHECK(plan.CurrentMax == *std::max_element(naiveCosts.begin(), naiveCosts.end()) &&
+        plan.NewMax == chosen.GetMaximumCost() &&
+        plan.Rebalance == (plan.NewSlabs > 0 && plan.NewMax < 0.95 * plan.CurrentMax),
+      "case %d: plan %d for %g -> %g", t, plan.Rebalance, plan.CurrentMax, plan.NewMax);
     const std::vector<int> fromView = PartitionSlabs(plain, pieces, PartitionMethod::MinMax).Cuts;
     auto imbalance = [&](const std::vector<int>& cuts)
     {
