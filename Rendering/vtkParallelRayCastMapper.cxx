@@ -367,6 +367,11 @@ public:
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol);
+  void GatherSlabImages(vtkparc::SlabImages& images, int first, int end, bool valid,
+    std::size_t pixels, double agreed[3]);
+  bool TerminatedPartitionFromFlags(const std::vector<std::uint8_t>& flags,
+    const std::vector<float>& density, int first, int end, std::string& problem,
+    vtkparc::SlabPartition& partition);
   bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
   void RecordCast();
@@ -385,7 +390,8 @@ public:
   void GatherHeld();
   std::string ArraySelection() const;
   std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end,
-    std::string& problem, std::vector<std::uint8_t>* flags = nullptr);
+    std::string& problem, std::vector<std::uint8_t>* flags = nullptr,
+    std::vector<float>* density = nullptr);
   std::vector<double> ViewCostsFromFlags(
     const std::vector<std::uint8_t>& flags, std::string& problem);
   vtkRenderer* Renderer = nullptr; // of the frame being rendered
@@ -1229,6 +1235,81 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 }
 
 //------------------------------------------------------------------------------
+// (TERMINATION) One gather: the slab images of every rank's own slabs [first, end) of the
+// current cuts (each rank's `images` hold only those), with its rates, whether it is `valid`
+// and its rays' directions; on return every rank's `images` hold every slab and the directions
+// every rank takes, and `agreed` the largest rates and failure flag. Collective.
+void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(
+  vtkparc::SlabImages& images, int first, int end, bool valid, std::size_t pixels, double agreed[3])
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkMultiProcessController* controller = self->Controller;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  const std::size_t values = vtkparc::SlabImages::Values;
+  // One gather: from every rank its rates, whether it failed and its rays' directions (alike on
+  // every rank but for rounding), then the slab images of its own slabs (slab-major; each value
+  // is only its owner's). Every rank then takes the largest rates and directions, as all do.
+  const std::size_t head = 3 + pixels, block = pixels * values; // block: one slab
+  std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
+  own[0] = static_cast<float>(this->MsPerSample);
+  own[1] = static_cast<float>(this->MsPerSlab);
+  own[2] = valid ? 0.0f : 1.0f;
+  for (std::size_t q = 0; q < pixels && valid; ++q)
+  {
+    own[3 + q] = images.Direction[q];
+    for (int s = first; s < end; ++s)
+    {
+      std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
+        own.data() + head + (s - first) * block + q * values);
+    }
+  }
+  std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
+    offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
+  }
+  std::vector<float> all(static_cast<std::size_t>(offsets.back() + lengths.back()));
+  const auto waitStart = Clock::now();
+  controller->AllGatherV(
+    own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
+  self->RebalanceWaitTime += Milliseconds(waitStart);
+  agreed[0] = agreed[1] = agreed[2] = 0;
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    const float* from = all.data() + offsets[r];
+    for (int i = 0; i < 3; ++i)
+    {
+      agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
+    }
+  }
+  if (agreed[2] == 0)
+  {
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      float d = -1;
+      for (int r = 0; r < this->Ranks; ++r)
+      {
+        d = std::max(d, all[offsets[r] + 3 + q]);
+      }
+      images.Direction[q] = d;
+    }
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      const float* from = all.data() + offsets[r] + head;
+      for (int s = this->Cuts[r]; s < this->Cuts[r + 1]; ++s)
+      {
+        for (std::size_t q = 0; q < pixels; ++q)
+        {
+          std::copy_n(from + (s - this->Cuts[r]) * block + q * values, values,
+            images.Data.data() + (q * slabs + s) * values);
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
 // termination: the rates, whether a rank failed, the rays' directions and the slab images of its
 // own slabs gathered from every rank, in one collective; then on every rank the same plan from
@@ -1325,67 +1406,8 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
       }
     }
   }
-  // One gather: from every rank its rates, whether it failed and its rays' directions (alike on
-  // every rank but for rounding), then the slab images of its own slabs (slab-major; each value
-  // is only its owner's). Every rank then takes the largest rates and directions, as all do.
-  const std::size_t head = 3 + pixels, block = pixels * values; // block: one slab
-  std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
-  own[0] = static_cast<float>(this->MsPerSample);
-  own[1] = static_cast<float>(this->MsPerSlab);
-  own[2] = valid ? 0.0f : 1.0f;
-  for (std::size_t q = 0; q < pixels && valid; ++q)
-  {
-    own[3 + q] = images.Direction[q];
-    for (int s = first; s < end; ++s)
-    {
-      std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
-        own.data() + head + (s - first) * block + q * values);
-    }
-  }
-  std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
-  for (int r = 0; r < this->Ranks; ++r)
-  {
-    lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
-    offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
-  }
-  std::vector<float> all(static_cast<std::size_t>(offsets.back() + lengths.back()));
-  const auto waitStart = Clock::now();
-  controller->AllGatherV(
-    own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
-  self->RebalanceWaitTime += Milliseconds(waitStart);
   double agreed[3] = { 0, 0, 0 };
-  for (int r = 0; r < this->Ranks; ++r)
-  {
-    const float* from = all.data() + offsets[r];
-    for (int i = 0; i < 3; ++i)
-    {
-      agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
-    }
-  }
-  if (agreed[2] == 0)
-  {
-    for (std::size_t q = 0; q < pixels; ++q)
-    {
-      float d = -1;
-      for (int r = 0; r < this->Ranks; ++r)
-      {
-        d = std::max(d, all[offsets[r] + 3 + q]);
-      }
-      images.Direction[q] = d;
-    }
-    for (int r = 0; r < this->Ranks; ++r)
-    {
-      const float* from = all.data() + offsets[r] + head;
-      for (int s = this->Cuts[r]; s < this->Cuts[r + 1]; ++s)
-      {
-        for (std::size_t q = 0; q < pixels; ++q)
-        {
-          std::copy_n(from + (s - this->Cuts[r]) * block + q * values, values,
-            images.Data.data() + (q * slabs + s) * values);
-        }
-      }
-    }
-  }
+  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
   if (agreed[2] != 0)
   {
     vtkErrorWithObjectMacro(
@@ -1511,6 +1533,86 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::ViewCostsFromFlags(
     problem = std::string("Cannot estimate the view's cost: ") + e.what();
   }
   return costs;
+}
+
+//------------------------------------------------------------------------------
+// (Balancing with TERMINATION) The partition for the frame's view from the whole lattice's cube
+// flags and optical depths of this rank's slabs [first, end) (CountSlabCubes), in the index
+// space of the input it holds now: its slab images, gathered, partitioned (PartitionTerminated)
+// from the cuts in use. The sample distance is not known yet; it scales every sample alike,
+// and the optical depths not at all, so one unit stands for it. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
+  const std::vector<std::uint8_t>& flags, const std::vector<float>& density, int first, int end,
+  std::string& problem, vtkparc::SlabPartition& partition)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  vtkparc::SlabImages images;
+  if (problem.empty() && this->Renderer && this->Volume && this->Scene.Input)
+  {
+    problem = this->PrepareView(this->Renderer, this->Volume);
+  }
+  if (problem.empty())
+  {
+    try
+    {
+      vtkparc::Occupancy occupancy;
+      occupancy.Lattice = this->Layout.Lattice;
+      const int* ext = this->Scene.Input->GetExtent();
+      for (int a = 0; a < 3; ++a)
+      {
+        occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+      }
+      occupancy.NonEmpty = flags;
+      vtkparc::ViewCostOptions options;
+      options.SampleDistance = 1;
+      options.Axis = this->Layout.Axis;
+      options.NumberOfSlabs = slabs;
+      options.ClippingPlanes = this->IndexClippingPlanes(this->Volume);
+      images = vtkparc::EstimateSlabImages(occupancy, density, this->Geometry, options,
+        self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
+        self->EarlyTerminationOpacity);
+    }
+    catch (const std::exception& e)
+    {
+      problem = std::string("Cannot estimate the view's cost: ") + e.what();
+    }
+  }
+  const std::size_t pixels = static_cast<std::size_t>(std::max(
+                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
+    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  bool valid = problem.empty() && images.Direction.size() == pixels &&
+    images.Data.size() == pixels * slabs * vtkparc::SlabImages::Values;
+  for (std::size_t i = 0; i < images.Data.size() && valid; ++i)
+  {
+    valid = std::isfinite(images.Data[i]) && images.Data[i] >= 0;
+  }
+  double agreed[3];
+  // Not the view-cost stage's wait (that stage follows, and reports its own).
+  const double wait = self->RebalanceWaitTime;
+  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
+  self->RebalanceWaitTime = wait;
+  if (agreed[2] != 0)
+  {
+    if (problem.empty())
+    {
+      problem = valid
+        ? "Another rank cannot estimate the view's cost (see its error); nothing drawn."
+        : "The view's cost estimate is negative or not finite; nothing drawn.";
+    }
+    return false;
+  }
+  try
+  {
+    partition = vtkparc::PartitionTerminated(
+      images, this->Cuts, static_cast<vtkparc::PartitionMethod>(self->PartitionMethod));
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot balance: ") + e.what();
+    return false;
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -1775,14 +1877,21 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string&
 
     // Sum every rank's non-empty cubes per slab (each counts only its own slabs), then balance.
     std::vector<std::uint8_t> flags;
-    std::vector<double> counts = this->CountSlabCubes(layout.Lattice, first, end, problem, &flags);
+    std::vector<float> density;
+    const bool terminated =
+      self->CostModel == TERMINATION || self->CostModel == MEASURED_TERMINATION;
+    std::vector<double> counts = this->CountSlabCubes(
+      layout.Lattice, first, end, problem, &flags, terminated ? &density : nullptr);
     // With a view-dependent cost model, balance for the view at once, from the cubes just
     // classified (a second read and classification saved); the cube counts are still summed,
     // for the pieces that draw nothing.
     std::vector<double> costs;
     if (self->CostModel != CUBES)
     {
-      costs = this->ViewCostsFromFlags(flags, problem);
+      if (!terminated)
+      {
+        costs = this->ViewCostsFromFlags(flags, problem);
+      }
       std::vector<double> summed(counts.size());
       controller->AllReduce(counts.data(), summed.data(), static_cast<vtkIdType>(counts.size()),
         vtkCommunicator::SUM_OP);
@@ -1790,9 +1899,17 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string&
     }
     vtkparc::SlabPartition partition;
     std::string balanceProblem;
-    if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(),
-          self->CostModel != CUBES ? costs : counts, this->Ranks,
-          static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), partition, balanceProblem))
+    if (terminated)
+    {
+      if (!this->TerminatedPartitionFromFlags(flags, density, first, end, problem, partition))
+      {
+        return false;
+      }
+    }
+    else if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(),
+               self->CostModel != CUBES ? costs : counts, this->Ranks,
+               static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), partition,
+               balanceProblem))
     {
       if (problem.empty())
       {
@@ -2110,8 +2227,9 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
 // classified by the opacity table as the casting looks it up (zero for the other slabs).
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem,
-  std::vector<std::uint8_t>* flagsOut)
+  std::vector<std::uint8_t>* flagsOut, std::vector<float>* densityOut)
 {
+  vtkParallelRayCastMapper* self = this->Self;
   const int axis = this->Layout.Axis;
   const std::vector<double> range = this->GlobalScalarRange();
   vtkparc::ClassificationTables tables;
@@ -2143,6 +2261,39 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   for (std::size_t s = 0; s < counts.size(); ++s)
   {
     counts[s] = static_cast<double>(slabCounts[s]);
+  }
+  if (densityOut && problem.empty())
+  {
+    // (TERMINATION) the optical depth of this rank's non-empty cubes, in the whole lattice.
+    vtkparc::Occupancy occupancy;
+    occupancy.Lattice = lattice;
+    const int* ext = this->Scene.Input->GetExtent();
+    for (int a = 0; a < 3; ++a)
+    {
+      occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+    }
+    occupancy.NonEmpty = flags;
+    if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+    {
+      // Every cube of this rank's slabs is sampled then.
+      for (int s = first; s < end; ++s)
+      {
+        for (int j = 0; j < lattice.CubeDims[axis == 2 ? 1 : 2]; ++j)
+        {
+          for (int i = 0; i < lattice.CubeDims[axis == 0 ? 1 : 0]; ++i)
+          {
+            int idx[3];
+            idx[axis] = s;
+            idx[axis == 0 ? 1 : 0] = i;
+            idx[axis == 2 ? 1 : 2] = j;
+            occupancy.NonEmpty[lattice.CubeIndex(idx[0], idx[1], idx[2])] = 1;
+          }
+        }
+      }
+    }
+    *densityOut = vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, tables, occupancy);
+    densityOut->resize(occupancy.NonEmpty.size(), 0.0f);
+    flags = occupancy.NonEmpty;
   }
   if (flagsOut)
   {

@@ -161,6 +161,10 @@ for model, label in ((1, "view"), (2, "measured"), (3, "termination"), (4, "meas
     parallel_mapper.SetCostModel(model)
     parallel_mapper.SetRebalanceThreshold(0.0)
     parallel_mapper.SetRebalanceHorizon(1e6)
+    if model >= 3:
+        # A transfer function edit (values unchanged) balances anew: TERMINATION's first balance
+        # (from the cubes just classified, before the view-cost stage) is taken too.
+        prop.GetScalarOpacity().Modified()
     # Across, along, oblique, across the other way, and the eye inside the volume.
     for k, offset in enumerate([(150, 0, 0), (0, 0, 150), (90, 70, 110), (0, 150, 10), (0, 4, 6)]):
         images = render_both(offset, (0, 0, 1) if k != 1 else (0, 1, 0), False, 60 if k == 4 else 30)
