@@ -324,8 +324,14 @@ public:
   std::vector<double> ViewEstimate;
   std::vector<int> EstimateCuts;
   double LastCastSamples = -1;
+  // (MEASURED_TERMINATION) the cuts and this rank's terminated estimate of the last frame
+  std::vector<int> TerminatedCuts;
+  double LastOwnEstimate = -1;
   double MsPerSample = 0, MsPerSlab = 0;
   std::vector<double> ViewCosts;
+  // (TERMINATION) the optical depth per world unit of this piece's cubes, for the occupancy it
+  // was computed for (cleared when the cubes are classified again)
+  std::vector<float> CubeDensity;
   vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
@@ -360,6 +366,13 @@ public:
   bool CompositePieces(vtkVolume* vol);
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
+  bool RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol);
+  void GatherSlabImages(vtkparc::SlabImages& images, int first, int end, bool valid,
+    std::size_t pixels, double agreed[3]);
+  bool TerminatedPartitionFromFlags(const std::vector<std::uint8_t>& flags,
+    const std::vector<float>& density, int first, int end, std::string& problem,
+    vtkparc::SlabPartition& partition);
+  bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
   void RecordCast();
 
@@ -377,7 +390,8 @@ public:
   void GatherHeld();
   std::string ArraySelection() const;
   std::vector<double> CountSlabCubes(const vtkparc::CubeLattice& lattice, int first, int end,
-    std::string& problem, std::vector<std::uint8_t>* flags = nullptr);
+    std::string& problem, std::vector<std::uint8_t>* flags = nullptr,
+    std::vector<float>* density = nullptr);
   std::vector<double> ViewCostsFromFlags(
     const std::vector<std::uint8_t>& flags, std::string& problem);
   vtkRenderer* Renderer = nullptr; // of the frame being rendered
@@ -1080,6 +1094,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
     }
     return true;
   }
+  if (self->CostModel == TERMINATION || self->CostModel == MEASURED_TERMINATION)
+  {
+    return this->RebalanceTerminated(ren, vol);
+  }
   const auto start = Clock::now();
   vtkMultiProcessController* controller = self->Controller;
   std::string problem;
@@ -1161,31 +1179,10 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   this->ViewCosts = costs;
   if (plan.Rebalance)
   {
-    const std::vector<int> before = this->Cuts;
-    this->Cuts = plan.Cuts;
-    this->SlicesRead = 0;
-    const auto moveStart = Clock::now();
-    // The new piece, its classification, and the view in its index space.
-    if (!this->MovePiece(ren, vol))
+    if (!this->ApplyRebalance(ren, vol, plan))
     {
       return false;
     }
-    // The move ends in an agreement, so every rank's time is the slowest one's: per slab of
-    // the piece that took over the most (what PlanRebalance multiplies the rate by).
-    if (plan.MostNewSlabs > 0)
-    {
-      this->MsPerSlab = Milliseconds(moveStart) / plan.MostNewSlabs;
-    }
-    const int a = this->Layout.Axis;
-    const int* whole = this->Layout.WholeExtent.data();
-    const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
-      (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
-    // The slices this rank read from the producer for its new piece (it keeps the others).
-    const vtkIdType slices = this->SlicesRead;
-    self->RebalanceSlicesRead = slices;
-    self->RebalanceBytesRead = static_cast<vtkIdType>(
-      slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
-    self->LastFrameRebalanced = true;
     // This view's estimate of the slabs it owns now, as their owners made it.
     std::fill(estimate.begin(), estimate.end(), 0.0);
     for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
@@ -1198,6 +1195,254 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
   {
     self->PredictedCost += costs[s];
+  }
+  self->RebalanceTime = Milliseconds(start);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// (A re-balance the plan asks for) The plan's partition: this rank's new piece read and
+// prepared (MovePiece), the move's rate and what it read. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
+  vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  this->Cuts = plan.Cuts;
+  this->SlicesRead = 0;
+  const auto moveStart = Clock::now();
+  // The new piece, its classification, and the view in its index space.
+  if (!this->MovePiece(ren, vol))
+  {
+    return false;
+  }
+  // The move ends in an agreement, so every rank's time is the slowest one's: per slab of
+  // the piece that took over the most (what PlanRebalance multiplies the rate by).
+  if (plan.MostNewSlabs > 0)
+  {
+    this->MsPerSlab = Milliseconds(moveStart) / plan.MostNewSlabs;
+  }
+  const int a = this->Layout.Axis;
+  const int* whole = this->Layout.WholeExtent.data();
+  const double slice = (whole[2 * ((a + 1) % 3) + 1] - whole[2 * ((a + 1) % 3)] + 1.0) *
+    (whole[2 * ((a + 2) % 3) + 1] - whole[2 * ((a + 2) % 3)] + 1.0);
+  // The slices this rank read from the producer for its new piece (it keeps the others).
+  const vtkIdType slices = this->SlicesRead;
+  self->RebalanceSlicesRead = slices;
+  self->RebalanceBytesRead = static_cast<vtkIdType>(
+    slices * slice * (this->Scene.Scalars ? this->Scene.Scalars->GetDataTypeSize() : 0));
+  self->LastFrameRebalanced = true;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// (TERMINATION) One gather: the slab images of every rank's own slabs [first, end) of the
+// current cuts (each rank's `images` hold only those), with its rates, whether it is `valid`
+// and its rays' directions; on return every rank's `images` hold every slab and the directions
+// every rank takes, and `agreed` the largest rates and failure flag. Collective.
+void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(
+  vtkparc::SlabImages& images, int first, int end, bool valid, std::size_t pixels, double agreed[3])
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkMultiProcessController* controller = self->Controller;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  const std::size_t values = vtkparc::SlabImages::Values;
+  // One gather: from every rank its rates, whether it failed and its rays' directions (alike on
+  // every rank but for rounding), then the slab images of its own slabs (slab-major; each value
+  // is only its owner's). Every rank then takes the largest rates and directions, as all do.
+  const std::size_t head = 3 + pixels, block = pixels * values; // block: one slab
+  std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
+  own[0] = static_cast<float>(this->MsPerSample);
+  own[1] = static_cast<float>(this->MsPerSlab);
+  own[2] = valid ? 0.0f : 1.0f;
+  for (std::size_t q = 0; q < pixels && valid; ++q)
+  {
+    own[3 + q] = images.Direction[q];
+    for (int s = first; s < end; ++s)
+    {
+      std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
+        own.data() + head + (s - first) * block + q * values);
+    }
+  }
+  std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
+    offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
+  }
+  std::vector<float> all(static_cast<std::size_t>(offsets.back() + lengths.back()));
+  const auto waitStart = Clock::now();
+  controller->AllGatherV(
+    own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
+  self->RebalanceWaitTime += Milliseconds(waitStart);
+  agreed[0] = agreed[1] = agreed[2] = 0;
+  for (int r = 0; r < this->Ranks; ++r)
+  {
+    const float* from = all.data() + offsets[r];
+    for (int i = 0; i < 3; ++i)
+    {
+      agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
+    }
+  }
+  if (agreed[2] == 0)
+  {
+    for (std::size_t q = 0; q < pixels; ++q)
+    {
+      float d = -1;
+      for (int r = 0; r < this->Ranks; ++r)
+      {
+        d = std::max(d, all[offsets[r] + 3 + q]);
+      }
+      images.Direction[q] = d;
+    }
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      const float* from = all.data() + offsets[r] + head;
+      for (int s = this->Cuts[r]; s < this->Cuts[r + 1]; ++s)
+      {
+        for (std::size_t q = 0; q < pixels; ++q)
+        {
+          std::copy_n(from + (s - this->Cuts[r]) * block + q * values, values,
+            images.Data.data() + (q * slabs + s) * values);
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+// (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
+// termination: the rates, whether a rank failed, the rays' directions and the slab images of its
+// own slabs gathered from every rank, in one collective; then on every rank the same plan from
+// the same numbers, and the terminated slab costs of the partition in use. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const auto start = Clock::now();
+  vtkMultiProcessController* controller = self->Controller;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
+  std::string problem;
+  vtkparc::SlabImages images;
+  vtkparc::ViewCostOptions options;
+  options.SampleDistance = self->SampleDistanceInUse;
+  options.Axis = this->Layout.Axis;
+  options.NumberOfSlabs = slabs;
+  try
+  {
+    vtkparc::Occupancy none; // a piece with no slabs: zero images of the same size
+    const vtkparc::Occupancy* cubes = &none;
+    vtkparc::Occupancy all;
+    if (first < end && this->Occupancy.Lattice.CubeDims[this->Layout.Axis] == end - first)
+    {
+      options.FirstSlab = first;
+      options.ClippingPlanes = this->IndexClippingPlanes(vol);
+      cubes = &this->Occupancy;
+      if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+      {
+        // Every cube is sampled then.
+        all = this->Occupancy;
+        std::fill(all.NonEmpty.begin(), all.NonEmpty.end(), 1);
+        cubes = &all;
+      }
+      if (this->CubeDensity.size() != cubes->NonEmpty.size())
+      {
+        this->CubeDensity =
+          vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, this->Tables, *cubes);
+      }
+    }
+    images = vtkparc::EstimateSlabImages(*cubes, this->CubeDensity, this->Geometry, options,
+      self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
+      self->EarlyTerminationOpacity);
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot estimate the view's cost: ") + e.what();
+  }
+  // Every rank's coarse image has this size (the same image and option everywhere).
+  const std::size_t pixels = static_cast<std::size_t>(std::max(
+                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
+    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  const std::size_t values = vtkparc::SlabImages::Values;
+  bool valid = problem.empty() && images.Direction.size() == pixels &&
+    images.Data.size() == pixels * slabs * values;
+  for (std::size_t q = 0; q < pixels && valid; ++q)
+  {
+    // Only this rank's slabs hold anything.
+    const float* v = images.Data.data() + (q * slabs + std::max(first, 0)) * values;
+    for (std::size_t i = 0; i < std::max(0, end - first) * values; ++i)
+    {
+      valid = valid && std::isfinite(v[i]) && v[i] >= 0;
+    }
+  }
+  // MEASURED_TERMINATION: this rank's slabs scaled by what its cast took in the last frame over
+  // what the estimate gave it, where the partition stayed (the piece's own estimate needs only its
+  // own slabs: every piece's rays start at its front).
+  double ownEstimate = -1;
+  if (valid && self->CostModel == MEASURED_TERMINATION && first < end)
+  {
+    const std::vector<double> own = vtkparc::TerminatedSlabCosts(images, this->Cuts);
+    ownEstimate = 0;
+    for (int s = first; s < end; ++s)
+    {
+      ownEstimate += own[s];
+    }
+    if (this->LastCastSamples >= 0 && this->TerminatedCuts == this->Cuts &&
+      this->LastOwnEstimate > 0)
+    {
+      const double ratio = this->LastCastSamples / this->LastOwnEstimate;
+      const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
+      for (std::size_t q = 0; q < pixels; ++q)
+      {
+        for (int s = first; s < end; ++s)
+        {
+          // The samples and the samples at each depth level; the optical depth stays.
+          float* v = images.Data.data() + (q * slabs + s) * vtkparc::SlabImages::Values;
+          v[0] = static_cast<float>(v[0] * ratio);
+          for (int k = 2; k < vtkparc::SlabImages::Values; ++k)
+          {
+            v[k] = static_cast<float>(v[k] * ratio);
+          }
+        }
+      }
+    }
+  }
+  double agreed[3] = { 0, 0, 0 };
+  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
+  if (agreed[2] != 0)
+  {
+    vtkErrorWithObjectMacro(
+      self, << (!problem.empty()
+                ? problem
+                : (valid ? "Another rank cannot estimate the view's cost (see its error); nothing "
+                           "drawn."
+                         : "The view's cost estimate is negative or not finite; nothing drawn.")));
+    return false;
+  }
+  vtkparc::RebalancePlan plan;
+  try
+  {
+    plan = vtkparc::PlanTerminatedRebalance(images, this->Cuts,
+      static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), self->RebalanceThreshold,
+      agreed[0], agreed[1], self->RebalanceHorizon);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, << "Cannot re-balance: " << e.what());
+    return false;
+  }
+  if (plan.Rebalance && !this->ApplyRebalance(ren, vol, plan))
+  {
+    return false;
+  }
+  // A moved piece has no estimate of its own yet: the next frame is not corrected.
+  this->TerminatedCuts = plan.Rebalance ? std::vector<int>() : this->Cuts;
+  this->LastOwnEstimate = ownEstimate;
+  this->ViewEstimate.clear(); // MEASURED's, should the model change
+  // The costs of the partition in use (the piece fronts are its own).
+  this->ViewCosts = vtkparc::TerminatedSlabCosts(images, this->Cuts);
+  for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
+  {
+    self->PredictedCost += this->ViewCosts[s];
   }
   self->RebalanceTime = Milliseconds(start);
   return true;
@@ -1288,6 +1533,86 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::ViewCostsFromFlags(
     problem = std::string("Cannot estimate the view's cost: ") + e.what();
   }
   return costs;
+}
+
+//------------------------------------------------------------------------------
+// (Balancing with TERMINATION) The partition for the frame's view from the whole lattice's cube
+// flags and optical depths of this rank's slabs [first, end) (CountSlabCubes), in the index
+// space of the input it holds now: its slab images, gathered, partitioned (PartitionTerminated)
+// from the cuts in use. The sample distance is not known yet; it scales every sample alike,
+// and the optical depths not at all, so one unit stands for it. Collective.
+bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
+  const std::vector<std::uint8_t>& flags, const std::vector<float>& density, int first, int end,
+  std::string& problem, vtkparc::SlabPartition& partition)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  const int slabs = this->Layout.GetNumberOfSlabs();
+  vtkparc::SlabImages images;
+  if (problem.empty() && this->Renderer && this->Volume && this->Scene.Input)
+  {
+    problem = this->PrepareView(this->Renderer, this->Volume);
+  }
+  if (problem.empty())
+  {
+    try
+    {
+      vtkparc::Occupancy occupancy;
+      occupancy.Lattice = this->Layout.Lattice;
+      const int* ext = this->Scene.Input->GetExtent();
+      for (int a = 0; a < 3; ++a)
+      {
+        occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+      }
+      occupancy.NonEmpty = flags;
+      vtkparc::ViewCostOptions options;
+      options.SampleDistance = 1;
+      options.Axis = this->Layout.Axis;
+      options.NumberOfSlabs = slabs;
+      options.ClippingPlanes = this->IndexClippingPlanes(this->Volume);
+      images = vtkparc::EstimateSlabImages(occupancy, density, this->Geometry, options,
+        self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
+        self->EarlyTerminationOpacity);
+    }
+    catch (const std::exception& e)
+    {
+      problem = std::string("Cannot estimate the view's cost: ") + e.what();
+    }
+  }
+  const std::size_t pixels = static_cast<std::size_t>(std::max(
+                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
+    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  bool valid = problem.empty() && images.Direction.size() == pixels &&
+    images.Data.size() == pixels * slabs * vtkparc::SlabImages::Values;
+  for (std::size_t i = 0; i < images.Data.size() && valid; ++i)
+  {
+    valid = std::isfinite(images.Data[i]) && images.Data[i] >= 0;
+  }
+  double agreed[3];
+  // Not the view-cost stage's wait (that stage follows, and reports its own).
+  const double wait = self->RebalanceWaitTime;
+  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
+  self->RebalanceWaitTime = wait;
+  if (agreed[2] != 0)
+  {
+    if (problem.empty())
+    {
+      problem = valid
+        ? "Another rank cannot estimate the view's cost (see its error); nothing drawn."
+        : "The view's cost estimate is negative or not finite; nothing drawn.";
+    }
+    return false;
+  }
+  try
+  {
+    partition = vtkparc::PartitionTerminated(
+      images, this->Cuts, static_cast<vtkparc::PartitionMethod>(self->PartitionMethod));
+  }
+  catch (const std::exception& e)
+  {
+    problem = std::string("Cannot balance: ") + e.what();
+    return false;
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -1552,14 +1877,21 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string&
 
     // Sum every rank's non-empty cubes per slab (each counts only its own slabs), then balance.
     std::vector<std::uint8_t> flags;
-    std::vector<double> counts = this->CountSlabCubes(layout.Lattice, first, end, problem, &flags);
+    std::vector<float> density;
+    const bool terminated =
+      self->CostModel == TERMINATION || self->CostModel == MEASURED_TERMINATION;
+    std::vector<double> counts = this->CountSlabCubes(
+      layout.Lattice, first, end, problem, &flags, terminated ? &density : nullptr);
     // With a view-dependent cost model, balance for the view at once, from the cubes just
     // classified (a second read and classification saved); the cube counts are still summed,
     // for the pieces that draw nothing.
     std::vector<double> costs;
     if (self->CostModel != CUBES)
     {
-      costs = this->ViewCostsFromFlags(flags, problem);
+      if (!terminated)
+      {
+        costs = this->ViewCostsFromFlags(flags, problem);
+      }
       std::vector<double> summed(counts.size());
       controller->AllReduce(counts.data(), summed.data(), static_cast<vtkIdType>(counts.size()),
         vtkCommunicator::SUM_OP);
@@ -1567,9 +1899,17 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdatePiece(int ghost, std::string&
     }
     vtkparc::SlabPartition partition;
     std::string balanceProblem;
-    if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(),
-          self->CostModel != CUBES ? costs : counts, this->Ranks,
-          static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), partition, balanceProblem))
+    if (terminated)
+    {
+      if (!this->TerminatedPartitionFromFlags(flags, density, first, end, problem, partition))
+      {
+        return false;
+      }
+    }
+    else if (!vtkparc::PartitionSlabsOverRanks(controller, problem.empty(),
+               self->CostModel != CUBES ? costs : counts, this->Ranks,
+               static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), partition,
+               balanceProblem))
     {
       if (problem.empty())
       {
@@ -1887,8 +2227,9 @@ bool vtkParallelRayCastMapper::vtkInternals::TakeHeldPiece(
 // classified by the opacity table as the casting looks it up (zero for the other slabs).
 std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   const vtkparc::CubeLattice& lattice, int first, int end, std::string& problem,
-  std::vector<std::uint8_t>* flagsOut)
+  std::vector<std::uint8_t>* flagsOut, std::vector<float>* densityOut)
 {
+  vtkParallelRayCastMapper* self = this->Self;
   const int axis = this->Layout.Axis;
   const std::vector<double> range = this->GlobalScalarRange();
   vtkparc::ClassificationTables tables;
@@ -1920,6 +2261,39 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   for (std::size_t s = 0; s < counts.size(); ++s)
   {
     counts[s] = static_cast<double>(slabCounts[s]);
+  }
+  if (densityOut && problem.empty())
+  {
+    // (TERMINATION) the optical depth of this rank's non-empty cubes, in the whole lattice.
+    vtkparc::Occupancy occupancy;
+    occupancy.Lattice = lattice;
+    const int* ext = this->Scene.Input->GetExtent();
+    for (int a = 0; a < 3; ++a)
+    {
+      occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+    }
+    occupancy.NonEmpty = flags;
+    if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
+    {
+      // Every cube of this rank's slabs is sampled then.
+      for (int s = first; s < end; ++s)
+      {
+        for (int j = 0; j < lattice.CubeDims[axis == 2 ? 1 : 2]; ++j)
+        {
+          for (int i = 0; i < lattice.CubeDims[axis == 0 ? 1 : 0]; ++i)
+          {
+            int idx[3];
+            idx[axis] = s;
+            idx[axis == 0 ? 1 : 0] = i;
+            idx[axis == 2 ? 1 : 2] = j;
+            occupancy.NonEmpty[lattice.CubeIndex(idx[0], idx[1], idx[2])] = 1;
+          }
+        }
+      }
+    }
+    *densityOut = vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, tables, occupancy);
+    densityOut->resize(occupancy.NonEmpty.size(), 0.0f);
+    flags = occupancy.NonEmpty;
   }
   if (flagsOut)
   {
@@ -2204,6 +2578,7 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
       this->Occupancy.Origin = this->RangesOrigin;
       self->NumberOfNonEmptyCubes =
         vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
+      this->CubeDensity.clear();
       this->Occupancy.BuildFaces();
       // A move keeps the old mask's planes that nothing but kept cubes reaches.
       auto build = [&](vtkparc::Occupancy& cubes, int first, int last)
@@ -2785,6 +3160,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CompositeMethod: " << this->GetCompositeMethodAsString() << "\n";
   os << indent << "PartitionMethod: " << this->GetPartitionMethodAsString() << "\n";
   os << indent << "CostModel: " << this->GetCostModelAsString() << "\n";
+  os << indent << "TerminationImageSize: " << this->TerminationImageSize << "\n";
   os << indent << "RebalanceThreshold: " << this->RebalanceThreshold << "\n";
   os << indent << "RebalanceHorizon: " << this->RebalanceHorizon << "\n";
   os << indent << "RebalanceTime: " << this->RebalanceTime << " ms (waiting "
@@ -2837,6 +3213,10 @@ const char* vtkParallelRayCastMapper::GetCostModelAsString() const
       return "View";
     case MEASURED:
       return "Measured";
+    case TERMINATION:
+      return "Termination";
+    case MEASURED_TERMINATION:
+      return "MeasuredTermination";
     default:
       return "Cubes";
   }
