@@ -158,18 +158,9 @@ struct BoxCost
     return std::min(samples, pixels * 2 * halfWorld / this->Step);
   }
 };
-} // anonymous namespace
-
-//------------------------------------------------------------------------------
-// A ray through pixel (u, v) samples at t = k step; in the variables (u, v, t) a region's
-// samples are its volume over step, so a cube of index volume V holds
-//   V |det d(u, v, t)/dx| / step = V |(grad u x grad v) . d| / (|d|^2 step)
-// samples, with d the index-space ray direction of unit world length (grad u . d = grad v . d
-// = 0, grad t . d = 1). The gradients are central differences over the cube, at its centre;
-// the part of its projection outside the viewport is cut off. Free of the aliasing of a coarse
-// ray grid, which over- or under-counts whole slabs seen edge-on.
-std::vector<double> EstimateSlabSamples(
-  const Occupancy& occupancy, const RayGeometry& g, const ViewCostOptions& options)
+// The options a view cost needs: a positive, finite sample distance, and the occupancy's slabs
+// within the lattice's. Throws std::invalid_argument naming what is wrong.
+void CheckViewCostOptions(const Occupancy& occupancy, const ViewCostOptions& options)
 {
   if (!(options.SampleDistance > 0) || !std::isfinite(options.SampleDistance))
   {
@@ -185,6 +176,24 @@ std::vector<double> EstimateSlabSamples(
       " slabs from slab " + std::to_string(options.FirstSlab) + " do not fit in " +
       std::to_string(options.NumberOfSlabs) + " slabs");
   }
+}
+
+} // anonymous namespace
+
+//------------------------------------------------------------------------------
+// A ray through pixel (u, v) samples at t = k step; in the variables (u, v, t) a region's
+// samples are its volume over step, so a cube of index volume V holds
+//   V |det d(u, v, t)/dx| / step = V |(grad u x grad v) . d| / (|d|^2 step)
+// samples, with d the index-space ray direction of unit world length (grad u . d = grad v . d
+// = 0, grad t . d = 1). The gradients are central differences over the cube, at its centre;
+// the part of its projection outside the viewport is cut off. Free of the aliasing of a coarse
+// ray grid, which over- or under-counts whole slabs seen edge-on.
+std::vector<double> EstimateSlabSamples(
+  const Occupancy& occupancy, const RayGeometry& g, const ViewCostOptions& options)
+{
+  CheckViewCostOptions(occupancy, options);
+  const CubeLattice& L = occupancy.Lattice;
+  const int axis = options.Axis;
   std::vector<double> slabs(options.NumberOfSlabs, 0.0);
   if (occupancy.NonEmpty.size() != static_cast<std::size_t>(L.GetNumberOfCubes()) || g.Width < 1 ||
     g.Height < 1)
@@ -410,20 +419,9 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   double terminationOpacity)
 {
   // The same checks and counting as EstimateSlabSamples.
-  if (!(options.SampleDistance > 0) || !std::isfinite(options.SampleDistance))
-  {
-    throw std::invalid_argument("vtkparc: the sample distance for a view cost is " +
-      std::to_string(options.SampleDistance) + "; it must be positive and finite");
-  }
+  CheckViewCostOptions(occupancy, options);
   const CubeLattice& L = occupancy.Lattice;
   const int axis = options.Axis;
-  if (axis < 0 || axis > 2 || options.FirstSlab < 0 ||
-    options.FirstSlab + L.CubeDims[axis] > options.NumberOfSlabs)
-  {
-    throw std::invalid_argument("vtkparc: the occupancy's " + std::to_string(L.CubeDims[axis]) +
-      " slabs from slab " + std::to_string(options.FirstSlab) + " do not fit in " +
-      std::to_string(options.NumberOfSlabs) + " slabs");
-  }
   SlabImages im;
   im.NumberOfSlabs = options.NumberOfSlabs;
   im.Width = std::max(1, std::min(coarse, g.Width));

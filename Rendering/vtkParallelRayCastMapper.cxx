@@ -374,6 +374,11 @@ public:
     vtkparc::SlabPartition& partition);
   bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
+  /// TERMINATION's estimate of `cubes` for the prepared view, and its coarse image's pixels
+  /// (the same on every rank: the same image and options).
+  vtkparc::SlabImages EstimateImages(const vtkparc::Occupancy& cubes,
+    const std::vector<float>& density, const vtkparc::ViewCostOptions& options) const;
+  std::size_t CoarsePixels() const;
   void RecordCast();
 
   // Parts of the stages.
@@ -1235,6 +1240,26 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 }
 
 //------------------------------------------------------------------------------
+vtkparc::SlabImages vtkParallelRayCastMapper::vtkInternals::EstimateImages(
+  const vtkparc::Occupancy& cubes, const std::vector<float>& density,
+  const vtkparc::ViewCostOptions& options) const
+{
+  const vtkParallelRayCastMapper* self = this->Self;
+  return vtkparc::EstimateSlabImages(cubes, density, this->Geometry, options,
+    self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
+    self->EarlyTerminationOpacity);
+}
+
+//------------------------------------------------------------------------------
+std::size_t vtkParallelRayCastMapper::vtkInternals::CoarsePixels() const
+{
+  // EstimateSlabImages' size: at most the image's.
+  const int size = this->Self->TerminationImageSize;
+  return static_cast<std::size_t>(std::max(1, std::min(size, this->Geometry.Width))) *
+    static_cast<std::size_t>(std::max(1, std::min(size, this->Geometry.Height)));
+}
+
+//------------------------------------------------------------------------------
 // (TERMINATION) One gather: the slab images of every rank's own slabs [first, end) of the
 // current cuts (each rank's `images` hold only those), with its rates, whether it is `valid`
 // and its rays' directions; on return every rank's `images` hold every slab and the directions
@@ -1350,18 +1375,13 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
           vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, this->Tables, *cubes);
       }
     }
-    images = vtkparc::EstimateSlabImages(*cubes, this->CubeDensity, this->Geometry, options,
-      self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
-      self->EarlyTerminationOpacity);
+    images = this->EstimateImages(*cubes, this->CubeDensity, options);
   }
   catch (const std::exception& e)
   {
     problem = std::string("Cannot estimate the view's cost: ") + e.what();
   }
-  // Every rank's coarse image has this size (the same image and option everywhere).
-  const std::size_t pixels = static_cast<std::size_t>(std::max(
-                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
-    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  const std::size_t pixels = this->CoarsePixels();
   const std::size_t values = vtkparc::SlabImages::Values;
   bool valid = problem.empty() && images.Direction.size() == pixels &&
     images.Data.size() == pixels * slabs * values;
@@ -1569,18 +1589,14 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
       options.Axis = this->Layout.Axis;
       options.NumberOfSlabs = slabs;
       options.ClippingPlanes = this->IndexClippingPlanes(this->Volume);
-      images = vtkparc::EstimateSlabImages(occupancy, density, this->Geometry, options,
-        self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
-        self->EarlyTerminationOpacity);
+      images = this->EstimateImages(occupancy, density, options);
     }
     catch (const std::exception& e)
     {
       problem = std::string("Cannot estimate the view's cost: ") + e.what();
     }
   }
-  const std::size_t pixels = static_cast<std::size_t>(std::max(
-                               1, std::min(self->TerminationImageSize, this->Geometry.Width))) *
-    std::max(1, std::min(self->TerminationImageSize, this->Geometry.Height));
+  const std::size_t pixels = this->CoarsePixels();
   bool valid = problem.empty() && images.Direction.size() == pixels &&
     images.Data.size() == pixels * slabs * vtkparc::SlabImages::Values;
   for (std::size_t i = 0; i < images.Data.size() && valid; ++i)
