@@ -30,12 +30,6 @@ std::int64_t CellMask::CountSet() const
 
 namespace
 {
-// A box of cell low corners, inclusive on every axis.
-struct CellBox
-{
-  int X0, X1, Y0, Y1, Z0, Z1;
-};
-
 template <typename T, bool Offset>
 std::int64_t Build(const VolumeSamples<T>& volume, const ClassificationTables& tables,
   const Occupancy& cubes, CellMask& mask, const SampleOffset& offset)
