@@ -50,9 +50,24 @@ double WorldLength(const double worldFromIndex[9], const double v[3])
 struct BoxCost
 {
   const RayGeometry& G;
-  const double* WorldFromIndex;
-  std::array<double, 3> Eye, View;
+  std::array<double, 9> WorldFromIndex;
+  std::array<double, 3> Eye, View; // in index space
   double Step;
+
+  /// For the rays of `g` (prepared) sampled every `step` world units.
+  static BoxCost For(const RayGeometry& g, double step)
+  {
+    BoxCost box{ g, {}, {}, {}, step };
+    InvertLinear(g.IndexFromWorld, box.WorldFromIndex.data());
+    const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
+    const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
+    double eye[4], view[4];
+    Transform(g.IndexFromWorld, eye4, eye);
+    Transform(g.IndexFromWorld, view4, view);
+    box.Eye = { { eye[0], eye[1], eye[2] } };
+    box.View = { { view[0], view[1], view[2] } };
+    return box;
+  }
 
   double Samples(const double c[3], const double h[3], int depth) const
   {
@@ -83,11 +98,11 @@ struct BoxCost
     {
       d[a] = this->G.Perspective ? c[a] - this->Eye[a] : this->View[a];
     }
-    const double halfWorld = WorldLength(this->WorldFromIndex, h);
+    const double halfWorld = WorldLength(this->WorldFromIndex.data(), h);
     bool split = false;
     if (this->G.Perspective)
     {
-      const double distance = WorldLength(this->WorldFromIndex, d);
+      const double distance = WorldLength(this->WorldFromIndex.data(), d);
       split = distance < 4 * halfWorld;
       for (double& x : d)
       {
@@ -200,15 +215,7 @@ std::vector<double> EstimateSlabSamples(
   {
     return slabs; // nothing classified or no rays: no work
   }
-  double worldFromIndex[9];
-  InvertLinear(g.IndexFromWorld, worldFromIndex);
-  const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
-  const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
-  double eye[4], view[4];
-  Transform(g.IndexFromWorld, eye4, eye);
-  Transform(g.IndexFromWorld, view4, view);
-  BoxCost box{ g, worldFromIndex, { { eye[0], eye[1], eye[2] } }, { { view[0], view[1], view[2] } },
-    options.SampleDistance };
+  const BoxCost box = BoxCost::For(g, options.SampleDistance);
   double* local = slabs.data() + options.FirstSlab;
   // Neighbouring cubes share corners, which are lattice vertices (c +- h of integer bounds is
   // exact): each vertex is projected once, for the two vertex planes of a layer of cubes.
@@ -261,7 +268,7 @@ std::vector<double> EstimateSlabSamples(
       // Near a perspective eye the projection varies over a run: its cubes one by one there
       // (as Samples splits what is too near, and drops what lies behind the eye).
       const double d[3] = { c[0] - box.Eye[0], c[1] - box.Eye[1], c[2] - box.Eye[2] };
-      if (WorldLength(worldFromIndex, d) < 8 * WorldLength(worldFromIndex, h))
+      if (WorldLength(box.WorldFromIndex.data(), d) < 8 * WorldLength(box.WorldFromIndex.data(), h))
       {
         return false;
       }
@@ -456,20 +463,12 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
       return im;
     }
   }
-  double worldFromIndex[9];
-  InvertLinear(g.IndexFromWorld, worldFromIndex);
-  const double eye4[4] = { g.Eye[0], g.Eye[1], g.Eye[2], 1 };
-  const double view4[4] = { g.ViewDirection[0], g.ViewDirection[1], g.ViewDirection[2], 0 };
-  double eye[4], view[4];
-  Transform(g.IndexFromWorld, eye4, eye);
-  Transform(g.IndexFromWorld, view4, view);
-  BoxCost box{ g, worldFromIndex, { { eye[0], eye[1], eye[2] } }, { { view[0], view[1], view[2] } },
-    options.SampleDistance };
+  const BoxCost box = BoxCost::For(g, options.SampleDistance);
   const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-  const std::vector<int> order1 = AwayFromEye(
-    L.CubeDims[a1], eye[a1] - occupancy.Origin[a1], L.CubeSize[a1], g.Perspective, view[a1]);
-  const std::vector<int> order2 = AwayFromEye(
-    L.CubeDims[a2], eye[a2] - occupancy.Origin[a2], L.CubeSize[a2], g.Perspective, view[a2]);
+  const std::vector<int> order1 = AwayFromEye(L.CubeDims[a1], box.Eye[a1] - occupancy.Origin[a1],
+    L.CubeSize[a1], g.Perspective, box.View[a1]);
+  const std::vector<int> order2 = AwayFromEye(L.CubeDims[a2], box.Eye[a2] - occupancy.Origin[a2],
+    L.CubeSize[a2], g.Perspective, box.View[a2]);
   // Coarse pixel coordinates: the viewport [-0.5, size - 0.5] onto [0, coarse size].
   const double su = static_cast<double>(im.Width) / g.Width;
   const double sv = static_cast<double>(im.Height) / g.Height;

@@ -379,6 +379,10 @@ public:
   vtkparc::SlabImages EstimateImages(const vtkparc::Occupancy& cubes,
     const std::vector<float>& density, const vtkparc::ViewCostOptions& options) const;
   std::size_t CoarsePixels() const;
+  /// The whole lattice's occupancy from cube `flags` (NonEmpty), placed in the input's index
+  /// space as the caster's is.
+  vtkparc::Occupancy OccupancyFromFlags(
+    const vtkparc::CubeLattice& lattice, const std::vector<std::uint8_t>& flags) const;
   void RecordCast();
 
   // Parts of the stages.
@@ -1251,6 +1255,21 @@ vtkparc::SlabImages vtkParallelRayCastMapper::vtkInternals::EstimateImages(
 }
 
 //------------------------------------------------------------------------------
+vtkparc::Occupancy vtkParallelRayCastMapper::vtkInternals::OccupancyFromFlags(
+  const vtkparc::CubeLattice& lattice, const std::vector<std::uint8_t>& flags) const
+{
+  vtkparc::Occupancy occupancy;
+  occupancy.Lattice = lattice;
+  const int* ext = this->Scene.Input->GetExtent();
+  for (int a = 0; a < 3; ++a)
+  {
+    occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
+  }
+  occupancy.NonEmpty = flags;
+  return occupancy;
+}
+
+//------------------------------------------------------------------------------
 std::size_t vtkParallelRayCastMapper::vtkInternals::CoarsePixels() const
 {
   // EstimateSlabImages' size: at most the image's.
@@ -1522,14 +1541,7 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::ViewCostsFromFlags(
     return std::vector<double>(slabs, 0.0);
   }
   problem = this->PrepareView(this->Renderer, this->Volume);
-  vtkparc::Occupancy occupancy;
-  occupancy.Lattice = this->Layout.Lattice;
-  const int* ext = this->Scene.Input->GetExtent();
-  for (int a = 0; a < 3; ++a)
-  {
-    occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
-  }
-  occupancy.NonEmpty = flags;
+  vtkparc::Occupancy occupancy = this->OccupancyFromFlags(this->Layout.Lattice, flags);
   if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
   {
     std::fill(occupancy.NonEmpty.begin(), occupancy.NonEmpty.end(), 1);
@@ -1576,14 +1588,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
   {
     try
     {
-      vtkparc::Occupancy occupancy;
-      occupancy.Lattice = this->Layout.Lattice;
-      const int* ext = this->Scene.Input->GetExtent();
-      for (int a = 0; a < 3; ++a)
-      {
-        occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
-      }
-      occupancy.NonEmpty = flags;
+      vtkparc::Occupancy occupancy = this->OccupancyFromFlags(this->Layout.Lattice, flags);
       vtkparc::ViewCostOptions options;
       options.SampleDistance = 1;
       options.Axis = this->Layout.Axis;
@@ -2281,14 +2286,7 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   if (densityOut && problem.empty())
   {
     // (TERMINATION) the optical depth of this rank's non-empty cubes, in the whole lattice.
-    vtkparc::Occupancy occupancy;
-    occupancy.Lattice = lattice;
-    const int* ext = this->Scene.Input->GetExtent();
-    for (int a = 0; a < 3; ++a)
-    {
-      occupancy.Origin[a] = this->Layout.WholeExtent[2 * a] - ext[2 * a];
-    }
-    occupancy.NonEmpty = flags;
+    vtkparc::Occupancy occupancy = this->OccupancyFromFlags(lattice, flags);
     if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
     {
       // Every cube of this rank's slabs is sampled then.
