@@ -220,6 +220,18 @@ vtkparc::CompositeMethod CompositeMethodOf(int method)
       return vtkparc::CompositeMethod::BinarySwap;
   }
 }
+
+// What every rank says when the collective check of a view's costs (VIEW's or TERMINATION's)
+// fails: this rank's own problem, another rank's, or costs no partition takes.
+std::string ViewCostFailure(const std::string& problem, bool valid)
+{
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  return valid ? "Another rank cannot estimate the view's cost (see its error); nothing drawn."
+               : "The view's cost estimate is negative or not finite; nothing drawn.";
+}
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -1162,12 +1174,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceForView(vtkRenderer* ren, 
   self->RebalanceWaitTime += Milliseconds(waitStart);
   if (all[2 * n + 2] != 0)
   {
-    vtkErrorWithObjectMacro(
-      self, << (!problem.empty()
-                ? problem
-                : (valid ? "Another rank cannot estimate the view's cost (see its error); nothing "
-                           "drawn."
-                         : "The view's cost estimate is negative or not finite; nothing drawn.")));
+    vtkErrorWithObjectMacro(self, << ViewCostFailure(problem, valid));
     return false;
   }
   costs.assign(all.begin(), all.begin() + n);
@@ -1449,12 +1456,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   this->GatherSlabImages(images, first, end, valid, pixels, agreed);
   if (agreed[2] != 0)
   {
-    vtkErrorWithObjectMacro(
-      self, << (!problem.empty()
-                ? problem
-                : (valid ? "Another rank cannot estimate the view's cost (see its error); nothing "
-                           "drawn."
-                         : "The view's cost estimate is negative or not finite; nothing drawn.")));
+    vtkErrorWithObjectMacro(self, << ViewCostFailure(problem, valid));
     return false;
   }
   vtkparc::RebalancePlan plan;
