@@ -796,6 +796,74 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             }
             done = ray.Finish();
           }
+          else if (cells && options.MarchRuns)
+          {
+            // Through non-empty cubes a chunk of positions at a time, the cell mask testing
+            // each; past empty ones by the walk, started afresh where each chunk ends (from a
+            // hair before it, so that rounding never drops a position of a non-empty cube).
+            // Where the step is long against the cubes (half a cube crossing per position or
+            // more), through empty cubes too: the mask drops a position for less than the walk
+            // pays to pass the cube it lies in (measured). See CastOptions::MarchRuns.
+            const double latticeOrigin[3] = { od[0] - occupancy.Origin[0],
+              od[1] - occupancy.Origin[1], od[2] - occupancy.Origin[2] };
+            const std::uint8_t* nonEmpty = occupancy.NonEmpty.data();
+            const bool throughEmpty = step *
+                (std::fabs(dd[0]) / L.CubeSize[0] + std::fabs(dd[1]) / L.CubeSize[1] +
+                  std::fabs(dd[2]) / L.CubeSize[2]) >=
+              0.5;
+            // Whether the cube at ray distance t is a non-empty cube of the lattice (the cube
+            // the walk would start in, found at once).
+            const auto inNonEmptyCube = [&](double t)
+            {
+              std::int64_t cube = 0, stride = 1;
+              for (int a = 0; a < 3; ++a)
+              {
+                const double c = std::floor((latticeOrigin[a] + t * dd[a]) / L.CubeSize[a]);
+                if (!(c >= 0 && c < L.CubeDims[a]))
+                {
+                  return false;
+                }
+                cube += static_cast<std::int64_t>(c) * stride;
+                stride *= L.CubeDims[a];
+              }
+              return nonEmpty[cube] != 0;
+            };
+            std::int64_t k = kLo;
+            while (k < kHi && !done)
+            {
+              const double tk = static_cast<double>(k) * step - hair;
+              if (throughEmpty || inNonEmptyCube(tk))
+              {
+                const std::int64_t k1 = std::min(kHi, k + RayTraits<Ray>::Room(ray));
+                done = ray.Add(k, k1);
+                k = k1;
+                continue;
+              }
+              CubeWalk cubes(L, latticeOrigin, dd, tk, t1);
+              const auto filled = [&cubes, nonEmpty]
+              { return cubes.InLattice() && nonEmpty[cubes.GetCubeIndex()]; };
+              while (!filled() && !cubes.IsLast())
+              {
+                cubes.Advance();
+              }
+              if (!cubes.InRange() || !filled())
+              {
+                break;
+              }
+              k = std::max(k, FirstSampleAt(cubes.GetEntry() - hair, step));
+              const std::int64_t k1 = std::min(kHi, k + RayTraits<Ray>::Room(ray));
+              if (k < k1)
+              {
+                done = ray.Add(k, k1);
+              }
+              k = k1;
+            }
+            if (kHi == kExit)
+            {
+              RayTraits<Ray>::Leave(ray, e1, kExit);
+            }
+            done = ray.Finish();
+          }
           else
           {
             // Walk the cube lattice from t0 to t1, sampling runs of non-empty cubes (each
@@ -828,8 +896,14 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
               }
               // ... then through a run of non-empty ones, to the first empty cube or the end,
               // noting whether every one of them is full (CellMask::FullCubes).
+              // A run is handed over once it holds what the ray's queue has room for, so that
+              // the walk goes no further than the chunk that may stop the ray: the rest of the
+              // run is the next one, starting at the cube at hand (the same samples: a run's
+              // end and the next one's start meet at nextK).
               const double runStart = cubes.GetEntry();
+              const double runSpan = RayTraits<Ray>::Room(ray) * step;
               std::uint8_t full = fullCubes ? fullCubes[cubes.GetCubeIndex()] : 0;
+              bool split = false;
               while (!cubes.IsLast())
               {
                 cubes.Advance();
@@ -837,9 +911,14 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 {
                   break;
                 }
+                if (cubes.GetEntry() - runStart >= runSpan)
+                {
+                  split = true;
+                  break;
+                }
                 full &= full ? fullCubes[cubes.GetCubeIndex()] : 0;
               }
-              const bool endsInside = filled(); // the run reached the ray's last cube
+              const bool endsInside = !split && filled(); // the run reached the ray's last cube
               const double runEnd = endsInside ? cubes.GetExit() : cubes.GetEntry();
               // Segments: also the one from the run's last sample to the next, which crosses
               // the run's end.
@@ -852,8 +931,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 done = ray.Add(k0, k1, !full);
                 nextK = k1;
               }
-              more = !endsInside && !cubes.IsLast();
-              if (more)
+              // Past the empty cube that ended the run (a split run goes on from the cube at
+              // hand).
+              more = split || (!endsInside && !cubes.IsLast());
+              if (more && !split)
               {
                 cubes.Advance();
               }

@@ -53,6 +53,17 @@ struct VTKPARCRENDERING_EXPORT CastOptions
    */
   bool BaselineInstructionsOnly = false;
   /**
+   * Where the cell mask is used (see vtkPARCCellMask.h), rays march through non-empty cubes
+   * a chunk of sample positions at a time, the mask dropping the positions in empty cells, and
+   * use the cube walk only to pass empty cubes (from where each chunk ends). Walking every
+   * cube of a run cost more than the positions it could skip: on the curated scenes at 256^2
+   * it was a quarter to a half of the cast's instructions. The samples taken are the same
+   * (a cell of an empty cube has a clear bit), so the picture is the same bit for bit; only
+   * the positions visited (and the time) differ. False: the walk visits every cube (for the
+   * test that compares both).
+   */
+  bool MarchRuns = true;
+  /**
    * Optional: pre-integrated classification (vtkPARCPreIntegration.h) with this table, built
    * from the same ClassificationTables for half of SampleDistance (each segment is composited
    * in two halves: vtkPARCPreIntegratedRay.h); null: the plain integrator. Each segment between

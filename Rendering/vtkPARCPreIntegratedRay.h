@@ -71,6 +71,8 @@ struct RayTraits
   static void Enter(Ray&, double, std::int64_t) {}
   /// The ray leaves its box at distance `t`, after sample k - 1.
   static void Leave(Ray&, double, std::int64_t) {}
+  /// Samples the ray's queue takes before it next composites (and may stop).
+  static int Room(const Ray& ray) { return Ray::Chunk - ray.Pending; }
 };
 
 /**
@@ -569,6 +571,8 @@ struct RayTraits<PreIntegratedRay<T, Offset>>
   static constexpr bool Segments = true;
   static void Enter(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Enter(t, k); }
   static void Leave(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Leave(t, k); }
+  /// Runs are not split: a segment run's end takes one segment more than its samples.
+  static int Room(const PreIntegratedRay<T, Offset>&) { return std::numeric_limits<int>::max(); }
 };
 
 } // namespace vtkparc

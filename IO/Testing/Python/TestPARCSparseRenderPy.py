@@ -133,7 +133,12 @@ class TestPARCSparseRenderPy(unittest.TestCase):
                     self.assertTrue(is_sparse(sparse), what)
                     self.assertFalse(is_sparse(dense), what)
                     np.testing.assert_array_equal(a, b, err_msg=what)
-                    self.assertEqual(ca, cb, what)
+                    # The same work but for the positions visited: the dense path marches
+                    # through non-empty cubes with its cell mask (CastOptions::MarchRuns),
+                    # the sparse one walks every cube, and visits no position the dense one
+                    # does not.
+                    self.assertEqual(ca[:3] + ca[4:], cb[:3] + cb[4:], what)
+                    self.assertLessEqual(ca[3], cb[3], what)
                     compared += 1
                     shaded += prop.GetShade()
                     nearest += variant == 1

@@ -1019,6 +1019,68 @@ void AddGradients(Setup& s, std::vector<float>& gradient)
   s.Volume.Gradient = gradient.data();
 }
 
+// A ray that marches through non-empty cubes and lets the cell mask drop the positions in empty
+// cells (CastOptions::MarchRuns) takes the same samples as one that walks every cube: the same
+// picture bit for bit, on seeded random scenes (levels, steps from finer to coarser than a
+// cube, transfer functions, views outside and inside, parallel and perspective, termination on
+// and off). A ray that walks hands its runs over a chunk at a time (the walk goes no further
+// than what may stop the ray), so the walk is also checked against casting without skipping.
+void TestMarchEqualsWalk()
+{
+  std::mt19937 rng(1917);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double steps[] = { 0.35, 0.7, 1.3, 2.6, 5.0 };
+  int marched = 0;
+  for (int round = 0; round < 16; ++round)
+  {
+    const int level = 2 + static_cast<int>(rng() % 3);
+    const double step = steps[rng() % 5];
+    Setup s(level, step);
+    RandomizeTables(s, rng, step);
+    BuildCellMask(s.Volume, s.Tables, s.Occ, s.Occ.Cells);
+    const bool inside = round % 4 == 3;
+    const bool perspective = inside || u(rng) < 0.5;
+    const double target[3] = { 24, 20, 18 };
+    double eye[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      eye[a] = inside ? target[a] + (u(rng) - 0.5) * 10 : target[a] + (u(rng) - 0.5) * 240;
+    }
+    const RayGeometry g = MakeGeometry(perspective, eye, target, 72);
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions walk, march, plain;
+    walk.SampleDistance = march.SampleDistance = plain.SampleDistance = step;
+    walk.EarlyTermination = march.EarlyTermination = plain.EarlyTermination = round % 2 == 0;
+    walk.MarchRuns = false;
+    plain.SkipEmptySpace = false;
+    std::vector<float> a, b, c, da, db, dc;
+    CastStatistics sa, sb, sc;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, walk, nullptr, a, da, sa);
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, march, nullptr, b, db, sb);
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, plain, nullptr, c, dc, sc);
+    PARC_CHECK(a == b && da == db, "round %d (level %d, step %g): marching changed the image by %g",
+      round, level, step, MaxDifference(a, b));
+    PARC_CHECK(MaxDifference(a, c) <= 1e-6,
+      "round %d (level %d, step %g): the walk changed the image by %g from no skipping", round,
+      level, step, MaxDifference(a, c));
+    // The same visible samples; where a run is full the walk takes the positions a hair past
+    // it untested (transparent), so it may interpolate a few more.
+    PARC_CHECK(sa.VisibleSamples == sb.VisibleSamples && sa.Rays == sb.Rays &&
+        sa.EarlyTerminated == sb.EarlyTerminated && sb.Samples <= sa.Samples &&
+        sa.VisibleSamples == sc.VisibleSamples,
+      "round %d: visible %lld / %lld / %lld, interpolated %lld / %lld, stopped %lld / %lld", round,
+      static_cast<long long>(sa.VisibleSamples), static_cast<long long>(sb.VisibleSamples),
+      static_cast<long long>(sc.VisibleSamples), static_cast<long long>(sa.Samples),
+      static_cast<long long>(sb.Samples), static_cast<long long>(sa.EarlyTerminated),
+      static_cast<long long>(sb.EarlyTerminated));
+    marched += sb.SamplePositions > sa.SamplePositions ? 1 : 0;
+  }
+  // Else the two ways were not both taken.
+  PARC_CHECK(
+    marched >= 8, "marching visited more positions than the walk in %d of 16 scenes", marched);
+}
+
 void TestPreIntegratedSkipping()
 {
   std::mt19937 rng(4242);
@@ -1398,6 +1460,7 @@ int TestPARCRayCaster(int, char*[])
   TestAgainstReference();
   TestIntegerOffsets();
   TestCellMask();
+  TestMarchEqualsWalk();
   TestGradientsAtSamples();
   TestPreIntegratedSkipping();
   TestPreIntegratedThreads();
