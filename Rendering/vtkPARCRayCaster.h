@@ -16,8 +16,10 @@
  * opacity table as it is looked up (vtkparc::OpacitySupport::FromTable), and a trilinear (or
  * nearest) sample inside a cube never leaves that range, so every skipped sample has zero
  * opacity. Rays are bounded first by the front/back depth of the scan-converted boundary faces
- * of the non-empty cubes, then walk the cube lattice (3D DDA) inside those bounds, sampling only
- * in non-empty cubes.
+ * of the non-empty cubes, then sample only in non-empty cubes inside those bounds: where the
+ * cell mask is used, rays march a chunk of positions at a time, the mask dropping those in
+ * transparent cells, and walk the cube lattice (3D DDA) only past empty cubes; elsewhere they
+ * walk every cube (CastOptions::MarchRuns).
  *
  * Nothing here includes VTK except vtkSMPTools (threads over image rows; every pixel is
  * computed by one thread alone, so images are bitwise identical for any thread count).

@@ -11,8 +11,9 @@
  * direction matrix and volume transform, one-component point scalars of any type.
  *
  * Per render it (1) scan-converts the boundary faces of the non-empty PARC cubes into a
- * front and a back distance per ray, (2) casts the rays between those bounds, walking the
- * cube lattice and sampling only inside non-empty cubes, front to back with opacity
+ * front and a back distance per ray, (2) casts the rays between those bounds, sampling only
+ * inside non-empty cubes (the cube lattice walked past empty ones, the cell mask dropping
+ * transparent cells), front to back with opacity
  * correction and early termination, threaded with vtkSMPTools, and (3) draws the image into
  * the renderer's viewport, one texel per pixel (each ray goes through its pixel's centre), so
  * Render(), vtkWindowToImageFilter and regression tests work as with
