@@ -55,9 +55,10 @@ struct VTKPARCRENDERING_EXPORT CastOptions
   /**
    * Where the cell mask is used (see vtkPARCCellMask.h), rays march through non-empty cubes
    * a chunk of sample positions at a time, the mask dropping the positions in empty cells, and
-   * use the cube walk only to pass empty cubes (from where each chunk ends). Walking every
-   * cube of a run cost more than the positions it could skip: on the curated scenes at 256^2
-   * it was a quarter to a half of the cast's instructions. The samples taken are the same
+   * use the cube walk only to pass empty cubes (from where each chunk ends): a cube visit cost
+   * more than the positions it let the ray skip (with the change, callgrind at 256^2 on curated
+   * and seeded random scenes: 4-12% fewer instructions at step 0.5, 21-32% at step 2; a hollow
+   * shell is why empty cubes are still walked at fine steps). The samples taken are the same
    * (a cell of an empty cube has a clear bit), so the picture is the same bit for bit; only
    * the positions visited (and the time) differ. False: the walk visits every cube (for the
    * test that compares both).
