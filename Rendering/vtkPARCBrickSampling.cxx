@@ -209,12 +209,9 @@ void ComputeBrickGradientSlices(const BrickStore& store, const std::array<int, 3
           for (int a = 0; a < 3; ++a)
           {
             const int l = std::max(p[a] - 1, 0), h = std::min(p[a] + 1, dims[a] - 1);
-            const double span = (h - l) * spacing[a];
-            const double ga = span > 0
-              ? Difference(data[at + (h - p[a]) * stride[a]], data[at + (l - p[a]) * stride[a]]) /
-                span * perUnit
-              : 0.0;
-            g[a] = std::isfinite(ga) ? static_cast<double>(static_cast<float>(ga)) : 0.0;
+            g[a] = GradientComponent(
+              Difference(data[at + (h - p[a]) * stride[a]], data[at + (l - p[a]) * stride[a]]),
+              GradientFactor((h - l) * spacing[a], perUnit));
           }
           double& slot = sliceMax[p[axis] - first];
           slot = std::max(slot, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]));

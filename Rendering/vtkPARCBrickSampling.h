@@ -125,11 +125,9 @@ inline void BrickSampling::CornerGradient(
   {
     const int lo = c[a] - 1 < 0 ? 0 : c[a] - 1;
     const int hi = c[a] + 1 > v.Dims[a] - 1 ? v.Dims[a] - 1 : c[a] + 1;
-    const double span = (hi - lo) * v.Spacing[a];
     const float vl = p[(lo - c[a]) * this->Stride[a]];
     const float vh = p[(hi - c[a]) * this->Stride[a]];
-    const double ga = span > 0 ? Difference(vh, vl) / span * perUnit : 0.0;
-    g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+    g[a] = GradientComponent(Difference(vh, vl), GradientFactor((hi - lo) * v.Spacing[a], perUnit));
   }
 }
 
@@ -167,15 +165,16 @@ inline void BrickSampling::Gradient(const VolumeSamples<float>& v, const float* 
   {
     const std::int64_t s[3] = { this->Stride[0] * step[0], this->Stride[1] * step[1],
       this->Stride[2] * step[2] };
-    const double span[3] = { 2 * v.Spacing[0], 2 * v.Spacing[1], 2 * v.Spacing[2] };
+    const double factor[3] = { s[0] != 0 ? GradientFactor(2 * v.Spacing[0], perUnit) : 0.0,
+      s[1] != 0 ? GradientFactor(2 * v.Spacing[1], perUnit) : 0.0,
+      s[2] != 0 ? GradientFactor(2 * v.Spacing[2], perUnit) : 0.0 };
     for (int k = 0; k < 8; ++k)
     {
       const float* d =
         p + ((k & 1) ? s[0] : 0) + (((k >> 1) & 1) ? s[1] : 0) + (((k >> 2) & 1) ? s[2] : 0);
       for (int a = 0; a < 3; ++a)
       {
-        const double ga = s[a] != 0 ? Difference(d[s[a]], d[-s[a]]) / span[a] * perUnit : 0.0;
-        gk[k][a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+        gk[k][a] = GradientComponent(Difference(d[s[a]], d[-s[a]]), factor[a]);
       }
     }
   }

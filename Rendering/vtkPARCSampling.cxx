@@ -148,20 +148,6 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
 }
 
 //------------------------------------------------------------------------------
-namespace
-{
-// Difference(a, b), the same value: for integers of at most 32 bits their difference in 64
-// bits is exact and so is its double (without Difference's unsigned 64-bit conversions).
-template <typename T>
-inline double SmallDifference(T a, T b)
-{
-  return std::numeric_limits<T>::is_integer && sizeof(T) <= 4
-    ? static_cast<double>(static_cast<std::int64_t>(a) - static_cast<std::int64_t>(b))
-    : Difference(a, b);
-}
-} // anonymous namespace
-
-//------------------------------------------------------------------------------
 template <typename T>
 void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi, int axis,
   int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
@@ -199,7 +185,9 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   // spacing: written out for that case with the same operations (the same bits), and the
   // border through VoxelGradient itself.
   const std::int64_t strides[3] = { 1, nx, static_cast<std::int64_t>(nx) * ny };
-  const double span[3] = { 2 * volume.Spacing[0], 2 * volume.Spacing[1], 2 * volume.Spacing[2] };
+  const double factor[3] = { GradientFactor(2 * volume.Spacing[0], perUnit),
+    GradientFactor(2 * volume.Spacing[1], perUnit),
+    GradientFactor(2 * volume.Spacing[2], perUnit) };
   vtkSMPTools::For(sub[4], sub[5] + 1,
     [&](vtkIdType z0, vtkIdType z1)
     {
@@ -220,10 +208,9 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
               for (int a = 0; a < 3; ++a)
               {
                 // A flat axis: no neighbours, span 0, component 0.
-                const double ga = volume.Dims[a] > 1
-                  ? SmallDifference(d[strides[a]], d[-strides[a]]) / span[a] * perUnit
-                  : 0.0;
-                g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+                g[a] = volume.Dims[a] > 1
+                  ? GradientComponent(Difference(d[strides[a]], d[-strides[a]]), factor[a])
+                  : 0.0f;
               }
             }
             else

@@ -224,6 +224,8 @@ SampleOffset ChooseSampleOffset(const ClassificationTables& t)
 
 /// a - b in double, rounded once: exact in 64-bit integers for integer T (converting each to
 /// double first would round 64-bit values far from zero, and their gradients with them).
+/// Integers of at most 32 bits: their difference in 64 bits, exact, without a branch (the
+/// shaded samples take 24 differences each, and a branch on their signs mispredicts).
 template <typename T>
 inline double Difference(T a, T b)
 {
@@ -231,8 +233,29 @@ inline double Difference(T a, T b)
   {
     return static_cast<double>(a) - static_cast<double>(b);
   }
+  if (sizeof(T) <= 4)
+  {
+    return static_cast<double>(static_cast<std::int64_t>(a) - static_cast<std::int64_t>(b));
+  }
   const std::uint64_t ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b);
   return a >= b ? static_cast<double>(ua - ub) : -static_cast<double>(ub - ua);
+}
+
+/**
+ * The gradient rule's arithmetic, the one place it is written: a component is the difference
+ * of two neighbours times GradientFactor(span, perUnit), the reciprocal of the world distance
+ * between them in units of 1 / perUnit (0 where they coincide), rounded once to float; 0 where
+ * it is not finite. The factor is computed once per axis and span: a multiply per component
+ * where a division by the span cost a shaded sample 24 divisions.
+ */
+inline double GradientFactor(double span, double perUnit)
+{
+  return span > 0 ? perUnit / span : 0.0;
+}
+inline float GradientComponent(double difference, double factor)
+{
+  const double ga = difference * factor;
+  return std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
 }
 
 template <typename T>
@@ -246,11 +269,10 @@ inline void VoxelGradient(
     int lo[3] = { x, y, z }, hi[3] = { x, y, z };
     lo[a] = std::max(c[a] - 1, 0);
     hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
-    const double span = (hi[a] - lo[a]) * volume.Spacing[a];
     const T vl = volume.Data[lo[0] + nx * (lo[1] + ny * lo[2])];
     const T vh = volume.Data[hi[0] + nx * (hi[1] + ny * hi[2])];
-    const double ga = span > 0 ? Difference(vh, vl) / span * perUnit : 0.0;
-    g[a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+    g[a] = GradientComponent(
+      Difference(vh, vl), GradientFactor((hi[a] - lo[a]) * volume.Spacing[a], perUnit));
   }
 }
 
@@ -371,6 +393,11 @@ public:
     , G(v.Dims)
     , OffsetBits(offsetBits)
   {
+    const double perUnit = 1.0 / v.GradientUnit; // a power of two: exact
+    for (int a = 0; a < 3; ++a)
+    {
+      this->InteriorFactor[a] = this->G.Step[a] ? GradientFactor(2 * v.Spacing[a], perUnit) : 0.0;
+    }
   }
 
   /// The volume's addressing.
@@ -477,17 +504,14 @@ private:
     if (interior)
     {
       const std::int64_t s[3] = { this->G.Dx, this->G.Dy, this->G.Dz };
-      const double span[3] = { 2 * this->V.Spacing[0], 2 * this->V.Spacing[1],
-        2 * this->V.Spacing[2] };
       for (int k = 0; k < 8; ++k)
       {
         const T* d = this->V.Data + c.Base + ((k & 1) ? s[0] : 0) + (((k >> 1) & 1) ? s[1] : 0) +
           (((k >> 2) & 1) ? s[2] : 0);
         for (int a = 0; a < 3; ++a)
         {
-          // A flat axis: the neighbours are the voxel itself, span 0, component 0.
-          const double ga = s[a] != 0 ? Difference(d[s[a]], d[-s[a]]) / span[a] * perUnit : 0.0;
-          gk[k][a] = std::isfinite(ga) ? static_cast<float>(ga) : 0.0f;
+          // A flat axis: the neighbours are the voxel itself (offset 0), factor 0, component 0.
+          gk[k][a] = GradientComponent(Difference(d[s[a]], d[-s[a]]), this->InteriorFactor[a]);
         }
       }
     }
@@ -514,6 +538,7 @@ private:
   const VolumeSamples<T>& V;
   SampleGrid G;
   std::uint64_t OffsetBits;
+  double InteriorFactor[3]; // GradientFactor over two spacings (0 along a flat axis)
 };
 
 // The shading model of ShadingParameters in float, with what is constant along a ray (the
