@@ -69,6 +69,13 @@ endif ()
 
 # OpenEXR 3 (IO/): found here too so its imported target is visible to the IO tests.
 find_package(OpenEXR 3 REQUIRED CONFIG)
+# Google Highway (Rendering/, libhwy-dev): the fast integrator's gathering pass in AVX2
+# (vtkPARCChunkPasses). Optional: without it that pass stays the compiler's scalar loop,
+# the same pictures bit for bit, slower.
+find_package(hwy 1.0 CONFIG QUIET)
+if (NOT hwy_FOUND)
+  message(STATUS "vtkPARC: Google Highway (libhwy-dev) not found; the AVX2 gathering pass is off")
+endif ()
 # OpenVDB (IO/): Debian's libopenvdb-dev ships FindOpenVDB.cmake in its own directory.
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
 find_package(OpenVDB REQUIRED)

@@ -10,6 +10,7 @@ set(raycaster_classes
   vtkPARCSampling
   vtkPARCBrickSampling
   vtkPARCFastIntegrator
+  vtkPARCChunkPasses
   vtkPARCPreIntegration
   vtkPARCReferenceIntegrator)
 # Header-only: the cube walk and the pre-integrated ray (inlined into the fast integrator's
@@ -52,4 +53,13 @@ vtk_module_compile_features(PARC::Rendering PUBLIC cxx_std_14)
 # results are the same bits).
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(vtkPARCRayGeometry.cxx PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif ()
+
+# The fast integrator's gathering pass, in Highway's AVX2 target. Not contracted: Highway's
+# AVX2 target enables FMA, and a fused multiply-add would round once where the scalar passes
+# round twice (the two copies must give the same bits).
+if (hwy_FOUND)
+  set_source_files_properties(vtkPARCChunkPasses.cxx PROPERTIES
+    COMPILE_DEFINITIONS VTKPARC_HAVE_HIGHWAY=1 COMPILE_OPTIONS "-ffp-contract=off")
+  vtk_module_link(PARC::Rendering PRIVATE hwy::hwy)
 endif ()

@@ -4,6 +4,7 @@
 
 #include "vtkPARCBrickSampling.h"
 #include "vtkPARCCellMask.h"
+#include "vtkPARCChunkPasses.h"
 #include "vtkPARCCubeWalk.h"
 #include "vtkPARCInstructionSets.h"
 #include "vtkPARCPreIntegratedRay.h"
@@ -97,6 +98,22 @@ struct XPair<T, true>
   static T High(Type p) { return static_cast<T>(p >> Bits); }
 };
 
+// vtkPARCChunkPasses' gathering pass for the data type it has (8-bit unsigned); none for the
+// others, whose chunks the scalar passes take whole.
+template <typename T, typename Coordinate>
+inline int ClassifyPairedGathered(const T*, int, int, const int*, const float*, const float*,
+  const float*, int, const Coordinate&, float, const float*, int*, float*, float*)
+{
+  return 0;
+}
+template <typename Coordinate>
+inline int ClassifyPairedGathered(const std::uint8_t* data, int dy, int dz, const int* base,
+  const float* fx, const float* fy, const float* fz, int n, const Coordinate& coordinate,
+  float sizeLast, const float* opacity, int* entry, float* fraction, float* alpha)
+{
+  const PairedLookup lookup{ coordinate.Scale, coordinate.Shift, sizeLast, opacity };
+  return ClassifyPairedAVX2(data, dy, dz, base, fx, fy, fz, n, lookup, entry, fraction, alpha);
+}
 template <typename T, bool Offset, bool Sparse = false>
 struct RayIntegrator
 {
@@ -125,6 +142,9 @@ struct RayIntegrator
     , Bricks(bricks)
     , ColorRGB1(colorRGB1)
   {
+    // The gathering pass (the AVX2 copy, 8-bit data sampled trilinearly from memory).
+    this->GatherPairs = avx2 && HaveChunkPassesAVX2() && std::is_same<T, std::uint8_t>::value &&
+      !Offset && !Sparse && volume.Linear;
   }
 
   // Per cast.
@@ -142,6 +162,7 @@ struct RayIntegrator
   bool AVX2;                   // take chunks with the AVX2 copy of the passes
   const BrickSampling* Bricks; // Sparse: where the samples are
   const float* ColorRGB1;      // the colour table as (r, g, b, 1) per entry (PadColors)
+  bool GatherPairs;            // the AVX2 copy classifies x pairs with ClassifyPairedAVX2
 
   // Per ray.
   float O[3], D[3];
@@ -265,18 +286,20 @@ private:
   template <bool Gradient, bool Masked>
   void TakeChunkBaseline()
   {
-    this->TakeChunk<Gradient, Masked>();
+    this->TakeChunk<Gradient, Masked, false>();
   }
 
 #if VTKPARC_HAVE_AVX2
   template <bool Gradient, bool Masked>
   __attribute__((target("avx2"))) void TakeChunkAVX2()
   {
-    this->TakeChunk<Gradient, Masked>();
+    this->TakeChunk<Gradient, Masked, true>();
   }
 #endif
 
-  template <bool Gradient, bool Masked>
+  // Gathers: the AVX2 copy, which hands the classification of 8-bit x pairs to the gathering
+  // pass (vtkPARCChunkPasses) where it applies; the same bits.
+  template <bool Gradient, bool Masked, bool Gathers>
   VTKPARC_SIMD_INLINE void TakeChunk()
   {
     const int n = this->Pending;
@@ -410,9 +433,17 @@ private:
     // The kept sample j's low corner, as a voxel offset.
     const auto base = [narrow, base32, &Base](int j)
     { return narrow ? static_cast<std::int64_t>(base32[j]) : Base[j]; };
+    // The kept samples [0, gathered) classified by the gathering pass (whole blocks of 8, 8-bit
+    // data): their entry, fraction and opacity; the passes below take the rest.
+    int gathered = 0;
+    if (Gathers && paired && narrow && this->GatherPairs)
+    {
+      gathered = ClassifyPairedGathered(data, static_cast<int>(dy), static_cast<int>(dz), base32,
+        fx, fy, fz, kept, coordinate, sizeLast, opacity, Entry, Fr, A);
+    }
     if (paired)
     {
-      for (int j = 0; j < kept; ++j)
+      for (int j = gathered; j < kept; ++j)
       {
         const T* q = data + base(j);
         std::memcpy(&P[0][j], q, sizeof(Pair));
@@ -464,7 +495,7 @@ private:
     if (paired)
     {
       using X = XPair<T>;
-      for (int j = 0; j < kept; ++j)
+      for (int j = gathered; j < kept; ++j)
       {
         entry(j,
           Trilinear(load(X::Low(P[0][j])), load(X::High(P[0][j])), load(X::Low(P[1][j])),
@@ -489,7 +520,7 @@ private:
         entry(j, load(Raw[0][j]));
       }
     }
-    for (int j = 0; j < kept; ++j)
+    for (int j = gathered; j < kept; ++j)
     {
       const float* a = opacity + Entry[j];
       A[j] = a[0] + Fr[j] * (a[1] - a[0]);

@@ -18,7 +18,7 @@ esac
 
 # ---- 1. packages (Debian's ParaView 5.11 and its VTK 9.2: the one VTK; never libvtk9-dev)
 packages=(paraview paraview-dev python3-paraview libglew-dev libdouble-conversion-dev
-  libopenvdb-dev python3-openvdb libboost-iostreams-dev libopenexr-dev libopenmpi-dev openmpi-bin python3-mpi4py
+  libhwy-dev libopenvdb-dev python3-openvdb libboost-iostreams-dev libopenexr-dev libopenmpi-dev openmpi-bin python3-mpi4py
   xvfb xauth libgl1-mesa-dri ninja-build cmake g++ clang-format python3-dev python3-numpy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do

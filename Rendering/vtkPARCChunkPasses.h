@@ -1,0 +1,53 @@
+// SPDX-FileCopyrightText: Copyright (c) vtkPARC developers
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file   vtkPARCChunkPasses.h
+ * @brief  A fast integrator pass written with explicit SIMD (Google Highway), for the AVX2 copy
+ *         of a chunk's passes.
+ *
+ * The compiler vectorises most of a chunk's passes by itself, but not the classification of
+ * 8-bit data: it has no 16-bit gather for the cells' x pairs, so the trilinear value, the table
+ * entry and the opacity stay scalar there. ClassifyPairedAVX2 is that pass with AVX2 gathers, 8
+ * samples at a time. Measured against the compiler's scalar loop in the same process
+ * (single-threaded cast time, 384^2): 2-9% faster on the 8-bit datasets unshaded, about 1%
+ * shaded. The same gathers lost 6% on 16-bit data (whose pairs the compiler already gathers with
+ * element inserts) and were neutral for the cell-mask test, so those stay the compiler's.
+ *
+ * It does the scalar loop's arithmetic operation for operation, in the same order and without
+ * fused multiply-adds (the file is compiled with -ffp-contract=off), so the picture is the same
+ * bit for bit as with the scalar passes: TestPARCRayCaster compares the baseline and AVX2 copies
+ * on random 8-bit scenes. Without Highway at build time, or on a CPU without AVX2, the scalar
+ * passes take every sample.
+ */
+#ifndef vtkPARCChunkPasses_h
+#define vtkPARCChunkPasses_h
+
+#include <cstdint>
+
+namespace vtkparc
+{
+/// Whether this build has the Highway AVX2 passes (the CPU is checked by HaveAVX2()).
+bool HaveChunkPassesAVX2();
+
+/// What ClassifyPairedAVX2 looks samples up in: the table coordinate (value * Scale + Shift),
+/// clamped into [0, SizeLast], the entry below it (at most SizeLast - 1) and the opacity table.
+struct PairedLookup
+{
+  float Scale, Shift, SizeLast;
+  const float* Opacity;
+};
+
+/**
+ * Samples j < n of 8-bit data at the cells whose low corner is voxel `base[j]` (corners +y and
+ * +z at `dy`, `dz`; x neighbours adjacent), fractions fx, fy, fz: Trilinear's value, then the
+ * table entry, the fraction past it and the opacity lerped there, as the fast integrator's
+ * scalar passes compute them. Handles blocks of 8 from j = 0 and returns how many samples it
+ * handled; the caller takes the rest. A block with a cell corner below voxel 2 ends the pass
+ * (the pair is read as the 32 bits that end with it).
+ */
+int ClassifyPairedAVX2(const std::uint8_t* data, int dy, int dz, const int* base, const float* fx,
+  const float* fy, const float* fz, int n, const PairedLookup& lookup, int* entry, float* fraction,
+  float* opacity);
+} // namespace vtkparc
+
+#endif
