@@ -333,6 +333,9 @@ private:
     const std::int64_t dy = Sparse ? this->Bricks->GetStrides()[1] * grid.Step[1] : grid.Dy;
     const std::int64_t dz = Sparse ? this->Bricks->GetStrides()[2] * grid.Step[2] : grid.Dz;
     const BrickSampling* bricks = this->Bricks;
+    // Stored gradients sampled trilinearly: Sampler::Gradient's interpolation inline.
+    const float* storedGradient = V.Gradient;
+    const bool storedLinear = !Sparse && storedGradient && linear;
     const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
     const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
     const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
@@ -556,6 +559,11 @@ private:
           const int corner[3] = { Xi[Kept[j]], Yi[Kept[j]], Zi[Kept[j]] };
           const float fraction[3] = { fx[j], fy[j], fz[j] };
           SparseGradient(bricks, V, Corner[j], corner, fraction, g);
+        }
+        else if (storedLinear)
+        {
+          Sampler<T, Offset>::StoredGradient(storedGradient, base(j), dx, dy, dz, fx[j], fy[j],
+            fz[j], g);
         }
         else
         {

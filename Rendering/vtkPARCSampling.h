@@ -452,12 +452,20 @@ public:
       g[2] = G[3 * o + 2];
       return;
     }
-    const std::int64_t o[8] = { c.Base, c.Base + dx, c.Base + dy, c.Base + dx + dy, c.Base + dz,
-      c.Base + dx + dz, c.Base + dy + dz, c.Base + dx + dy + dz };
-    const float w[8] = { (1 - c.F[0]) * (1 - c.F[1]) * (1 - c.F[2]),
-      c.F[0] * (1 - c.F[1]) * (1 - c.F[2]), (1 - c.F[0]) * c.F[1] * (1 - c.F[2]),
-      c.F[0] * c.F[1] * (1 - c.F[2]), (1 - c.F[0]) * (1 - c.F[1]) * c.F[2],
-      c.F[0] * (1 - c.F[1]) * c.F[2], (1 - c.F[0]) * c.F[1] * c.F[2], c.F[0] * c.F[1] * c.F[2] };
+    StoredGradient(G, c.Base, dx, dy, dz, c.F[0], c.F[1], c.F[2], g);
+  }
+
+  /// Gradient()'s trilinear interpolation of stored gradients (`G`, 3 floats per voxel, padded
+  /// by one float) in the cell at `base` with fractions fx, fy, fz. Inline for the fast
+  /// integrator's sample loop, which calls it for every shaded sample of stored gradients.
+  static inline void StoredGradient(const float* G, std::int64_t base, std::int64_t dx,
+    std::int64_t dy, std::int64_t dz, float fx, float fy, float fz, float g[3])
+  {
+    const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
+      base + dx + dz, base + dy + dz, base + dx + dy + dz };
+    const float w[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
+      (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
+      (1 - fx) * fy * fz, fx * fy * fz };
     // Four lanes, the fourth a neighbour's component (never used; the stores are padded by one
     // float): per component the same multiply-adds in the same order, so the same bits.
     using Float4 = float __attribute__((vector_size(16)));
