@@ -721,6 +721,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
   // window from there takes it, whatever this piece's own bounds say.
   const bool crossing = segments && options.SampleWindow;
   const bool bounded = skip && !crossing;
+  const double perCube[3] = { 1.0 / L.CubeSize[0], 1.0 / L.CubeSize[1], 1.0 / L.CubeSize[2] };
   const int rx0 = bounded ? bounds->X0 : 0, rx1 = bounded ? bounds->X1 : W;
   const int ry0 = bounded ? bounds->Y0 : 0, ry1 = bounded ? bounds->Y1 : H;
   std::vector<std::array<std::int64_t, 5>> rowStats(
@@ -851,13 +852,17 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                   std::fabs(dd[2]) / L.CubeSize[2]) >=
               0.5;
             // Whether the cube at ray distance t is a non-empty cube of the lattice (the cube
-            // the walk would start in, found at once).
+            // the walk would start in, found at once). It only picks between marching on and
+            // walking, which take the same samples (a position in an empty cube lies in a clear
+            // cell), so a point on a cube face may go either way: a multiply by the cubes'
+            // reciprocal sizes instead of CubeWalk's division, and truncation for the floor
+            // (the coordinate is checked to be non-negative first).
             const auto inNonEmptyCube = [&](double t)
             {
               std::int64_t cube = 0, stride = 1;
               for (int a = 0; a < 3; ++a)
               {
-                const double c = std::floor((latticeOrigin[a] + t * dd[a]) / L.CubeSize[a]);
+                const double c = (latticeOrigin[a] + t * dd[a]) * perCube[a];
                 if (!(c >= 0 && c < L.CubeDims[a]))
                 {
                   return false;
