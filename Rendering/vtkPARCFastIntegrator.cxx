@@ -562,8 +562,8 @@ private:
         }
         else if (storedLinear)
         {
-          Sampler<T, Offset>::StoredGradient(storedGradient, base(j), dx, dy, dz, fx[j], fy[j],
-            fz[j], g);
+          Sampler<T, Offset>::StoredGradient(
+            storedGradient, base(j), dx, dy, dz, fx[j], fy[j], fz[j], g);
         }
         else
         {
