@@ -741,7 +741,11 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     PadColors(tables, colorRGB1);
   }
 
-  vtkSMPTools::For(ry0, ry1, 1,
+  // Every pixel is written here, BeginCast does not clear the image: the rows and columns
+  // outside the bounds' rectangle, and each ray before it is cast (it may meet nothing), get
+  // zero colour and +inf depth, in the threads and in cache rather than in a pass over the
+  // whole image before the cast.
+  vtkSMPTools::For(0, H, 1,
     [&](vtkIdType j0, vtkIdType j1)
     {
       Ray ray = MakeRay(static_cast<Ray*>(nullptr), sampler, tables, options, shading, lighting,
@@ -750,10 +754,20 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         bricks, colorRGB1.data());
       for (vtkIdType j = j0; j < j1; ++j)
       {
+        const std::size_t row = static_cast<std::size_t>(j) * W;
+        const bool inRows = j >= ry0 && j < ry1;
+        const int i0 = inRows ? std::max(rx0, 0) : W, i1 = inRows ? std::min(rx1, W) : W;
+        std::fill(rgba.begin() + 4 * row, rgba.begin() + 4 * (row + i0), 0.0f);
+        std::fill(depth.begin() + row, depth.begin() + row + i0, InfF);
+        std::fill(rgba.begin() + 4 * (row + std::max(i0, i1)), rgba.begin() + 4 * (row + W), 0.0f);
+        std::fill(depth.begin() + row + std::max(i0, i1), depth.begin() + row + W, InfF);
         auto& stats = rowStats[j];
-        for (int i = rx0; i < rx1; ++i)
+        for (int i = i0; i < i1; ++i)
         {
-          const std::size_t p = static_cast<std::size_t>(j) * W + i;
+          const std::size_t p = row + i;
+          float* out = &rgba[4 * p];
+          out[0] = out[1] = out[2] = out[3] = 0.0f;
+          depth[p] = InfF;
           const float* o = &g.Origins[3 * p];
           const float* d = &g.Directions[3 * p];
           double od[3] = { o[0], o[1], o[2] }, dd[3] = { d[0], d[1], d[2] };
@@ -993,7 +1007,6 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           stats[2] += ray.Visible;
           stats[3] += done ? 1 : 0;
           stats[4] += ray.Positions;
-          float* out = &rgba[4 * p];
           for (int c = 0; c < 4; ++c)
           {
             out[c] = ray.C[c];
@@ -1032,13 +1045,11 @@ void CastRaysFor(const VolumeSamples<T>& volume, const ClassificationTables& tab
   }
 }
 
-// The outputs cleared and the inputs every cast needs checked.
+// The inputs every cast needs checked, and the outputs sized (not cleared: CastRaysWith writes
+// every pixel).
 void BeginCast(const ClassificationTables& tables, const RayGeometry& g, const CastOptions& options,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics)
 {
-  const int W = g.Width, H = g.Height;
-  rgba.assign(4 * static_cast<std::size_t>(W) * H, 0.0f);
-  depth.assign(static_cast<std::size_t>(W) * H, InfF);
   statistics = CastStatistics();
   if (tables.Size < 2 || tables.CorrectedOpacity.size() != static_cast<std::size_t>(tables.Size) ||
     tables.Color.size() != 3 * static_cast<std::size_t>(tables.Size))
@@ -1058,6 +1069,9 @@ void BeginCast(const ClassificationTables& tables, const RayGeometry& g, const C
     throw std::invalid_argument(
       "vtkparc: the pre-integration table is not built for these tables and this step");
   }
+  const std::size_t pixels = static_cast<std::size_t>(g.Width) * g.Height;
+  rgba.resize(4 * pixels);
+  depth.resize(pixels);
 }
 } // anonymous namespace
 
@@ -1096,7 +1110,6 @@ void CastRaysSparse(const BrickSampling& bricks, const VolumeSamples<float>& vol
   const float* maxDistance, std::vector<float>& rgba, std::vector<float>& depth,
   CastStatistics& statistics)
 {
-  BeginCast(tables, g, options, rgba, depth, statistics);
   if (options.PreIntegration)
   {
     // PreIntegratedRay reads the samples through the dense Sampler (and a segment's front
@@ -1109,6 +1122,7 @@ void CastRaysSparse(const BrickSampling& bricks, const VolumeSamples<float>& vol
     throw std::invalid_argument(
       "vtkparc: the sparse volume's dimensions differ from the bricks' box");
   }
+  BeginCast(tables, g, options, rgba, depth, statistics);
   // Gradients at the samples, from the bricks (stored gradients are per voxel of a dense box).
   VolumeSamples<float> v = volume;
   v.Data = nullptr;

@@ -586,6 +586,42 @@ void TestIntegerOffsets()
   CheckIntegerOffset<unsigned long long>(
     s, base, bounds, g, o, (1ULL << 54) + 4 * 777ULL, "uint64");
 }
+// The caster writes every pixel of its output (nothing clears it first): casting into the
+// image of another view, whose PARC bounds cover other pixels, gives the image of casting into
+// an empty one, bit for bit. Seeded random views, both projections, both integrators' paths.
+void TestImageReuse()
+{
+  Setup s(3, 0.5);
+  std::mt19937 rng(1717);
+  std::uniform_real_distribution<double> angle(0.0, 6.283185307179586), unit(0.0, 1.0);
+  std::vector<float> reused, reusedDepth;
+  for (int round = 0; round < 8; ++round)
+  {
+    const double a = angle(rng), e = 0.3 + 0.8 * unit(rng), r = 60 + 80 * unit(rng);
+    const double target[3] = { 24 + 10 * (unit(rng) - 0.5), 20, 18 };
+    const double eye[3] = { target[0] + r * std::cos(a) * std::cos(e),
+      target[1] + r * std::sin(a) * std::cos(e), target[2] + r * std::sin(e) };
+    const RayGeometry g = MakeGeometry(round % 2 == 0, eye, target, 24 + 8 * (round % 3));
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions o;
+    o.SampleDistance = 0.5 + 0.25 * (round % 3);
+    o.SkipEmptySpace = round % 4 != 3;
+    std::vector<float> fresh, freshDepth;
+    CastStatistics a1, a2;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, fresh, freshDepth, a1);
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, reused, reusedDepth, a2);
+    PARC_CHECK(reused == fresh && reusedDepth == freshDepth,
+      "round %d: casting into the previous view's image changed the picture (max %g)", round,
+      MaxDifference(reused, fresh));
+    // The next round casts into an image full of this one's colours, and of NaN in one pixel.
+    if (!reused.empty())
+    {
+      reused[rng() % reused.size()] = NAN;
+    }
+  }
+}
+
 // The cell mask (the second skipping level) on random volumes and tables of several types: a
 // clear cell never holds a sample with opacity > 0 (checked at random points in it, in the
 // sampler's own arithmetic), and casting with the mask gives the image of casting without it,
@@ -1459,6 +1495,7 @@ int TestPARCRayCaster(int, char*[])
   TestWorldFixedLattice();
   TestAgainstReference();
   TestIntegerOffsets();
+  TestImageReuse();
   TestCellMask();
   TestMarchEqualsWalk();
   TestGradientsAtSamples();
