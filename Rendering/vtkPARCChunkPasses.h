@@ -9,9 +9,10 @@
  * 8-bit data: it has no 16-bit gather for the cells' x pairs, so the trilinear value, the table
  * entry and the opacity stay scalar there. ClassifyPairedAVX2 is that pass with AVX2 gathers, 8
  * samples at a time. Measured against the compiler's scalar loop in the same process
- * (single-threaded cast time, 384^2): 2-9% faster on the 8-bit datasets unshaded, about 1%
- * shaded. The same gathers lost 6% on 16-bit data (whose pairs the compiler already gathers with
- * element inserts) and were neutral for the cell-mask test, so those stay the compiler's.
+ * (single-threaded cast time, 384^2, curated and seeded random scenes): 2-7% faster on the
+ * 8-bit datasets unshaded, 0-1.3% shaded. The same gathers lost 6% on 16-bit data (whose pairs the
+ * compiler already gathers with element inserts) and were neutral for the cell-mask test, so those
+ * stay the compiler's.
  *
  * It does the scalar loop's arithmetic operation for operation, in the same order and without
  * fused multiply-adds (the file is compiled with -ffp-contract=off), so the picture is the same

@@ -109,10 +109,11 @@ inline int ClassifyPairedGathered(const T*, int, int, const int*, const float*, 
 template <typename Coordinate>
 inline int ClassifyPairedGathered(const std::uint8_t* data, int dy, int dz, const int* base,
   const float* fx, const float* fy, const float* fz, int n, const Coordinate& coordinate,
-  float sizeLast, const float* opacity, int* entry, float* fraction, float* alpha)
+  float sizeLast, const float* opacity, int* entry, float* fraction, float* sampleOpacity)
 {
   const PairedLookup lookup{ coordinate.Scale, coordinate.Shift, sizeLast, opacity };
-  return ClassifyPairedAVX2(data, dy, dz, base, fx, fy, fz, n, lookup, entry, fraction, alpha);
+  return ClassifyPairedAVX2(
+    data, dy, dz, base, fx, fy, fz, n, lookup, entry, fraction, sampleOpacity);
 }
 template <typename T, bool Offset, bool Sparse = false>
 struct RayIntegrator
