@@ -539,76 +539,116 @@ private:
     float depth = this->Depth;
     std::int64_t visible = 0;
     bool done = false;
+    // With gradients the kept samples go in blocks of 8: first the block's gradients, their
+    // lengths and shading factors (Shader::Factors8, in vector registers), then the block
+    // composited sample by sample. A ray that stops inside a block has computed the gradients
+    // of at most 7 samples it does not take.
+    constexpr int Block = Gradient ? 8 : Chunk;
+    float Gx[Block], Gy[Block], Gz[Block], Length[Block], Diffuse[Block], Specular[Block];
+    const Float4 lightColor = { this->Lighting.LightColor[0], this->Lighting.LightColor[1],
+      this->Lighting.LightColor[2], 0.0f };
+    const Float4 zero4 = {}, one4 = zero4 + 1.0f;
     int j = 0;
-    for (; j < kept; ++j)
+    for (int j0 = 0; j0 < kept && !done; j0 += Block)
     {
-      float a = A[j];
-      if (!(a > 0))
-      {
-        continue;
-      }
-      // LookupColor at the same entry and fraction (a > 0: the value is not NaN).
-      Float4 e0, e1;
-      std::memcpy(&e0, color + 4 * Entry[j], sizeof(e0));
-      std::memcpy(&e1, color + 4 * Entry[j] + 4, sizeof(e1));
-      Float4 rgb = e0 + Fr[j] * (e1 - e0);
+      const int j1 = std::min(j0 + Block, kept);
       if (Gradient)
       {
-        float g[3];
-        if (Sparse)
+        float Weights[64]; // storedLinear: the block's corner weights (StoredGradientWeights8)
+        if (storedLinear)
         {
-          const int corner[3] = { Xi[Kept[j]], Yi[Kept[j]], Zi[Kept[j]] };
-          const float fraction[3] = { fx[j], fy[j], fz[j] };
-          SparseGradient(bricks, V, Corner[j], corner, fraction, g);
+          Sampler<T, Offset>::StoredGradientWeights8(fx + j0, fy + j0, fz + j0, Weights);
         }
-        else if (storedLinear)
+        for (int k = 0; k < Block; ++k)
         {
-          Sampler<T, Offset>::StoredGradient(
-            storedGradient, base(j), dx, dy, dz, fx[j], fy[j], fz[j], g);
-        }
-        else
-        {
-          Cell cell;
-          cell.Base = base(j);
-          cell.F[0] = fx[j];
-          cell.F[1] = fy[j];
-          cell.F[2] = fz[j];
-          cell.Corner[0] = Xi[Kept[j]];
-          cell.Corner[1] = Yi[Kept[j]];
-          cell.Corner[2] = Zi[Kept[j]];
-          this->S.Gradient(cell, g);
-        }
-        if (gradientSize > 1)
-        {
-          const float m = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-          a = std::min(a * Lookup(gradientOpacity, gradientSize, m * gradientScale), 1.0f);
-          if (!(a > 0))
+          const int jk = j0 + k;
+          float g[3] = { 0.0f, 0.0f, 0.0f };
+          if (jk < j1 && A[jk] > 0)
           {
-            continue;
+            if (Sparse)
+            {
+              const int corner[3] = { Xi[Kept[jk]], Yi[Kept[jk]], Zi[Kept[jk]] };
+              const float fraction[3] = { fx[jk], fy[jk], fz[jk] };
+              SparseGradient(bricks, V, Corner[jk], corner, fraction, g);
+            }
+            else if (storedLinear)
+            {
+              Sampler<T, Offset>::WeightedStoredGradient(
+                storedGradient, base(jk), dx, dy, dz, Weights + k, 8, g);
+            }
+            else
+            {
+              Cell cell;
+              cell.Base = base(jk);
+              cell.F[0] = fx[jk];
+              cell.F[1] = fy[jk];
+              cell.F[2] = fz[jk];
+              cell.Corner[0] = Xi[Kept[jk]];
+              cell.Corner[1] = Yi[Kept[jk]];
+              cell.Corner[2] = Zi[Kept[jk]];
+              this->S.Gradient(cell, g);
+            }
           }
-          a = a < 1.0f ? 1.0f - std::pow(1.0f - a, exponent) : 1.0f;
+          Gx[k] = g[0];
+          Gy[k] = g[1];
+          Gz[k] = g[2];
+          Length[k] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         }
         if (shade)
         {
-          float shaded[3] = { rgb[0], rgb[1], rgb[2] };
-          this->Lighting.Shade(g, this->Half, shaded);
-          rgb = Float4{ shaded[0], shaded[1], shaded[2], 1.0f };
+          this->Lighting.Factors8(Gx, Gy, Gz, Length, this->Half, Diffuse, Specular);
         }
       }
-      ++visible;
-      if (__builtin_expect(depth == InfF, 0)) // the ray's first visible sample only
+      for (j = j0; j < j1; ++j)
       {
-        depth = Tk[Kept[j]];
-      }
-      // alpha is c's last lane, kept as a scalar too (the same add), so that the loop does not
-      // take it out of the vector twice per sample.
-      const float w = (1.0f - alpha) * a;
-      c += w * rgb;
-      alpha += w;
-      if (alpha >= stop)
-      {
-        done = true;
-        break;
+        float a = A[j];
+        if (!(a > 0))
+        {
+          continue;
+        }
+        // LookupColor at the same entry and fraction (a > 0: the value is not NaN).
+        Float4 e0, e1;
+        std::memcpy(&e0, color + 4 * Entry[j], sizeof(e0));
+        std::memcpy(&e1, color + 4 * Entry[j] + 4, sizeof(e1));
+        Float4 rgb = e0 + Fr[j] * (e1 - e0);
+        if (Gradient)
+        {
+          const int k = j - j0;
+          if (gradientSize > 1)
+          {
+            a =
+              std::min(a * Lookup(gradientOpacity, gradientSize, Length[k] * gradientScale), 1.0f);
+            if (!(a > 0))
+            {
+              continue;
+            }
+            a = a < 1.0f ? 1.0f - std::pow(1.0f - a, exponent) : 1.0f;
+          }
+          if (shade)
+          {
+            // Shader::Apply on the four lanes: std::max(0, x), then std::min(1, x).
+            Float4 shaded = rgb * Diffuse[k] + Specular[k] * lightColor;
+            shaded = zero4 < shaded ? shaded : zero4;
+            shaded = shaded < one4 ? shaded : one4;
+            shaded[3] = 1.0f;
+            rgb = shaded;
+          }
+        }
+        ++visible;
+        if (__builtin_expect(depth == InfF, 0)) // the ray's first visible sample only
+        {
+          depth = Tk[Kept[j]];
+        }
+        // alpha is c's last lane, kept as a scalar too (the same add), so that the loop does not
+        // take it out of the vector twice per sample.
+        const float w = (1.0f - alpha) * a;
+        c += w * rgb;
+        alpha += w;
+        if (alpha >= stop)
+        {
+          done = true;
+          break;
+        }
       }
     }
     this->C[0] = c[0];

@@ -461,11 +461,35 @@ public:
   static inline void StoredGradient(const float* G, std::int64_t base, std::int64_t dx,
     std::int64_t dy, std::int64_t dz, float fx, float fy, float fz, float g[3])
   {
-    const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
-      base + dx + dz, base + dy + dz, base + dx + dy + dz };
     const float w[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
       (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
       (1 - fx) * fy * fz, fx * fy * fz };
+    WeightedStoredGradient(G, base, dx, dy, dz, w, 1, g);
+  }
+
+  /// StoredGradient()'s corner weights for the eight fractions fx[k], fy[k], fz[k], in vector
+  /// registers: w[8 * corner + k] is corner's weight for k, the same products in the same order.
+  static inline void StoredGradientWeights8(
+    const float* fx, const float* fy, const float* fz, float w[64])
+  {
+    using Float8 = float __attribute__((vector_size(32)));
+    Float8 x, y, z;
+    std::memcpy(&x, fx, sizeof(x));
+    std::memcpy(&y, fy, sizeof(y));
+    std::memcpy(&z, fz, sizeof(z));
+    const Float8 ux = 1 - x, uy = 1 - y, uz = 1 - z;
+    const Float8 c[8] = { ux * uy * uz, x * uy * uz, ux * y * uz, x * y * uz, ux * uy * z,
+      x * uy * z, ux * y * z, x * y * z };
+    std::memcpy(w, c, sizeof(c));
+  }
+
+  /// The stored gradients of the cell at `base` summed with the corner weights w[0],
+  /// w[stride], ..., w[7 * stride] (StoredGradient()'s or StoredGradientWeights8()'s).
+  static inline void WeightedStoredGradient(const float* G, std::int64_t base, std::int64_t dx,
+    std::int64_t dy, std::int64_t dz, const float* w, int stride, float g[3])
+  {
+    const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
+      base + dx + dz, base + dy + dz, base + dx + dy + dz };
     // Four lanes, the fourth a neighbour's component (never used; the stores are padded by one
     // float): per component the same multiply-adds in the same order, so the same bits.
     using Float4 = float __attribute__((vector_size(16)));
@@ -474,7 +498,7 @@ public:
     {
       Float4 gk;
       std::memcpy(&gk, G + 3 * o[k], sizeof(gk));
-      sum += w[k] * gk;
+      sum += w[k * stride] * gk;
     }
     g[0] = sum[0];
     g[1] = sum[1];
@@ -594,16 +618,16 @@ struct Shader
     }
   }
 
-  inline void Shade(const float g[3], const float H[3], float c[3]) const
+  /// Shade()'s two factors for the gradient g of length `len`: a colour c becomes
+  /// clamp(c * diffuse + specular * LightColor) (Apply). A gradient no longer than MinLength
+  /// (or NaN) has no normal and gets the ambient and diffuse terms only.
+  inline void Factors(
+    const float g[3], float len, const float H[3], float& diffuse, float& specular) const
   {
-    const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     if (!(len > this->MinLength))
     {
-      const float k = this->Ambient + this->Diffuse;
-      for (int a = 0; a < 3; ++a)
-      {
-        c[a] = std::min(1.0f, std::max(0.0f, c[a] * k));
-      }
+      diffuse = this->Ambient + this->Diffuse;
+      specular = 0.0f;
       return;
     }
     const float inv = 1.0f / len;
@@ -613,13 +637,68 @@ struct Shader
     const int i = std::min(static_cast<int>(u), this->PowerLast - 1);
     const float f = u - static_cast<float>(i);
     const float power = this->Power[i] + f * (this->Power[i + 1] - this->Power[i]);
-    const float diffuse = this->Ambient + this->Diffuse * nl;
-    const float specular = this->Specular * power;
-    // Clamped to [0, 1] (NaN to 0) before it is premultiplied: colour never exceeds alpha.
+    diffuse = this->Ambient + this->Diffuse * nl;
+    specular = this->Specular * power;
+  }
+
+  /// Factors() for the eight gradients (gx[k], gy[k], gz[k]) of lengths len[k], in vector
+  /// registers: lane k takes Factors()'s operations in the same order, so the same bits (the
+  /// light colour is finite: a specular factor of 0 adds nothing).
+  inline void Factors8(const float* gx, const float* gy, const float* gz, const float* len,
+    const float H[3], float* diffuse, float* specular) const
+  {
+    using Float8 = float __attribute__((vector_size(32)));
+    using Int8 = int __attribute__((vector_size(32)));
+    Float8 x, y, z, m;
+    std::memcpy(&x, gx, sizeof(x));
+    std::memcpy(&y, gy, sizeof(y));
+    std::memcpy(&z, gz, sizeof(z));
+    std::memcpy(&m, len, sizeof(m));
+    const Float8 zero = {}, one = zero + 1.0f;
+    const auto normal = m > this->MinLength; // false for NaN
+    const Float8 inv = one / m;
+    const Float8 dl = x * this->L[0] + y * this->L[1] + z * this->L[2];
+    const Float8 dh = x * H[0] + y * H[1] + z * H[2];
+    const Int8 magnitudeBits = Int8{} + 0x7fffffff; // std::fabs: the sign bit cleared
+    const Float8 nl = (Float8)((Int8)dl & magnitudeBits) * inv;
+    const Float8 ah = (Float8)((Int8)dh & magnitudeBits) * inv;
+    // std::min(1.0f, ah): ah where ah < 1, else 1 (NaN included); lanes without a normal
+    // look up entry 0, so that no lane converts a NaN.
+    const Float8 nh = normal ? (ah < one ? ah : one) : zero;
+    const Float8 u = nh * static_cast<float>(this->PowerLast);
+    const Int8 top = Int8{} + (this->PowerLast - 1);
+    Int8 i = __builtin_convertvector(u, Int8);
+    i = i < top ? i : top;
+    const Float8 f = u - __builtin_convertvector(i, Float8);
+    Float8 p0, p1;
+    for (int k = 0; k < 8; ++k)
+    {
+      p0[k] = this->Power[i[k]];
+      p1[k] = this->Power[i[k] + 1];
+    }
+    const Float8 power = p0 + f * (p1 - p0);
+    const Float8 d =
+      normal ? this->Ambient + this->Diffuse * nl : zero + (this->Ambient + this->Diffuse);
+    const Float8 sp = normal ? this->Specular * power : zero;
+    std::memcpy(diffuse, &d, sizeof(d));
+    std::memcpy(specular, &sp, sizeof(sp));
+  }
+
+  /// The shaded colour c (r, g, b) for the factors of Factors(), clamped to [0, 1] (NaN to 0)
+  /// before it is premultiplied: colour never exceeds alpha.
+  inline void Apply(float c[3], float diffuse, float specular) const
+  {
     for (int a = 0; a < 3; ++a)
     {
       c[a] = std::min(1.0f, std::max(0.0f, c[a] * diffuse + specular * this->LightColor[a]));
     }
+  }
+
+  inline void Shade(const float g[3], const float H[3], float c[3]) const
+  {
+    float diffuse, specular;
+    this->Factors(g, std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]), H, diffuse, specular);
+    this->Apply(c, diffuse, specular);
   }
 };
 } // namespace vtkparc

@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <type_traits>
 #include <vector>
@@ -1485,6 +1487,93 @@ void TestPreIntegratedNumerics()
 
 } // anonymous namespace
 
+// Shader::Factors8 (the fast integrator's shading of eight samples in vector registers) gives
+// Factors()'s bits in every lane: seeded random lights, materials and gradients, with the
+// special ones mixed in (zero, -0, below MinLength, denormal, huge, infinite, NaN, along
+// the light and the half vector).
+void TestShadingFactors()
+{
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int failures = 0;
+  for (int round = 0; round < 64; ++round)
+  {
+    ShadingParameters p;
+    p.Enabled = true;
+    p.Ambient = unit(rng) * 0.4;
+    p.Diffuse = unit(rng);
+    p.Specular = unit(rng);
+    p.SpecularPower = 1 + unit(rng) * 100;
+    double l[3], n = 0;
+    for (double& c : l)
+    {
+      c = unit(rng) * 2 - 1;
+      n += c * c;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      p.LightDirection[a] = l[a] / std::sqrt(n);
+      p.LightColor[a] = 0.2 + unit(rng);
+    }
+    Shader shader(p);
+    shader.MinLength = static_cast<float>(unit(rng) * 1e-3);
+    float view[3] = { static_cast<float>(unit(rng)), static_cast<float>(unit(rng)), 1.0f };
+    const float vl = std::sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
+    for (float& c : view)
+    {
+      c /= vl;
+    }
+    float half[3];
+    shader.HalfVector(view, half);
+    const float special[] = { 0.0f, -0.0f, shader.MinLength * 0.5f, 1e-40f, 3e38f, inf, -inf, nan,
+      shader.L[0], half[0] };
+    for (int block = 0; block < 16; ++block)
+    {
+      float g[3][8], len[8];
+      for (int k = 0; k < 8; ++k)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          const double r = unit(rng);
+          g[a][k] = r < 0.15
+            ? special[static_cast<int>(unit(rng) * 10) % 10]
+            : static_cast<float>((unit(rng) * 2 - 1) * std::pow(10.0, unit(rng) * 6 - 3));
+        }
+        if (unit(rng) < 0.1) // exactly along the light or the half vector
+        {
+          const float* d = unit(rng) < 0.5 ? shader.L : half;
+          for (int a = 0; a < 3; ++a)
+          {
+            g[a][k] = d[a] * 3.0f;
+          }
+        }
+        len[k] = std::sqrt(g[0][k] * g[0][k] + g[1][k] * g[1][k] + g[2][k] * g[2][k]);
+      }
+      float diffuse8[8], specular8[8];
+      shader.Factors8(g[0], g[1], g[2], len, half, diffuse8, specular8);
+      for (int k = 0; k < 8; ++k)
+      {
+        const float gk[3] = { g[0][k], g[1][k], g[2][k] };
+        float diffuse, specular;
+        shader.Factors(gk, len[k], half, diffuse, specular);
+        if (std::memcmp(&diffuse, &diffuse8[k], sizeof(float)) != 0 ||
+          std::memcmp(&specular, &specular8[k], sizeof(float)) != 0)
+        {
+          if (++failures <= 5)
+          {
+            std::printf("round %d block %d lane %d: g (%g %g %g) factors %.9g %.9g, vector %.9g "
+                        "%.9g\n",
+              round, block, k, gk[0], gk[1], gk[2], diffuse, specular, diffuse8[k], specular8[k]);
+          }
+        }
+      }
+    }
+  }
+  PARC_CHECK(failures == 0, "Factors8 differs from Factors in %d lanes", failures);
+}
+
 int TestPARCRayCaster(int, char*[])
 {
   vtkSMPTools::SetBackend("STDThread");
@@ -1499,6 +1588,7 @@ int TestPARCRayCaster(int, char*[])
   TestCellMask();
   TestMarchEqualsWalk();
   TestGradientsAtSamples();
+  TestShadingFactors();
   TestPreIntegratedSkipping();
   TestPreIntegratedThreads();
   TestPreIntegratedPieces();
