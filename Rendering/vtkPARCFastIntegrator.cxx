@@ -592,8 +592,8 @@ private:
           Gx[k] = g[0];
           Gy[k] = g[1];
           Gz[k] = g[2];
-          Length[k] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         }
+        Shader::Lengths8(Gx, Gy, Gz, Length);
         if (shade)
         {
           this->Lighting.Factors8(Gx, Gy, Gz, Length, this->Half, Diffuse, Specular);

@@ -641,6 +641,30 @@ struct Shader
     specular = this->Specular * power;
   }
 
+  /// The lengths std::sqrt(g.g) of the eight gradients (gx[k], gy[k], gz[k]), in vector
+  /// registers: the same sums in the same order and a correctly rounded square root, so the
+  /// same bits as one at a time.
+  static inline void Lengths8(const float* gx, const float* gy, const float* gz, float* len)
+  {
+#if defined(__SSE__)
+    using Float4 = float __attribute__((vector_size(16)));
+    for (int h = 0; h < 8; h += 4)
+    {
+      Float4 x, y, z;
+      std::memcpy(&x, gx + h, sizeof(x));
+      std::memcpy(&y, gy + h, sizeof(y));
+      std::memcpy(&z, gz + h, sizeof(z));
+      const Float4 l = __builtin_ia32_sqrtps(x * x + y * y + z * z);
+      std::memcpy(len + h, &l, sizeof(l));
+    }
+#else
+    for (int k = 0; k < 8; ++k)
+    {
+      len[k] = std::sqrt(gx[k] * gx[k] + gy[k] * gy[k] + gz[k] * gz[k]);
+    }
+#endif
+  }
+
   /// Factors() for the eight gradients (gx[k], gy[k], gz[k]) of lengths len[k], in vector
   /// registers: lane k takes Factors()'s operations in the same order, so the same bits (the
   /// light colour is finite: a specular factor of 0 adds nothing).
