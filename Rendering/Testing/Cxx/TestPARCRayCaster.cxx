@@ -1488,9 +1488,9 @@ void TestPreIntegratedNumerics()
 } // anonymous namespace
 
 // Shader::Factors8 (the fast integrator's shading of eight samples in vector registers) gives
-// Factors()'s bits in every lane: seeded random lights, materials and gradients, with the
-// special ones mixed in (zero, -0, below MinLength, denormal, huge, infinite, NaN, along
-// the light and the half vector).
+// Factors()'s bits in every lane, and Shader::Lengths8 std::sqrt's: seeded random lights, materials
+// and gradients, with the special ones mixed in (zero, -0, below MinLength, denormal, huge,
+// infinite, NaN, along the light and the half vector).
 void TestShadingFactors()
 {
   std::mt19937 rng(20261217);
@@ -1553,6 +1553,18 @@ void TestShadingFactors()
       }
       float diffuse8[8], specular8[8];
       shader.Factors8(g[0], g[1], g[2], len, half, diffuse8, specular8);
+      float len8[8];
+      Shader::Lengths8(g[0], g[1], g[2], len8);
+      for (int k = 0; k < 8; ++k)
+      {
+        const bool same = std::memcmp(&len[k], &len8[k], sizeof(float)) == 0 ||
+          (std::isnan(len[k]) && std::isnan(len8[k]));
+        if (!same && ++failures <= 5)
+        {
+          std::printf("round %d block %d lane %d: length %.9g, Lengths8 %.9g\n", round, block, k,
+            len[k], len8[k]);
+        }
+      }
       for (int k = 0; k < 8; ++k)
       {
         const float gk[3] = { g[0][k], g[1][k], g[2][k] };
@@ -1571,7 +1583,8 @@ void TestShadingFactors()
       }
     }
   }
-  PARC_CHECK(failures == 0, "Factors8 differs from Factors in %d lanes", failures);
+  PARC_CHECK(
+    failures == 0, "Factors8 or Lengths8 differs from one at a time in %d lanes", failures);
 }
 
 int TestPARCRayCaster(int, char*[])
