@@ -545,9 +545,7 @@ private:
     // of at most 7 samples it does not take.
     constexpr int Block = Gradient ? 8 : Chunk;
     float Gx[Block], Gy[Block], Gz[Block], Length[Block], Diffuse[Block], Specular[Block];
-    const Float4 lightColor = { this->Lighting.LightColor[0], this->Lighting.LightColor[1],
-      this->Lighting.LightColor[2], 0.0f };
-    const Float4 zero4 = {}, one4 = zero4 + 1.0f;
+    const Float4 light = this->Lighting.LightColor4();
     int j = 0;
     for (int j0 = 0; j0 < kept && !done; j0 += Block)
     {
@@ -626,12 +624,7 @@ private:
           }
           if (shade)
           {
-            // Shader::Apply on the four lanes: std::max(0, x), then std::min(1, x).
-            Float4 shaded = rgb * Diffuse[k] + Specular[k] * lightColor;
-            shaded = zero4 < shaded ? shaded : zero4;
-            shaded = shaded < one4 ? shaded : one4;
-            shaded[3] = 1.0f;
-            rgb = shaded;
+            rgb = Shader::Apply(rgb, Diffuse[k], Specular[k], light);
           }
         }
         ++visible;

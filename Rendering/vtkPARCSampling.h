@@ -619,7 +619,7 @@ struct Shader
   }
 
   /// Shade()'s two factors for the gradient g of length `len`: a colour c becomes
-  /// clamp(c * diffuse + specular * LightColor) (Apply). A gradient no longer than MinLength
+  /// clamp(c * diffuse + specular * LightColor) (Apply()). A gradient no longer than MinLength
   /// (or NaN) has no normal and gets the ambient and diffuse terms only.
   inline void Factors(
     const float g[3], float len, const float H[3], float& diffuse, float& specular) const
@@ -708,14 +708,36 @@ struct Shader
     std::memcpy(specular, &sp, sizeof(sp));
   }
 
-  /// The shaded colour c (r, g, b) for the factors of Factors(), clamped to [0, 1] (NaN to 0)
-  /// before it is premultiplied: colour never exceeds alpha.
+  using Float4 = float __attribute__((vector_size(16)));
+
+  /// The light colour as four lanes (r, g, b, 0), for Apply().
+  Float4 LightColor4() const
+  {
+    return Float4{ this->LightColor[0], this->LightColor[1], this->LightColor[2], 0.0f };
+  }
+
+  /// The shaded colour for the factors of Factors(), of c = (r, g, b, 1) (the fast
+  /// integrator's four-lane colours): c * diffuse + specular * light (LightColor4()), clamped
+  /// to [0, 1] (NaN to 0) before it is premultiplied, so that colour never exceeds alpha; lane
+  /// 3 stays 1. The light is an argument so that a caller's loop keeps it in a register.
+  static inline Float4 Apply(Float4 c, float diffuse, float specular, Float4 light)
+  {
+    const Float4 zero = {}, one = zero + 1.0f;
+    Float4 shaded = c * diffuse + specular * light;
+    shaded = zero < shaded ? shaded : zero; // std::max(0.0f, x)
+    shaded = shaded < one ? shaded : one;   // std::min(1.0f, x)
+    shaded[3] = 1.0f;
+    return shaded;
+  }
+
+  /// Apply() to c = (r, g, b).
   inline void Apply(float c[3], float diffuse, float specular) const
   {
-    for (int a = 0; a < 3; ++a)
-    {
-      c[a] = std::min(1.0f, std::max(0.0f, c[a] * diffuse + specular * this->LightColor[a]));
-    }
+    const Float4 shaded =
+      Apply(Float4{ c[0], c[1], c[2], 1.0f }, diffuse, specular, this->LightColor4());
+    c[0] = shaded[0];
+    c[1] = shaded[1];
+    c[2] = shaded[2];
   }
 
   inline void Shade(const float g[3], const float H[3], float c[3]) const
