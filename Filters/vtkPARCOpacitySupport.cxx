@@ -150,6 +150,27 @@ OpacitySupport OpacitySupport::FromPiecewiseFunction(
 }
 
 //------------------------------------------------------------------------------
+bool OpacitySupport::Includes(const OpacitySupport& other) const
+{
+  // This set's intervals are disjoint and do not touch (FromIntervals merges those), so a
+  // connected part of `other` inside the set lies inside one of them.
+  for (const ValueInterval& v : other.Intervals)
+  {
+    const auto holds = [&v](const ValueInterval& u)
+    {
+      const bool low = u.Low < v.Low || (u.Low == v.Low && (u.LowClosed || !v.LowClosed));
+      const bool high = u.High > v.High || (u.High == v.High && (u.HighClosed || !v.HighClosed));
+      return low && high;
+    };
+    if (std::none_of(this->Intervals.begin(), this->Intervals.end(), holds))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 OpacitySupport OpacitySupport::FromTable(const float* table, int size, double x0, double dx)
 {
   std::vector<ValueInterval> parts;

@@ -66,6 +66,9 @@ public:
   /// Does the set contain x?
   bool Contains(double x) const { return this->Overlaps(x, x); }
 
+  /// Is every value of `other` in this set (other a subset of this)?
+  bool Includes(const OpacitySupport& other) const;
+
   bool IsEmpty() const { return this->Intervals.empty(); }
 
   /// The disjoint, sorted intervals.

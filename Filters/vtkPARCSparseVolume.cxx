@@ -5,13 +5,17 @@
 #include "vtkDataObject.h"
 #include "vtkFloatArray.h"
 #include "vtkInformation.h"
+#include "vtkInformationDoubleVectorKey.h"
 #include "vtkInformationIntegerVectorKey.h"
 #include "vtkInformationObjectBaseKey.h"
 #include "vtkObjectFactory.h"
 
+#include <vector>
+
 vtkStandardNewMacro(vtkPARCSparseVolume);
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_SIZE, IntegerVector, 3);
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_EXTENT, IntegerVector, 6);
+vtkInformationKeyMacro(vtkPARCSparseVolume, REQUEST_LOAD_SUPPORT, DoubleVector);
 vtkInformationKeyMacro(vtkPARCSparseVolume, DATA_OBJECT, ObjectBase);
 
 vtkPARCSparseVolume::vtkPARCSparseVolume() = default;
@@ -44,6 +48,58 @@ void vtkPARCSparseVolume::SetData(vtkDataObject* data, vtkPARCSparseVolume* volu
   {
     data->GetInformation()->Remove(DATA_OBJECT());
   }
+}
+
+void vtkPARCSparseVolume::SetLoadRequest(
+  vtkInformation* info, const vtkparc::OpacitySupport* support)
+{
+  if (!info)
+  {
+    return;
+  }
+  if (!support)
+  {
+    info->Remove(REQUEST_LOAD_SUPPORT());
+    return;
+  }
+  const auto& intervals = support->GetIntervals();
+  std::vector<double> values{ static_cast<double>(intervals.size()) };
+  for (const auto& v : intervals)
+  {
+    values.insert(values.end(),
+      { v.Low, v.High, static_cast<double>((v.LowClosed ? 1 : 0) | (v.HighClosed ? 2 : 0)) });
+  }
+  info->Set(REQUEST_LOAD_SUPPORT(), values.data(), static_cast<int>(values.size()));
+}
+
+bool vtkPARCSparseVolume::GetLoadRequest(vtkInformation* info, vtkparc::OpacitySupport& support)
+{
+  if (!info || !info->Has(REQUEST_LOAD_SUPPORT()))
+  {
+    return false;
+  }
+  const int n = info->Length(REQUEST_LOAD_SUPPORT());
+  const double* values = info->Get(REQUEST_LOAD_SUPPORT());
+  const int count = n > 0 ? static_cast<int>(values[0]) : -1;
+  if (count < 0 || n != 1 + 3 * count)
+  {
+    return false; // not ours: every brick, the safe answer
+  }
+  std::vector<vtkparc::ValueInterval> intervals;
+  for (int i = 0; i < count; ++i)
+  {
+    const double* v = values + 1 + 3 * i;
+    const int flags = static_cast<int>(v[2]);
+    intervals.push_back({ v[0], v[1], (flags & 1) != 0, (flags & 2) != 0 });
+  }
+  support = vtkparc::OpacitySupport::FromIntervals(std::move(intervals));
+  return true;
+}
+
+void vtkPARCSparseVolume::SetLoadedFor(const vtkparc::OpacitySupport* support)
+{
+  this->LoadedAll = support == nullptr;
+  this->LoadedSupport = support ? *support : vtkparc::OpacitySupport();
 }
 
 vtkFloatArray* vtkPARCSparseVolume::GetScalarsStandIn()
@@ -85,5 +141,18 @@ void vtkPARCSparseVolume::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CubeSize: " << this->GetCubeSize(0) << " " << this->GetCubeSize(1) << " "
      << this->GetCubeSize(2) << "\n";
   os << indent << "NumberOfBricks: " << this->GetNumberOfBricks() << "\n";
+  os << indent << "LoadedFor: ";
+  if (this->LoadedAll)
+  {
+    os << "every varying cube\n";
+  }
+  else
+  {
+    for (const auto& v : this->LoadedSupport.GetIntervals())
+    {
+      os << (v.LowClosed ? "[" : "(") << v.Low << ", " << v.High << (v.HighClosed ? "] " : ") ");
+    }
+    os << (this->LoadedSupport.IsEmpty() ? "no cube\n" : "\n");
+  }
   os << indent << "MemoryBytes: " << this->GetMemoryBytes() << "\n";
 }

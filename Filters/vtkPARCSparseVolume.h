@@ -24,6 +24,14 @@
  * the bricks hold it, for the samples and gradients next to its planes) and for cube ranges
  * over its slab alone (the cubes it was balanced on and skips with).
  *
+ * The consumer may also say which bricks it needs (REQUEST_LOAD_SUPPORT(): the scalar values its
+ * classification makes visible): the producer then builds bricks only for the cubes whose
+ * samples meet that set and leaves the other varying cubes NotLoaded (the ray caster reads them
+ * as transparent, which they are under that classification). Memory then grows with the
+ * visible active data. The volume records what it was built for (HasBricksFor), so the
+ * consumer knows when a new classification needs another read. Without the key, every varying
+ * cube gets a brick.
+ *
  * The values are float (a brick store holds float).
  */
 #ifndef vtkPARCSparseVolume_h
@@ -32,13 +40,16 @@
 #include "vtkObject.h"
 #include "vtkPARCFiltersModule.h" // for export macro
 
-#include "vtkPARCBrickStore.h" // for BrickStore
-#include "vtkPARCCubeGrid.h"   // for CubeRanges
+#include "vtkPARCBrickStore.h"     // for BrickStore
+#include "vtkPARCCubeGrid.h"       // for CubeRanges
+#include "vtkPARCOpacitySupport.h" // for OpacitySupport
 
 #include <string>
 
 class vtkDataObject;
 class vtkFloatArray;
+class vtkInformation;
+class vtkInformationDoubleVectorKey;
 class vtkInformationIntegerVectorKey;
 class vtkInformationObjectBaseKey;
 
@@ -57,6 +68,18 @@ public:
    * sample 0 is the extent's first sample). Absent: the update extent.
    */
   static vtkInformationIntegerVectorKey* REQUEST_CUBE_EXTENT();
+  /**
+   * Request key (doubles, on a producer's output information, with REQUEST_CUBE_SIZE): the
+   * scalar values whose cubes need bricks; absent: every varying cube. Written and read by
+   * SetLoadRequest and GetLoadRequest (the count of intervals, then low, high and the closed
+   * ends' flags of each).
+   */
+  static vtkInformationDoubleVectorKey* REQUEST_LOAD_SUPPORT();
+  /// Ask `info`'s producer for the bricks of the cubes that meet `support` (null: every one).
+  static void SetLoadRequest(vtkInformation* info, const vtkparc::OpacitySupport* support);
+  /// The set `info` asks bricks for into `support`; false (support untouched) when it asks for all.
+  static bool GetLoadRequest(vtkInformation* info, vtkparc::OpacitySupport& support);
+
   /// Data key (on a vtkImageData's information): the vtkPARCSparseVolume of its samples.
   static vtkInformationObjectBaseKey* DATA_OBJECT();
 
@@ -104,6 +127,22 @@ public:
   double GetMemoryBytes() const;
 
   /**
+   * Record what the bricks were built for: every varying cube (null), or the cubes whose samples
+   * meet `support` (the others are NotLoaded).
+   */
+  void SetLoadedFor(const vtkparc::OpacitySupport* support);
+  /**
+   * Whether the bricks serve a classification whose visible values are `needed`: every cube
+   * that meets it has its brick (the store was built for all cubes, or for a superset).
+   */
+  bool HasBricksFor(const vtkparc::OpacitySupport& needed) const
+  {
+    return this->LoadedAll || this->LoadedSupport.Includes(needed);
+  }
+  /// Whether every varying cube has its brick.
+  bool GetLoadedAll() const { return this->LoadedAll; }
+
+  /**
    * An empty float array named like the scalars, standing for them where a consumer compares
    * arrays (its pointer and modification time change when the samples do: Modified()).
    */
@@ -126,6 +165,8 @@ protected:
   double ScalarRange[2] = { 0, -1 };
   std::string ScalarName;
   vtkFloatArray* StandIn = nullptr;
+  bool LoadedAll = true;
+  vtkparc::OpacitySupport LoadedSupport;
 
 private:
   vtkPARCSparseVolume(const vtkPARCSparseVolume&) = delete;

@@ -166,6 +166,19 @@ typename GridT::ConstPtr AsGrid(const openvdb::GridBase::Ptr& grid)
 {
   return openvdb::gridConstPtrCast<GridT>(grid);
 }
+
+/// A regular file's (size, modification time in ns): what tells a file changed; (-1, -1) when
+/// `path` is not a regular file.
+std::pair<long long, long long> FileKey(const std::string& path)
+{
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+  {
+    return { -1, -1 };
+  }
+  return { static_cast<long long>(st.st_size),
+    static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec };
+}
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -180,6 +193,12 @@ struct vtkPARCOpenVDBReader::Internals
   vtkNew<vtkStringArray> ScalarNames;
   std::string ValidatedPath; ///< the last file ValidateSmallFile accepted, and its (size, mtime)
   std::pair<long long, long long> ValidatedKey{ -1, -1 };
+  /// The tree of the last sparse read that built no bricks, for the request that asks for its
+  /// bricks (see SparseOutput), with what it was read from: file, (size, mtime), grid, box.
+  openvdb::GridBase::Ptr KeptGrid;
+  std::string KeptPath, KeptName;
+  std::pair<long long, long long> KeptKey{ -1, -1 };
+  openvdb::CoordBBox KeptBox;
 
   void Clear()
   {
@@ -305,15 +324,13 @@ int vtkPARCOpenVDBReader::RequestInformation(
   {
     // The whole file, once, where it is small (see ValidateSmallFile): before OpenVDB opens it
     // (File::open already reads trees when the file has no grid offsets).
-    struct stat st;
-    if (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+    const auto key = FileKey(path);
+    if (key.first >= 0)
     {
-      const auto key = std::make_pair(static_cast<long long>(st.st_size),
-        static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec);
       if (in.ValidatedPath != path || in.ValidatedKey != key)
       {
         in.ValidatedPath.clear();
-        ValidateSmallFile(path, static_cast<long long>(st.st_size));
+        ValidateSmallFile(path, key.first);
         in.ValidatedPath = path;
         in.ValidatedKey = key;
       }
@@ -481,6 +498,8 @@ int vtkPARCOpenVDBReader::RequestData(
   std::copy(ext, ext + 6, cubeExt);
   const bool sparse =
     this->SparseOutput && !in.IsDouble && outInfo->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
+  vtkparc::OpacitySupport load;
+  bool loadSome = false;
   if (sparse)
   {
     outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), cubeSize);
@@ -488,16 +507,22 @@ int vtkPARCOpenVDBReader::RequestData(
     {
       outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExt);
     }
+    loadSome = vtkPARCSparseVolume::GetLoadRequest(outInfo, load);
+  }
+  else
+  {
+    in.KeptGrid.reset(); // the request its tree was kept for did not come
   }
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+  outInfo->Remove(vtkPARCSparseVolume::REQUEST_LOAD_SUPPORT());
   if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
   {
     return 1; // an empty request (a rank with nothing to do) gets an empty image
   }
   if (sparse)
   {
-    return this->RequestSparseData(outInfo, ext, cubeSize, cubeExt);
+    return this->RequestSparseData(outInfo, ext, cubeSize, cubeExt, loadSome ? &load : nullptr);
   }
   // The dense box can be far larger than the memory (a 2048^3 grid is 32 GiB of float): a
   // failed allocation is an error naming the size, never a write through a null pointer.
@@ -572,8 +597,8 @@ int vtkPARCOpenVDBReader::RequestData(
 }
 
 //------------------------------------------------------------------------------
-int vtkPARCOpenVDBReader::RequestSparseData(
-  vtkInformation* outInfo, const int ext[6], const int cubeSize[3], const int cubeExt[6])
+int vtkPARCOpenVDBReader::RequestSparseData(vtkInformation* outInfo, const int ext[6],
+  const int cubeSize[3], const int cubeExt[6], const vtkparc::OpacitySupport* load)
 {
   Internals& in = *this->Internal;
   vtkImageData* output = vtkImageData::GetData(outInfo);
@@ -611,12 +636,51 @@ int vtkPARCOpenVDBReader::RequestSparseData(
     const int brickCube[3] = { this->BrickCubeSize, this->BrickCubeSize, this->BrickCubeSize };
     const vtkparc::CubeLattice bricks = vtkparc::CubeLattice::FromCubeSize(dims, brickCube);
     // Clipped on read to the box (a rank's slab and ghost layer): only its bricks are built.
-    const openvdb::GridBase::Ptr grid = in.Read(this->FileName, whole ? nullptr : &box);
+    // The tree a read without bricks kept is this one if nothing changed since.
+    const std::pair<long long, long long> key = FileKey(this->FileName);
+    openvdb::GridBase::Ptr grid;
+    if (in.KeptGrid && in.KeptPath == this->FileName && in.KeptKey == key && key.first >= 0 &&
+      in.KeptName == in.Selected && in.KeptBox == box)
+    {
+      grid = in.KeptGrid;
+    }
+    in.KeptGrid.reset();
+    if (!grid)
+    {
+      grid = in.Read(this->FileName, whole ? nullptr : &box);
+    }
     const auto& tree = AsGrid<openvdb::FloatGrid>(grid)->tree();
     vtkparc::ComputeSparseCubeRanges(tree, cubeBox, lattice, volume->Ranges);
-    // Every varying cube (the classification changes with the transfer function, the store
-    // does not); an apron of 1 for gradients at the samples.
-    vtkparc::BuildBrickStore(tree, box, bricks, 1, nullptr, volume->Store);
+    // An apron of 1 for gradients at the samples. Bricks for every varying cube (`load` null:
+    // edits of the transfer function never read again), or for those whose samples meet `load`
+    // (the others are transparent under the consumer's classification: NotLoaded).
+    std::vector<std::uint8_t> flags;
+    if (load)
+    {
+      vtkparc::CubeRanges brickRanges;
+      vtkparc::ComputeSparseCubeRanges(tree, box, bricks, brickRanges);
+      flags.resize(brickRanges.Minimum.size());
+      for (std::size_t c = 0; c < flags.size(); ++c)
+      {
+        const double lo = brickRanges.Minimum[c], hi = brickRanges.Maximum[c];
+        flags[c] = lo <= hi && load->Overlaps(lo, hi) ? 1 : 0;
+      }
+    }
+    // The tree is not needed after the bricks (unless none are built: see below), so it is
+    // released as they are built: the peak is the bricks, not the bricks and the tree.
+    const bool keep = load && load->IsEmpty();
+    vtkparc::BuildBrickStore(tree, box, bricks, 1, load ? &flags : nullptr, volume->Store,
+      keep ? nullptr : &openvdb::gridPtrCast<openvdb::FloatGrid>(grid)->tree());
+    volume->SetLoadedFor(load);
+    if (keep)
+    {
+      // No bricks asked for: the consumer has not classified yet and asks for them next.
+      in.KeptGrid = grid;
+      in.KeptPath = this->FileName;
+      in.KeptKey = key;
+      in.KeptName = in.Selected;
+      in.KeptBox = box;
+    }
   }
   catch (const ReadError& e)
   {

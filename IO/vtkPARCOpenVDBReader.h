@@ -42,6 +42,10 @@
 class vtkImageData;
 class vtkPiecewiseFunction;
 class vtkStringArray;
+namespace vtkparc
+{
+class OpacitySupport;
+}
 
 class VTKPARCIO_EXPORT vtkPARCOpenVDBReader : public vtkImageAlgorithm
 {
@@ -108,6 +112,13 @@ public:
    * with the varying cubes, not with the box. On by default; off, or for a double grid (bricks hold
    * float), every consumer gets the dense samples. Consumers that do not ask always get dense
    * samples.
+   *
+   * A consumer that also names the values its classification makes visible
+   * (vtkPARCSparseVolume::REQUEST_LOAD_SUPPORT) gets bricks only for the cubes whose samples meet
+   * them. One that names none (it has not classified yet: the mapper's first frame) gets the
+   * cube ranges alone, and the reader keeps that read's tree for the next sparse request of the
+   * same file, grid and box (the bricks the consumer asks for once it has classified), so the
+   * file is read once; the tree is released by that request.
    */
   vtkSetMacro(SparseOutput, bool);
   vtkGetMacro(SparseOutput, bool);
@@ -138,9 +149,9 @@ protected:
   int BrickCubeSize = 8;
 
   /// RequestData's sparse answer (see SparseOutput) for the box `ext`, cube ranges over
-  /// `cubeExt` (within `ext`).
-  int RequestSparseData(
-    vtkInformation* outInfo, const int ext[6], const int cubeSize[3], const int cubeExt[6]);
+  /// `cubeExt` (within `ext`), bricks for the cubes that meet `load` (null: every varying cube).
+  int RequestSparseData(vtkInformation* outInfo, const int ext[6], const int cubeSize[3],
+    const int cubeExt[6], const vtkparc::OpacitySupport* load);
 
 private:
   vtkPARCOpenVDBReader(const vtkPARCOpenVDBReader&) = delete;

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <malloc.h> // malloc_trim
+
 namespace vtkparc
 {
 namespace
@@ -255,8 +257,13 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
 
 template <typename TreeT>
 void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
-  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store)
+  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store,
+  TreeT* release)
 {
+  if (release && release != &tree)
+  {
+    throw std::invalid_argument("BuildBrickStore: the tree to release is not the tree read");
+  }
   for (int a = 0; a < 3; ++a)
   {
     if (samples.dim()[a] != lattice.SampleDims[a])
@@ -339,7 +346,38 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
     throw std::bad_alloc();
   }
   store.Bricks.reserve(pending * brickSize);
+  // The leaves by their z, released (see `release`) once the planes of cubes that read them
+  // are built: a plane k reads z from its first sample - apron on.
+  std::vector<openvdb::Coord> leaves;
+  if (release)
+  {
+    for (auto it = tree.cbeginLeaf(); it; ++it)
+    {
+      leaves.push_back(it->origin());
+    }
+    std::sort(leaves.begin(), leaves.end(),
+      [](const openvdb::Coord& a, const openvdb::Coord& b) { return a.z() < b.z(); });
+  }
+  std::size_t released = 0, sinceTrim = 0;
+  const auto releaseBelow = [&](int z)
+  {
+    for (; released < leaves.size() && leaves[released].z() + leafDim - 1 < z; ++released)
+    {
+      acc.clear(); // it may cache the leaf
+      release->addTile(1, leaves[released], release->background(), false);
+      if (++sinceTrim == 4096) // 8 MiB of float leaves: give the free pages back
+      {
+        malloc_trim(0);
+        sinceTrim = 0;
+      }
+    }
+  };
   for (int k = 0; k < lattice.CubeDims[2]; ++k)
+  {
+    if (release)
+    {
+      releaseBelow(s0.z() + clampTo(2, lattice.FirstSample(2, k) - apron));
+    }
     for (int j = 0; j < lattice.CubeDims[1]; ++j)
       for (int i = 0; i < lattice.CubeDims[0]; ++i)
       {
@@ -385,16 +423,22 @@ void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
           store.Bricks.resize(b * brickSize);
         }
       }
+  }
+  if (release)
+  {
+    releaseBelow(std::numeric_limits<int>::max());
+    malloc_trim(0);
+  }
   // The reserve's end that constant bricks left unused was never written: those pages are not
   // resident (no shrink_to_fit, which would copy every brick).
 }
 
 template void BuildBrickStore<openvdb::FloatTree>(const openvdb::FloatTree&,
-  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*,
-  BrickStore&);
+  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*, BrickStore&,
+  openvdb::FloatTree*);
 template void BuildBrickStore<openvdb::DoubleTree>(const openvdb::DoubleTree&,
-  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*,
-  BrickStore&);
+  const openvdb::CoordBBox&, const CubeLattice&, int, const std::vector<std::uint8_t>*, BrickStore&,
+  openvdb::DoubleTree*);
 
 template void ComputeSparseCubeRanges<openvdb::FloatTree>(
   const openvdb::FloatTree&, const openvdb::CoordBBox&, const CubeLattice&, CubeRanges&);

@@ -47,10 +47,17 @@ void ComputeSparseCubeRanges(const TreeT& tree, const openvdb::CoordBBox& sample
  * NotLoaded. Values are stored as float (a double grid is rounded to float). Instantiated for
  * openvdb::FloatTree and openvdb::DoubleTree. Throws std::invalid_argument when the lattice
  * does not match the box, std::bad_alloc when the bricks do not fit.
+ *
+ * `release` (the same tree as `tree`, which the caller no longer needs, or null): each leaf
+ * node is replaced by a background tile as soon as every brick that reads it is built (the
+ * bricks are built plane of cubes by plane), and the freed memory is returned to the system, so
+ * that at the peak the bricks are not held beside the whole tree. The tree's values then are
+ * not the grid's any more.
  */
 template <typename TreeT>
 void BuildBrickStore(const TreeT& tree, const openvdb::CoordBBox& samples,
-  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store);
+  const CubeLattice& lattice, int apron, const std::vector<std::uint8_t>* load, BrickStore& store,
+  TreeT* release = nullptr);
 } // namespace vtkparc
 
 #endif

@@ -166,14 +166,9 @@ void ComputeBrickGradientSlices(const BrickStore& store, const std::array<int, 3
   for (std::size_t c = 0; c < store.BrickOf.size(); ++c)
   {
     const std::int32_t brick = store.BrickOf[c];
-    if (brick == BrickStore::NotLoaded)
-    {
-      throw std::invalid_argument(
-        "ComputeBrickGradientSlices: the store has cubes not loaded; their gradients are unknown");
-    }
     if (brick < 0)
     {
-      continue;
+      continue; // uniform (its differences are 0), or not loaded (see the declaration)
     }
     const int cube[3] = { static_cast<int>(c % L.CubeDims[0]),
       static_cast<int>((c / L.CubeDims[0]) % L.CubeDims[1]),

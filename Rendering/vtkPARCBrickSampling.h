@@ -96,8 +96,10 @@ private:
  * lattice sample `origin` of `store`, from its bricks, whose samples are finite within [lo, hi]
  * (the box's finite range): the same numbers as ComputeGradients on the dense box. A sample
  * whose central difference is not 0 has a neighbour of another value within one sample, so it
- * lies in a cube that is not uniform: a brick. Throws std::invalid_argument for a store with
- * cubes not loaded (their gradients are unknown) or an apron below 1.
+ * lies in a cube that is not uniform: a brick. Cubes not loaded count as uniform: their
+ * gradients are not known, so with such cubes the maximum is over the loaded bricks only (what
+ * the shading needs: the unit; a gradient opacity needs the true maximum, so a consumer that
+ * uses one loads every brick). Throws std::invalid_argument for an apron below 1.
  */
 VTKPARCRENDERING_EXPORT void ComputeBrickGradientMaximum(const BrickStore& store,
   const std::array<int, 3>& origin, const std::array<int, 3>& dims,

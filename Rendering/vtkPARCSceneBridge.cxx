@@ -820,11 +820,13 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
   return std::string();
 }
 
-void RequestSparseInput(vtkInformation* info, int level, int axis, const int* cubeExtent)
+void RequestSparseInput(
+  vtkInformation* info, int level, int axis, const int* cubeExtent, const OpacitySupport* load)
 {
   if (info)
   {
     info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+    vtkPARCSparseVolume::SetLoadRequest(info, nullptr);
   }
   if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
@@ -840,6 +842,7 @@ void RequestSparseInput(vtkInformation* info, int level, int axis, const int* cu
     {
       info->Set(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExtent, 6);
     }
+    vtkPARCSparseVolume::SetLoadRequest(info, load);
   }
   catch (const std::exception&)
   {
@@ -848,7 +851,7 @@ void RequestSparseInput(vtkInformation* info, int level, int axis, const int* cu
 }
 
 void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
-  const int* updateExtent, const int* cubeExtent)
+  const int* updateExtent, const int* cubeExtent, const OpacitySupport* load)
 {
   if (!producer)
   {
@@ -856,16 +859,18 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
   }
   producer->UpdateInformation();
   vtkInformation* info = producer->GetOutputInformation(port);
-  RequestSparseInput(info, level, axis, cubeExtent);
+  RequestSparseInput(info, level, axis, cubeExtent, load);
   vtkPARCSparseVolume* sparse = vtkPARCSparseVolume::GetData(producer->GetOutputDataObject(port));
   if (sparse && info->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE()))
   {
     // Other cubes than it holds (the level, the axis or the piece changed): read again.
     const int* c = info->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
     const int* held = sparse->GetCubeExtent();
+    // Or it lacks bricks the classification needs: read again for them.
     if (c[0] != sparse->GetCubeSize(0) || c[1] != sparse->GetCubeSize(1) ||
       c[2] != sparse->GetCubeSize(2) ||
-      (cubeExtent && !std::equal(cubeExtent, cubeExtent + 6, held)))
+      (cubeExtent && !std::equal(cubeExtent, cubeExtent + 6, held)) ||
+      !(load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()))
     {
       producer->Modified();
     }
@@ -880,6 +885,7 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
   }
   info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+  vtkPARCSparseVolume::SetLoadRequest(info, nullptr);
 }
 
 void BuildTables(const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& t)

@@ -13,8 +13,9 @@
 
 #include "vtkPARCRenderingModule.h" // for export macro
 
-#include "vtkPARCRayCaster.h" // for the ray caster's types
-#include "vtkType.h"          // for vtkMTimeType
+#include "vtkPARCOpacitySupport.h" // for OpacitySupport
+#include "vtkPARCRayCaster.h"      // for the ray caster's types
+#include "vtkType.h"               // for vtkMTimeType
 
 #include <array>
 #include <memory>
@@ -69,20 +70,23 @@ struct Scene
  * vtkParallelRayCastMapper uses at `level` along `axis` (vtkPARCSparseVolume's
  * REQUEST_CUBE_SIZE, from the WHOLE_EXTENT it holds), with cube ranges over `cubeExtent`
  * (REQUEST_CUBE_EXTENT: a rank's slab, whose update extent adds a ghost layer; null: the
- * update extent, as serially). A producer that does not answer it outputs dense scalars as
- * before. Nothing is asked without a whole extent.
+ * update extent, as serially) and bricks for the cubes that meet `load`
+ * (REQUEST_LOAD_SUPPORT; null: every varying cube). A producer that does not answer it
+ * outputs dense scalars as before. Nothing is asked without a whole extent.
  */
-VTKPARCRENDERING_EXPORT void RequestSparseInput(
-  vtkInformation* info, int level, int axis, const int* cubeExtent = nullptr);
+VTKPARCRENDERING_EXPORT void RequestSparseInput(vtkInformation* info, int level, int axis,
+  const int* cubeExtent = nullptr, const OpacitySupport* load = nullptr);
 /**
  * Update `producer` (its whole extent, or `updateExtent`) asking its output `port` for a
- * sparse volume (RequestSparseInput, cube ranges over `cubeExtent`); producer->Modified()
- * first when its current sparse output has other cubes than asked (the level, the axis or the
- * cube extent changed). The request is withdrawn afterwards, so that consumers that do not ask
- * get dense scalars from the next execution on.
+ * sparse volume (RequestSparseInput, cube ranges over `cubeExtent`, bricks for `load`);
+ * producer->Modified() first when its current sparse output has other cubes than asked (the
+ * level, the axis or the cube extent changed) or lacks bricks `load` needs. The request is
+ * withdrawn afterwards, so that consumers that do not ask get dense scalars from the next
+ * execution on.
  */
 VTKPARCRENDERING_EXPORT void UpdateSparseInput(vtkAlgorithm* producer, int port, int level,
-  int axis, const int* updateExtent = nullptr, const int* cubeExtent = nullptr);
+  int axis, const int* updateExtent = nullptr, const int* cubeExtent = nullptr,
+  const OpacitySupport* load = nullptr);
 
 /// The property's transfer functions into `scene`; an empty string, or what is wrong.
 VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);

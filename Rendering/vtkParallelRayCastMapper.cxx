@@ -302,6 +302,22 @@ public:
   int RequestCubeExtent[6] = { 0, -1, 0, -1, 0, -1 }; // its slab, without the ghost layer
   int ProducerExtent[6] = { 0, -1, 0, -1, 0, -1 };    // what the producer was last asked for
   bool HaveRequest = false;
+  // ---- which bricks of a sparse input to ask for: the scalar values the classification makes
+  // visible (SparseLoad), or every varying cube (SparseLoadAll); before the first
+  // classification, none (SparseLoadKnown false: the cube ranges come first)
+  bool SparseLoadKnown = false;
+  bool SparseLoadAll = false;
+  vtkparc::OpacitySupport SparseLoad;
+  vtkMTimeType SparseLoadTime = 0;
+  double SparseLoadRange[2] = { 0, -1 };
+  const vtkparc::OpacitySupport* SparseLoadRequest() const
+  {
+    static const vtkparc::OpacitySupport none;
+    return this->Self->LoadAllSparseBricks || (this->SparseLoadKnown && this->SparseLoadAll)
+      ? nullptr
+      : (this->SparseLoadKnown ? &this->SparseLoad : &none);
+  }
+  std::string EnsureSparseBricks(const std::vector<double>& range);
 
   // ---- (parallel) the piece this rank holds: the image it rendered last (the producer's
   // output, or one the mapper assembled from what it held and the slices it read), its slabs,
@@ -531,7 +547,8 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
     const int* cubes = in.RequestCubeExtent;
     if (!in.HeldAssembled && cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
     {
-      vtkparc::RequestSparseInput(info, this->PARCLevel, this->SlabAxis, cubes);
+      vtkparc::RequestSparseInput(
+        info, this->PARCLevel, this->SlabAxis, cubes, in.SparseLoadRequest());
     }
     return 1;
   }
@@ -540,8 +557,8 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
     inInfo[0]->GetNumberOfInformationObjects() > 0)
   {
     // Serially, a sparse source may answer with its cube bricks instead of dense samples.
-    vtkparc::RequestSparseInput(
-      inInfo[0]->GetInformationObject(0), this->PARCLevel, this->SlabAxis);
+    vtkparc::RequestSparseInput(inInfo[0]->GetInformationObject(0), this->PARCLevel, this->SlabAxis,
+      nullptr, in.SparseLoadRequest());
   }
   return this->Superclass::ProcessRequest(request, inInfo, outInfo);
 }
@@ -907,8 +924,8 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
     if (vtkAlgorithm* producer = self->GetInputAlgorithm())
     {
       this->Producer.Watch(producer);
-      vtkparc::UpdateSparseInput(
-        producer, self->GetInputConnection(0, 0)->GetIndex(), self->PARCLevel, self->SlabAxis);
+      vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
+        self->PARCLevel, self->SlabAxis, nullptr, nullptr, this->SparseLoadRequest());
       problem = this->Producer.Problem();
     }
     if (problem.empty())
@@ -2012,6 +2029,65 @@ void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
 }
 
 //------------------------------------------------------------------------------
+// A sparse input holds bricks for the cubes the classification makes visible (or for every
+// varying cube where LoadAllSparseBricks or a gradient opacity asks): when the input gathered
+// lacks some (the first frame has only the cube ranges; an edit made other values visible), it
+// is read again for them. The set is the opacity table's support before the step's correction
+// (which turns no zero into a non-zero), over the agreed `range`: the same set on every rank.
+// Local (a rank reads its own piece again). An empty string, or what is wrong.
+std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
+  const std::vector<double>& range)
+{
+  vtkParallelRayCastMapper* self = this->Self;
+  vtkparc::Scene& scene = this->Scene;
+  if (!scene.Sparse)
+  {
+    return std::string();
+  }
+  const vtkMTimeType tfTime = vtkparc::TransferFunctionTime(scene);
+  if (!this->SparseLoadKnown || tfTime != this->SparseLoadTime ||
+    range[0] != this->SparseLoadRange[0] || range[1] != this->SparseLoadRange[1])
+  {
+    vtkparc::ClassificationTables tables;
+    vtkparc::BuildTables(scene, range[0], range[1], tables);
+    this->SparseLoad = vtkparc::OpacitySupport::FromTable(tables.Opacity.data(), tables.Size,
+      tables.ScalarMin, (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
+    this->SparseLoadTime = tfTime;
+    this->SparseLoadRange[0] = range[0];
+    this->SparseLoadRange[1] = range[1];
+    this->SparseLoadKnown = true;
+  }
+  this->SparseLoadAll = scene.GradientOpacity != nullptr;
+  vtkPARCSparseVolume* sparse = scene.Sparse;
+  const vtkparc::OpacitySupport* load = this->SparseLoadRequest();
+  vtkAlgorithm* producer = self->GetInputAlgorithm();
+  if (!producer || (load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()))
+  {
+    return std::string();
+  }
+  this->Producer.Watch(producer);
+  if (this->Parallel)
+  {
+    this->UpdateProducer(producer, this->ProducerExtent);
+  }
+  else
+  {
+    vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
+      self->PARCLevel, self->SlabAxis, nullptr, nullptr, load);
+  }
+  std::string problem = this->Producer.Problem();
+  if (problem.empty())
+  {
+    problem = this->GatherInput();
+  }
+  if (problem.empty() && this->Parallel)
+  {
+    this->HoldInput(producer, this->HeldSlabs[0], this->HeldSlabs[1]);
+  }
+  return problem;
+}
+
+//------------------------------------------------------------------------------
 // (Parallel) Update the producer for this rank's piece `request` (its slab, RequestCubeExtent,
 // and ghost layer), asking a sparse source for the piece's bricks and the slab's cube ranges
 // (vtkPARCSparseVolume): a rank then holds the active data of its piece only. A rank without
@@ -2024,7 +2100,7 @@ void vtkParallelRayCastMapper::vtkInternals::UpdateProducer(
   if (cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
   {
     vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
-      self->PARCLevel, self->SlabAxis, request, cubes);
+      self->PARCLevel, self->SlabAxis, request, cubes, this->SparseLoadRequest());
   }
   else
   {
@@ -2652,7 +2728,11 @@ bool vtkParallelRayCastMapper::vtkInternals::UpdateClassification(vtkVolume* vol
   // Every rank's range (a collective): the tables span it, and in parallel the stored
   // gradients take the unit of the whole volume's range, the serial one.
   const std::vector<double> range = this->GlobalScalarRange();
-  std::string problem = this->PrepareVoxels(vol, needGradient, range, carry);
+  std::string problem = this->EnsureSparseBricks(range);
+  if (problem.empty())
+  {
+    problem = this->PrepareVoxels(vol, needGradient, range, carry);
+  }
   if (!this->EveryRank(problem.empty()) || !problem.empty())
   {
     vtkErrorWithObjectMacro(
@@ -3182,6 +3262,7 @@ void vtkParallelRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RebalanceTime: " << this->RebalanceTime << " ms (waiting "
      << this->RebalanceWaitTime << " ms)\n";
   os << indent << "KeepHeldSlices: " << (this->KeepHeldSlices ? "On" : "Off") << "\n";
+  os << indent << "LoadAllSparseBricks: " << (this->LoadAllSparseBricks ? "On" : "Off") << "\n";
   os << indent << "SlabAxis: " << this->SlabAxis << "\n";
   os << indent << "DisplayOnAllRanks: " << this->DisplayOnAllRanks << "\n";
   os << indent << "LastFramePipelined: " << this->LastFramePipelined << "\n";

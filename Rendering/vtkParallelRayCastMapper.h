@@ -377,6 +377,21 @@ public:
   vtkBooleanMacro(KeepHeldSlices, bool);
   ///@}
 
+  ///@{
+  /**
+   * Of a sparse input (vtkPARCOpenVDBReader's bricks), load the bricks of every varying cube
+   * (on), or only of the cubes the classification makes visible (off, the default): memory then
+   * grows with the visible active data, and a transfer-function edit that makes other cubes
+   * visible reads the input again (once per edit; narrowing edits read nothing). The first frame
+   * reads the cube ranges, classifies and then asks for its bricks (the reader keeps the tree
+   * between the two, so the file is read once). A gradient opacity needs the largest gradient of
+   * the whole volume, so with one every brick is loaded whatever this says. Dense inputs ignore it.
+   */
+  vtkSetMacro(LoadAllSparseBricks, bool);
+  vtkGetMacro(LoadAllSparseBricks, bool);
+  vtkBooleanMacro(LoadAllSparseBricks, bool);
+  ///@}
+
   /// Whether the last parallel frame moved slabs for its view cost (VIEW or MEASURED).
   vtkGetMacro(LastFrameRebalanced, bool);
   /// Slices (sample planes along SlabAxis) this rank read in the last frame's re-balance.
@@ -509,6 +524,7 @@ protected:
   double RebalanceThreshold = 0.05;
   double RebalanceHorizon = 4;
   bool KeepHeldSlices = true;
+  bool LoadAllSparseBricks = false;
   bool LastFrameRebalanced = false;
   vtkIdType RebalanceSlicesRead = 0;
   vtkIdType RebalanceBytesRead = 0;

@@ -2,11 +2,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The plain-C++ PARC core: lattice geometry, the one-pass cube ranges against a brute-force
 // scan (all scalar types, NaN, +-inf, sub-blocks, any thread count), and the visible-value
-// set against vtkPiecewiseFunction itself.
+// set against vtkPiecewiseFunction itself, and its inclusion test.
 #include "PARCTestCheck.h"
 #include "vtkPARCCubeGrid.h"
 #include "vtkPARCOpacitySupport.h"
+#include "vtkPARCSparseVolume.h"
 
+#include "vtkInformation.h"
 #include "vtkNew.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkSMPTools.h"
@@ -382,6 +384,76 @@ void TestSupport()
     "table support");
 }
 
+// Includes (what the sparse path asks bricks for against what a store was built for) against
+// its definition, on seeded random sets whose ends are small integers or infinite, open or
+// closed: such a set is known by its membership at the half-integers and the infinities, so
+// C is in A iff every one of those points in C is in A. With the load request's round trip
+// through vtkInformation (vtkPARCSparseVolume), which must give the same set.
+void TestSupportIncludes()
+{
+  using vtkparc::OpacitySupport;
+  std::mt19937 rng(31);
+  const auto randomSet = [&rng]()
+  {
+    std::vector<vtkparc::ValueInterval> parts;
+    const int n = static_cast<int>(rng() % 4);
+    for (int i = 0; i < n; ++i)
+    {
+      const auto end = [&rng](double inf)
+      { return rng() % 8 == 0 ? inf : static_cast<double>(rng() % 11); };
+      double a = end(-INFINITY), b = end(INFINITY);
+      if (a > b)
+      {
+        std::swap(a, b);
+      }
+      parts.push_back({ a, b, rng() % 2 == 0, rng() % 2 == 0 });
+    }
+    return OpacitySupport::FromIntervals(parts);
+  };
+  std::vector<double> points{ -INFINITY, INFINITY, -1e300, 1e300 };
+  for (int k = -2; k <= 24; ++k)
+  {
+    points.push_back(0.5 * k);
+  }
+  int included = 0, wrong = 0, trips = 0;
+  for (int trial = 0; trial < 4000; ++trial)
+  {
+    const OpacitySupport a = randomSet(), c = randomSet();
+    bool expected = true;
+    for (double x : points)
+    {
+      expected = expected && (!c.Contains(x) || a.Contains(x));
+    }
+    included += expected;
+    if (a.Includes(c) != expected || !a.Includes(a) || !a.Includes(OpacitySupport()))
+    {
+      if (++wrong <= 5)
+      {
+        std::printf("trial %d: Includes gives %d, the points %d\n", trial, a.Includes(c), expected);
+      }
+    }
+    vtkNew<vtkInformation> info;
+    vtkPARCSparseVolume::SetLoadRequest(info, &a);
+    OpacitySupport back = OpacitySupport::FromThresholds(1, 0);
+    const bool asked = vtkPARCSparseVolume::GetLoadRequest(info, back);
+    trips += asked && back.Includes(a) && a.Includes(back) &&
+      back.GetIntervals().size() == a.GetIntervals().size();
+  }
+  PARC_CHECK(wrong == 0, "Includes disagrees with the points on %d of 4000 pairs", wrong);
+  PARC_CHECK(
+    included > 200 && included < 3800, "only %d of 4000 pairs included: a weak test", included);
+  PARC_CHECK(trips == 4000, "the load request gave another set back %d times", 4000 - trips);
+  vtkNew<vtkInformation> none;
+  OpacitySupport untouched = OpacitySupport::FromThresholds(1, 2);
+  PARC_CHECK(!vtkPARCSparseVolume::GetLoadRequest(none, untouched) && untouched.Contains(1.5),
+    "no load request must read as 'every brick' and leave the set alone");
+  vtkPARCSparseVolume::SetLoadRequest(none, &untouched);
+  vtkPARCSparseVolume::SetLoadRequest(none, nullptr);
+  PARC_CHECK(
+    !vtkPARCSparseVolume::GetLoadRequest(none, untouched), "a null request must remove it");
+  std::printf("Includes: %d of 4000 random pairs included\n", included);
+}
+
 // The set against GetValue sampled densely (issue "Fast on any scene": the tables' fault class,
 // a value at a node or a step that the function and its summary disagree on): random nodes
 // anywhere (duplicates allowed, steep ramps, end nodes at zero), clamping on and off, midpoint
@@ -585,6 +657,7 @@ int TestPARCCubeGrid(int, char*[])
   TestBlocksAndThreads();
   TestSupport();
   TestSupportDense();
+  TestSupportIncludes();
   TestBoundaryFaces();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;

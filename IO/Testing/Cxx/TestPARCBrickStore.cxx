@@ -7,7 +7,8 @@
 // over its box; the bricks are fewer than the cubes; the memory is the bricks' and the cubes'
 // and, for sparse grids (tiles, a thin shell in a large box), smaller than the dense box (for
 // small grids whose band fills most cubes it is not: an apron brick is 2.6x a cube at c = 8);
-// with load flags only the flagged varying cubes get bricks.
+// with load flags only the flagged varying cubes get bricks; releasing the tree's leaves while
+// building gives the same store.
 #include "vtkPARCBrickStore.h"
 #include "vtkPARCSparseCubes.h"
 
@@ -18,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <string>
 
@@ -37,6 +39,22 @@ void Check(const openvdb::FloatGrid& grid, const char* name, int cubeSize, int a
   const vtkparc::CubeLattice L = vtkparc::CubeLattice::FromCubeSize(dims, sizes);
   vtkparc::BrickStore store;
   vtkparc::BuildBrickStore(grid.tree(), box, L, apron, load, store);
+  {
+    // Releasing the leaves of a copy as the bricks are built: the same store, bit for bit,
+    // and no leaf left.
+    auto copy = grid.deepCopy();
+    vtkparc::BrickStore released;
+    vtkparc::BuildBrickStore(copy->tree(), box, L, apron, load, released, &copy->tree());
+    const auto sameBits = [](const std::vector<float>& a, const std::vector<float>& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+    };
+    PARC_CHECK(released.BrickOf == store.BrickOf &&
+        sameBits(released.UniformValue, store.UniformValue) &&
+        sameBits(released.Bricks, store.Bricks),
+      "%s c=%d apron %d: the store built releasing the leaves differs", name, cubeSize, apron);
+    PARC_CHECK(copy->tree().leafCount() == 0, "%s c=%d apron %d: %zu leaves not released", name,
+      cubeSize, apron, static_cast<std::size_t>(copy->tree().leafCount()));
+  }
   auto acc = grid.getConstAccessor();
   int wrong = 0, falseUniform = 0, uniform = 0, notLoaded = 0;
   for (int k = 0; k < L.CubeDims[2]; ++k)

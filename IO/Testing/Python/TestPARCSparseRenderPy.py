@@ -201,6 +201,89 @@ class TestPARCSparseRenderPy(unittest.TestCase):
         self.assertLess(far[0], near[0] + 8 * far[4] + 2 * far[5])
         self.assertLess(far[0], 0.5 * far[3])  # smaller than dense there
 
+    def test_bricks_for_the_visible_cubes_only(self):
+        """By default the reader builds bricks only for the cubes the classification makes
+        visible: fewer bricks than LoadAllSparseBricks (and than with a gradient opacity, which
+        needs every brick), the same picture as the dense path. Editing the transfer function
+        on the same mapper, through seeded random ones, the picture stays the dense path's: an
+        edit that makes other cubes visible reads the grid again for their bricks, one that
+        does not reads nothing."""
+        lo, hi = GRIDS["shell"].evalMinMax()
+
+        def narrow(width):
+            return volume_property_from({
+                "opacity": [(lo, 0.0), (-width, 0.0), (0.0, 0.9), (width, 0.0), (hi, 0.0)],
+                "color": [(lo, 0.9, 0.3, 0.1), (hi, 0.2, 0.6, 1.0)], "shade": True})
+
+        def scene(reader, prop, setup=None):
+            mapper = vtkparc.vtkParallelRayCastMapper()
+            mapper.SetInputConnection(reader.GetOutputPort())
+            if setup:
+                setup(mapper)
+            ren, rw = offscreen_scene(mapper, prop, 72, 72)
+            ren.ResetCamera()
+            ren.GetActiveCamera().Azimuth(35.0)
+            ren.GetActiveCamera().Elevation(15.0)
+            ren.GetActiveCamera().OrthogonalizeViewUp()
+            ren.ResetCameraClippingRange()
+            return mapper, ren, rw
+
+        def picture(mapper, rw):
+            rw.Render()
+            image = mapper.GetLastImage()
+            w, h, _ = image.GetDimensions()
+            return vtk_to_numpy(image.GetPointData().GetArray("RGBA")).reshape(h, w, 4).copy()
+
+        def dense_picture(prop):
+            mapper, _, rw = scene(reader_of("shell", sparse=False), prop)
+            return picture(mapper, rw)
+
+        def bricks(reader):
+            return vtkparc.vtkPARCSparseVolume.GetData(reader.GetOutput()).GetNumberOfBricks()
+
+        counts = {}
+        for what, setup in (("visible", None), ("all", lambda m: m.LoadAllSparseBricksOn())):
+            r = reader_of("shell")
+            mapper, _, rw = scene(r, narrow(0.4), setup)
+            np.testing.assert_array_equal(picture(mapper, rw), dense_picture(narrow(0.4)),
+                                          err_msg=what)
+            counts[what] = bricks(r)
+        prop = narrow(0.4)
+        go = vtkPiecewiseFunction()
+        go.AddPoint(0.0, 0.3)
+        go.AddPoint(1.0, 1.0)
+        prop.SetGradientOpacity(go)
+        r = reader_of("shell")
+        mapper, _, rw = scene(r, prop)
+        np.testing.assert_array_equal(picture(mapper, rw), dense_picture(prop))
+        counts["gradient opacity"] = bricks(r)
+        print("bricks:", counts)
+        self.assertLess(counts["visible"], 0.8 * counts["all"])
+        self.assertEqual(counts["gradient opacity"], counts["all"])
+
+        # Edits on one mapper: narrow to wide and back, then seeded random transfer functions.
+        r = reader_of("shell")
+        executions = []
+        r.AddObserver(vtkCommand.EndEvent, lambda o, e: executions.append(bricks(o)))
+        mapper, ren, rw = scene(r, narrow(0.2))
+        volume = ren.GetVolumes().GetItemAsObject(0)
+        edits = [narrow(0.2), narrow(1.2), narrow(0.6)]
+        edits += [volume_property_from(random_transfer_function(2000 + s, (lo, hi)))
+                  for s in range(6)]
+        reads = []
+        for n, prop in enumerate(edits):
+            volume.SetProperty(prop)
+            before = len(executions) if n else 0  # the first counts ResetCamera's update
+            np.testing.assert_array_equal(picture(mapper, rw), dense_picture(prop),
+                                          err_msg=f"edit {n}")
+            reads.append(len(executions) - before)
+        print("reader executions per edit:", reads, "bricks after each read:", executions)
+        self.assertEqual(reads[0], 2)  # cube ranges first, then the bricks they make visible
+        self.assertEqual(reads[1], 1)  # wider: more bricks
+        self.assertEqual(reads[2], 0)  # narrower: what it holds serves
+        self.assertGreater(executions[2], executions[1])
+        self.assertGreater(sum(reads[3:]), 0)
+
     def test_what_sparse_cannot_do_is_an_error(self):
         lo, hi = GRIDS["blobs"].evalMinMax()
         prop = volume_property_from(random_transfer_function(7, (lo, hi)))
