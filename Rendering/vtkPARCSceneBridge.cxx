@@ -533,28 +533,36 @@ void CastScene(const Scene& scene, const ClassificationTables& tables,
   }
 }
 
+const CubeRanges& SparseCubeRanges(
+  const Scene& scene, const std::array<int, 3>& origin, const CubeLattice& lattice)
+{
+  if (!scene.Sparse)
+  {
+    throw std::invalid_argument("the input is not sparse: it has no cube ranges of its own");
+  }
+  // The ranges the source computed from its tree, on the lattice it was asked for (over its
+  // cube extent: a rank's slab, without the ghost layer the bricks hold).
+  const CubeRanges& r = scene.Sparse->Ranges;
+  const int* ext = scene.Sparse->GetExtent();
+  const int* cubes = scene.Sparse->GetCubeExtent();
+  const std::array<int, 3> at{ { cubes[0] - ext[0], cubes[2] - ext[2], cubes[4] - ext[4] } };
+  if (origin != at || r.Lattice != lattice || r.Lattice.CubeDims != lattice.CubeDims)
+  {
+    throw std::invalid_argument("the sparse input's cubes (" +
+      std::to_string(r.Lattice.CubeSize[0]) + " cells, from sample " + std::to_string(at[0]) + " " +
+      std::to_string(at[1]) + " " + std::to_string(at[2]) + ") are not the lattice asked for (" +
+      std::to_string(lattice.CubeSize[0]) + " cells, from sample " + std::to_string(origin[0]) +
+      " " + std::to_string(origin[1]) + " " + std::to_string(origin[2]) + "): update the source");
+  }
+  return r;
+}
+
 void ComputeSceneCubeRanges(
   const Scene& scene, const std::array<int, 3>& origin, CubeRanges& ranges)
 {
   if (scene.Sparse)
   {
-    // The ranges the source computed from its tree, on the lattice it was asked for (over its
-    // cube extent: a rank's slab, without the ghost layer the bricks hold).
-    const CubeRanges& r = scene.Sparse->Ranges;
-    const int* ext = scene.Sparse->GetExtent();
-    const int* cubes = scene.Sparse->GetCubeExtent();
-    const std::array<int, 3> at{ { cubes[0] - ext[0], cubes[2] - ext[2], cubes[4] - ext[4] } };
-    if (origin != at || r.Lattice != ranges.Lattice ||
-      r.Lattice.CubeDims != ranges.Lattice.CubeDims)
-    {
-      throw std::invalid_argument("the sparse input's cubes (" +
-        std::to_string(r.Lattice.CubeSize[0]) + " cells, from sample " + std::to_string(at[0]) +
-        " " + std::to_string(at[1]) + " " + std::to_string(at[2]) +
-        ") are not the lattice asked for (" + std::to_string(ranges.Lattice.CubeSize[0]) +
-        " cells, from sample " + std::to_string(origin[0]) + " " + std::to_string(origin[1]) + " " +
-        std::to_string(origin[2]) + "): update the source");
-    }
-    ranges = r;
+    ranges = SparseCubeRanges(scene, origin, ranges.Lattice);
     return;
   }
   switch (scene.Scalars->GetDataType())

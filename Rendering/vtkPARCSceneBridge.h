@@ -139,6 +139,14 @@ VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationT
   const float* gradient, double gradientUnit, bool reference, double referenceStep,
   std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
 /**
+ * A sparse input's own cube ranges (the source computed them from its tree), checked to be
+ * those of `lattice` at sample `origin` of the input: what the mapper classifies, without a
+ * copy (a 2048^3 box has 16M cubes of 16 B). Throws std::invalid_argument, naming both
+ * lattices, when they are not (or the scene is not sparse).
+ */
+VTKPARCRENDERING_EXPORT const CubeRanges& SparseCubeRanges(
+  const Scene& scene, const std::array<int, 3>& origin, const CubeLattice& lattice);
+/**
  * Ranges of every cube of `ranges.Lattice`, a lattice whose sample 0 is the input's sample
  * `origin` (index space: the input's first sample is 0).
  */

@@ -2476,7 +2476,18 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
           vtkparc::SlabLayout::FromLevel(scene.Input->GetExtent(), self->PARCLevel, self->SlabAxis)
             .Lattice;
       }
-      if (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin)
+      if (scene.Sparse &&
+        (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin))
+      {
+        // The source's own ranges, checked here and classified where they are (ClassifyVoxels):
+        // a copy would double the largest per-cube array. Ranges keeps the lattice only.
+        vtkparc::SparseCubeRanges(scene, origin, lattice);
+        this->Ranges = vtkparc::CubeRanges();
+        this->Ranges.Lattice = lattice;
+        this->RangesOrigin = origin;
+        this->ClassifiedRanges = false;
+      }
+      else if (inputChanged || this->Ranges.Lattice != lattice || this->RangesOrigin != origin)
       {
         vtkparc::CubeRanges ranges;
         ranges.Reset(lattice);
@@ -2668,8 +2679,8 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
       this->Occupancy.Cells = vtkparc::CellMask();
       this->Occupancy.Lattice = this->Ranges.Lattice;
       this->Occupancy.Origin = this->RangesOrigin;
-      self->NumberOfNonEmptyCubes =
-        vtkparc::ClassifyCubes(this->Ranges, support, this->Occupancy.NonEmpty);
+      self->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(
+        scene.Sparse ? scene.Sparse->Ranges : this->Ranges, support, this->Occupancy.NonEmpty);
       this->CubeDensity.clear();
       this->Occupancy.BuildFaces();
       // A move keeps the old mask's planes that nothing but kept cubes reaches.
