@@ -19,7 +19,8 @@ includes). 2048^3:
               the next frames;
               dense (SparseOutput off) on 1 and 4 ranks, sparse on 1 and 4 ranks
 2048^3 sparse: render-1 and render-4 through the bricks (PARC level 8); under MPI each rank's
-              reader clips on read to its slab and ghost layer and builds only its bricks.
+              reader clips on read to its slab and ghost layer and builds only its bricks;
+              render-1 unshaded too (bricks without an apron).
 Per rank (render rows): peak resident memory, the reader's executions and their seconds (a
 re-balance that moves a rank's slab reads it again), the sparse volume's MiB and bricks.
 Writes vdb.csv (one row per measurement) and prints a table."""
@@ -109,7 +110,8 @@ def worker(kind, path, arg):
         controller = vtkMPIController()
         controller.Initialize()
         rank = controller.GetLocalProcessId()
-        frames, mode, level = arg.split(",")
+        frames, mode, level, *shading = arg.split(",")
+        shade = not shading or shading[0] != "unshaded"
         r = vtkparc.vtkPARCOpenVDBReader()
         r.SetFileName(path)
         r.SetSparseOutput(mode == "sparse")
@@ -121,7 +123,7 @@ def worker(kind, path, arg):
         vol.SetMapper(m)
         vol.SetProperty(volume_property_from({"opacity": [(-3.0, 0.0), (-1.0, 0.6), (0.0, 0.0)],
                                               "color": [(-3.0, 0.9, 0.5, 0.2), (0.0, 1.0, 1.0, 0.8)],
-                                              "shade": True}))
+                                              "shade": shade}))
         ren = vtkRenderer()
         ren.AddVolume(vol)
         rw = vtkRenderWindow()
@@ -153,7 +155,9 @@ def worker(kind, path, arg):
         if sparse:
             out.update(sparse_mib=round(sparse.GetMemoryBytes() / 2**20, 1), bricks=sparse.GetNumberOfBricks(),
                        brick_cubes=sparse.GetNumberOfCubes(), brick_cube_size=sparse.GetBrickCubeSize(0))
-        out.update(mode="sparse" if sparse else "dense", parc_level=int(level), box_samples=r.GetOutput().GetNumberOfPoints(),
+        out.update(mode="sparse" if sparse else "dense", parc_level=int(level), shade=shade,
+                   brick_apron=sparse.GetBrickApron() if sparse else None,
+                   box_samples=r.GetOutput().GetNumberOfPoints(),
                    nonempty_cubes=m.GetNumberOfNonEmptyCubes(), samples=m.GetNumberOfSamples())
         if rank != 0:
             controller.Finalize(1)
@@ -212,6 +216,8 @@ def main():
     # 4 ranks: each holds the bricks of its slab and ghost layer only.
     for ranks in (1, 4):
         rows.append(run(bench_common.XVFB + bench_common.mpirun(ranks) + py + ["render", big, "4,sparse,8"], env))
+    # Unshaded: no gradients, so bricks without an apron ((c + 1)^3 floats, not (c + 3)^3).
+    rows.append(run(bench_common.XVFB + bench_common.mpirun(1) + py + ["render", big, "4,sparse,8,unshaded"], env))
     keys = sorted({k for r in rows for k in r})
     with open(os.path.join(args.out, "vdb.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)

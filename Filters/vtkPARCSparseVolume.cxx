@@ -6,6 +6,7 @@
 #include "vtkFloatArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationIntegerKey.h"
 #include "vtkInformationIntegerVectorKey.h"
 #include "vtkInformationObjectBaseKey.h"
 #include "vtkObjectFactory.h"
@@ -16,6 +17,7 @@ vtkStandardNewMacro(vtkPARCSparseVolume);
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_SIZE, IntegerVector, 3);
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_EXTENT, IntegerVector, 6);
 vtkInformationKeyMacro(vtkPARCSparseVolume, REQUEST_LOAD_SUPPORT, DoubleVector);
+vtkInformationKeyMacro(vtkPARCSparseVolume, REQUEST_BRICK_APRON, Integer);
 vtkInformationKeyMacro(vtkPARCSparseVolume, DATA_OBJECT, ObjectBase);
 
 vtkPARCSparseVolume::vtkPARCSparseVolume() = default;
@@ -141,6 +143,7 @@ void vtkPARCSparseVolume::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CubeSize: " << this->GetCubeSize(0) << " " << this->GetCubeSize(1) << " "
      << this->GetCubeSize(2) << "\n";
   os << indent << "NumberOfBricks: " << this->GetNumberOfBricks() << "\n";
+  os << indent << "BrickApron: " << this->GetBrickApron() << "\n";
   os << indent << "LoadedFor: ";
   if (this->LoadedAll)
   {

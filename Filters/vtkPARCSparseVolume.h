@@ -30,7 +30,9 @@
  * as transparent, which they are under that classification). Memory then grows with the
  * visible active data. The volume records what it was built for (HasBricksFor), so the
  * consumer knows when a new classification needs another read. Without the key, every varying
- * cube gets a brick.
+ * cube gets a brick. REQUEST_BRICK_APRON() says whether the consumer computes gradients (1: the
+ * bricks hold an apron of one sample, for central differences; 0: no apron, the cube's own
+ * samples only, 45% less memory at cubes of 8); absent, 1.
  *
  * The values are float (a brick store holds float).
  */
@@ -50,6 +52,7 @@ class vtkDataObject;
 class vtkFloatArray;
 class vtkInformation;
 class vtkInformationDoubleVectorKey;
+class vtkInformationIntegerKey;
 class vtkInformationIntegerVectorKey;
 class vtkInformationObjectBaseKey;
 
@@ -75,6 +78,11 @@ public:
    * ends' flags of each).
    */
   static vtkInformationDoubleVectorKey* REQUEST_LOAD_SUPPORT();
+  /**
+   * Request key (an integer, on a producer's output information, with REQUEST_CUBE_SIZE): the
+   * apron the consumer's bricks need, 0 (no gradients) or 1 (central differences); absent: 1.
+   */
+  static vtkInformationIntegerKey* REQUEST_BRICK_APRON();
   /// Ask `info`'s producer for the bricks of the cubes that meet `support` (null: every one).
   static void SetLoadRequest(vtkInformation* info, const vtkparc::OpacitySupport* support);
   /// The set `info` asks bricks for into `support`; false (support untouched) when it asks for all.
@@ -141,6 +149,8 @@ public:
   }
   /// Whether every varying cube has its brick.
   bool GetLoadedAll() const { return this->LoadedAll; }
+  /// Samples of apron around each brick's cube (0: no gradients can be computed from them).
+  int GetBrickApron() const { return this->Store.Apron; }
 
   /**
    * An empty float array named like the scalars, standing for them where a consumer compares

@@ -500,6 +500,7 @@ int vtkPARCOpenVDBReader::RequestData(
     this->SparseOutput && !in.IsDouble && outInfo->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   vtkparc::OpacitySupport load;
   bool loadSome = false;
+  int apron = 1;
   if (sparse)
   {
     outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_SIZE(), cubeSize);
@@ -508,6 +509,10 @@ int vtkPARCOpenVDBReader::RequestData(
       outInfo->Get(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExt);
     }
     loadSome = vtkPARCSparseVolume::GetLoadRequest(outInfo, load);
+    if (outInfo->Has(vtkPARCSparseVolume::REQUEST_BRICK_APRON()))
+    {
+      apron = outInfo->Get(vtkPARCSparseVolume::REQUEST_BRICK_APRON()) > 0 ? 1 : 0;
+    }
   }
   else
   {
@@ -516,13 +521,15 @@ int vtkPARCOpenVDBReader::RequestData(
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
   outInfo->Remove(vtkPARCSparseVolume::REQUEST_LOAD_SUPPORT());
+  outInfo->Remove(vtkPARCSparseVolume::REQUEST_BRICK_APRON());
   if (ext[0] > ext[1] || ext[2] > ext[3] || ext[4] > ext[5])
   {
     return 1; // an empty request (a rank with nothing to do) gets an empty image
   }
   if (sparse)
   {
-    return this->RequestSparseData(outInfo, ext, cubeSize, cubeExt, loadSome ? &load : nullptr);
+    return this->RequestSparseData(
+      outInfo, ext, cubeSize, cubeExt, loadSome ? &load : nullptr, apron);
   }
   // The dense box can be far larger than the memory (a 2048^3 grid is 32 GiB of float): a
   // failed allocation is an error naming the size, never a write through a null pointer.
@@ -598,7 +605,7 @@ int vtkPARCOpenVDBReader::RequestData(
 
 //------------------------------------------------------------------------------
 int vtkPARCOpenVDBReader::RequestSparseData(vtkInformation* outInfo, const int ext[6],
-  const int cubeSize[3], const int cubeExt[6], const vtkparc::OpacitySupport* load)
+  const int cubeSize[3], const int cubeExt[6], const vtkparc::OpacitySupport* load, int apron)
 {
   Internals& in = *this->Internal;
   vtkImageData* output = vtkImageData::GetData(outInfo);
@@ -651,7 +658,8 @@ int vtkPARCOpenVDBReader::RequestSparseData(vtkInformation* outInfo, const int e
     }
     const auto& tree = AsGrid<openvdb::FloatGrid>(grid)->tree();
     vtkparc::ComputeSparseCubeRanges(tree, cubeBox, lattice, volume->Ranges);
-    // An apron of 1 for gradients at the samples. Bricks for every varying cube (`load` null:
+    // An apron of 1 for gradients at the samples (0 when the consumer computes none: the
+    // cube's own samples). Bricks for every varying cube (`load` null:
     // edits of the transfer function never read again), or for those whose samples meet `load`
     // (the others are transparent under the consumer's classification: NotLoaded).
     std::vector<std::uint8_t> flags;
@@ -669,7 +677,7 @@ int vtkPARCOpenVDBReader::RequestSparseData(vtkInformation* outInfo, const int e
     // The tree is not needed after the bricks (unless none are built: see below), so it is
     // released as they are built: the peak is the bricks, not the bricks and the tree.
     const bool keep = load && load->IsEmpty();
-    vtkparc::BuildBrickStore(tree, box, bricks, 1, load ? &flags : nullptr, volume->Store,
+    vtkparc::BuildBrickStore(tree, box, bricks, apron, load ? &flags : nullptr, volume->Store,
       keep ? nullptr : &openvdb::gridPtrCast<openvdb::FloatGrid>(grid)->tree());
     volume->SetLoadedFor(load);
     if (keep)

@@ -118,7 +118,8 @@ public:
    * them. One that names none (it has not classified yet: the mapper's first frame) gets the
    * cube ranges alone, and the reader keeps that read's tree for the next sparse request of the
    * same file, grid and box (the bricks the consumer asks for once it has classified), so the
-   * file is read once; the tree is released by that request.
+   * file is read once; the tree is released by that request. A consumer that computes no
+   * gradients (vtkPARCSparseVolume::REQUEST_BRICK_APRON 0) gets bricks without an apron.
    */
   vtkSetMacro(SparseOutput, bool);
   vtkGetMacro(SparseOutput, bool);
@@ -151,7 +152,7 @@ protected:
   /// RequestData's sparse answer (see SparseOutput) for the box `ext`, cube ranges over
   /// `cubeExt` (within `ext`), bricks for the cubes that meet `load` (null: every varying cube).
   int RequestSparseData(vtkInformation* outInfo, const int ext[6], const int cubeSize[3],
-    const int cubeExt[6], const vtkparc::OpacitySupport* load);
+    const int cubeExt[6], const vtkparc::OpacitySupport* load, int apron);
 
 private:
   vtkPARCOpenVDBReader(const vtkPARCOpenVDBReader&) = delete;

@@ -512,9 +512,15 @@ void CastScene(const Scene& scene, const ClassificationTables& tables,
     {
       scene.Bricks = std::make_shared<BrickSampling>();
       scene.Bricks->Prepare(scene.Sparse->Store, { { 0, 0, 0 } },
-        { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } }, true);
+        { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } }, false);
       scene.BricksOf = scene.Sparse;
       scene.BricksTime = scene.Sparse->GetMTime();
+    }
+    if (gradientUnit > 0 && scene.Sparse->Store.Apron < 1)
+    {
+      // The mapper asks for an apron whenever it computes gradients (REQUEST_BRICK_APRON).
+      throw std::invalid_argument("the sparse input's bricks have no apron, and gradients at "
+                                  "the samples read one sample past each cube");
     }
     VolumeSamples<float> volume;
     volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
@@ -828,12 +834,13 @@ std::string GatherInput(vtkImageData* input, vtkAbstractVolumeMapper* mapper, Sc
   return std::string();
 }
 
-void RequestSparseInput(
-  vtkInformation* info, int level, int axis, const int* cubeExtent, const OpacitySupport* load)
+void RequestSparseInput(vtkInformation* info, int level, int axis, const int* cubeExtent,
+  const OpacitySupport* load, int apron)
 {
   if (info)
   {
     info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+    info->Remove(vtkPARCSparseVolume::REQUEST_BRICK_APRON());
     vtkPARCSparseVolume::SetLoadRequest(info, nullptr);
   }
   if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
@@ -851,6 +858,7 @@ void RequestSparseInput(
       info->Set(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT(), cubeExtent, 6);
     }
     vtkPARCSparseVolume::SetLoadRequest(info, load);
+    info->Set(vtkPARCSparseVolume::REQUEST_BRICK_APRON(), apron);
   }
   catch (const std::exception&)
   {
@@ -859,7 +867,7 @@ void RequestSparseInput(
 }
 
 void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
-  const int* updateExtent, const int* cubeExtent, const OpacitySupport* load)
+  const int* updateExtent, const int* cubeExtent, const OpacitySupport* load, int apron)
 {
   if (!producer)
   {
@@ -867,7 +875,7 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
   }
   producer->UpdateInformation();
   vtkInformation* info = producer->GetOutputInformation(port);
-  RequestSparseInput(info, level, axis, cubeExtent, load);
+  RequestSparseInput(info, level, axis, cubeExtent, load, apron);
   vtkPARCSparseVolume* sparse = vtkPARCSparseVolume::GetData(producer->GetOutputDataObject(port));
   if (sparse && info->Has(vtkPARCSparseVolume::REQUEST_CUBE_SIZE()))
   {
@@ -878,7 +886,8 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
     if (c[0] != sparse->GetCubeSize(0) || c[1] != sparse->GetCubeSize(1) ||
       c[2] != sparse->GetCubeSize(2) ||
       (cubeExtent && !std::equal(cubeExtent, cubeExtent + 6, held)) ||
-      !(load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()))
+      !(load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()) ||
+      sparse->GetBrickApron() < apron)
     {
       producer->Modified();
     }
@@ -893,6 +902,7 @@ void UpdateSparseInput(vtkAlgorithm* producer, int port, int level, int axis,
   }
   info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_SIZE());
   info->Remove(vtkPARCSparseVolume::REQUEST_CUBE_EXTENT());
+  info->Remove(vtkPARCSparseVolume::REQUEST_BRICK_APRON());
   vtkPARCSparseVolume::SetLoadRequest(info, nullptr);
 }
 

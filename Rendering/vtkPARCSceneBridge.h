@@ -71,22 +71,23 @@ struct Scene
  * REQUEST_CUBE_SIZE, from the WHOLE_EXTENT it holds), with cube ranges over `cubeExtent`
  * (REQUEST_CUBE_EXTENT: a rank's slab, whose update extent adds a ghost layer; null: the
  * update extent, as serially) and bricks for the cubes that meet `load`
- * (REQUEST_LOAD_SUPPORT; null: every varying cube). A producer that does not answer it
+ * (REQUEST_LOAD_SUPPORT; null: every varying cube) with an apron of `apron` samples
+ * (REQUEST_BRICK_APRON: 1 for gradients, 0 without). A producer that does not answer it
  * outputs dense scalars as before. Nothing is asked without a whole extent.
  */
 VTKPARCRENDERING_EXPORT void RequestSparseInput(vtkInformation* info, int level, int axis,
-  const int* cubeExtent = nullptr, const OpacitySupport* load = nullptr);
+  const int* cubeExtent = nullptr, const OpacitySupport* load = nullptr, int apron = 1);
 /**
  * Update `producer` (its whole extent, or `updateExtent`) asking its output `port` for a
- * sparse volume (RequestSparseInput, cube ranges over `cubeExtent`, bricks for `load`);
- * producer->Modified() first when its current sparse output has other cubes than asked (the
- * level, the axis or the cube extent changed) or lacks bricks `load` needs. The request is
- * withdrawn afterwards, so that consumers that do not ask get dense scalars from the next
- * execution on.
+ * sparse volume (RequestSparseInput, cube ranges over `cubeExtent`, bricks for `load` with
+ * `apron`); producer->Modified() first when its current sparse output has other cubes than
+ * asked (the level, the axis or the cube extent changed), lacks bricks `load` needs or has a
+ * smaller apron. The request is withdrawn afterwards, so that consumers that do not ask get
+ * dense scalars from the next execution on.
  */
 VTKPARCRENDERING_EXPORT void UpdateSparseInput(vtkAlgorithm* producer, int port, int level,
   int axis, const int* updateExtent = nullptr, const int* cubeExtent = nullptr,
-  const OpacitySupport* load = nullptr);
+  const OpacitySupport* load = nullptr, int apron = 1);
 
 /// The property's transfer functions into `scene`; an empty string, or what is wrong.
 VTKPARCRENDERING_EXPORT std::string GatherProperty(vtkVolume* volume, int blendMode, Scene& scene);

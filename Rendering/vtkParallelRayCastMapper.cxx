@@ -307,6 +307,7 @@ public:
   // classification, none (SparseLoadKnown false: the cube ranges come first)
   bool SparseLoadKnown = false;
   bool SparseLoadAll = false;
+  int SparseApron = 1; // 0 once the mapper knows it computes no gradients
   vtkparc::OpacitySupport SparseLoad;
   vtkMTimeType SparseLoadTime = 0;
   double SparseLoadRange[2] = { 0, -1 };
@@ -548,7 +549,7 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
     if (!in.HeldAssembled && cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
     {
       vtkparc::RequestSparseInput(
-        info, this->PARCLevel, this->SlabAxis, cubes, in.SparseLoadRequest());
+        info, this->PARCLevel, this->SlabAxis, cubes, in.SparseLoadRequest(), in.SparseApron);
     }
     return 1;
   }
@@ -558,7 +559,7 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
   {
     // Serially, a sparse source may answer with its cube bricks instead of dense samples.
     vtkparc::RequestSparseInput(inInfo[0]->GetInformationObject(0), this->PARCLevel, this->SlabAxis,
-      nullptr, in.SparseLoadRequest());
+      nullptr, in.SparseLoadRequest(), in.SparseApron);
   }
   return this->Superclass::ProcessRequest(request, inInfo, outInfo);
 }
@@ -925,7 +926,8 @@ bool vtkParallelRayCastMapper::vtkInternals::PerVolumeInitialization(vtkVolume* 
     {
       this->Producer.Watch(producer);
       vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
-        self->PARCLevel, self->SlabAxis, nullptr, nullptr, this->SparseLoadRequest());
+        self->PARCLevel, self->SlabAxis, nullptr, nullptr, this->SparseLoadRequest(),
+        this->SparseApron);
       problem = this->Producer.Problem();
     }
     if (problem.empty())
@@ -2030,9 +2032,10 @@ void vtkParallelRayCastMapper::vtkInternals::ReadPiece(
 
 //------------------------------------------------------------------------------
 // A sparse input holds bricks for the cubes the classification makes visible (or for every
-// varying cube where LoadAllSparseBricks or a gradient opacity asks): when the input gathered
-// lacks some (the first frame has only the cube ranges; an edit made other values visible), it
-// is read again for them. The set is the opacity table's support before the step's correction
+// varying cube where LoadAllSparseBricks or a gradient opacity asks), with an apron where
+// gradients are computed: when the input gathered lacks some (the first frame has only the
+// cube ranges; an edit made other values visible; shading was switched on), it is read again
+// for them. The set is the opacity table's support before the step's correction
 // (which turns no zero into a non-zero), over the agreed `range`: the same set on every rank.
 // Local (a rank reads its own piece again). An empty string, or what is wrong.
 std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
@@ -2058,10 +2061,14 @@ std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
     this->SparseLoadKnown = true;
   }
   this->SparseLoadAll = scene.GradientOpacity != nullptr;
+  // Without gradients (no shading, no gradient opacity) the bricks need no apron.
+  this->SparseApron = scene.Property->GetShade() || scene.GradientOpacity ? 1 : 0;
   vtkPARCSparseVolume* sparse = scene.Sparse;
   const vtkparc::OpacitySupport* load = this->SparseLoadRequest();
   vtkAlgorithm* producer = self->GetInputAlgorithm();
-  if (!producer || (load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()))
+  if (!producer ||
+    ((load ? sparse->HasBricksFor(*load) : sparse->GetLoadedAll()) &&
+      sparse->GetBrickApron() >= this->SparseApron))
   {
     return std::string();
   }
@@ -2073,7 +2080,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
   else
   {
     vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
-      self->PARCLevel, self->SlabAxis, nullptr, nullptr, load);
+      self->PARCLevel, self->SlabAxis, nullptr, nullptr, load, this->SparseApron);
   }
   std::string problem = this->Producer.Problem();
   if (problem.empty())
@@ -2100,7 +2107,8 @@ void vtkParallelRayCastMapper::vtkInternals::UpdateProducer(
   if (cubes[0] <= cubes[1] && cubes[2] <= cubes[3] && cubes[4] <= cubes[5])
   {
     vtkparc::UpdateSparseInput(producer, self->GetInputConnection(0, 0)->GetIndex(),
-      self->PARCLevel, self->SlabAxis, request, cubes, this->SparseLoadRequest());
+      self->PARCLevel, self->SlabAxis, request, cubes, this->SparseLoadRequest(),
+      this->SparseApron);
   }
   else
   {

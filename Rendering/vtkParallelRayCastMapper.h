@@ -385,7 +385,9 @@ public:
    * visible reads the input again (once per edit; narrowing edits read nothing). The first frame
    * reads the cube ranges, classifies and then asks for its bricks (the reader keeps the tree
    * between the two, so the file is read once). A gradient opacity needs the largest gradient of
-   * the whole volume, so with one every brick is loaded whatever this says. Dense inputs ignore it.
+   * the whole volume, so with one every brick is loaded whatever this says. Either way the bricks
+   * have an apron of one sample only when gradients are computed (shading or a gradient
+   * opacity): switching shading on reads the input again. Dense inputs ignore it.
    */
   vtkSetMacro(LoadAllSparseBricks, bool);
   vtkGetMacro(LoadAllSparseBricks, bool);

@@ -187,7 +187,7 @@ class TestPARCSparseRenderPy(unittest.TestCase):
             rgba, _ = render(r, volume_property_from(tf))
             volume = vtkparc.vtkPARCSparseVolume.GetData(r.GetOutput())
             self.assertIsNotNone(volume, name)
-            brick = 4 * (volume.GetBrickCubeSize(0) + 3) ** 3
+            brick = 4 * (volume.GetBrickCubeSize(0) + 1 + 2 * volume.GetBrickApron()) ** 3
             ranges = volume.GetMemoryBytes() - volume.GetNumberOfBricks() * brick
             sizes[name] = (volume.GetMemoryBytes(), volume.GetNumberOfBricks(),
                            volume.GetNumberOfCubes(), 4 * r.GetOutput().GetNumberOfPoints(), brick,
@@ -283,6 +283,40 @@ class TestPARCSparseRenderPy(unittest.TestCase):
         self.assertEqual(reads[2], 0)  # narrower: what it holds serves
         self.assertGreater(executions[2], executions[1])
         self.assertGreater(sum(reads[3:]), 0)
+
+    def test_no_apron_without_gradients(self):
+        """Unshaded (no gradients) the bricks have no apron, (c + 1)^3 floats instead of
+        (c + 3)^3; switching shading on for the same mapper reads them again with one; both
+        pictures the dense path's, bit for bit."""
+        lo, hi = GRIDS["blobs"].evalMinMax()
+        tf = random_transfer_function(41, (lo, hi))
+        r = reader_of("blobs")
+        mapper = vtkparc.vtkParallelRayCastMapper()
+        mapper.SetInputConnection(r.GetOutputPort())
+        prop = volume_property_from(tf)
+        prop.SetShade(False)
+        ren, rw = offscreen_scene(mapper, prop, 64, 64)
+        ren.ResetCamera()  # as render() sets its camera
+        ren.GetActiveCamera().Azimuth(40.0)
+        ren.GetActiveCamera().Elevation(0.0)
+        ren.GetActiveCamera().OrthogonalizeViewUp()
+        ren.ResetCameraClippingRange()
+        aprons = []
+        for shade in (False, True, False):
+            prop.SetShade(shade)
+            rw.Render()
+            image = mapper.GetLastImage()
+            w, h, _ = image.GetDimensions()
+            got = vtk_to_numpy(image.GetPointData().GetArray("RGBA")).reshape(h, w, 4)
+            want, _ = render(reader_of("blobs", sparse=False), prop, size=64, azimuth=40.0,
+                             elevation=0.0)
+            np.testing.assert_array_equal(got, want, err_msg=f"shade {shade}")
+            volume = vtkparc.vtkPARCSparseVolume.GetData(r.GetOutput())
+            aprons.append(volume.GetBrickApron())
+            self.assertGreater(volume.GetNumberOfBricks(), 0)
+            self.assertGreater(float(got[..., 3].max()), 0.0)
+        print("brick aprons (unshaded, shaded, unshaded):", aprons)
+        self.assertEqual(aprons, [0, 1, 1])  # switching shading off again keeps what it has
 
     def test_what_sparse_cannot_do_is_an_error(self):
         lo, hi = GRIDS["blobs"].evalMinMax()
