@@ -149,6 +149,8 @@ public:
   }
   /// Whether every varying cube has its brick.
   bool GetLoadedAll() const { return this->LoadedAll; }
+  /// The values whose cubes have their bricks (meaningful where GetLoadedAll() is false).
+  const vtkparc::OpacitySupport& GetLoadedSupport() const { return this->LoadedSupport; }
   /// Samples of apron around each brick's cube (0: no gradients can be computed from them).
   int GetBrickApron() const { return this->Store.Apron; }
 

@@ -2072,6 +2072,18 @@ std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
   {
     return std::string();
   }
+  // What the input holds is asked for again with what is missing: back-and-forth edits, or
+  // two mappers of one reader with other transfer functions, do not read it at every frame.
+  vtkparc::OpacitySupport grown;
+  if (load && !sparse->GetLoadedAll())
+  {
+    std::vector<vtkparc::ValueInterval> parts = load->GetIntervals();
+    const auto& held = sparse->GetLoadedSupport().GetIntervals();
+    parts.insert(parts.end(), held.begin(), held.end());
+    grown = vtkparc::OpacitySupport::FromIntervals(std::move(parts));
+    this->SparseLoad = grown;
+    load = &grown;
+  }
   this->Producer.Watch(producer);
   if (this->Parallel)
   {

@@ -382,7 +382,9 @@ public:
    * Of a sparse input (vtkPARCOpenVDBReader's bricks), load the bricks of every varying cube
    * (on), or only of the cubes the classification makes visible (off, the default): memory then
    * grows with the visible active data, and a transfer-function edit that makes other cubes
-   * visible reads the input again (once per edit; narrowing edits read nothing). The first frame
+   * visible reads the input again, asking for those cubes and the ones it holds (narrowing edits,
+   * going back to an earlier function, or a second mapper of the same reader with another
+   * function then read nothing). The first frame
    * reads the cube ranges, classifies and then asks for its bricks (the reader keeps the tree
    * between the two, so the file is read once). A gradient opacity needs the largest gradient of
    * the whole volume, so with one every brick is loaded whatever this says. Either way the bricks

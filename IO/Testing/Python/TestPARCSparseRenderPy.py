@@ -284,6 +284,41 @@ class TestPARCSparseRenderPy(unittest.TestCase):
         self.assertGreater(executions[2], executions[1])
         self.assertGreater(sum(reads[3:]), 0)
 
+    def test_two_mappers_of_one_reader(self):
+        """Two mappers on one reader, their transfer functions showing disjoint values: each
+        read asks for what the other's bricks need too (the held set grows), so they do not
+        read the grid again at every frame; each picture the dense path's."""
+        lo, hi = GRIDS["shell"].evalMinMax()
+
+        def band(at):
+            return volume_property_from({
+                "opacity": [(lo, 0.0), (at - 0.3, 0.0), (at, 0.9), (at + 0.3, 0.0), (hi, 0.0)],
+                "color": [(lo, 0.9, 0.3, 0.1), (hi, 0.2, 0.6, 1.0)], "shade": True})
+        r = reader_of("shell")
+        reads = []
+        r.AddObserver(vtkCommand.EndEvent, lambda o, e: reads.append(1))
+        scenes = []
+        for at in (-1.2, 1.2):
+            mapper = vtkparc.vtkParallelRayCastMapper()
+            mapper.SetInputConnection(r.GetOutputPort())
+            ren, rw = offscreen_scene(mapper, band(at), 64, 64)
+            ren.ResetCamera()
+            scenes.append((mapper, rw, at))
+        per_render = []
+        for mapper, rw, at in scenes + scenes:
+            before = len(reads)
+            rw.Render()
+            per_render.append(len(reads) - before)
+            image = mapper.GetLastImage()
+            w, h, _ = image.GetDimensions()
+            got = vtk_to_numpy(image.GetPointData().GetArray("RGBA")).reshape(h, w, 4)
+            want, _ = render(reader_of("shell", sparse=False), band(at), size=64, azimuth=0.0,
+                             elevation=0.0)
+            np.testing.assert_array_equal(got, want, err_msg=f"band at {at}")
+            self.assertGreater(float(got[..., 3].max()), 0.0)
+        print("reads per render (A, B, A, B):", per_render)
+        self.assertEqual(per_render[1:], [1, 0, 0])  # B adds its bricks once; then neither reads
+
     def test_no_apron_without_gradients(self):
         """Unshaded (no gradients) the bricks have no apron, (c + 1)^3 floats instead of
         (c + 3)^3; switching shading on for the same mapper reads them again with one; both
