@@ -953,6 +953,12 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
   }
 }
 
+OpacitySupport VisibleValues(const ClassificationTables& t)
+{
+  return OpacitySupport::FromTable(
+    t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
+}
+
 void BuildGradientOpacityTable(const Scene& scene, double gradientMax, ClassificationTables& t)
 {
   t.GradientOpacity.clear();

@@ -118,6 +118,9 @@ VTKPARCRENDERING_EXPORT ShadingParameters MakeShading(vtkRenderer* renderer, con
 /// The transfer functions as tables over [scalarMin, scalarMax] (see ClassificationTables).
 VTKPARCRENDERING_EXPORT void BuildTables(
   const Scene& scene, double scalarMin, double scalarMax, ClassificationTables& tables);
+/// The scalar values `tables`' opacity table makes visible, as the casting looks it up
+/// (OpacitySupport::FromTable over its entries): what a cube's range must meet to be non-empty.
+VTKPARCRENDERING_EXPORT OpacitySupport VisibleValues(const ClassificationTables& tables);
 /// The gradient opacity table over [0, gradientMax] (1024 entries; cleared without one).
 VTKPARCRENDERING_EXPORT void BuildGradientOpacityTable(
   const Scene& scene, double gradientMax, ClassificationTables& tables);

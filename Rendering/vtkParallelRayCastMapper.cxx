@@ -2053,8 +2053,7 @@ std::string vtkParallelRayCastMapper::vtkInternals::EnsureSparseBricks(
   {
     vtkparc::ClassificationTables tables;
     vtkparc::BuildTables(scene, range[0], range[1], tables);
-    this->SparseLoad = vtkparc::OpacitySupport::FromTable(tables.Opacity.data(), tables.Size,
-      tables.ScalarMin, (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
+    this->SparseLoad = vtkparc::VisibleValues(tables);
     this->SparseLoadTime = tfTime;
     this->SparseLoadRange[0] = range[0];
     this->SparseLoadRange[1] = range[1];
@@ -2353,8 +2352,7 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::CountSlabCubes(
   const std::vector<double> range = this->GlobalScalarRange();
   vtkparc::ClassificationTables tables;
   vtkparc::BuildTables(this->Scene, range[0], range[1], tables);
-  const auto support = vtkparc::OpacitySupport::FromTable(tables.Opacity.data(), tables.Size,
-    tables.ScalarMin, (tables.ScalarMax - tables.ScalarMin) / (tables.Size - 1));
+  const auto support = vtkparc::VisibleValues(tables);
   std::vector<double> counts(lattice.CubeDims[axis], 0.0);
   if (first >= end)
   {
@@ -2693,8 +2691,7 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
     }
     if (!emptyPiece)
     {
-      const auto support = vtkparc::OpacitySupport::FromTable(
-        t.Opacity.data(), t.Size, t.ScalarMin, (t.ScalarMax - t.ScalarMin) / (t.Size - 1));
+      const auto support = vtkparc::VisibleValues(t);
       vtkparc::CellMask heldMask = std::move(this->Occupancy.Cells);
       this->Occupancy.Cells = vtkparc::CellMask();
       this->Occupancy.Lattice = this->Ranges.Lattice;
