@@ -659,9 +659,9 @@ int vtkPARCOpenVDBReader::RequestSparseData(vtkInformation* outInfo, const int e
     const auto& tree = AsGrid<openvdb::FloatGrid>(grid)->tree();
     vtkparc::ComputeSparseCubeRanges(tree, cubeBox, lattice, volume->Ranges);
     // An apron of 1 for gradients at the samples (0 when the consumer computes none: the
-    // cube's own samples). Bricks for every varying cube (`load` null:
-    // edits of the transfer function never read again), or for those whose samples meet `load`
-    // (the others are transparent under the consumer's classification: NotLoaded).
+    // cube's own samples). Bricks for every varying cube (`load` null: edits of the transfer
+    // function never read again), or for those whose samples meet `load` (the others are
+    // transparent under the consumer's classification: NotLoaded).
     std::vector<std::uint8_t> flags;
     if (load)
     {
