@@ -5,9 +5,11 @@
 
     xvfb-run -a python3 Benchmarks/bench_ab.py --a BUILD_A --b BUILD_B [--label-a old --label-b new]
         [--size 256] [--random 4] [--repeats 5] [--out Benchmarks/results] [--name ab]
+        [--datasets neghip,cthead] [--seeds -1,16]
 
-For each scene — the curated neghip and CT head (shaded) and --random seeded random transfer
-functions (Scripts/parc_datasets.py: random_transfer_function) on each of them — both builds
+For each scene — the curated transfer function of each of --datasets (neghip and CT head,
+shaded, by default) and --random seeded random ones (Scripts/parc_datasets.py:
+random_transfer_function) on each of them, or exactly --seeds (-1: the curated one) — both builds
 render the same frames in separate processes:
 - instructions per camera-only frame: the whole process under `valgrind --tool=callgrind` with
   12 frames minus the same with 2 frames, over 10 (start-up, loading and the first frame's
@@ -89,6 +91,8 @@ def main():
     p.add_argument("--label-b", default="B")
     p.add_argument("--size", type=int, default=256)
     p.add_argument("--random", type=int, default=4, help="random transfer functions per dataset")
+    p.add_argument("--datasets", default="neghip,cthead")
+    p.add_argument("--seeds", default="", help="comma-separated seeds instead of --random (-1: curated)")
     p.add_argument("--name", default="ab")
     p.add_argument("--callgrind-size", type=int, default=128, help="image size of the instruction counts")
     bench_common.add_repeats(p, 5)
@@ -96,7 +100,10 @@ def main():
     out = args.out or os.path.join(HERE, "results")
     os.makedirs(out, exist_ok=True)
     scenes = []
-    for dataset in ("neghip", "cthead"):
+    for dataset in args.datasets.split(","):
+        if args.seeds:
+            scenes += [{"dataset": dataset, "seed": int(k)} for k in args.seeds.split(",")]
+            continue
         scenes.append({"dataset": dataset, "seed": -1})
         scenes += [{"dataset": dataset, "seed": 100 + k} for k in range(args.random)]
     rows = []

@@ -553,9 +553,19 @@ private:
       if (Gradient)
       {
         float Weights[64]; // storedLinear: the block's corner weights (StoredGradientWeights8)
-        if (storedLinear)
+        if (storedLinear && j1 - j0 == Block)
         {
           Sampler<T, Offset>::StoredGradientWeights8(fx + j0, fy + j0, fz + j0, Weights);
+        }
+        else if (storedLinear)
+        {
+          // A chunk's last, partial block: fractions past the kept samples are not written
+          // (their weights are never used, but arithmetic on stack garbage can be slow).
+          float tx[Block] = {}, ty[Block] = {}, tz[Block] = {};
+          std::copy(fx + j0, fx + j1, tx);
+          std::copy(fy + j0, fy + j1, ty);
+          std::copy(fz + j0, fz + j1, tz);
+          Sampler<T, Offset>::StoredGradientWeights8(tx, ty, tz, Weights);
         }
         for (int k = 0; k < Block; ++k)
         {
@@ -571,8 +581,7 @@ private:
             }
             else if (storedLinear)
             {
-              Sampler<T, Offset>::WeightedStoredGradient(
-                storedGradient, base(jk), dx, dy, dz, Weights + k, 8, g);
+              this->S.WeightedGradient(storedGradient, base(jk), dx, dy, dz, Weights + k, 8, g);
             }
             else
             {

@@ -199,7 +199,7 @@ void CarryCubeRanges(const PieceMove& move, const CubeRanges& from, CubeRanges& 
 //------------------------------------------------------------------------------
 void CarryGradients(const PieceMove& move, const float* from,
   const std::vector<double>& fromSliceMax, const std::array<int, 3>& fromDims, float* to,
-  std::vector<double>& toSliceMax, const std::array<int, 3>& toDims,
+  std::vector<double>& toSliceMax, const std::array<int, 3>& toDims, std::size_t voxelBytes,
   const std::function<void(int, int)>& compute)
 {
   const int a = move.Axis;
@@ -215,8 +215,8 @@ void CarryGradients(const PieceMove& move, const float* from,
   {
     if (to)
     {
-      CopySlices(from, fromDims, move.OldFirst, to, toDims, move.NewFirst, a, same[0], same[1],
-        3 * sizeof(float));
+      CopySlices(
+        from, fromDims, move.OldFirst, to, toDims, move.NewFirst, a, same[0], same[1], voxelBytes);
     }
     std::array<int, 3> fromLine{ { 1, 1, 1 } }, toLine{ { 1, 1, 1 } };
     fromLine[a] = fromDims[a];

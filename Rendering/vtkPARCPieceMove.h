@@ -96,16 +96,16 @@ VTKPARCRENDERING_EXPORT void CarryCubeRanges(const PieceMove& move, const CubeRa
   CubeRanges& to, const std::function<void(int, int)>& compute);
 
 /**
- * Gradients of the new input (`to`: 3 floats per sample from its sample 0, or null when they
- * are not stored) and their largest magnitude per slice along the axis (`toSliceMax`, one per
- * slice of the new input, sized by the caller): the slices SameSamples(1) copied from the old
- * input's (`from`, `fromSliceMax`, `fromDims`; `from` and `to` may lie in one buffer, where
- * the shared slices stay in place), the others computed by `compute(first, last)` (slices of
- * the new input, in its own indices from 0), which fills both.
+ * Gradients of the new input (`to`: `voxelBytes` per sample from its sample 0, as
+ * GradientWordsPerVoxel gives them, or null when they are not stored) and their largest magnitude
+ * per slice along the axis (`toSliceMax`, one per slice of the new input, sized by the caller): the
+ * slices SameSamples(1) copied from the old input's (`from`, `fromSliceMax`, `fromDims`; `from` and
+ * `to` may lie in one buffer, where the shared slices stay in place), the others computed by
+ * `compute(first, last)` (slices of the new input, in its own indices from 0), which fills both.
  */
 VTKPARCRENDERING_EXPORT void CarryGradients(const PieceMove& move, const float* from,
   const std::vector<double>& fromSliceMax, const std::array<int, 3>& fromDims, float* to,
-  std::vector<double>& toSliceMax, const std::array<int, 3>& toDims,
+  std::vector<double>& toSliceMax, const std::array<int, 3>& toDims, std::size_t voxelBytes,
   const std::function<void(int, int)>& compute);
 
 /**

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -57,6 +58,33 @@ double GradientUnitFor(
   }
   return unit;
 }
+
+// The gradient at voxel (x, y, z), `g` (VoxelGradient's), into the store at voxel index p, in
+// the form volume.PackedGradient says.
+template <typename T>
+inline void StoreGradient(const VolumeSamples<T>& volume, int x, int y, int z, std::size_t p,
+  const float g[3], float* store)
+{
+  if (PackedGradients<T>::value && volume.PackedGradient)
+  {
+    const std::uint32_t word = PackedVoxelGradient(volume, x, y, z);
+    std::memcpy(store + p, &word, sizeof(word));
+  }
+  else
+  {
+    std::copy(g, g + 3, store + 3 * p);
+  }
+}
+
+template <typename T>
+void CheckGradientForm(const VolumeSamples<T>& volume)
+{
+  if (volume.PackedGradient && !PackedGradients<T>::value)
+  {
+    throw std::invalid_argument("vtkparc: packed gradients are for data of at most 8 bits, not " +
+      std::to_string(8 * sizeof(T)));
+  }
+}
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -64,6 +92,7 @@ template <typename T>
 void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
   double& maxMagnitude, double& unit, const int* maxBox, bool store)
 {
+  CheckGradientForm(volume);
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   int box[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
   if (maxBox)
@@ -73,7 +102,8 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   if (store)
   {
-    gradient.resize(3 * n + 1); // + 1: Sampler::Gradient reads four floats a voxel
+    // + 1: Sampler::Gradient reads four floats a voxel (of float gradients).
+    gradient.resize(GradientWordsPerVoxel(volume.PackedGradient) * n + 1);
   }
   else
   {
@@ -124,10 +154,8 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
             VoxelGradient(volume, x, y, static_cast<int>(z), perUnit, g);
             if (store)
             {
-              const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
-              gradient[p] = g[0];
-              gradient[p + 1] = g[1];
-              gradient[p + 2] = g[2];
+              StoreGradient(volume, x, y, static_cast<int>(z),
+                x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient.data());
             }
             const double g0 = g[0], g1 = g[1], g2 = g[2];
             if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
@@ -153,6 +181,7 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
   const int* maxBox)
 {
+  CheckGradientForm(volume);
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   if (axis < 0 || axis > 2 || first < 0 || last >= volume.Dims[axis])
   {
@@ -219,10 +248,8 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
             }
             if (store)
             {
-              const std::size_t p = 3 * (x + nx * (y + static_cast<std::size_t>(ny) * z));
-              gradient[p] = g[0];
-              gradient[p + 1] = g[1];
-              gradient[p + 2] = g[2];
+              StoreGradient(
+                volume, x, y, z, x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient);
             }
             if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
               z <= box[5])

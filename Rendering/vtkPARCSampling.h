@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace vtkparc
@@ -65,9 +66,14 @@ struct VolumeSamples
   const T* Data = nullptr;
   std::array<int, 3> Dims{ { 1, 1, 1 } };
   std::array<double, 3> Spacing{ { 1, 1, 1 } };
-  /// Per-voxel gradient in the data frame (3 floats, in units of GradientUnit world
-  /// gradients), or null: needed for shading and gradient opacity.
+  /// Per-voxel gradient in the data frame (in units of GradientUnit world gradients), or null:
+  /// needed for shading and gradient opacity. 3 floats a voxel, or with PackedGradient one
+  /// packed word.
   const float* Gradient = nullptr;
+  /// Whether Gradient holds one packed 32-bit word per voxel (data of at most 8 bits only:
+  /// PackedGradients), read and written through memcpy, never as a float, instead of 3 floats.
+  /// The same bits, a third of the memory, more arithmetic per sample.
+  bool PackedGradient = false;
   /**
    * Without stored gradients, whether the samplers compute them where they are needed, from
    * the voxels, by the same rule (VoxelGradient) and so to the same bits: no memory per voxel,
@@ -94,13 +100,14 @@ inline void VoxelGradient(
 /**
  * Per-voxel gradient in the data frame (central differences, one-sided at the border), stored
  * in units of `unit` (a power of two at least the largest gradient the finite range of the
- * data allows). A component that is not finite (a NaN or infinite neighbour) is stored as 0.
- * `maxMagnitude` is the largest magnitude in world units, over the samples of `maxBox`
- * (inclusive index ranges x0 x1 y0 y1 z0 z1) or all: a piece of a volume measures it over the
- * samples it owns, not over its ghost layers, whose one-sided differences the whole volume
- * does not have (so every rank's gradient opacity table is the serial one). Without `store`,
- * only `maxMagnitude` and `unit` are computed and `gradient` is left empty (the samplers then
- * compute gradients at the samples: VolumeSamples::GradientAtSamples).
+ * data allows), in the form volume.PackedGradient says (packed or 3 floats per voxel). A
+ * component that is not finite (a NaN or infinite neighbour) is stored as 0. `maxMagnitude` is the
+ * largest magnitude in world units, over the samples of `maxBox` (inclusive index ranges x0 x1 y0
+ * y1 z0 z1) or all: a piece of a volume measures it over the samples it owns, not over its ghost
+ * layers, whose one-sided differences the whole volume does not have (so every rank's gradient
+ * opacity table is the serial one). Without `store`, only `maxMagnitude` and `unit` are computed
+ * and `gradient` is left empty (the samplers then compute gradients at the samples:
+ * VolumeSamples::GradientAtSamples).
  */
 template <typename T>
 void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradient,
@@ -110,10 +117,10 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
  * ComputeGradients' rule on the slices [first, last] along `axis` only, for a piece that moves
  * and keeps what it holds: in the unit ComputeGradients picks for finite data within [lo, hi]
  * (given, so that every piece can take the whole volume's, the serial one; returned in
- * `unit`), into `gradient` (3 floats per voxel of `volume` from its voxel 0; null: only the
- * maxima), and per slice the largest magnitude (world units) over the samples of `maxBox` in
- * it (`sliceMax`, one per slice; first > last: only the unit). Throws std::invalid_argument
- * for slices that do not fit the volume.
+ * `unit`), into `gradient` (GradientWordsPerVoxel(volume.PackedGradient) words per voxel
+ * of `volume` from its voxel 0; null: only the maxima), and per slice the largest magnitude (world
+ * units) over the samples of `maxBox` in it (`sliceMax`, one per slice; first > last: only the
+ * unit). Throws std::invalid_argument for slices that do not fit the volume.
  */
 template <typename T>
 void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi, int axis,
@@ -277,6 +284,108 @@ inline void VoxelGradient(
 }
 
 /**
+ * Packed stored gradients, for data of at most 8 bits: one 32-bit word a voxel where float
+ * gradients take three (4 bytes instead of 12). Field a (10 bits, two's complement, x in the
+ * low bits) is the voxel's difference along axis a in units of the interior's span: the
+ * central difference as it is, a one-sided difference at the border doubled, 0 along a flat
+ * axis. Halving a span doubles its GradientFactor exactly (a power-of-two scale changes no
+ * rounding), so GradientComponent(field, the interior factor) is VoxelGradient's component to
+ * the bit: a packed store gives the float store's pictures.
+ */
+template <typename T>
+struct PackedGradients
+  : std::integral_constant<bool, std::numeric_limits<T>::is_integer && sizeof(T) == 1>
+{
+};
+
+/// 32-bit words of the gradient store per voxel: 1 packed (PackedGradients), else 3 floats.
+inline int GradientWordsPerVoxel(bool packed)
+{
+  return packed ? 1 : 3;
+}
+
+/// The packed word of three differences in interior units (each within [-512, 511]).
+inline std::uint32_t PackGradient(int e0, int e1, int e2)
+{
+  return (static_cast<std::uint32_t>(e0) & 1023u) |
+    ((static_cast<std::uint32_t>(e1) & 1023u) << 10) |
+    ((static_cast<std::uint32_t>(e2) & 1023u) << 20);
+}
+
+/// Field `axis` of a packed word, sign-extended.
+inline int PackedDifference(std::uint32_t word, int axis)
+{
+  return static_cast<std::int32_t>(word << (22 - 10 * axis)) >> 22;
+}
+
+/// VoxelGradient's differences at (x, y, z) packed (PackedGradients; T of at most 8 bits).
+template <typename T>
+inline std::uint32_t PackedVoxelGradient(const VolumeSamples<T>& volume, int x, int y, int z)
+{
+  const int c[3] = { x, y, z };
+  const std::int64_t nx = volume.Dims[0], ny = volume.Dims[1];
+  int e[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    int lo[3] = { x, y, z }, hi[3] = { x, y, z };
+    lo[a] = std::max(c[a] - 1, 0);
+    hi[a] = std::min(c[a] + 1, volume.Dims[a] - 1);
+    const int span = hi[a] - lo[a]; // 2 inside, 1 at the border, 0 along a flat axis
+    const int d = static_cast<int>(volume.Data[hi[0] + nx * (hi[1] + ny * hi[2])]) -
+      static_cast<int>(volume.Data[lo[0] + nx * (lo[1] + ny * lo[2])]);
+    e[a] = span == 2 ? d : 2 * d;
+  }
+  return PackGradient(e[0], e[1], e[2]);
+}
+
+/// A packed word decoded: GradientComponent of each field and the interior factors (`factor`:
+/// GradientFactor over two spacings, one per axis; 0 along a flat axis).
+inline void UnpackGradient(std::uint32_t word, const double factor[3], float g[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    g[a] = GradientComponent(PackedDifference(word, a), factor[a]);
+  }
+}
+
+/**
+ * Whether one float multiply decodes every packed field e as GradientComponent(e, factor[a])
+ * does: float(e) * float(factor[a]) gives its bits for all e in [-512, 511] and each axis.
+ * True for a power-of-two factor (the usual unit spacing: the unit is a power of two); checked
+ * exhaustively, so any factor for which it holds qualifies.
+ */
+inline bool PackedDecodesInFloat(const double factor[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    const float f = static_cast<float>(factor[a]);
+    for (int e = -512; e < 512; ++e)
+    {
+      const float fast = static_cast<float>(e) * f, rule = GradientComponent(e, factor[a]);
+      if (std::memcmp(&fast, &rule, sizeof(float)) != 0)
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// The four lanes of WeightedPackedGradient's factors, in float or double.
+template <typename F>
+struct PackedFactorLanes;
+template <>
+struct PackedFactorLanes<float>
+{
+  using Type = float __attribute__((vector_size(16)));
+};
+template <>
+struct PackedFactorLanes<double>
+{
+  using Type = double __attribute__((vector_size(32)));
+};
+
+/**
  * A sample value's table coordinate u = (v - ScalarMin) (Size - 1) / (ScalarMax - ScalarMin).
  * Integer data: in float, as w * Scale + Shift of the sampled w = v - offset (see SampleOffset;
  * offset 0: v * Scale + Shift). Float and double data: in double, so that any finite range maps
@@ -397,6 +506,18 @@ public:
     for (int a = 0; a < 3; ++a)
     {
       this->InteriorFactor[a] = this->G.Step[a] ? GradientFactor(2 * v.Spacing[a], perUnit) : 0.0;
+      // GradientComponent's "not finite: 0" for the packed fields: with an infinite factor
+      // every component is 0 (any difference times it is infinite or NaN), as a factor of 0
+      // gives.
+      this->PackedFactor[a] =
+        std::isfinite(this->InteriorFactor[a]) ? this->InteriorFactor[a] : 0.0;
+    }
+    this->PackedFactor[3] = 0.0;
+    this->PackedInFloat =
+      PackedGradients<T>::value && v.PackedGradient && PackedDecodesInFloat(this->PackedFactor);
+    for (int a = 0; a < 4; ++a)
+    {
+      this->PackedFloatFactor[a] = static_cast<float>(this->PackedFactor[a]);
     }
   }
 
@@ -447,24 +568,46 @@ public:
     {
       const std::int64_t o =
         c.Base + (c.F[0] >= 0.5f ? dx : 0) + (c.F[1] >= 0.5f ? dy : 0) + (c.F[2] >= 0.5f ? dz : 0);
+      if (PackedGradients<T>::value && this->V.PackedGradient)
+      {
+        std::uint32_t word;
+        std::memcpy(&word, G + o, sizeof(word));
+        UnpackGradient(word, this->InteriorFactor, g);
+        return;
+      }
       g[0] = G[3 * o];
       g[1] = G[3 * o + 1];
       g[2] = G[3 * o + 2];
       return;
     }
-    StoredGradient(G, c.Base, dx, dy, dz, c.F[0], c.F[1], c.F[2], g);
-  }
-
-  /// Gradient()'s trilinear interpolation of stored gradients (`G`, 3 floats per voxel, padded
-  /// by one float) in the cell at `base` with fractions fx, fy, fz. Inline for the fast
-  /// integrator's sample loop, which calls it for every shaded sample of stored gradients.
-  static inline void StoredGradient(const float* G, std::int64_t base, std::int64_t dx,
-    std::int64_t dy, std::int64_t dz, float fx, float fy, float fz, float g[3])
-  {
+    const float fx = c.F[0], fy = c.F[1], fz = c.F[2];
     const float w[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
       (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
       (1 - fx) * fy * fz, fx * fy * fz };
-    WeightedStoredGradient(G, base, dx, dy, dz, w, 1, g);
+    this->WeightedGradient(G, c.Base, dx, dy, dz, w, 1, g);
+  }
+
+  /**
+   * Gradient()'s trilinear interpolation of the store `G` (in this volume's form) in
+   * the cell at `base`, with the corner weights w[0], w[stride], ..., w[7 * stride] (as
+   * Gradient() computes them, or StoredGradientWeights8()). Inline for the fast integrator's
+   * sample loop, which calls it for every shaded sample of stored gradients.
+   */
+  inline void WeightedGradient(const float* G, std::int64_t base, std::int64_t dx, std::int64_t dy,
+    std::int64_t dz, const float* w, int stride, float g[3]) const
+  {
+    if (PackedGradients<T>::value && this->V.PackedGradient && this->PackedInFloat)
+    {
+      WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFloatFactor, g);
+    }
+    else if (PackedGradients<T>::value && this->V.PackedGradient)
+    {
+      WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFactor, g);
+    }
+    else
+    {
+      WeightedStoredGradient(G, base, dx, dy, dz, w, stride, g);
+    }
   }
 
   /// StoredGradient()'s corner weights for the eight fractions fx[k], fy[k], fz[k], in vector
@@ -483,8 +626,8 @@ public:
     std::memcpy(w, c, sizeof(c));
   }
 
-  /// The stored gradients of the cell at `base` summed with the corner weights w[0],
-  /// w[stride], ..., w[7 * stride] (StoredGradient()'s or StoredGradientWeights8()'s).
+private:
+  // WeightedGradient() of float gradients (3 floats per voxel, the store padded by one float).
   static inline void WeightedStoredGradient(const float* G, std::int64_t base, std::int64_t dx,
     std::int64_t dy, std::int64_t dz, const float* w, int stride, float g[3])
   {
@@ -505,7 +648,38 @@ public:
     g[2] = sum[2];
   }
 
-private:
+  // WeightedGradient() of packed gradients (one word per voxel, PackedGradients): each corner
+  // decoded as UnpackGradient does, in vector registers (its fields sign-extended by two
+  // shifts, times the factors, rounded to float), then weighted and summed as the float
+  // store's are. `factor`: PackedFactor, or (PackedInFloat, where one float multiply gives the
+  // same bits, in about two thirds of the instructions) PackedFloatFactor.
+  template <typename F>
+  static inline void WeightedPackedGradient(const float* G, std::int64_t base, std::int64_t dx,
+    std::int64_t dy, std::int64_t dz, const float* w, int stride, const F factor[4], float g[3])
+  {
+    using Word4 = std::uint32_t __attribute__((vector_size(16)));
+    using Int4 = std::int32_t __attribute__((vector_size(16)));
+    using Float4 = float __attribute__((vector_size(16)));
+    using Lanes = typename PackedFactorLanes<F>::Type;
+    const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
+      base + dx + dz, base + dy + dz, base + dx + dy + dz };
+    const Word4 up = { 22, 12, 2, 22 }; // lane 3 (never used) decodes x again, times 0
+    Lanes f;
+    std::memcpy(&f, factor, sizeof(f));
+    Float4 sum = { 0, 0, 0, 0 };
+    for (int k = 0; k < 8; ++k)
+    {
+      std::uint32_t word;
+      std::memcpy(&word, G + o[k], sizeof(word));
+      const Int4 e = reinterpret_cast<Int4>(Word4{ word, word, word, word } << up) >> 22;
+      const Float4 gk = __builtin_convertvector(__builtin_convertvector(e, Lanes) * f, Float4);
+      sum += w[k * stride] * gk;
+    }
+    g[0] = sum[0];
+    g[1] = sum[1];
+    g[2] = sum[2];
+  }
+
   // Gradient() without stored gradients: the corners' gradients by the stored rule, weighted
   // and summed in the stored path's order, so both give the same bits.
   inline void GradientAtSample(const Cell& c, float g[3]) const
@@ -571,6 +745,12 @@ private:
   SampleGrid G;
   std::uint64_t OffsetBits;
   double InteriorFactor[3]; // GradientFactor over two spacings (0 along a flat axis)
+  // InteriorFactor, 0 where it is not finite, as WeightedPackedGradient's four lanes (the
+  // fourth 0); rounded to float; and whether the float ones decode to the same bits
+  // (PackedDecodesInFloat).
+  double PackedFactor[4];
+  float PackedFloatFactor[4];
+  bool PackedInFloat = false;
 };
 
 // The shading model of ShadingParameters in float, with what is constant along a ray (the

@@ -180,14 +180,19 @@ template <typename T>
 void CastTyped(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, double gradientUnit, bool reference, double referenceStep,
-  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
+  const float* gradient, bool packedGradient, double gradientUnit, bool reference,
+  double referenceStep, std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
   volume.Dims = { { scene.Dims[0], scene.Dims[1], scene.Dims[2] } };
   volume.Spacing = { { scene.Spacing[0], scene.Spacing[1], scene.Spacing[2] } };
   volume.Gradient = gradient;
+  if (gradient && packedGradient && !PackedGradients<T>::value)
+  {
+    throw std::invalid_argument("packed gradients are for data of at most 8 bits");
+  }
+  volume.PackedGradient = gradient && packedGradient;
   // No stored gradients but a unit: computed at the samples (see VolumeSamples).
   volume.GradientAtSamples = !gradient && gradientUnit > 0;
   volume.GradientUnit = gradientUnit > 0 ? gradientUnit : 1.0;
@@ -304,24 +309,26 @@ std::vector<float> CubeDensityTyped(
 
 template <typename T>
 void GradientsTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
-  std::vector<float>& g, double& gmax, double& unit, const int* maxBox, bool store)
+  std::vector<float>& g, double& gmax, double& unit, const int* maxBox, bool store, bool packed)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
+  volume.PackedGradient = packed;
   ComputeGradients(volume, g, gmax, unit, maxBox, store);
 }
 
 template <typename T>
 void GradientSlicesTyped(vtkDataArray* scalars, const int dims[3], const double spacing[3],
-  double lo, double hi, int axis, int first, int last, float* g, std::vector<double>& sliceMax,
-  double& unit, const int* maxBox)
+  double lo, double hi, int axis, int first, int last, float* g, bool packed,
+  std::vector<double>& sliceMax, double& unit, const int* maxBox)
 {
   VolumeSamples<T> volume;
   volume.Data = static_cast<const T*>(scalars->GetVoidPointer(0));
   volume.Dims = { { dims[0], dims[1], dims[2] } };
   volume.Spacing = { { spacing[0], spacing[1], spacing[2] } };
+  volume.PackedGradient = packed;
   ComputeGradientSlices(volume, lo, hi, axis, first, last, g, sliceMax, unit, maxBox);
 }
 } // anonymous namespace
@@ -495,8 +502,8 @@ ShadingParameters MakeShading(
 void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, double gradientUnit, bool reference, double referenceStep,
-  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
+  const float* gradient, bool packedGradient, double gradientUnit, bool reference,
+  double referenceStep, std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& stats)
 {
   if (scene.Sparse)
   {
@@ -534,8 +541,9 @@ void CastScene(const Scene& scene, const ClassificationTables& tables,
   }
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options,
-      maxDistance, gradient, gradientUnit, reference, referenceStep, rgba, depth, stats));
+    vtkTemplateMacro(
+      CastTyped<VTK_TT>(scene, tables, shading, occupancy, bounds, geometry, options, maxDistance,
+        gradient, packedGradient, gradientUnit, reference, referenceStep, rgba, depth, stats));
   }
 }
 
@@ -652,8 +660,21 @@ std::vector<float> ComputeSceneCubeOpticalDensity(
   return {};
 }
 
+bool SceneGradientsPack(const Scene& scene)
+{
+  if (!scene.Sparse && scene.Scalars)
+  {
+    switch (scene.Scalars->GetDataType())
+    {
+      vtkTemplateMacro(return PackedGradients<VTK_TT>::value);
+    }
+  }
+  return false;
+}
+
 void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int axis, int first,
-  int last, float* gradient, std::vector<double>& sliceMax, double& unit, const int* maxBox)
+  int last, float* gradient, bool packed, std::vector<double>& sliceMax, double& unit,
+  const int* maxBox)
 {
   if (scene.Sparse)
   {
@@ -671,12 +692,12 @@ void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi, int ax
   switch (scene.Scalars->GetDataType())
   {
     vtkTemplateMacro(GradientSlicesTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, lo, hi,
-      axis, first, last, gradient, sliceMax, unit, maxBox));
+      axis, first, last, gradient, packed, sliceMax, unit, maxBox));
   }
 }
 
 void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, double& maxMagnitude,
-  double& unit, const int* maxBox, bool store)
+  double& unit, const int* maxBox, bool store, bool packed)
 {
   if (scene.Sparse)
   {
@@ -695,8 +716,8 @@ void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient, dou
   }
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(GradientsTyped<VTK_TT>(
-      scene.Scalars, scene.Dims, scene.Spacing, gradient, maxMagnitude, unit, maxBox, store));
+    vtkTemplateMacro(GradientsTyped<VTK_TT>(scene.Scalars, scene.Dims, scene.Spacing, gradient,
+      maxMagnitude, unit, maxBox, store, packed));
   }
 }
 

@@ -135,13 +135,15 @@ VTKPARCRENDERING_EXPORT void SampleColors(
   vtkColorTransferFunction* function, double x0, double dx, int size, float* table);
 
 /// CastRays (or, with `reference`, ReferenceCast at `referenceStep` voxels) of the scene's scalars;
-/// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit); null
-/// with a unit > 0: gradients computed at the samples; a unit of 0: no gradients.
+/// `gradient` (or null) is in units of `gradientUnit` (see VolumeSamples::GradientUnit), packed
+/// or not as `packedGradient` says (VolumeSamples::PackedGradient); null with a unit > 0:
+/// gradients computed at the samples; a unit of 0: no gradients.
 VTKPARCRENDERING_EXPORT void CastScene(const Scene& scene, const ClassificationTables& tables,
   const ShadingParameters& shading, const Occupancy& occupancy, const RayBounds* bounds,
   const RayGeometry& geometry, const CastOptions& options, const float* maxDistance,
-  const float* gradient, double gradientUnit, bool reference, double referenceStep,
-  std::vector<float>& rgba, std::vector<float>& depth, CastStatistics& statistics);
+  const float* gradient, bool packedGradient, double gradientUnit, bool reference,
+  double referenceStep, std::vector<float>& rgba, std::vector<float>& depth,
+  CastStatistics& statistics);
 /**
  * A sparse input's own cube ranges (the source computed them from its tree), checked to be
  * those of `lattice` at sample `origin` of the input: what the mapper classifies, without a
@@ -175,14 +177,20 @@ VTKPARCRENDERING_EXPORT std::vector<float> ComputeSceneCubeOpticalDensity(
   const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy);
 /// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
 /// over `maxBox` (the samples a piece owns; null: all); without `store` only the magnitude and
-/// the unit (see ComputeGradients).
+/// the unit (see ComputeGradients); `packed`: one packed word per voxel
+/// (VolumeSamples::PackedGradient; SceneGradientsPack), else 3 floats.
 VTKPARCRENDERING_EXPORT void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient,
-  double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true);
+  double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true,
+  bool packed = false);
+/// Whether the scene's gradients can be stored packed (dense data of at most 8 bits:
+/// PackedGradients).
+VTKPARCRENDERING_EXPORT bool SceneGradientsPack(const Scene& scene);
 /// ComputeGradientSlices of the scene's scalars (see vtkPARCSampling.h): the slices
-/// [first, last] along `axis` in the unit of finite data within [lo, hi].
+/// [first, last] along `axis` in the unit of finite data within [lo, hi], packed or not as
+/// `packed` says.
 VTKPARCRENDERING_EXPORT void ComputeSceneGradientSlices(const Scene& scene, double lo, double hi,
-  int axis, int first, int last, float* gradient, std::vector<double>& sliceMax, double& unit,
-  const int* maxBox = nullptr);
+  int axis, int first, int last, float* gradient, bool packed, std::vector<double>& sliceMax,
+  double& unit, const int* maxBox = nullptr);
 
 } // namespace vtkparc
 

@@ -71,6 +71,11 @@ vtkCxxSetObjectMacro(vtkParallelRayCastMapper, Controller, vtkMultiProcessContro
 namespace
 {
 using Clock = std::chrono::steady_clock;
+
+// Float gradient stores of 8-bit data larger than this are packed (see PrepareVoxels): about
+// what stays in this class of machine's caches.
+constexpr double PackGradientsAbove = 32.0 * 1024 * 1024;
+
 double Milliseconds(Clock::time_point a)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
@@ -274,6 +279,7 @@ public:
   double GradientMax = 0;
   double GradientUnit = 1; // world gradient of one stored unit (a power of two)
   bool HaveGradient = false;
+  bool GradientPacked = false; // Gradient holds packed words (VolumeSamples::PackedGradient)
 
   // ---- classification, rebuilt when the transfer functions, the step or the range change
   vtkMTimeType ClassifiedTime = 0;
@@ -1090,8 +1096,8 @@ std::string vtkParallelRayCastMapper::vtkInternals::CastImage(vtkRenderer* ren, 
       vtkparc::CastScene(scene, this->Tables, shading, this->Occupancy,
         skip ? &this->Bounds : nullptr, g, options, this->MaxDistance,
         this->Gradient.empty() ? nullptr : this->Gradient.data() + this->GradientOffset,
-        this->HaveGradient ? this->GradientUnit : 0.0, self->UseReferenceIntegrator,
-        self->ReferenceStep, image.RGBA, image.Depth, stats);
+        this->GradientPacked, this->HaveGradient ? this->GradientUnit : 0.0,
+        self->UseReferenceIntegrator, self->ReferenceStep, image.RGBA, image.Depth, stats);
     }
     catch (const std::exception& e)
     {
@@ -2535,9 +2541,21 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
       }
       // Stored within the memory limit; beyond it the caster computes them at the shaded
       // samples by the same rule (the same picture; see VolumeSamples::GradientAtSamples).
-      const double bytes = 3.0 * sizeof(float) * scene.Dims[0] * scene.Dims[1] * scene.Dims[2];
-      const bool store = !scene.Sparse && bytes <= self->MaximumGradientMemory * 1024 * 1024;
-      if (needGradient && (inputChanged || !this->HaveGradient || store != !this->Gradient.empty()))
+      // 8-bit data stores them packed (a third of the memory, the same bits) where 3 floats
+      // a voxel would not stay in cache, and where only packed ones fit the limit: packed
+      // words take more arithmetic per sample and fewer cache misses. Measured, bench_ab.py,
+      // shaded random scenes, 384^2, one thread: engine (100 MB of floats) 0.94-0.96x the
+      // float store's frame time packed, neghip (3 MB) 1.14-1.29x.
+      const double voxels = static_cast<double>(scene.Dims[0]) * scene.Dims[1] * scene.Dims[2];
+      const double limit = self->MaximumGradientMemory * 1024 * 1024;
+      const double floatBytes = 3 * sizeof(float) * voxels;
+      const bool pack = vtkparc::SceneGradientsPack(scene) &&
+        (floatBytes > PackGradientsAbove || floatBytes > limit);
+      const int words = vtkparc::GradientWordsPerVoxel(pack);
+      const bool store = !scene.Sparse && words * sizeof(float) * voxels <= limit;
+      if (needGradient &&
+        (inputChanged || !this->HaveGradient || store != !this->Gradient.empty() ||
+          (store && pack != this->GradientPacked)))
       {
         int owned[6];
         const int* ext = scene.Input->GetExtent();
@@ -2561,15 +2579,15 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
           std::vector<double> sliceMax(dims[axis], 0.0), none;
           double unit = 1;
           vtkparc::ComputeSceneGradientSlices(
-            scene, range[0], range[1], axis, 0, -1, nullptr, none, unit); // the unit only
+            scene, range[0], range[1], axis, 0, -1, nullptr, false, none, unit); // the unit only
           const bool keep = carry && this->HaveGradient && unit == this->GradientUnit &&
-            store == !this->Gradient.empty();
+            store == !this->Gradient.empty() && pack == this->GradientPacked;
           const float* from =
             this->Gradient.empty() ? nullptr : this->Gradient.data() + this->GradientOffset;
           // Along z the store holds whole planes with room on either side: a move within it
           // leaves every shared slice in place. Otherwise (or when it does not fit) a new store.
           const std::size_t slice =
-            3 * static_cast<std::size_t>(dims[(axis + 1) % 3]) * dims[(axis + 2) % 3];
+            words * static_cast<std::size_t>(dims[(axis + 1) % 3]) * dims[(axis + 2) % 3];
           std::vector<float> next;
           float* to = nullptr;
           int storeFirst = ext[2 * axis];
@@ -2606,13 +2624,13 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
           {
             std::vector<double> part;
             vtkparc::ComputeSceneGradientSlices(
-              scene, range[0], range[1], axis, first, last, to, part, unit, box);
+              scene, range[0], range[1], axis, first, last, to, pack, part, unit, box);
             std::copy(part.begin(), part.end(), sliceMax.begin() + first);
           };
           if (keep)
           {
-            vtkparc::CarryGradients(
-              this->Move, from, this->GradientSliceMax, this->Dims, to, sliceMax, dims, compute);
+            vtkparc::CarryGradients(this->Move, from, this->GradientSliceMax, this->Dims, to,
+              sliceMax, dims, words * sizeof(float), compute);
           }
           else
           {
@@ -2635,15 +2653,17 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
         else
         {
           vtkparc::ComputeSceneGradients(
-            scene, this->Gradient, this->GradientMax, this->GradientUnit, nullptr, store);
+            scene, this->Gradient, this->GradientMax, this->GradientUnit, nullptr, store, pack);
           this->GradientOffset = 0;
         }
         this->HaveGradient = true;
+        this->GradientPacked = store && pack;
         self->GradientMemory = static_cast<vtkIdType>(this->Gradient.size() * sizeof(float));
       }
       else if (inputChanged)
       {
         this->HaveGradient = false;
+        this->GradientPacked = false;
         this->Gradient = std::vector<float>();
         this->GradientOffset = 0;
         this->GradientSliceMax.clear();

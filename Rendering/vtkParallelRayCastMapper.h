@@ -194,10 +194,12 @@ public:
   ///@{
   /**
    * Shading and gradient opacity need the gradient at each visible sample. Up to this many
-   * megabytes (per rank) the mapper keeps a per-voxel gradient table (12 bytes per voxel of
-   * the input piece), beyond it (and at 0) it computes the gradients at the samples from the
-   * voxels, by the same rule and to the same bits: no memory per voxel, about 2.3 times the
-   * casting work per shaded sample (CT head, 512^2). Default 1024.
+   * megabytes (per rank) the mapper keeps a per-voxel gradient table of the input piece: 12
+   * bytes per voxel, or for 8-bit data 4 (its differences packed into one word) where 12
+   * would exceed 32 MB (beyond a cache, where packed words sample faster) or this limit.
+   * Beyond the limit (and at 0) it computes the gradients at the samples from the voxels:
+   * no memory per voxel, and about 2.3 times the casting work per shaded sample (CT head,
+   * 512^2). All three give the same bits. Default 1024.
    */
   vtkSetClampMacro(MaximumGradientMemory, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(MaximumGradientMemory, double);

@@ -35,6 +35,8 @@ std::vector<T> RandomVolume(std::mt19937& rng, const std::array<int, 3>& dims)
 {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<T> v(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]);
+  // 8-bit data: the blobs scaled into its range.
+  const double scale = std::min(1.0, static_cast<double>(std::numeric_limits<T>::max()) / 3400);
   double c[3][3], r[3];
   for (int b = 0; b < 3; ++b)
   {
@@ -57,7 +59,7 @@ std::vector<T> RandomVolume(std::mt19937& rng, const std::array<int, 3>& dims)
           s += 3000 * std::exp(-d * d);
         }
         v[x + static_cast<std::size_t>(dims[0]) * (y + static_cast<std::size_t>(dims[1]) * z)] =
-          static_cast<T>(s);
+          static_cast<T>(s * scale);
       }
     }
   }
@@ -82,14 +84,17 @@ struct Piece
   std::vector<double> SliceMax;
   double Unit = 0;
   CellMask Mask;
+  bool Packed = false; // gradients stored packed (8-bit data)
 
   VolumeSamples<T> Volume() const
   {
     VolumeSamples<T> v;
     v.Data = this->Data.data();
     v.Dims = this->Dims;
+    v.PackedGradient = this->Packed;
     return v;
   }
+  std::size_t GradientBytes() const { return GradientWordsPerVoxel(this->Packed) * sizeof(float); }
   SampleBlock<T> Block() const
   {
     SampleBlock<T> b;
@@ -150,7 +155,7 @@ void Derive(Piece<T>& p, const ClassificationTables& tables, const OpacitySuppor
 {
   ComputeCubeRanges(p.Block(), { { 0, 0, 0 } }, p.Cubes.Lattice.CubeDims, p.Ranges);
   ClassifyCubes(p.Ranges, support, p.Cubes.NonEmpty);
-  p.Gradient.assign(store ? 3 * p.Data.size() : 0, 0.0f);
+  p.Gradient.assign(store ? GradientWordsPerVoxel(p.Packed) * p.Data.size() : 0, 0.0f);
   ComputeGradientSlices(p.Volume(), lo, hi, axis, 0, p.Dims[axis] - 1,
     store ? p.Gradient.data() : nullptr, p.SliceMax, p.Unit);
   BuildCellMask(p.Volume(), tables, p.Cubes, p.Mask);
@@ -234,6 +239,9 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
 
     Piece<T> before = Cut(layout, data, dims, f, e, ghost);
     Piece<T> fresh = Cut(layout, data, dims, f2, e2, ghost2);
+    // 8-bit data: packed or float gradients, the same form for all three pieces.
+    const bool packed = PackedGradients<T>::value && rng() % 2 == 0;
+    before.Packed = fresh.Packed = packed;
     Derive(before, tables, support, lo, hi, axis, store);
     Derive(fresh, tables, support, lo, hi, axis, store);
     const PieceMove move = PieceMove::Between(layout, f, e, before.Input, f2, e2, fresh.Input);
@@ -260,10 +268,11 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
       (e2 - f2) - std::max(0, kept[1] - kept[0]));
     ClassifyCubes(moved.Ranges, support, moved.Cubes.NonEmpty);
 
-    moved.Gradient.assign(store ? 3 * moved.Data.size() : 0, 0.0f);
+    moved.Packed = packed;
+    moved.Gradient.assign(store ? GradientWordsPerVoxel(packed) * moved.Data.size() : 0, 0.0f);
     moved.SliceMax.assign(moved.Dims[axis], -1.0);
     CarryGradients(move, store ? before.Gradient.data() : nullptr, before.SliceMax, before.Dims,
-      store ? moved.Gradient.data() : nullptr, moved.SliceMax, moved.Dims,
+      store ? moved.Gradient.data() : nullptr, moved.SliceMax, moved.Dims, moved.GradientBytes(),
       [&](int s0, int s1)
       {
         std::vector<double> part;
@@ -314,7 +323,7 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
     {
       std::vector<float> naive = fresh.Gradient;
       CopySlices(before.Gradient.data(), before.Dims, move.OldFirst, naive.data(), fresh.Dims,
-        move.NewFirst, axis, o0, o1, 3 * sizeof(float));
+        move.NewFirst, axis, o0, o1, fresh.GradientBytes());
       naiveGradientDiffers += naive != fresh.Gradient;
     }
     if (carriedMask && !fresh.Mask.IsEmpty() && o0 < o1)
@@ -333,26 +342,29 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
 }
 
 // ComputeGradientSlices over every slice, in the unit of the piece's own range, is
-// ComputeGradients bit for bit (the one rule), and its maxima over a box are that box's.
+// ComputeGradients bit for bit (the one rule), and its maxima over a box are that box's; for
+// packed stores (8-bit data) too.
+template <typename T>
 void TestSlicesAreTheRule(std::mt19937& rng)
 {
   for (int n = 0; n < 20; ++n)
   {
     const std::array<int, 3> dims{ { 2 + static_cast<int>(rng() % 9),
       2 + static_cast<int>(rng() % 9), 2 + static_cast<int>(rng() % 9) } };
-    const std::vector<float> data = RandomVolume<float>(rng, dims);
-    VolumeSamples<float> v;
+    const std::vector<T> data = RandomVolume<T>(rng, dims);
+    VolumeSamples<T> v;
     v.Data = data.data();
     v.Dims = dims;
+    v.PackedGradient = PackedGradients<T>::value && n % 2 == 0;
     v.Spacing = { { 0.5 + rng() % 3, 1.0, 0.25 * (1 + rng() % 4) } };
     const int box[6] = { 0, dims[0] - 1, 1, dims[1] - 1, 0, dims[2] - 2 };
     std::vector<float> g;
     double maxMagnitude = 0, unit = 0;
     ComputeGradients(v, g, maxMagnitude, unit, box);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const float x : data)
+    for (const T x : data)
     {
-      if (std::isfinite(x))
+      if (std::isfinite(static_cast<double>(x)))
       {
         lo = std::min(lo, static_cast<double>(x));
         hi = std::max(hi, static_cast<double>(x));
@@ -407,9 +419,11 @@ void TestSlicesAreTheRule(std::mt19937& rng)
 int TestPARCPieceMove(int, char*[])
 {
   std::mt19937 rng(20240611);
-  TestSlicesAreTheRule(rng);
+  TestSlicesAreTheRule<float>(rng);
+  TestSlicesAreTheRule<unsigned char>(rng);
   int naiveGradient = 0, naiveMask = 0;
   TestMoves<unsigned short>(rng, 300, naiveGradient, naiveMask);
+  TestMoves<unsigned char>(rng, 150, naiveGradient, naiveMask);
   TestMoves<float>(rng, 150, naiveGradient, naiveMask);
   std::printf(
     "whole-overlap copies that would differ: gradients %d, masks %d\n", naiveGradient, naiveMask);

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -997,6 +998,151 @@ void TestGradientsAtSamples()
   }
 }
 
+// Packed stored gradients (8-bit data, PackedGradients: one word per voxel) give the float rule's
+// bits: a sampler reading them equals one computing the gradients at the samples, at random
+// positions of random 8-bit volumes (full-range noise, flat and two-sample axes, spacings of
+// powers of two, decoded in float, and spacings that are not, decoded in double; a foreign unit
+// as a piece of a larger range gets), trilinear and nearest; and so do whole shaded casts, in
+// both instruction sets.
+template <typename T>
+void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
+{
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  VolumeSamples<T> v;
+  const bool powers = n % 4 < 2;
+  for (int a = 0; a < 3; ++a)
+  {
+    v.Dims[a] = 1 + static_cast<int>(rng() % 6);
+    v.Spacing[a] = powers ? std::ldexp(1.0, static_cast<int>(rng() % 5) - 2) : 0.3 + 3.4 * u(rng);
+  }
+  std::vector<T> data(static_cast<std::size_t>(v.Dims[0]) * v.Dims[1] * v.Dims[2]);
+  for (T& x : data)
+  {
+    const int r = static_cast<int>(rng() % 10);
+    x = r == 0 ? std::numeric_limits<T>::min()
+      : r == 1 ? std::numeric_limits<T>::max()
+               : static_cast<T>(rng());
+  }
+  v.Data = data.data();
+  v.Linear = rng() % 3 != 0;
+  v.PackedGradient = true;
+  std::vector<float> stored;
+  double maxMagnitude = 0, unit = 1;
+  ComputeGradients(v, stored, maxMagnitude, unit);
+  PARC_CHECK(stored.size() == data.size() + 1, "case %d: %zu words for %zu voxels", n,
+    stored.size(), data.size());
+  VolumeSamples<T> atSamples = v;
+  v.Gradient = stored.data();
+  v.GradientUnit = atSamples.GradientUnit = std::ldexp(unit, static_cast<int>(rng() % 3));
+  atSamples.GradientAtSamples = true;
+  const Sampler<T> packed(v), computed(atSamples);
+  double factor[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    factor[a] = v.Dims[a] > 1 ? GradientFactor(2 * v.Spacing[a], 1.0 / v.GradientUnit) : 0.0;
+  }
+  const bool fast = PackedDecodesInFloat(factor);
+  inFloat += fast;
+  PARC_CHECK(fast || !powers, "case %d: power-of-two factors not decoded in float", n);
+  int differ = 0;
+  for (int i = 0; i < 300; ++i)
+  {
+    float p[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      // Some on the voxels and the border, the rest anywhere in the volume.
+      const double x = i % 4 == 0 ? std::floor(u(rng) * v.Dims[a]) : u(rng) * (v.Dims[a] - 1);
+      p[a] = static_cast<float>(std::min(x, v.Dims[a] - 1.0));
+    }
+    const Cell c = packed.Locate(p);
+    float a[3], b[3];
+    packed.Gradient(c, a);
+    computed.Gradient(c, b);
+    differ += std::memcmp(a, b, sizeof(a)) != 0;
+  }
+  PARC_CHECK(differ == 0,
+    "case %d (%d x %d x %d, %s): %d of 300 packed gradients differ from the rule", n, v.Dims[0],
+    v.Dims[1], v.Dims[2], v.Linear ? "trilinear" : "nearest", differ);
+}
+
+void TestPackedGradients()
+{
+  std::mt19937 rng(20261217);
+  int inFloat = 0;
+  for (int n = 0; n < 80; ++n)
+  {
+    if (n % 2)
+    {
+      CheckPackedSampler<unsigned char>(rng, n, inFloat);
+    }
+    else
+    {
+      CheckPackedSampler<signed char>(rng, n, inFloat);
+    }
+  }
+  // Both decodings were taken (half the cases have power-of-two spacings).
+  std::printf("packed gradients: %d of 80 random volumes decoded in float\n", inFloat);
+  PARC_CHECK(inFloat >= 40 && inFloat < 80, "%d of 80 volumes decoded in float", inFloat);
+  // Packed gradients of wider data are refused, not written as garbage.
+  {
+    Setup s(3, 0.5);
+    s.Volume.PackedGradient = true;
+    std::vector<float> g;
+    double maxMagnitude = 0, unit = 1;
+    bool threw = false;
+    try
+    {
+      ComputeGradients(s.Volume, g, maxMagnitude, unit);
+    }
+    catch (const std::invalid_argument&)
+    {
+      threw = true;
+    }
+    PARC_CHECK(threw && g.empty(), "packed gradients of 16-bit data were not refused");
+  }
+  // Whole shaded casts of the blobs brought to 8 bits (the same cubes and tables).
+  for (int variant = 0; variant < 2; ++variant)
+  {
+    Setup s(3, 0.5, true);
+    std::vector<unsigned char> data8(s.Samples.size());
+    for (std::size_t i = 0; i < data8.size(); ++i)
+    {
+      data8[i] = static_cast<unsigned char>(std::min(255, s.Samples[i] / 5));
+    }
+    VolumeSamples<unsigned char> v;
+    v.Data = data8.data();
+    v.Dims = s.Volume.Dims;
+    v.Spacing =
+      variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
+    v.PackedGradient = true;
+    s.Tables.ScalarMax = 260;
+    s.Shading.Enabled = true;
+    std::vector<float> stored;
+    double maxMagnitude = 0, unit = 1;
+    ComputeGradients(v, stored, maxMagnitude, unit);
+    v.GradientUnit = unit;
+    const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
+    const RayGeometry g = MakeGeometry(true, eye, target, 72);
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions o;
+    o.SampleDistance = 0.5;
+    std::vector<float> a, b, da, db;
+    CastStatistics sa, sb;
+    v.Gradient = stored.data();
+    CastRays(v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, a, da, sa);
+    CheckInstructionSets(
+      "shaded, packed gradients", v, s.Tables, s.Shading, s.Occ, &bounds, g, o, a, da);
+    v.Gradient = nullptr;
+    v.GradientAtSamples = true;
+    CastRays(v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, b, db, sb);
+    PARC_CHECK(a == b && da == db && sa.VisibleSamples > 1000,
+      "spacing %d: packed gradients' cast differs from the one at the samples (max %g, %lld "
+      "visible samples)",
+      variant, MaxDifference(a, b), static_cast<long long>(sa.VisibleSamples));
+  }
+}
+
 // Pre-integrated classification (vtkPARCPreIntegration.h) keeps the plain integrator's rules,
 // on seeded random transfer functions over the blobs: skipping on = off, any thread count
 // bitwise, termination bounded, pieces split by sample windows = the whole (the segment that
@@ -1601,6 +1747,7 @@ int TestPARCRayCaster(int, char*[])
   TestCellMask();
   TestMarchEqualsWalk();
   TestGradientsAtSamples();
+  TestPackedGradients();
   TestShadingFactors();
   TestPreIntegratedSkipping();
   TestPreIntegratedThreads();

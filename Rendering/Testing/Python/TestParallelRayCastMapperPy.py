@@ -200,6 +200,33 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         self.assertTrue(np.array_equal(stored, self.render_rgba(mapper, rw)))
         self.assertGreater(mapper.GetGradientMemory(), 0)
 
+    def test_packed_gradients_of_8_bit_data(self):
+        # 8-bit data keeps 3 floats per voxel while they stay in cache (neghip's 3 MB), one
+        # packed word (4 bytes, not 12) where only that fits the memory limit, and none at a
+        # limit of 0: the same bits each time; shaded, with gradient opacity.
+        data = neghip()
+        prop = neghip_property()
+        prop.ShadeOn()
+        gradient = vtkPiecewiseFunction()
+        gradient.AddPoint(0, 0.3)
+        gradient.AddPoint(40, 1.0)
+        prop.SetGradientOpacity(gradient)
+        mapper, ren, rw = scene(data, prop, 160)
+        ren.ResetCamera()
+        ren.GetActiveCamera().Elevation(25)
+        voxels = data.GetNumberOfPoints()
+        floats = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 4 * (3 * voxels + 1))
+        mapper.SetMaximumGradientMemory(2.0)  # MB: 3 MB of floats do not fit, 1 MB packed does
+        packed = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 4 * (voxels + 1))
+        mapper.SetMaximumGradientMemory(0)
+        at_samples = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 0)
+        self.assertTrue(np.array_equal(floats, packed))
+        self.assertTrue(np.array_equal(floats, at_samples))
+        self.assertGreater(floats[:, 3].max(), 0.5)
+
     def test_screenshot_is_the_float_image_over_what_was_drawn(self):
         # Ray (i, j) goes through pixel (i, j)'s centre and the display draws texel (i, j) on
         # that pixel, premultiplied over what is there: the window is the float image over the
