@@ -946,6 +946,42 @@ void TestCellMask()
   }
 }
 
+// Shaded casts of `v` through `s`'s cubes, tables and shading, in one perspective view: with
+// the stored gradients `stored` and with gradients at the samples, each in both instruction
+// sets (CheckInstructionSets).
+struct StoredAndAtSamples
+{
+  std::vector<float> Stored, AtSamples, StoredDepth, AtSamplesDepth;
+  std::int64_t Visible = 0; // visible samples of the stored cast
+  bool Same() const { return Stored == AtSamples && StoredDepth == AtSamplesDepth; }
+};
+
+template <typename T>
+StoredAndAtSamples CastStoredAndAtSamples(
+  VolumeSamples<T> v, const std::vector<float>& stored, const Setup& s)
+{
+  const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
+  const RayGeometry g = MakeGeometry(true, eye, target, 72);
+  RayBounds bounds;
+  ScanConvert(s.Occ, g, bounds);
+  CastOptions o;
+  o.SampleDistance = 0.5;
+  StoredAndAtSamples c;
+  CastStatistics sa, sb;
+  v.Gradient = stored.data();
+  CastRays(v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, c.Stored, c.StoredDepth, sa);
+  CheckInstructionSets("shaded, stored gradients", v, s.Tables, s.Shading, s.Occ, &bounds, g, o,
+    c.Stored, c.StoredDepth);
+  v.Gradient = nullptr;
+  v.GradientAtSamples = true;
+  CastRays(
+    v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, c.AtSamples, c.AtSamplesDepth, sb);
+  CheckInstructionSets("shaded, gradients at the samples", v, s.Tables, s.Shading, s.Occ, &bounds,
+    g, o, c.AtSamples, c.AtSamplesDepth);
+  c.Visible = sa.VisibleSamples;
+  return c;
+}
+
 // Gradients computed at the samples are the stored ones, bit for bit: shaded and with gradient
 // opacity, trilinear and nearest, on the blobs (whose shell reaches the border planes) with
 // flat and anisotropic spacing.
@@ -976,24 +1012,10 @@ void TestGradientsAtSamples()
       PARC_CHECK(none.empty() && maxWithout == maxMagnitude && unitWithout == unit,
         "without storing: %zu gradients kept, max %g vs %g, unit %g vs %g", none.size(), maxWithout,
         maxMagnitude, unitWithout, unit);
-      const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
-      const RayGeometry g = MakeGeometry(true, eye, target, 72);
-      RayBounds bounds;
-      ScanConvert(s.Occ, g, bounds);
-      CastOptions o;
-      o.SampleDistance = 0.5;
-      std::vector<float> a, b, da, db;
-      CastStatistics sa, sb;
-      s.Volume.Gradient = stored.data();
-      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, a, da, sa);
-      s.Volume.Gradient = nullptr;
-      s.Volume.GradientAtSamples = true;
-      CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, b, db, sb);
-      CheckInstructionSets("shaded, gradients at the samples", s.Volume, s.Tables, s.Shading, s.Occ,
-        &bounds, g, o, b, db);
-      PARC_CHECK(a == b && da == db && sa.VisibleSamples > 0,
+      const StoredAndAtSamples c = CastStoredAndAtSamples(s.Volume, stored, s);
+      PARC_CHECK(c.Same() && c.Visible > 0,
         "%s spacing %d: gradients at the samples differ from the stored ones (max %g)",
-        linear ? "trilinear" : "nearest", variant, MaxDifference(a, b));
+        linear ? "trilinear" : "nearest", variant, MaxDifference(c.Stored, c.AtSamples));
     }
   }
 }
@@ -1121,25 +1143,11 @@ void TestPackedGradients()
     double maxMagnitude = 0, unit = 1;
     ComputeGradients(v, stored, maxMagnitude, unit);
     v.GradientUnit = unit;
-    const double eye[3] = { -40, 60, -70 }, target[3] = { 24, 20, 18 };
-    const RayGeometry g = MakeGeometry(true, eye, target, 72);
-    RayBounds bounds;
-    ScanConvert(s.Occ, g, bounds);
-    CastOptions o;
-    o.SampleDistance = 0.5;
-    std::vector<float> a, b, da, db;
-    CastStatistics sa, sb;
-    v.Gradient = stored.data();
-    CastRays(v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, a, da, sa);
-    CheckInstructionSets(
-      "shaded, packed gradients", v, s.Tables, s.Shading, s.Occ, &bounds, g, o, a, da);
-    v.Gradient = nullptr;
-    v.GradientAtSamples = true;
-    CastRays(v, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, b, db, sb);
-    PARC_CHECK(a == b && da == db && sa.VisibleSamples > 1000,
+    const StoredAndAtSamples c = CastStoredAndAtSamples(v, stored, s);
+    PARC_CHECK(c.Same() && c.Visible > 1000,
       "spacing %d: packed gradients' cast differs from the one at the samples (max %g, %lld "
       "visible samples)",
-      variant, MaxDifference(a, b), static_cast<long long>(sa.VisibleSamples));
+      variant, MaxDifference(c.Stored, c.AtSamples), static_cast<long long>(c.Visible));
   }
 }
 
