@@ -252,55 +252,80 @@ struct RayIntegrator
   }
 
 private:
+  // Form where T packs (PackedGradients); elsewhere there is only the float store, so every
+  // form is the float loop (no copies of the loop that could never run).
+  static constexpr GradientStoreForm Packable(GradientStoreForm form)
+  {
+    return PackedGradients<T>::value ? form : GradientStoreForm::Floats;
+  }
+
   void Take()
   {
     const bool masked = this->Cells && this->Tested;
     if (this->NeedGradient)
     {
-      masked ? this->TakeChunkFor<true, true>() : this->TakeChunkFor<true, false>();
+      switch (this->S.GetGradientStoreForm())
+      {
+        case GradientStoreForm::PackedFloatDecode:
+          this->TakeWithGradients<Packable(GradientStoreForm::PackedFloatDecode)>(masked);
+          break;
+        case GradientStoreForm::PackedDoubleDecode:
+          this->TakeWithGradients<Packable(GradientStoreForm::PackedDoubleDecode)>(masked);
+          break;
+        default:
+          this->TakeWithGradients<GradientStoreForm::Floats>(masked);
+      }
     }
     else
     {
-      masked ? this->TakeChunkFor<false, true>() : this->TakeChunkFor<false, false>();
+      masked ? this->TakeChunkFor<false, true, GradientStoreForm::Floats>()
+             : this->TakeChunkFor<false, false, GradientStoreForm::Floats>();
     }
     this->Pending = 0;
     this->Tested = false;
   }
 
-  // One copy per (gradient needed, cell mask present), so that neither test is in a loop.
-  // Everything the loops read is in locals: stores to the arrays and accumulators could
-  // otherwise alias the tables and members, and the compiler would reload them every sample.
-  // The chunk's passes in the copy for the CPU's instruction set (see UseAVX2).
-  template <bool Gradient, bool Masked>
+  template <GradientStoreForm Form>
+  void TakeWithGradients(bool masked)
+  {
+    masked ? this->TakeChunkFor<true, true, Form>() : this->TakeChunkFor<true, false, Form>();
+  }
+
+  // One copy per (gradient needed, cell mask present, gradient store form), so that none of
+  // these tests is in a loop. Everything the loops read is in locals: stores to the arrays and
+  // accumulators could otherwise alias the tables and members, and the compiler would reload
+  // them every sample. The chunk's passes in the copy for the CPU's instruction set (see
+  // UseAVX2).
+  template <bool Gradient, bool Masked, GradientStoreForm Form>
   void TakeChunkFor()
   {
 #if VTKPARC_HAVE_AVX2
     if (this->AVX2)
     {
-      this->TakeChunkAVX2<Gradient, Masked>();
+      this->TakeChunkAVX2<Gradient, Masked, Form>();
       return;
     }
 #endif
-    this->TakeChunkBaseline<Gradient, Masked>();
+    this->TakeChunkBaseline<Gradient, Masked, Form>();
   }
 
-  template <bool Gradient, bool Masked>
+  template <bool Gradient, bool Masked, GradientStoreForm Form>
   void TakeChunkBaseline()
   {
-    this->TakeChunk<Gradient, Masked, false>();
+    this->TakeChunk<Gradient, Masked, false, Form>();
   }
 
 #if VTKPARC_HAVE_AVX2
-  template <bool Gradient, bool Masked>
+  template <bool Gradient, bool Masked, GradientStoreForm Form>
   __attribute__((target("avx2"))) void TakeChunkAVX2()
   {
-    this->TakeChunk<Gradient, Masked, true>();
+    this->TakeChunk<Gradient, Masked, true, Form>();
   }
 #endif
 
   // Gathers: the AVX2 copy, which hands the classification of 8-bit x pairs to the gathering
   // pass (vtkPARCChunkPasses) where it applies; the same bits.
-  template <bool Gradient, bool Masked, bool Gathers>
+  template <bool Gradient, bool Masked, bool Gathers, GradientStoreForm Form>
   VTKPARC_SIMD_INLINE void TakeChunk()
   {
     const int n = this->Pending;
@@ -544,6 +569,7 @@ private:
     // composited sample by sample. A ray that stops inside a block has computed the gradients
     // of at most 7 samples it does not take.
     constexpr int Block = Gradient ? 8 : Chunk;
+    static_assert(Chunk % Block == 0, "a block's lanes lie inside the chunk's arrays");
     float Gx[Block], Gy[Block], Gz[Block], Length[Block], Diffuse[Block], Specular[Block];
     const Float4 light = this->Lighting.LightColor4();
     int j = 0;
@@ -553,19 +579,11 @@ private:
       if (Gradient)
       {
         float Weights[64]; // storedLinear: the block's corner weights (StoredGradientWeights8)
-        if (storedLinear && j1 - j0 == Block)
+        if (storedLinear)
         {
-          Sampler<T, Offset>::StoredGradientWeights8(fx + j0, fy + j0, fz + j0, Weights);
-        }
-        else if (storedLinear)
-        {
-          // A chunk's last, partial block: fractions past the kept samples are not written
-          // (their weights are never used, but arithmetic on stack garbage can be slow).
-          float tx[Block] = {}, ty[Block] = {}, tz[Block] = {};
-          std::copy(fx + j0, fx + j1, tx);
-          std::copy(fy + j0, fy + j1, ty);
-          std::copy(fz + j0, fz + j1, tz);
-          Sampler<T, Offset>::StoredGradientWeights8(tx, ty, tz, Weights);
+          // A chunk's last block may be partial; the fraction arrays hold Chunk lanes (blocks
+          // start at multiples of 8), so all 8 are readable.
+          Sampler<T, Offset>::StoredGradientWeights8(fx + j0, fy + j0, fz + j0, j1 - j0, Weights);
         }
         for (int k = 0; k < Block; ++k)
         {
@@ -581,7 +599,8 @@ private:
             }
             else if (storedLinear)
             {
-              this->S.WeightedGradient(storedGradient, base(jk), dx, dy, dz, Weights + k, 8, g);
+              this->S.template WeightedGradient<Form>(
+                storedGradient, base(jk), dx, dy, dz, Weights + k, 8, g);
             }
             else
             {

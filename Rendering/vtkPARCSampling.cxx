@@ -59,13 +59,13 @@ double GradientUnitFor(
   return unit;
 }
 
-// The gradient at voxel (x, y, z), `g` (VoxelGradient's), into the store at voxel index p, in
-// the form volume.PackedGradient says.
+// The gradient at voxel (x, y, z), `g` (VoxelGradient's), into the store at voxel index p,
+// packed or not (`packed`: StoresPacked(volume), read once per volume, outside the voxel loop).
 template <typename T>
-inline void StoreGradient(const VolumeSamples<T>& volume, int x, int y, int z, std::size_t p,
-  const float g[3], float* store)
+inline void StoreGradient(const VolumeSamples<T>& volume, bool packed, int x, int y, int z,
+  std::size_t p, const float g[3], float* store)
 {
-  if (PackedGradients<T>::value && volume.PackedGradient)
+  if (PackedGradients<T>::value && packed)
   {
     const std::uint32_t word = PackedVoxelGradient(volume, x, y, z);
     std::memcpy(store + p, &word, sizeof(word));
@@ -74,6 +74,13 @@ inline void StoreGradient(const VolumeSamples<T>& volume, int x, int y, int z, s
   {
     std::copy(g, g + 3, store + 3 * p);
   }
+}
+
+// Whether volume.PackedGradient asks for, and T allows, packed words.
+template <typename T>
+bool StoresPacked(const VolumeSamples<T>& volume)
+{
+  return PackedGradients<T>::value && volume.PackedGradient;
 }
 
 template <typename T>
@@ -94,11 +101,6 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
 {
   CheckGradientForm(volume);
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
-  int box[6] = { 0, nx - 1, 0, ny - 1, 0, nz - 1 };
-  if (maxBox)
-  {
-    std::copy(maxBox, maxBox + 6, box);
-  }
   const std::size_t n = static_cast<std::size_t>(nx) * ny * nz;
   if (store)
   {
@@ -138,41 +140,16 @@ void ComputeGradients(const VolumeSamples<T>& volume, std::vector<float>& gradie
     lo = std::min(lo, r[0]);
     hi = std::max(hi, r[1]);
   }
-  unit = GradientUnitFor(volume.Dims, volume.Spacing, lo, hi);
-  const double perUnit = 1.0 / unit; // a power of two: exact
-  std::vector<double> rowMax(nz, 0.0);
-  vtkSMPTools::For(0, nz,
-    [&](vtkIdType z0, vtkIdType z1)
-    {
-      for (vtkIdType z = z0; z < z1; ++z)
-      {
-        for (int y = 0; y < ny; ++y)
-        {
-          for (int x = 0; x < nx; ++x)
-          {
-            float g[3];
-            VoxelGradient(volume, x, y, static_cast<int>(z), perUnit, g);
-            if (store)
-            {
-              StoreGradient(volume, x, y, static_cast<int>(z),
-                x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient.data());
-            }
-            const double g0 = g[0], g1 = g[1], g2 = g[2];
-            if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
-              z <= box[5])
-            {
-              rowMax[z] = std::max(rowMax[z], std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
-            }
-          }
-        }
-      }
-    });
+  // The rule over every slice, with its interior written out (ComputeGradientSlices); the
+  // maxima per slice are in the unit already, and scaling by a power of two commutes with max.
+  std::vector<double> sliceMax;
+  ComputeGradientSlices(
+    volume, lo, hi, 2, 0, nz - 1, store ? gradient.data() : nullptr, sliceMax, unit, maxBox);
   maxMagnitude = 0;
-  for (double m : rowMax)
+  for (double m : sliceMax)
   {
     maxMagnitude = std::max(maxMagnitude, m);
   }
-  maxMagnitude *= unit;
 }
 
 //------------------------------------------------------------------------------
@@ -182,6 +159,7 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   const int* maxBox)
 {
   CheckGradientForm(volume);
+  const bool packed = StoresPacked(volume);
   const int nx = volume.Dims[0], ny = volume.Dims[1], nz = volume.Dims[2];
   if (axis < 0 || axis > 2 || first < 0 || last >= volume.Dims[axis])
   {
@@ -248,8 +226,8 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
             }
             if (store)
             {
-              StoreGradient(
-                volume, x, y, z, x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient);
+              StoreGradient(volume, packed, x, y, z,
+                x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient);
             }
             if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
               z <= box[5])

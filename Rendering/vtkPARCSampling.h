@@ -371,6 +371,19 @@ inline bool PackedDecodesInFloat(const double factor[3])
   return true;
 }
 
+/**
+ * The form of a gradient store as the sampler reads it, fixed for a cast: 3 floats per voxel,
+ * or packed words (PackedGradients) decoded in float (PackedDecodesInFloat) or in double. The
+ * fast integrator's sample loop takes it as a template parameter, so that each form has its
+ * own loop and no shaded sample tests it.
+ */
+enum class GradientStoreForm
+{
+  Floats,
+  PackedFloatDecode,
+  PackedDoubleDecode
+};
+
 /// The four lanes of WeightedPackedGradient's factors, in float or double.
 template <typename F>
 struct PackedFactorLanes;
@@ -513,8 +526,12 @@ public:
         std::isfinite(this->InteriorFactor[a]) ? this->InteriorFactor[a] : 0.0;
     }
     this->PackedFactor[3] = 0.0;
-    this->PackedInFloat =
-      PackedGradients<T>::value && v.PackedGradient && PackedDecodesInFloat(this->PackedFactor);
+    if (PackedGradients<T>::value && v.PackedGradient)
+    {
+      this->StoreForm = PackedDecodesInFloat(this->PackedFactor)
+        ? GradientStoreForm::PackedFloatDecode
+        : GradientStoreForm::PackedDoubleDecode;
+    }
     for (int a = 0; a < 4; ++a)
     {
       this->PackedFloatFactor[a] = static_cast<float>(this->PackedFactor[a]);
@@ -584,42 +601,59 @@ public:
     const float w[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
       (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
       (1 - fx) * fy * fz, fx * fy * fz };
-    this->WeightedGradient(G, c.Base, dx, dy, dz, w, 1, g);
+    switch (this->StoreForm)
+    {
+      case GradientStoreForm::PackedFloatDecode:
+        this->WeightedGradient<GradientStoreForm::PackedFloatDecode>(
+          G, c.Base, dx, dy, dz, w, 1, g);
+        break;
+      case GradientStoreForm::PackedDoubleDecode:
+        this->WeightedGradient<GradientStoreForm::PackedDoubleDecode>(
+          G, c.Base, dx, dy, dz, w, 1, g);
+        break;
+      default:
+        this->WeightedGradient<GradientStoreForm::Floats>(G, c.Base, dx, dy, dz, w, 1, g);
+    }
   }
 
+  /// The form of this volume's gradient store (Floats without one).
+  GradientStoreForm GetGradientStoreForm() const { return this->StoreForm; }
+
   /**
-   * Gradient()'s trilinear interpolation of the store `G` (in this volume's form) in
-   * the cell at `base`, with the corner weights w[0], w[stride], ..., w[7 * stride] (as
-   * Gradient() computes them, or StoredGradientWeights8()). Inline for the fast integrator's
-   * sample loop, which calls it for every shaded sample of stored gradients.
+   * Gradient()'s trilinear interpolation of the store `G` in the cell at `base`, with the
+   * corner weights w[0], w[stride], ..., w[7 * stride] (as Gradient() computes them, or
+   * StoredGradientWeights8()). `Form`: this volume's GetGradientStoreForm(), a template
+   * parameter for the fast integrator's sample loop, which calls it for every shaded sample of
+   * stored gradients.
    */
+  template <GradientStoreForm Form>
   inline void WeightedGradient(const float* G, std::int64_t base, std::int64_t dx, std::int64_t dy,
     std::int64_t dz, const float* w, int stride, float g[3]) const
   {
-    if (PackedGradients<T>::value && this->V.PackedGradient && this->PackedInFloat)
-    {
-      WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFloatFactor, g);
-    }
-    else if (PackedGradients<T>::value && this->V.PackedGradient)
-    {
-      WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFactor, g);
-    }
-    else
-    {
-      WeightedStoredGradient(G, base, dx, dy, dz, w, stride, g);
-    }
+    this->WeightedGradientIn(
+      std::integral_constant<GradientStoreForm, Form>(), G, base, dx, dy, dz, w, stride, g);
   }
 
-  /// StoredGradient()'s corner weights for the eight fractions fx[k], fy[k], fz[k], in vector
-  /// registers: w[8 * corner + k] is corner's weight for k, the same products in the same order.
+  /**
+   * WeightedGradient()'s corner weights for the fractions fx[k], fy[k], fz[k] of a block's
+   * first `count` samples (count <= 8), in vector registers: w[8 * corner + k] is corner's
+   * weight for k, the same products in the same order. fx[0..7] (and fy's, fz's) must be
+   * readable; the lanes from `count` on may hold anything (stale stack values of a partial
+   * block) and are taken as 0, since arithmetic on such values (denormals, say) can be slow.
+   */
   static inline void StoredGradientWeights8(
-    const float* fx, const float* fy, const float* fz, float w[64])
+    const float* fx, const float* fy, const float* fz, int count, float w[64])
   {
     using Float8 = float __attribute__((vector_size(32)));
-    Float8 x, y, z;
-    std::memcpy(&x, fx, sizeof(x));
-    std::memcpy(&y, fy, sizeof(y));
-    std::memcpy(&z, fz, sizeof(z));
+    using Int8 = std::int32_t __attribute__((vector_size(32)));
+    const Int8 lane = { 0, 1, 2, 3, 4, 5, 6, 7 };
+    const Int8 used = lane < count; // all ones in the block's lanes
+    Int8 xi, yi, zi;
+    std::memcpy(&xi, fx, sizeof(xi));
+    std::memcpy(&yi, fy, sizeof(yi));
+    std::memcpy(&zi, fz, sizeof(zi));
+    const Float8 x = reinterpret_cast<Float8>(xi & used), y = reinterpret_cast<Float8>(yi & used),
+                 z = reinterpret_cast<Float8>(zi & used);
     const Float8 ux = 1 - x, uy = 1 - y, uz = 1 - z;
     const Float8 c[8] = { ux * uy * uz, x * uy * uz, ux * y * uz, x * y * uz, ux * uy * z,
       x * uy * z, ux * y * z, x * y * z };
@@ -627,9 +661,13 @@ public:
   }
 
 private:
+  template <GradientStoreForm Form>
+  using FormTag = std::integral_constant<GradientStoreForm, Form>;
+
   // WeightedGradient() of float gradients (3 floats per voxel, the store padded by one float).
-  static inline void WeightedStoredGradient(const float* G, std::int64_t base, std::int64_t dx,
-    std::int64_t dy, std::int64_t dz, const float* w, int stride, float g[3])
+  inline void WeightedGradientIn(FormTag<GradientStoreForm::Floats>, const float* G,
+    std::int64_t base, std::int64_t dx, std::int64_t dy, std::int64_t dz, const float* w,
+    int stride, float g[3]) const
   {
     const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
       base + dx + dz, base + dy + dz, base + dx + dy + dz };
@@ -648,11 +686,24 @@ private:
     g[2] = sum[2];
   }
 
-  // WeightedGradient() of packed gradients (one word per voxel, PackedGradients): each corner
-  // decoded as UnpackGradient does, in vector registers (its fields sign-extended by two
-  // shifts, times the factors, rounded to float), then weighted and summed as the float
-  // store's are. `factor`: PackedFactor, or (PackedInFloat, where one float multiply gives the
-  // same bits, in about two thirds of the instructions) PackedFloatFactor.
+  // WeightedGradient() of packed gradients decoded in float (PackedDecodesInFloat: one float
+  // multiply gives the same bits, in about two thirds of the instructions) or in double.
+  inline void WeightedGradientIn(FormTag<GradientStoreForm::PackedFloatDecode>, const float* G,
+    std::int64_t base, std::int64_t dx, std::int64_t dy, std::int64_t dz, const float* w,
+    int stride, float g[3]) const
+  {
+    WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFloatFactor, g);
+  }
+  inline void WeightedGradientIn(FormTag<GradientStoreForm::PackedDoubleDecode>, const float* G,
+    std::int64_t base, std::int64_t dx, std::int64_t dy, std::int64_t dz, const float* w,
+    int stride, float g[3]) const
+  {
+    WeightedPackedGradient(G, base, dx, dy, dz, w, stride, this->PackedFactor, g);
+  }
+
+  // Packed gradients (one word per voxel, PackedGradients): each corner decoded as
+  // UnpackGradient does, in vector registers (its fields sign-extended by two shifts, times the
+  // factors `factor`, rounded to float), then weighted and summed as the float store's are.
   template <typename F>
   static inline void WeightedPackedGradient(const float* G, std::int64_t base, std::int64_t dx,
     std::int64_t dy, std::int64_t dz, const float* w, int stride, const F factor[4], float g[3])
@@ -746,11 +797,10 @@ private:
   std::uint64_t OffsetBits;
   double InteriorFactor[3]; // GradientFactor over two spacings (0 along a flat axis)
   // InteriorFactor, 0 where it is not finite, as WeightedPackedGradient's four lanes (the
-  // fourth 0); rounded to float; and whether the float ones decode to the same bits
-  // (PackedDecodesInFloat).
+  // fourth 0), and rounded to float (for PackedFloatDecode).
   double PackedFactor[4];
   float PackedFloatFactor[4];
-  bool PackedInFloat = false;
+  GradientStoreForm StoreForm = GradientStoreForm::Floats;
 };
 
 // The shading model of ShadingParameters in float, with what is constant along a ray (the
