@@ -352,29 +352,41 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
     }
   }
 
-  // Bounding rectangle of the pixels that meet anything.
-  bounds.X0 = W;
-  bounds.X1 = 0;
-  bounds.Y0 = H;
-  bounds.Y1 = 0;
+  // Bounding rectangle of the pixels that meet anything: per row its first and last such
+  // pixel, searched from both ends (the middle of a row is not visited), in locals (stores
+  // into `bounds` could alias the bounds arrays and be repeated for every pixel).
+  int x0 = W, x1 = 0, y0 = H, y1 = 0;
   for (int y = 0; y < H; ++y)
   {
-    for (int x = 0; x < W; ++x)
+    const float* front = bounds.Front.data() + static_cast<std::size_t>(y) * W;
+    const float* back = bounds.Back.data() + static_cast<std::size_t>(y) * W;
+    int first = 0;
+    while (first < W && !(front[first] <= back[first]))
     {
-      const std::size_t p = static_cast<std::size_t>(y) * W + x;
-      if (bounds.Front[p] <= bounds.Back[p])
-      {
-        bounds.X0 = std::min(bounds.X0, x);
-        bounds.X1 = std::max(bounds.X1, x + 1);
-        bounds.Y0 = std::min(bounds.Y0, y);
-        bounds.Y1 = std::max(bounds.Y1, y + 1);
-      }
+      ++first;
     }
+    if (first == W)
+    {
+      continue;
+    }
+    int last = W - 1;
+    while (!(front[last] <= back[last]))
+    {
+      --last;
+    }
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, last + 1);
+    y0 = std::min(y0, y);
+    y1 = y + 1;
   }
-  if (bounds.X0 >= bounds.X1)
+  if (x0 >= x1)
   {
-    bounds.X0 = bounds.X1 = bounds.Y0 = bounds.Y1 = 0;
+    x0 = x1 = y0 = y1 = 0;
   }
+  bounds.X0 = x0;
+  bounds.X1 = x1;
+  bounds.Y0 = y0;
+  bounds.Y1 = y1;
 }
 
 } // namespace vtkparc

@@ -255,6 +255,34 @@ void TestCubeWalk()
 // a non-empty cube gets bounds around that crossing (conservative), and a pixel whose ray meets
 // none is covered only next to one that does (the edges are widened by a hundredth of a pixel,
 // not by the face's bounding box).
+// RayBounds' rectangle is the smallest holding every pixel whose bounds meet (front <= back),
+// or empty (all 0) when none does: checked pixel by pixel.
+void CheckBoundingRectangle(const RayBounds& b, int round)
+{
+  int x0 = b.Width, x1 = 0, y0 = b.Height, y1 = 0;
+  for (int y = 0; y < b.Height; ++y)
+  {
+    for (int x = 0; x < b.Width; ++x)
+    {
+      const std::size_t p = static_cast<std::size_t>(y) * b.Width + x;
+      if (b.Front[p] <= b.Back[p])
+      {
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x + 1);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y + 1);
+      }
+    }
+  }
+  if (x0 >= x1)
+  {
+    x0 = x1 = y0 = y1 = 0;
+  }
+  PARC_CHECK(b.X0 == x0 && b.X1 == x1 && b.Y0 == y0 && b.Y1 == y1,
+    "round %d: bounding rectangle [%d, %d) x [%d, %d), the pixels' is [%d, %d) x [%d, %d)", round,
+    b.X0, b.X1, b.Y0, b.Y1, x0, x1, y0, y1);
+}
+
 void TestScanConversionBounds()
 {
   std::mt19937 rng(1613);
@@ -286,6 +314,7 @@ void TestScanConversionBounds()
     const RayGeometry g = MakeGeometry(perspective, eye, distance == 0 ? lookAt : target, 72);
     RayBounds bounds;
     ScanConvert(occ, g, bounds);
+    CheckBoundingRectangle(bounds, round);
     const int W = g.Width, H = g.Height;
     std::vector<std::uint8_t> hit(static_cast<std::size_t>(W) * H, 0);
     for (int p = 0; p < W * H; ++p)
