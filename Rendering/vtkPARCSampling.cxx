@@ -195,6 +195,11 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   const double factor[3] = { GradientFactor(2 * volume.Spacing[0], perUnit),
     GradientFactor(2 * volume.Spacing[1], perUnit),
     GradientFactor(2 * volume.Spacing[2], perUnit) };
+  // Along a flat axis the neighbours are the voxel itself (offset 0): its difference is 0 (or
+  // NaN for a non-finite float voxel), and the component +0 as the rule's (no span: 0).
+  const std::int64_t offsetY = ny > 1 ? strides[1] : 0, offsetZ = nz > 1 ? strides[2] : 0;
+  // The maxima are kept squared (sqrt is monotone and correctly rounded, so the square root of
+  // the largest squared magnitude is the largest magnitude): one square root per slice.
   vtkSMPTools::For(sub[4], sub[5] + 1,
     [&](vtkIdType z0, vtkIdType z1)
     {
@@ -204,39 +209,49 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
         double* m = zMax.data() + static_cast<std::size_t>(z - sub[4]) * perZ;
         for (int y = sub[2]; y <= sub[3]; ++y)
         {
-          const bool interiorRow =
-            (ny == 1 || (y >= 1 && y + 1 < ny)) && (nz == 1 || (z >= 1 && z + 1 < nz));
-          for (int x = sub[0]; x <= sub[1]; ++x)
+          const bool rowInBox = y >= box[2] && y <= box[3] && z >= box[4] && z <= box[5];
+          // The row's maxima: per x for slices along x, else the row's slice.
+          double* slot = axis == 0 ? m - first : m + (axis == 1 ? y - first : 0);
+          const int slotStep = axis == 0 ? 1 : 0;
+          const std::size_t row = nx * (y + static_cast<std::size_t>(ny) * z);
+          const auto keep = [&](int x, const float g[3])
           {
-            float g[3];
-            if (interiorRow && x >= 1 && x + 1 < nx)
-            {
-              const T* d = volume.Data + x + strides[1] * y + strides[2] * z;
-              for (int a = 0; a < 3; ++a)
-              {
-                // A flat axis: no neighbours, span 0, component 0.
-                g[a] = volume.Dims[a] > 1
-                  ? GradientComponent(Difference(d[strides[a]], d[-strides[a]]), factor[a])
-                  : 0.0f;
-              }
-            }
-            else
-            {
-              VoxelGradient(volume, x, y, z, perUnit, g);
-            }
             if (store)
             {
-              StoreGradient(volume, packed, x, y, z,
-                x + nx * (y + static_cast<std::size_t>(ny) * z), g, gradient);
+              StoreGradient(volume, packed, x, y, z, row + x, g, gradient);
             }
-            if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
-              z <= box[5])
+            if (rowInBox && x >= box[0] && x <= box[1])
             {
               const double g0 = g[0], g1 = g[1], g2 = g[2];
-              const int c[3] = { x, y, z };
-              double& slot = m[axis == 2 ? 0 : c[axis] - first];
-              slot = std::max(slot, std::sqrt(g0 * g0 + g1 * g1 + g2 * g2));
+              double& peak = slot[slotStep * x];
+              peak = std::max(peak, g0 * g0 + g1 * g1 + g2 * g2);
             }
+          };
+          // The row's interior [xa, xb]: every neighbour inside the volume (none where the row
+          // is on the border along y or z, or x is flat).
+          const bool interiorRow =
+            (ny == 1 || (y >= 1 && y + 1 < ny)) && (nz == 1 || (z >= 1 && z + 1 < nz));
+          const int xa = interiorRow ? std::max(sub[0], 1) : sub[1] + 1;
+          const int xb = interiorRow ? std::min(sub[1], nx - 2) : sub[1];
+          for (int x = sub[0]; x < std::min(xa, sub[1] + 1); ++x)
+          {
+            float g[3];
+            VoxelGradient(volume, x, y, z, perUnit, g);
+            keep(x, g);
+          }
+          const T* d = volume.Data + row;
+          for (int x = xa; x <= xb; ++x)
+          {
+            const float g[3] = { GradientComponent(Difference(d[x + 1], d[x - 1]), factor[0]),
+              GradientComponent(Difference(d[x + offsetY], d[x - offsetY]), factor[1]),
+              GradientComponent(Difference(d[x + offsetZ], d[x - offsetZ]), factor[2]) };
+            keep(x, g);
+          }
+          for (int x = std::max(xb + 1, xa); x <= sub[1]; ++x)
+          {
+            float g[3];
+            VoxelGradient(volume, x, y, z, perUnit, g);
+            keep(x, g);
           }
         }
       }
@@ -251,7 +266,7 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
   }
   for (double& m : sliceMax)
   {
-    m *= unit;
+    m = std::sqrt(m) * unit;
   }
 }
 

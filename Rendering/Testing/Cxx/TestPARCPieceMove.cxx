@@ -19,11 +19,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -347,17 +349,33 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
 template <typename T>
 void TestSlicesAreTheRule(std::mt19937& rng)
 {
-  for (int n = 0; n < 20; ++n)
+  for (int n = 0; n < 40; ++n)
   {
-    const std::array<int, 3> dims{ { 2 + static_cast<int>(rng() % 9),
-      2 + static_cast<int>(rng() % 9), 2 + static_cast<int>(rng() % 9) } };
-    const std::vector<T> data = RandomVolume<T>(rng, dims);
+    // 1 to 10 samples an axis: flat and two-sample axes too (no interior along them).
+    const std::array<int, 3> dims{ { 1 + static_cast<int>(rng() % 10),
+      1 + static_cast<int>(rng() % 10), 1 + static_cast<int>(rng() % 10) } };
+    std::vector<T> data = RandomVolume<T>(rng, dims);
+    if (std::is_floating_point<T>::value)
+    {
+      // Non-finite voxels: their differences are not finite, their components 0.
+      const T odd[3] = { std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(),
+        -std::numeric_limits<T>::infinity() };
+      for (int k = 0; k < 3; ++k)
+      {
+        data[rng() % data.size()] = odd[rng() % 3];
+      }
+    }
     VolumeSamples<T> v;
     v.Data = data.data();
     v.Dims = dims;
     v.PackedGradient = PackedGradients<T>::value && n % 2 == 0;
     v.Spacing = { { 0.5 + rng() % 3, 1.0, 0.25 * (1 + rng() % 4) } };
-    const int box[6] = { 0, dims[0] - 1, 1, dims[1] - 1, 0, dims[2] - 2 };
+    int box[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      box[2 * a] = static_cast<int>(rng() % dims[a]);
+      box[2 * a + 1] = box[2 * a] + static_cast<int>(rng() % (dims[a] - box[2 * a]));
+    }
     std::vector<float> g;
     double maxMagnitude = 0, unit = 0;
     ComputeGradients(v, g, maxMagnitude, unit, box);
@@ -370,17 +388,92 @@ void TestSlicesAreTheRule(std::mt19937& rng)
         hi = std::max(hi, static_cast<double>(x));
       }
     }
+    // The rule itself, voxel by voxel (VoxelGradient; packed, PackedVoxelGradient), and the
+    // largest magnitude over the box per slice along each axis, in the unit ComputeGradients
+    // picked.
+    const int words = GradientWordsPerVoxel(v.PackedGradient);
+    const double perUnit = 1.0 / unit;
+    std::vector<float> rule(g.size(), 0.0f);
+    std::array<std::vector<double>, 3> ruleMax;
+    for (int a = 0; a < 3; ++a)
+    {
+      ruleMax[a].assign(dims[a], 0.0);
+    }
+    for (int z = 0; z < dims[2]; ++z)
+    {
+      for (int y = 0; y < dims[1]; ++y)
+      {
+        for (int x = 0; x < dims[0]; ++x)
+        {
+          const std::size_t p = x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z);
+          float gv[3];
+          VoxelGradient(v, x, y, z, perUnit, gv);
+          if (v.PackedGradient)
+          {
+            const std::uint32_t word = PackedVoxelGradient(v, x, y, z);
+            std::memcpy(rule.data() + p, &word, sizeof(word));
+          }
+          else
+          {
+            std::copy(gv, gv + 3, rule.data() + 3 * p);
+          }
+          const int c[3] = { x, y, z };
+          if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] && z >= box[4] &&
+            z <= box[5])
+          {
+            const double g0 = gv[0], g1 = gv[1], g2 = gv[2];
+            for (int a = 0; a < 3; ++a)
+            {
+              ruleMax[a][c[a]] =
+                std::max(ruleMax[a][c[a]], std::sqrt(g0 * g0 + g1 * g1 + g2 * g2) * unit);
+            }
+          }
+        }
+      }
+    }
+    // Bytes, not floats: packed words need not be numbers, and -0 is not +0.
+    const auto same = [](const float* x, const float* y, std::size_t count)
+    { return std::memcmp(x, y, count * sizeof(float)) == 0; };
+    PARC_CHECK(g.size() == rule.size() && same(g.data(), rule.data(), g.size()),
+      "case %d: ComputeGradients' store is not the rule's", n);
+    const double m = *std::max_element(ruleMax[2].begin(), ruleMax[2].end());
+    PARC_CHECK(maxMagnitude == m, "case %d: ComputeGradients' maximum %g, the rule's %g", n,
+      maxMagnitude, m);
     for (int axis = 0; axis < 3; ++axis)
     {
+      // Random slices along the axis: only theirs are written.
+      const int first = static_cast<int>(rng() % dims[axis]);
+      const int last = first + static_cast<int>(rng() % (dims[axis] - first));
       std::vector<float> s(g.size(), 0.0f);
       std::vector<double> sliceMax;
       double u = 0;
-      ComputeGradientSlices(v, lo, hi, axis, 0, dims[axis] - 1, s.data(), sliceMax, u, box);
+      ComputeGradientSlices(v, lo, hi, axis, first, last, s.data(), sliceMax, u, box);
+      PARC_CHECK(u == unit, "case %d axis %d: unit %g, ComputeGradients' %g", n, axis, u, unit);
+      bool bits = true;
+      for (int z = 0; z < dims[2]; ++z)
+      {
+        for (int y = 0; y < dims[1]; ++y)
+        {
+          for (int x = 0; x < dims[0]; ++x)
+          {
+            const int c[3] = { x, y, z };
+            const std::size_t p =
+              words * (x + dims[0] * (y + static_cast<std::size_t>(dims[1]) * z));
+            const bool inside = c[axis] >= first && c[axis] <= last;
+            const float zero[3] = { 0, 0, 0 };
+            bits = bits && same(s.data() + p, inside ? rule.data() + p : zero, words);
+          }
+        }
+      }
+      PARC_CHECK(bits, "case %d axis %d slices %d..%d: not the rule's bits, or beyond them", n,
+        axis, first, last);
+      bool maxima = sliceMax.size() == static_cast<std::size_t>(last - first + 1);
+      for (int k = 0; maxima && k <= last - first; ++k)
+      {
+        maxima = sliceMax[k] == ruleMax[axis][first + k];
+      }
       PARC_CHECK(
-        u == unit && s == g, "case %d axis %d: not ComputeGradients' unit or bits", n, axis);
-      const double m = *std::max_element(sliceMax.begin(), sliceMax.end());
-      PARC_CHECK(m == maxMagnitude, "case %d axis %d: maximum %g, ComputeGradients' %g", n, axis, m,
-        maxMagnitude);
+        maxima, "case %d axis %d slices %d..%d: not the rule's maxima", n, axis, first, last);
     }
   }
   // Slices that do not fit are refused.
