@@ -74,7 +74,7 @@ using Clock = std::chrono::steady_clock;
 
 // Float gradient stores of 8-bit data larger than this are packed (see PrepareVoxels): about
 // where packed words stop costing time. Packed over float frame time, shaded random scenes,
-// one thread, 384^2: engine (100 MB of floats) 0.91 and 1.02 (two seeds, separate processes);
+// one thread, 384^2: engine (100 MB of floats) 0.91 and 0.95 (two seeds, separate processes);
 // hydrogen (25 MB) 0.85-1.08, median 1.01 over six seeds, and neghip (3 MB) 1.05-1.21 over
 // four (both forms in one process, frames alternating).
 constexpr double PackGradientsAbove = 32.0 * 1024 * 1024;
