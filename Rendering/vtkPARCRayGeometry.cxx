@@ -299,18 +299,6 @@ void RayGeometry::Prepare()
   this->PreparedFor = std::move(inputs);
 }
 
-void RayGeometry::PixelToNDC(double i, double j, double& x, double& y) const
-{
-  x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
-  y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
-}
-
-void RayGeometry::NDCToPixel(double x, double y, double& i, double& j) const
-{
-  i = (x + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
-  j = (y + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
-}
-
 void RayGeometry::WorldRay(int i, int j, double origin[3], double direction[3]) const
 {
   double x, y;

@@ -119,8 +119,17 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   int X0 = 0, Y0 = 0, Width = 1, Height = 1;
 
   /// Normalized device coordinates of pixel (i, j), and back (continuous pixel coordinates).
-  void PixelToNDC(double i, double j, double& x, double& y) const;
-  void NDCToPixel(double x, double y, double& i, double& j) const;
+  /// (Inline: scan conversion projects four corners of every face per frame.)
+  void PixelToNDC(double i, double j, double& x, double& y) const
+  {
+    x = 2.0 * (this->X0 + i + 0.5) / this->ViewportWidth - 1.0;
+    y = 2.0 * (this->Y0 + j + 0.5) / this->ViewportHeight - 1.0;
+  }
+  void NDCToPixel(double x, double y, double& i, double& j) const
+  {
+    i = (x + 1) * 0.5 * this->ViewportWidth - this->X0 - 0.5;
+    j = (y + 1) * 0.5 * this->ViewportHeight - this->Y0 - 0.5;
+  }
   /// World-space ray through pixel (i, j): origin and unit direction (double precision).
   void WorldRay(int i, int j, double origin[3], double direction[3]) const;
   /// The same ray in index space: position(t) = origin + t * direction, t in world units.
