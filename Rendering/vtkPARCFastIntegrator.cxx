@@ -888,13 +888,17 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           // the point where the ray enters the box, which may lie on either side of the plane.
           // (Taken where it lies in empty cubes too, it adds nothing: its ramp stays within
           // the values of the cubes it crosses.)
-          bool crossesIn = false;
+          // Likewise the segment from the ray's last sample to where it leaves the box, where
+          // the window ends there: the exit may lie past the plane, in the next piece, and the
+          // segment cross that piece's non-empty cubes (RayTraits::Leave).
+          bool crossesIn = false, crossesOut = false;
           if (options.SampleWindow)
           {
             crossesIn = crossing && options.SampleWindow[2 * p] >= kEntry;
+            crossesOut = crossing && options.SampleWindow[2 * p + 1] == kExit;
             kLo = std::max(kLo, options.SampleWindow[2 * p]);
             kHi = std::min(kHi, options.SampleWindow[2 * p + 1]);
-            if (kLo >= kHi || (!meets && !crossesIn))
+            if (kLo >= kHi || (!meets && !crossesIn && !crossesOut))
             {
               continue;
             }
@@ -908,7 +912,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             ray.Add(kLo, kHi);
             if (kHi == kExit)
             {
-              RayTraits<Ray>::Leave(ray, e1, kExit);
+              RayTraits<Ray>::Leave(ray, e1, kExit, true);
             }
             done = ray.Finish();
           }
@@ -980,7 +984,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             }
             if (kHi == kExit)
             {
-              RayTraits<Ray>::Leave(ray, e1, kExit);
+              RayTraits<Ray>::Leave(ray, e1, kExit, true);
             }
             done = ray.Finish();
           }
@@ -1002,6 +1006,9 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             const auto filled = [&cubes, nonEmpty]
             { return cubes.InLattice() && nonEmpty[cubes.GetCubeIndex()]; };
             const std::int64_t lastK = kHi - 1;
+            // Segments: whether a run reaches past the box's last sample, so that the segment
+            // from it to the exit crosses non-empty cubes (RayTraits::Leave).
+            bool pastLastSample = false;
             bool more = meets && cubes.InRange();
             while (more && !done)
             {
@@ -1051,6 +1058,8 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
                 done = ray.Add(k0, k1, !full);
                 nextK = k1;
               }
+              pastLastSample =
+                pastLastSample || runEnd + hair >= static_cast<double>(kExit - 1) * step - hair;
               // Past the empty cube that ended the run (a split run goes on from the cube at
               // hand).
               more = split || (!endsInside && !cubes.IsLast());
@@ -1061,7 +1070,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
             }
             if (kHi == kExit)
             {
-              RayTraits<Ray>::Leave(ray, e1, kExit);
+              RayTraits<Ray>::Leave(ray, e1, kExit, pastLastSample || crossesOut);
             }
             done = ray.Finish();
           }

@@ -69,8 +69,9 @@ struct RayTraits
   static constexpr bool Segments = false;
   /// The ray enters its box at distance `t`; `k` is its first sample there.
   static void Enter(Ray&, double, std::int64_t) {}
-  /// The ray leaves its box at distance `t`, after sample k - 1.
-  static void Leave(Ray&, double, std::int64_t) {}
+  /// The ray leaves its box at distance `t`, after sample k - 1; `crossed`: whether a run of
+  /// non-empty cubes reaches past that sample.
+  static void Leave(Ray&, double, std::int64_t, bool) {}
   /// Samples the ray's queue takes before it next composites (and may stop).
   static int Room(const Ray& ray) { return Ray::Chunk - ray.Pending; }
 };
@@ -267,18 +268,31 @@ struct PreIntegratedRay
   }
 
   /**
-   * The ray leaves its box at distance `t`, after sample k - 1: where that sample's segment
-   * was taken (skipping took the run up to it, or took everything), the part of a step after
-   * it, to the exit. Elsewhere that part lies in empty cubes and is transparent.
+   * The ray leaves its box at distance `t`, after sample k - 1: the part of a step after that
+   * sample, to the exit, where that sample's segment was taken (skipping took the run up to it,
+   * or took everything) or where a run of non-empty cubes reaches past it (`crossed`: a run
+   * between the last sample and the exit holds no sample, so no segment of Add's crosses it).
+   * Elsewhere that part lies in empty cubes and is transparent. (A ray with no sample in its
+   * box takes nothing, with skipping on and off alike.)
    */
-  void Leave(double t, std::int64_t k)
+  void Leave(double t, std::int64_t k, bool crossed)
   {
-    if (!this->Done && this->Last == k - 1)
+    if (this->Done || k - 1 < this->EntryK || (this->Last != k - 1 && !crossed))
     {
-      this->Queue(
-        static_cast<float>(t), Back, static_cast<float>((t - this->Distance(k - 1)) / this->Step));
-      this->Last = k; // (past every sample: nothing more follows)
+      return;
     }
+    if (this->Last != k - 1)
+    {
+      // A new run, as Add starts one: the sample before the front, and the front.
+      if (k - 2 >= this->EntryK)
+      {
+        this->Queue(this->Distance(k - 2), Before, 1.0f);
+      }
+      this->Queue(this->Distance(k - 1), Front, 1.0f);
+    }
+    this->Queue(
+      static_cast<float>(t), Back, static_cast<float>((t - this->Distance(k - 1)) / this->Step));
+    this->Last = k; // (past every sample: nothing more follows)
   }
 
   bool Finish()
@@ -570,7 +584,10 @@ struct RayTraits<PreIntegratedRay<T, Offset>>
 {
   static constexpr bool Segments = true;
   static void Enter(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Enter(t, k); }
-  static void Leave(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k) { ray.Leave(t, k); }
+  static void Leave(PreIntegratedRay<T, Offset>& ray, double t, std::int64_t k, bool crossed)
+  {
+    ray.Leave(t, k, crossed);
+  }
   /// Runs are not split: a segment run's end takes one segment more than its samples.
   static int Room(const PreIntegratedRay<T, Offset>&) { return std::numeric_limits<int>::max(); }
 };

@@ -1302,6 +1302,9 @@ void TestMarchEqualsWalk()
     marched >= 8, "marching visited more positions than the walk in %d of 16 scenes", marched);
 }
 
+// Also at random steps longer than a cube, from random eyes: a run of non-empty cubes can then
+// lie between the ray's last sample and where it leaves the box, with no sample in it, and only
+// the exit segment crosses it.
 void TestPreIntegratedSkipping()
 {
   std::mt19937 rng(4242);
@@ -1353,6 +1356,77 @@ void TestPreIntegratedSkipping()
       }
     }
   }
+  std::uniform_real_distribution<double> u(0, 1);
+  int visibleRounds = 0;
+  for (int random = 0; random < 40; ++random, ++round)
+  {
+    const int level = 2 + static_cast<int>(rng() % 3);
+    const double step = 1.5 + 4.5 * u(rng);
+    Setup s(level, step);
+    RandomizeTables(s, rng, step);
+    if (random % 2 == 0)
+    {
+      // Visible patches on the box's faces (a value the table makes visible, in the outermost
+      // sample plane), so that rays leave through non-empty cubes.
+      std::vector<unsigned short> visible;
+      for (int i = 1; i < s.Tables.Size; ++i)
+      {
+        if (s.Tables.Opacity[i] > 0)
+        {
+          visible.push_back(static_cast<unsigned short>(i));
+        }
+      }
+      const unsigned short value = visible[rng() % visible.size()];
+      const int* d = s.Dims;
+      for (int z = 0; z < d[2]; ++z)
+      {
+        for (int y = 0; y < d[1]; ++y)
+        {
+          for (int x = 0; x < d[0]; ++x)
+          {
+            const bool face =
+              x == 0 || y == 0 || z == 0 || x == d[0] - 1 || y == d[1] - 1 || z == d[2] - 1;
+            if (face && ((x / 6 + y / 6 + z / 6) % 3 == 0))
+            {
+              s.Samples[x +
+                static_cast<std::size_t>(d[0]) * (y + static_cast<std::size_t>(d[1]) * z)] = value;
+            }
+          }
+        }
+      }
+      SampleBlock<unsigned short> block;
+      block.Data = s.Samples.data();
+      block.Dims = s.Volume.Dims;
+      ComputeCubeRanges(block, { { 0, 0, 0 } }, s.Ranges.Lattice.CubeDims, s.Ranges);
+      s.Classify();
+    }
+    PreIntegrationTable table;
+    table.Build(s.Tables, 0.5 * step, 1.0);
+    const double target[3] = { 24, 20, 18 };
+    const double eye[3] = { target[0] + (u(rng) - 0.5) * 240, target[1] + (u(rng) - 0.5) * 240,
+      target[2] + (u(rng) - 0.5) * 240 };
+    const RayGeometry g = MakeGeometry(u(rng) < 0.5, eye, target, 64);
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions on, off;
+    on.SampleDistance = off.SampleDistance = step;
+    on.PreIntegration = off.PreIntegration = &table;
+    off.SkipEmptySpace = false;
+    on.EarlyTermination = off.EarlyTermination = false;
+    std::vector<float> a, b, da, db;
+    CastStatistics sa, sb;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
+    const double diff = MaxDifference(a, b);
+    PARC_CHECK(diff <= 1e-6 && sa.VisibleSamples == sb.VisibleSamples && da == db,
+      "pre-integration, random round %d (level %d, step %g), eye (%g %g %g): skipping changed "
+      "the image by %g, visible segments %lld vs %lld",
+      random, level, step, eye[0], eye[1], eye[2], diff, static_cast<long long>(sa.VisibleSamples),
+      static_cast<long long>(sb.VisibleSamples));
+    visibleRounds += sb.VisibleSamples > 0 ? 1 : 0;
+  }
+  PARC_CHECK(visibleRounds >= 30, "pre-integration: only %d of 40 random rounds show anything",
+    visibleRounds);
 }
 
 void TestPreIntegratedThreads()
