@@ -1302,6 +1302,29 @@ void TestMarchEqualsWalk()
     marched >= 8, "marching visited more positions than the walk in %d of 16 scenes", marched);
 }
 
+// Pre-integrated casts of `s` through `g` with skipping on (the scan-converted bounds) and off,
+// termination off: the images, depths and statistics.
+struct SkippingOnOff
+{
+  std::vector<float> On, Off, DepthOn, DepthOff;
+  CastStatistics StatsOn, StatsOff;
+
+  SkippingOnOff(const Setup& s, const PreIntegrationTable& table, const RayGeometry& g, double step)
+  {
+    RayBounds bounds;
+    ScanConvert(s.Occ, g, bounds);
+    CastOptions on, off;
+    on.SampleDistance = off.SampleDistance = step;
+    on.PreIntegration = off.PreIntegration = &table;
+    off.SkipEmptySpace = false;
+    on.EarlyTermination = off.EarlyTermination = false;
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, this->On, this->DepthOn,
+      this->StatsOn);
+    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, this->Off,
+      this->DepthOff, this->StatsOff);
+  }
+};
+
 // Also at random steps longer than a cube, from random eyes: a run of non-empty cubes can then
 // lie between the ray's last sample and where it leaves the box, with no sample in it, and only
 // the exit segment crosses it.
@@ -1330,19 +1353,9 @@ void TestPreIntegratedSkipping()
         for (const auto& eye : eyes)
         {
           const double target[3] = { 24, 20, 18 };
-          const RayGeometry g = MakeGeometry(true, eye, target, 48);
-          RayBounds bounds;
-          ScanConvert(s.Occ, g, bounds);
-          CastOptions on, off;
-          on.SampleDistance = off.SampleDistance = step;
-          on.PreIntegration = off.PreIntegration = &table;
-          off.SkipEmptySpace = false;
-          on.EarlyTermination = off.EarlyTermination = false;
-          std::vector<float> a, b, da, db;
-          CastStatistics sa, sb;
-          CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
-          CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
-          const double diff = MaxDifference(a, b);
+          const SkippingOnOff c(s, table, MakeGeometry(true, eye, target, 48), step);
+          const CastStatistics &sa = c.StatsOn, &sb = c.StatsOff;
+          const double diff = MaxDifference(c.On, c.Off);
           PARC_CHECK(
             diff <= 1e-6 && sa.VisibleSamples == sb.VisibleSamples && sb.VisibleSamples > 0,
             "pre-integration, round %d (level %d, step %g, variant %d), eye (%g %g %g): skipping "
@@ -1351,7 +1364,7 @@ void TestPreIntegratedSkipping()
             static_cast<long long>(sa.VisibleSamples), static_cast<long long>(sb.VisibleSamples));
           PARC_CHECK(sa.Samples < sb.Samples, "pre-integration: skipping took %lld samples of %lld",
             static_cast<long long>(sa.Samples), static_cast<long long>(sb.Samples));
-          PARC_CHECK(da == db, "pre-integration: skipping changed the depth");
+          PARC_CHECK(c.DepthOn == c.DepthOff, "pre-integration: skipping changed the depth");
         }
       }
     }
@@ -1405,20 +1418,10 @@ void TestPreIntegratedSkipping()
     const double target[3] = { 24, 20, 18 };
     const double eye[3] = { target[0] + (u(rng) - 0.5) * 240, target[1] + (u(rng) - 0.5) * 240,
       target[2] + (u(rng) - 0.5) * 240 };
-    const RayGeometry g = MakeGeometry(u(rng) < 0.5, eye, target, 64);
-    RayBounds bounds;
-    ScanConvert(s.Occ, g, bounds);
-    CastOptions on, off;
-    on.SampleDistance = off.SampleDistance = step;
-    on.PreIntegration = off.PreIntegration = &table;
-    off.SkipEmptySpace = false;
-    on.EarlyTermination = off.EarlyTermination = false;
-    std::vector<float> a, b, da, db;
-    CastStatistics sa, sb;
-    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, a, da, sa);
-    CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, b, db, sb);
-    const double diff = MaxDifference(a, b);
-    PARC_CHECK(diff <= 1e-6 && sa.VisibleSamples == sb.VisibleSamples && da == db,
+    const SkippingOnOff c(s, table, MakeGeometry(u(rng) < 0.5, eye, target, 64), step);
+    const CastStatistics &sa = c.StatsOn, &sb = c.StatsOff;
+    const double diff = MaxDifference(c.On, c.Off);
+    PARC_CHECK(diff <= 1e-6 && sa.VisibleSamples == sb.VisibleSamples && c.DepthOn == c.DepthOff,
       "pre-integration, random round %d (level %d, step %g), eye (%g %g %g): skipping changed "
       "the image by %g, visible segments %lld vs %lld",
       random, level, step, eye[0], eye[1], eye[2], diff, static_cast<long long>(sa.VisibleSamples),
