@@ -164,9 +164,13 @@ struct RayIntegrator
   const BrickSampling* Bricks; // Sparse: where the samples are
   const float* ColorRGB1;      // the colour table as (r, g, b, 1) per entry (PadColors)
   bool GatherPairs;            // the AVX2 copy classifies x pairs with ClassifyPairedAVX2
+  // RayGeometry::RayOffset: positions are computed in the rays' index space (the whole
+  // volume's), then moved into the piece's (exact), so that each piece's are the whole
+  // render's bits.
+  float PieceOffset[3] = { 0, 0, 0 };
 
   // Per ray.
-  float O[3], D[3];
+  float O[3], D[3]; // O in the rays' index space (the whole volume's)
   double Step = 1;
   float Stop = 2;
   float C[4];
@@ -347,6 +351,7 @@ private:
     const double step = this->Step;
     const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
     const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
+    const float p0 = this->PieceOffset[0], p1 = this->PieceOffset[1], p2 = this->PieceOffset[2];
     // The sampler's addressing (Sampler::Locate): clamp into the volume, the cell below the
     // last sample, corner offsets of 0 along a flat axis.
     const VolumeSamples<T>& V = this->Volume;
@@ -390,14 +395,15 @@ private:
     const bool paired = Pairs && linear && dx == 1;
     Pair P[4][Pairs ? Chunk : 1];
 
-    // Where: positions, clamped into the volume (Sampler::Locate).
+    // Where: positions, in the whole volume's index space, moved into the piece's and clamped
+    // into it (Sampler::Locate).
     for (int i = 0; i < n; ++i)
     {
       const float t = static_cast<float>(this->K[i] * step);
       Tk[i] = t;
-      X[i] = std::min(std::max(o0 + t * d0, 0.0f), max0);
-      Y[i] = std::min(std::max(o1 + t * d1, 0.0f), max1);
-      Z[i] = std::min(std::max(o2 + t * d2, 0.0f), max2);
+      X[i] = std::min(std::max((o0 + t * d0) - p0, 0.0f), max0);
+      Y[i] = std::min(std::max((o1 + t * d1) - p1, 0.0f), max1);
+      Z[i] = std::min(std::max((o2 + t * d2) - p2, 0.0f), max2);
     }
     for (int i = 0; i < n; ++i)
     {
@@ -803,6 +809,8 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
     PadColors(tables, colorRGB1);
   }
 
+  const std::array<float, 3> rayOffset = g.RayOffset();
+
   // Every pixel is written here, BeginCast does not clear the image: the rows and columns
   // outside the bounds' rectangle, and each ray before it is cast (it may meet nothing), get
   // zero colour and +inf depth, in the threads and in cache rather than in a pass over the
@@ -814,6 +822,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         volume, needGradient, coordinate, gradientScale,
         static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get(),
         bricks, colorRGB1.data());
+      std::copy(rayOffset.begin(), rayOffset.end(), ray.PieceOffset);
       for (vtkIdType j = j0; j < j1; ++j)
       {
         const std::size_t row = static_cast<std::size_t>(j) * W;
@@ -832,7 +841,10 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
           depth[p] = InfF;
           const float* o = &g.Origins[3 * p];
           const float* d = &g.Directions[3 * p];
-          double od[3] = { o[0], o[1], o[2] }, dd[3] = { d[0], d[1], d[2] };
+          // The origin in the piece's index space (exact in double).
+          double od[3] = { o[0] - static_cast<double>(rayOffset[0]),
+            o[1] - static_cast<double>(rayOffset[1]), o[2] - static_cast<double>(rayOffset[2]) },
+                 dd[3] = { d[0], d[1], d[2] };
           double t0 = 0, t1 = Inf;
           if (maxDistance)
           {

@@ -164,8 +164,11 @@ struct PreIntegratedRay
   std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
   const CubeOfCell& Cubes;
 
+  // RayGeometry::PieceOffset, as RayIntegrator's.
+  float PieceOffset[3] = { 0, 0, 0 };
+
   // Per ray.
-  float O[3], D[3];
+  float O[3], D[3]; // O in the rays' index space (the whole volume's)
   double Step = 1;
   float Stop = 2;
   float C[4];
@@ -393,6 +396,7 @@ private:
   {
     const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
     const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
+    const float p0 = this->PieceOffset[0], p1 = this->PieceOffset[1], p2 = this->PieceOffset[2];
     const SampleGrid& grid = this->S.GetGrid();
     const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
     const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
@@ -409,9 +413,9 @@ private:
     for (int i = 0; i < n; ++i)
     {
       const float t = tk[i];
-      fx[i] = std::min(std::max(o0 + t * d0, 0.0f), max0);
-      fy[i] = std::min(std::max(o1 + t * d1, 0.0f), max1);
-      fz[i] = std::min(std::max(o2 + t * d2, 0.0f), max2);
+      fx[i] = std::min(std::max((o0 + t * d0) - p0, 0.0f), max0);
+      fy[i] = std::min(std::max((o1 + t * d1) - p1, 0.0f), max1);
+      fz[i] = std::min(std::max((o2 + t * d2) - p2, 0.0f), max2);
     }
     for (int i = 0; i < n; ++i)
     {

@@ -218,11 +218,13 @@ struct RowRays
 void RayGeometry::Prepare()
 {
   std::vector<double> inputs;
-  inputs.reserve(3 * 16 + 14);
-  for (const Matrix4* m : { &this->WorldFromNDC, &this->NDCFromWorld, &this->IndexFromWorld })
+  inputs.reserve(4 * 16 + 17);
+  for (const Matrix4* m :
+    { &this->WorldFromNDC, &this->NDCFromWorld, &this->IndexFromWorld, &this->WholeIndexFromWorld })
   {
     inputs.insert(inputs.end(), m->begin(), m->end());
   }
+  inputs.insert(inputs.end(), this->PieceOffset.begin(), this->PieceOffset.end());
   inputs.insert(inputs.end(), this->Eye.begin(), this->Eye.end());
   inputs.insert(inputs.end(), this->ViewDirection.begin(), this->ViewDirection.end());
   for (const int v :
@@ -240,21 +242,26 @@ void RayGeometry::Prepare()
   this->PreparedFor.clear();
   this->Projection = IsZero(this->NDCFromWorld) ? Invert(this->WorldFromNDC) : this->NDCFromWorld;
   const Matrix4& ndcFromWorld = this->Projection;
-  const Matrix4 worldFromIndex = Invert(this->IndexFromWorld);
-  this->NDCFromIndex = Multiply(ndcFromWorld, worldFromIndex);
+  this->NDCFromIndex = Multiply(ndcFromWorld, Invert(this->IndexFromWorld));
+  // The rays in the whole volume's index space (see WholeIndexFromWorld).
+  const bool whole = !IsZero(this->WholeIndexFromWorld);
+  const Matrix4& rayIndexFromWorld = whole ? this->WholeIndexFromWorld : this->IndexFromWorld;
+  const Matrix4 worldFromIndex = Invert(rayIndexFromWorld);
+  const Matrix4 ndcFromRayIndex =
+    whole ? Multiply(ndcFromWorld, worldFromIndex) : this->NDCFromIndex;
   // Near and far points of a pixel's ray are linear in its NDC (x, y) in homogeneous index
   // coordinates: the per-pixel work is two divisions and a normalisation in world length.
-  const Matrix4 indexFromNDC = Multiply(this->IndexFromWorld, this->WorldFromNDC);
+  const Matrix4 indexFromNDC = Multiply(rayIndexFromWorld, this->WorldFromNDC);
   const double eye4[4] = { this->Eye[0], this->Eye[1], this->Eye[2], 1 };
   const double view4[4] = { this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2],
     0 };
   RowRays rows;
-  rows.NDCFromIndex = this->NDCFromIndex.data();
+  rows.NDCFromIndex = ndcFromRayIndex.data();
   rows.IndexFromNDC = indexFromNDC.data();
   rows.WorldFromIndex = worldFromIndex.data();
   double eyeIndex[4], viewIndex[4];
-  Transform(this->IndexFromWorld, eye4, eyeIndex);
-  Transform(this->IndexFromWorld, view4, viewIndex);
+  Transform(rayIndexFromWorld, eye4, eyeIndex);
+  Transform(rayIndexFromWorld, view4, viewIndex);
   for (int a = 0; a < 3; ++a)
   {
     rows.EyeIndex[a] = eyeIndex[a];
@@ -297,6 +304,16 @@ void RayGeometry::Prepare()
       r.RowsBaseline(static_cast<int>(j0), static_cast<int>(j1), y0, vh, o, d);
     });
   this->PreparedFor = std::move(inputs);
+}
+
+std::array<float, 3> RayGeometry::RayOffset() const
+{
+  if (IsZero(this->WholeIndexFromWorld))
+  {
+    return { { 0.0f, 0.0f, 0.0f } };
+  }
+  return { { static_cast<float>(this->PieceOffset[0]), static_cast<float>(this->PieceOffset[1]),
+    static_cast<float>(this->PieceOffset[2]) } };
 }
 
 void RayGeometry::WorldRay(int i, int j, double origin[3], double direction[3]) const

@@ -112,6 +112,20 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
    */
   Matrix4 NDCFromWorld{};
   Matrix4 IndexFromWorld{}; ///< world -> continuous sample index (affine)
+  /**
+   * Where the samples are a piece of a larger volume (a rank's slab): world -> the whole
+   * volume's continuous sample index, computed as a render of the whole volume computes it, and
+   * the piece's first sample in it (IndexFromWorld's index 0; integers). The rays (Origins,
+   * Directions) are then made in the whole volume's index space, so every piece's rays are the
+   * whole render's bit for bit, and a sampler that computes a position o + t d there and only
+   * then subtracts the offset (exact: an integer, below 2^24) gets the whole render's positions,
+   * not ones rounded in the piece's frame. Left all zero (one volume): IndexFromWorld's space.
+   */
+  Matrix4 WholeIndexFromWorld{};
+  std::array<int, 3> PieceOffset{ { 0, 0, 0 } };
+  /// What to subtract from Origins for the piece's index space: PieceOffset where
+  /// WholeIndexFromWorld is set, else 0 (in double, the difference of a float is exact).
+  std::array<float, 3> RayOffset() const;
   std::array<double, 3> Eye{ { 0, 0, 0 } };
   std::array<double, 3> ViewDirection{ { 0, 0, -1 } };
   bool Perspective = true;

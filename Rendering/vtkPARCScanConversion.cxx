@@ -56,7 +56,7 @@ bool EyeInNonEmptyCube(const Occupancy& occupancy, const RayGeometry& g)
 struct ProjectedFace
 {
   int Axis;
-  float Plane;
+  float Plane; // in the rays' index space (RayGeometry::RayOffset)
   int
     Box[4]; // pixel bounding box, inclusive; empty (Box[0] > Box[1] or Box[2] > Box[3]): not drawn
   // An edge crosses row y at x = c0 + c1 y. The run of covered pixels starts at or after each
@@ -360,6 +360,9 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
   const CubeLattice& L = occupancy.Lattice;
   const std::size_t nf = occupancy.Faces.size();
   const bool eyeInside = EyeInNonEmptyCube(occupancy, g);
+  // The rays' origins are in their own index space (the whole volume's, for a piece): the
+  // faces' planes are moved there for the distances along them.
+  const std::array<float, 3> rayOffset = g.RayOffset();
 
   // A face's corners lie on the lattice's planes, and a corner's clip coordinates are a sum
   // of one product per axis, m[4 r + a] p[a], plus m[4 r + 3] (Transform with p[3] = 1, whose
@@ -425,7 +428,7 @@ void ScanConvert(const Occupancy& occupancy, const RayGeometry& g, RayBounds& bo
         const double plane = strip.Side % 2
           ? occupancy.Origin[axis] + L.LastSample(axis, ijk[axis])
           : occupancy.Origin[axis] + L.FirstSample(axis, ijk[axis]);
-        ProjectFace(quad, axis, static_cast<float>(plane), g, faces[f]);
+        ProjectFace(quad, axis, static_cast<float>(plane + rayOffset[axis]), g, faces[f]);
       }
     });
 

@@ -455,6 +455,9 @@ public:
   std::vector<double> GlobalScalarRange();
   std::string PrepareView(vtkRenderer* ren, vtkVolume* vol);
   void ComputeSampleWindow(vtkVolume* vol);
+  // World -> the whole extent's continuous sample index (index 0: its first sample), with the
+  // input's origin, spacing and direction, as a serial render of the whole volume computes it.
+  void WholeIndexFromWorld(vtkVolume* vol, vtkMatrix4x4* out) const;
   std::vector<bool> LowerInFront() const;
   std::vector<bool> EmptyPieces() const;
   std::vector<vtkMTimeType> PipelineStamp(vtkVolume* vol) const;
@@ -2951,6 +2954,21 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
   g.WorldFromNDC = ToMatrix4(worldFromNDC);
   g.NDCFromWorld = ToMatrix4(projection); // rays from the forward projection: exact for any near
   g.IndexFromWorld = ToMatrix4(indexFromWorld);
+  // A rank's rays are made in the whole volume's index space, and its samples' positions are
+  // computed there before they are moved into its piece's, so that they are the serial
+  // render's bits (RayGeometry::WholeIndexFromWorld).
+  g.WholeIndexFromWorld = vtkparc::Matrix4{};
+  g.PieceOffset = { { 0, 0, 0 } };
+  if (this->Parallel && this->HaveLayout)
+  {
+    vtkNew<vtkMatrix4x4> wholeFromWorld;
+    this->WholeIndexFromWorld(vol, wholeFromWorld);
+    g.WholeIndexFromWorld = ToMatrix4(wholeFromWorld);
+    for (int a = 0; a < 3; ++a)
+    {
+      g.PieceOffset[a] = this->Scene.Input->GetExtent()[2 * a] - this->Layout.WholeExtent[2 * a];
+    }
+  }
   camera->GetPosition(g.Eye.data());
   camera->GetDirectionOfProjection(g.ViewDirection.data());
   g.Perspective = !camera->GetParallelProjection();
@@ -2972,6 +2990,20 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareView(vtkRenderer* ren
 }
 
 //------------------------------------------------------------------------------
+void vtkParallelRayCastMapper::vtkInternals::WholeIndexFromWorld(
+  vtkVolume* vol, vtkMatrix4x4* out) const
+{
+  vtkNew<vtkImageData> wholeGeometry;
+  wholeGeometry->SetOrigin(this->Scene.Input->GetOrigin());
+  wholeGeometry->SetSpacing(this->Scene.Input->GetSpacing());
+  wholeGeometry->SetDirectionMatrix(this->Scene.Input->GetDirectionMatrix());
+  wholeGeometry->SetExtent(const_cast<int*>(this->Layout.WholeExtent.data()));
+  vtkNew<vtkMatrix4x4> worldFromWhole;
+  vtkparc::WorldFromIndex(vol, wholeGeometry, worldFromWhole);
+  vtkMatrix4x4::Invert(worldFromWhole, out);
+}
+
+//------------------------------------------------------------------------------
 // Which samples along each ray are this rank's: those between its two planes, the lower
 // plane included, decided from the world rays and the planes in whole-extent index space,
 // which every rank computes alike, so each sample on a shared plane is taken exactly once.
@@ -2982,16 +3014,7 @@ void vtkParallelRayCastMapper::vtkInternals::ComputeSampleWindow(vtkVolume* vol)
   const int a = self->SlabAxis;
   const int* wholeExtent = this->Layout.WholeExtent.data();
   vtkNew<vtkMatrix4x4> wholeFromWorld;
-  {
-    vtkNew<vtkImageData> wholeGeometry;
-    wholeGeometry->SetOrigin(this->Scene.Input->GetOrigin());
-    wholeGeometry->SetSpacing(this->Scene.Input->GetSpacing());
-    wholeGeometry->SetDirectionMatrix(this->Scene.Input->GetDirectionMatrix());
-    wholeGeometry->SetExtent(const_cast<int*>(wholeExtent));
-    vtkNew<vtkMatrix4x4> worldFromWhole;
-    vtkparc::WorldFromIndex(vol, wholeGeometry, worldFromWhole);
-    vtkMatrix4x4::Invert(worldFromWhole, wholeFromWorld);
-  }
+  this->WholeIndexFromWorld(vol, wholeFromWorld);
   const double lowerPlane = static_cast<double>(this->PieceExtent[2 * a] - wholeExtent[2 * a]);
   const double upperPlane = this->LastPiece
     ? std::numeric_limits<double>::infinity()

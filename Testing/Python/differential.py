@@ -604,20 +604,10 @@ def steepness(s, r):
 KNOWN = []
 
 
-def _steepest_ramp(s):
-    """The narrowest opacity ramp (in units of the scalar range) between nodes that differ."""
-    o = s["opacity"]
-    return min((o[i + 1][0] - o[i][0] for i in range(len(o) - 1)
-                if o[i + 1][0] > o[i][0] and o[i + 1][1] != o[i][1]), default=1.0)
-
-
 # Known differences of N ranks from serial (the MPI rule): (name, applies(scene, max RGBA
 # difference), what). Only "ranks vs serial" problems are explained by them.
-KNOWN_MPI = [
-    ("parallel-steep-ramp-rounding", lambda s, d: _steepest_ramp(s) < 1e-3 and d <= 1e-4,
-     "on an opacity ramp narrower than 1e-3 of the range, N ranks differ from serial by up to "
-     "1e-4 (rounding amplified by the ramp's slope, probably sample positions in each piece's frame)"),
-]
+# (Empty since finding 4, the rounding of sample positions in each piece's frame, was fixed.)
+KNOWN_MPI = []
 
 
 def known_issues(s, values, lo, hi, problems):
@@ -761,8 +751,8 @@ def run_serial(args):
     return 0 if not failed else 1
 
 
-def report(seed, problems, msg, args):
-    s = make_scene(seed)
+def report(seed, problems, msg, args, mpi=False):
+    s = make_scene(seed, mpi)
     t = msg.get("time")
     timing = f" ({t:.2f} s)" if t is not None else ""
     if problems:
@@ -871,7 +861,7 @@ def run_mpi(args):
                 known_seeds.append((seed, known))
             elif problems:
                 failed.append(seed)
-                report(seed, problems, msg, args)
+                report(seed, problems, msg, args, mpi=True)
             else:
                 passed += 1
                 print(f"pass seed {seed} ({msg['time']:.2f} s): {s['dtype']} {'x'.join(map(str, s['dims']))}, "

@@ -1477,16 +1477,19 @@ void TestPreIntegratedThreads()
 // Two pieces of the volume split at a cube plane along z, each with its own input (the slab
 // plus a ghost layer two steps deep), its own cubes and bounds, and a sample window from the same
 // world rays and plane (vtkPARCSampleWindow.h), composited front over back: the whole volume's
-// picture. In half the rounds the volume is cut off at the plane (zero behind it): the back
-// piece then has no non-empty cube, and the segments into it are all it has to take. The first
-// four rounds look along +z from below; the rest from random eyes on either side, oblique
-// enough that many rays enter the box through a side face next to the plane (where the ray's
-// first segment starts in one piece and ends in the other), at random cube planes and steps.
-void TestPreIntegratedPieces()
+// picture, with pre-integration and with the plain integrator. Each piece's rays are made in the
+// whole volume's index space and moved into its own (RayGeometry::PieceOffset), so its sample
+// positions are the whole's bits and only the compositing's rounding is left. In half the rounds
+// the volume is cut off at the plane (zero behind it): the back piece then has no non-empty cube,
+// and the segments into it are all it has to take. The first four rounds look along +z from below;
+// the rest from random eyes on either side, oblique enough that many rays enter the box through a
+// side face next to the plane (where the ray's first segment starts in one piece and ends in the
+// other), at random cube planes and steps.
+void TestPiecesEqualWhole()
 {
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int round = 0; round < 12; ++round)
+  for (int round = 0; round < 40; ++round)
   {
     const bool fixedView = round < 4;
     const double step =
@@ -1555,85 +1558,126 @@ void TestPreIntegratedPieces()
       }
       perspective = rng() % 2 == 0;
     }
-    RayGeometry g = MakeGeometry(perspective, eye, target, 56);
+    // Random rounds: the samples at a random origin and spacing in world, as a vtkImageData's,
+    // so that the pieces' index spaces (index 0 at their own first sample) round otherwise than
+    // the whole's.
+    double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+    if (!fixedView)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        origin[a] = 40 * unit(rng);
+        spacing[a] = std::uniform_real_distribution<double>(0.7, 1.3)(rng);
+      }
+    }
+    double eyeWorld[3], targetWorld[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      eyeWorld[a] = origin[a] + spacing[a] * eye[a];
+      targetWorld[a] = origin[a] + spacing[a] * target[a];
+    }
+    RayGeometry g = MakeGeometry(perspective, eyeWorld, targetWorld, 56);
+    // Index from world of samples that start at `first` along z (vtkPARCSceneBridge's
+    // WorldFromIndex inverted).
+    const auto indexFromWorld = [&](int first)
+    {
+      Matrix4 m{};
+      for (int a = 0; a < 3; ++a)
+      {
+        const double o = origin[a] + spacing[a] * (a == 2 ? first : 0);
+        m[5 * a] = 1 / spacing[a];
+        m[4 * a + 3] = -o / spacing[a];
+      }
+      m[15] = 1;
+      return m;
+    };
+    g.IndexFromWorld = indexFromWorld(0);
+    g.Prepare();
     RayBounds bounds;
     ScanConvert(s.Occ, g, bounds);
-    CastOptions whole;
-    whole.SampleDistance = step;
-    whole.PreIntegration = &table;
-    whole.EarlyTermination = false;
-    std::vector<float> ref, refDepth;
-    CastStatistics stats;
-    CastRays(
-      s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, whole, nullptr, ref, refDepth, stats);
-
-    const int ghost = static_cast<int>(std::ceil(2 * step)) + 1; // |dz| <= 1 per unit distance
-    const double row[4] = { 0, 0, 1, 0 };                        // whole index z from world
-    std::vector<float> piece[2];
-    for (int k = 0; k < 2; ++k)
+    for (const bool preIntegrated : { true, false })
     {
-      // Piece k's samples: z in [z0, z1] of the whole volume, its own z in [o0, o1] of them.
-      const int z0 = k == 0 ? 0 : cut, z1 = k == 0 ? cut : s.Dims[2] - 1;
-      const int i0 = std::max(0, z0 - ghost), i1 = std::min(s.Dims[2] - 1, z1 + ghost);
-      const std::size_t slice = static_cast<std::size_t>(s.Dims[0]) * s.Dims[1];
-      std::vector<unsigned short> samples(
-        s.Samples.begin() + slice * i0, s.Samples.begin() + slice * (i1 + 1));
-      VolumeSamples<unsigned short> volume = s.Volume;
-      volume.Data = samples.data();
-      volume.Dims[2] = i1 - i0 + 1;
-      std::vector<float> pieceGradient;
-      if (gradients)
-      {
-        double maxMagnitude = 0, unit = 1;
-        ComputeGradients(volume, pieceGradient, maxMagnitude, unit);
-        volume.Gradient = pieceGradient.data();
-        volume.GradientUnit = unit;
-      }
-      // The piece's cubes: its slab's, in the whole lattice (as a rank holds them).
-      Occupancy occ;
-      const int pieceDims[3] = { s.Dims[0], s.Dims[1], z1 - z0 + 1 };
-      CubeRanges ranges;
-      ranges.Reset(CubeLattice::FromCubeSize(pieceDims, s.Occ.Lattice.CubeSize.data()));
-      SampleBlock<unsigned short> block;
-      block.Data = samples.data();
-      block.Dims = volume.Dims;
-      block.Offset = { { 0, 0, i0 - z0 } };
-      ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
-      occ.Lattice = ranges.Lattice;
-      occ.Origin = { { 0, 0, z0 - i0 } };
-      ClassifyCubes(ranges, OpacitySupport::FromTable(s.Tables.Opacity.data(), s.Tables.Size, 0, 1),
-        occ.NonEmpty);
-      occ.BuildFaces();
-      RayGeometry local = g;
-      local.IndexFromWorld[11] = -i0; // the piece's index space
-      local.Prepare();
-      RayBounds pieceBounds;
-      ScanConvert(occ, local, pieceBounds);
-      std::vector<std::int64_t> window;
-      ComputeSampleWindow(g, row, k == 0 ? -INFINITY : cut, k == 0 ? cut : INFINITY, step, window);
-      CastOptions o = whole;
-      o.SampleWindow = window.data();
-      std::vector<float> d;
+      CastOptions whole;
+      whole.SampleDistance = step;
+      whole.PreIntegration = preIntegrated ? &table : nullptr;
+      whole.EarlyTermination = false;
+      std::vector<float> ref, refDepth;
+      CastStatistics stats;
       CastRays(
-        volume, s.Tables, s.Shading, occ, &pieceBounds, local, o, nullptr, piece[k], d, stats);
-    }
-    const std::vector<float>& front = piece[up ? 0 : 1];
-    const std::vector<float>& back = piece[up ? 1 : 0];
-    std::vector<float> over(ref.size());
-    for (std::size_t p = 0; p < ref.size(); p += 4)
-    {
-      for (int c = 0; c < 4; ++c)
+        s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, whole, nullptr, ref, refDepth, stats);
+
+      const int ghost = static_cast<int>(std::ceil(2 * step)) + 1; // |dz| <= 1 per unit distance
+      const double row[4] = { 0, 0, g.IndexFromWorld[10], g.IndexFromWorld[11] }; // whole z
+      std::vector<float> piece[2];
+      for (int k = 0; k < 2; ++k)
       {
-        over[p + c] = front[p + c] + (1 - front[p + 3]) * back[p + c];
+        // Piece k's samples: z in [z0, z1] of the whole volume, its own z in [o0, o1] of them.
+        const int z0 = k == 0 ? 0 : cut, z1 = k == 0 ? cut : s.Dims[2] - 1;
+        const int i0 = std::max(0, z0 - ghost), i1 = std::min(s.Dims[2] - 1, z1 + ghost);
+        const std::size_t slice = static_cast<std::size_t>(s.Dims[0]) * s.Dims[1];
+        std::vector<unsigned short> samples(
+          s.Samples.begin() + slice * i0, s.Samples.begin() + slice * (i1 + 1));
+        VolumeSamples<unsigned short> volume = s.Volume;
+        volume.Data = samples.data();
+        volume.Dims[2] = i1 - i0 + 1;
+        std::vector<float> pieceGradient;
+        if (gradients)
+        {
+          double maxMagnitude = 0, unit = 1;
+          ComputeGradients(volume, pieceGradient, maxMagnitude, unit);
+          volume.Gradient = pieceGradient.data();
+          volume.GradientUnit = unit;
+        }
+        // The piece's cubes: its slab's, in the whole lattice (as a rank holds them).
+        Occupancy occ;
+        const int pieceDims[3] = { s.Dims[0], s.Dims[1], z1 - z0 + 1 };
+        CubeRanges ranges;
+        ranges.Reset(CubeLattice::FromCubeSize(pieceDims, s.Occ.Lattice.CubeSize.data()));
+        SampleBlock<unsigned short> block;
+        block.Data = samples.data();
+        block.Dims = volume.Dims;
+        block.Offset = { { 0, 0, i0 - z0 } };
+        ComputeCubeRanges(block, { { 0, 0, 0 } }, ranges.Lattice.CubeDims, ranges);
+        occ.Lattice = ranges.Lattice;
+        occ.Origin = { { 0, 0, z0 - i0 } };
+        ClassifyCubes(ranges,
+          OpacitySupport::FromTable(s.Tables.Opacity.data(), s.Tables.Size, 0, 1), occ.NonEmpty);
+        occ.BuildFaces();
+        RayGeometry local = g;
+        local.IndexFromWorld = indexFromWorld(i0); // the piece's index space
+        local.WholeIndexFromWorld = g.IndexFromWorld;
+        local.PieceOffset = { { 0, 0, i0 } };
+        local.Prepare();
+        RayBounds pieceBounds;
+        ScanConvert(occ, local, pieceBounds);
+        std::vector<std::int64_t> window;
+        ComputeSampleWindow(
+          g, row, k == 0 ? -INFINITY : cut, k == 0 ? cut : INFINITY, step, window);
+        CastOptions o = whole;
+        o.SampleWindow = window.data();
+        std::vector<float> d;
+        CastRays(
+          volume, s.Tables, s.Shading, occ, &pieceBounds, local, o, nullptr, piece[k], d, stats);
       }
+      const std::vector<float>& front = piece[up ? 0 : 1];
+      const std::vector<float>& back = piece[up ? 1 : 0];
+      std::vector<float> over(ref.size());
+      for (std::size_t p = 0; p < ref.size(); p += 4)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          over[p + c] = front[p + c] + (1 - front[p + 3]) * back[p + c];
+        }
+      }
+      // (Before the rays were made in the whole volume's index space, each piece's origins were
+      // rounded to float in its own, its sample positions differed from the whole's by a few 1e-6
+      // of a voxel, and one-entry spikes in the random tables turned that into up to 2.3e-5; a
+      // lost segment costs 2e-2. What is left is the rounding of front over back.)
+      PARC_CHECK(MaxDifference(over, ref) <= 1e-6,
+        "%s, round %d (step %g, cut %d, %s): two pieces differ from the whole by %g",
+        preIntegrated ? "pre-integration" : "plain integrator", round, step, cut,
+        up ? "up" : "down", MaxDifference(over, ref));
     }
-    // (Random views: each piece's ray origins are rounded to float in its own index space, so
-    // its sample positions differ from the whole's by a few 1e-6 of a voxel, which one-entry
-    // spikes in the random tables turn into up to 2.3e-5; a lost segment costs 2e-2.)
-    const double tolerance = fixedView ? 1e-5 : 1e-4;
-    PARC_CHECK(MaxDifference(over, ref) <= tolerance,
-      "pre-integration, round %d (step %g, cut %d, %s): two pieces differ from the whole by %g",
-      round, step, cut, up ? "up" : "down", MaxDifference(over, ref));
   }
 }
 
@@ -1865,7 +1909,7 @@ int TestPARCRayCaster(int, char*[])
   TestShadingFactors();
   TestPreIntegratedSkipping();
   TestPreIntegratedThreads();
-  TestPreIntegratedPieces();
+  TestPiecesEqualWhole();
   TestPreIntegratedAccuracy();
   TestPreIntegratedNumerics();
   std::printf("%d failures\n", parctest::Failures());
