@@ -1304,6 +1304,17 @@ void TestMarchEqualsWalk()
 
 // Pre-integrated casts of `s` through `g` with skipping on (the scan-converted bounds) and off,
 // termination off: the images, depths and statistics.
+// A cast at `step`, pre-integrated with `table` (or not: null), without early termination (its
+// cut-off would hide what the tests compare).
+CastOptions StepOptions(double step, const PreIntegrationTable* table)
+{
+  CastOptions o;
+  o.SampleDistance = step;
+  o.PreIntegration = table;
+  o.EarlyTermination = false;
+  return o;
+}
+
 struct SkippingOnOff
 {
   std::vector<float> On, Off, DepthOn, DepthOff;
@@ -1313,11 +1324,9 @@ struct SkippingOnOff
   {
     RayBounds bounds;
     ScanConvert(s.Occ, g, bounds);
-    CastOptions on, off;
-    on.SampleDistance = off.SampleDistance = step;
-    on.PreIntegration = off.PreIntegration = &table;
+    const CastOptions on = StepOptions(step, &table);
+    CastOptions off = on;
     off.SkipEmptySpace = false;
-    on.EarlyTermination = off.EarlyTermination = false;
     CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, on, nullptr, this->On, this->DepthOn,
       this->StatsOn);
     CastRays(s.Volume, s.Tables, s.Shading, s.Occ, nullptr, g, off, nullptr, this->Off,
@@ -1597,10 +1606,7 @@ void TestPiecesEqualWhole()
     ScanConvert(s.Occ, g, bounds);
     for (const bool preIntegrated : { true, false })
     {
-      CastOptions whole;
-      whole.SampleDistance = step;
-      whole.PreIntegration = preIntegrated ? &table : nullptr;
-      whole.EarlyTermination = false;
+      const CastOptions whole = StepOptions(step, preIntegrated ? &table : nullptr);
       std::vector<float> ref, refDepth;
       CastStatistics stats;
       CastRays(
@@ -1699,10 +1705,7 @@ void TestPreIntegratedAccuracy()
     s.Tables.CorrectForStep(step, 1.0);
     PreIntegrationTable table;
     table.Build(s.Tables, 0.5 * step, 1.0);
-    CastOptions o;
-    o.SampleDistance = step;
-    o.PreIntegration = pre ? &table : nullptr;
-    o.EarlyTermination = false;
+    const CastOptions o = StepOptions(step, pre ? &table : nullptr);
     std::vector<float> img, d;
     CastStatistics stats;
     CastRays(s.Volume, s.Tables, s.Shading, s.Occ, &bounds, g, o, nullptr, img, d, stats);
