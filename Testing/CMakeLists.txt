@@ -150,14 +150,16 @@ set_tests_properties(PARC::Stress PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 
 # The randomised differential test (Python/differential.py): fixed-seed random small scenes
 # against the renderer's rules, serially (skipping on = off, 1 thread = 2 threads bitwise, fast
 # integrator converging to the reference, valid images) and N = 3 ranks = serial for every
-# compositing method. The long runs are benchmark-side (Benchmarks/README.md).
+# compositing method (48 scenes: seeds 1018 and 1041 among them, which differed from serial by
+# more than 1e-5 before the ranks' sample positions were computed in the whole volume's frame).
+# The long runs are benchmark-side (Benchmarks/README.md).
 add_test(NAME PARC::Differential
   COMMAND "${Python3_EXECUTABLE}" "${_py}/differential.py" --scenes 30 --seed 1)
 set_tests_properties(PARC::Differential PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 300
   PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
 add_test(NAME PARC::Differential-MPI3
   COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
-    "${Python3_EXECUTABLE}" "${_py}/differential.py" --scenes 8 --seed 1000)
+    "${Python3_EXECUTABLE}" "${_py}/differential.py" --scenes 48 --seed 1000)
 set_tests_properties(PARC::Differential-MPI3 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
 

@@ -3,7 +3,7 @@
 """The randomised differential test: seeded random small scenes against the renderer's promises.
 
     python3 differential.py --scenes 30 --seed 1          serial rules, scenes 1..30
-    mpirun -np 3 python3 differential.py --scenes 8 --seed 1000     the MPI rule
+    mpirun -np 3 python3 differential.py --scenes 48 --seed 1000    the MPI rule
     python3 differential.py --seed S --scenes 1 -v        replay one scene (its parameters printed)
 
 Scene k of a run is made from seed S + k alone (make_scene), so a failure printed with its seed
