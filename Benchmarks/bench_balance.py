@@ -4,7 +4,7 @@
 
     python3 Benchmarks/bench_balance.py [--build build] [--out Benchmarks/results]
         [--datasets neghip:5,neghip:6,cthead,engine] [--ranks 4,8] [--frames 16] [--size 256]
-        [--baseline BUILD]
+        [--baseline BUILD] [--slab-axis 2]
 
 For each dataset and number of ranks N (one mpirun, one thread per rank, binary swap, early
 termination on): an orbit of --frames views rendered with each cost model, naive (equal slab
@@ -94,6 +94,7 @@ def worker(args):
         mapper.SetInputConnection(reader.GetOutputPort())
         mapper.SetCompositeMethodToBinarySwap()
         mapper.SetPARCLevel(args.level)
+        mapper.SetSlabAxis(args.slab_axis)
         mapper.SetPartitionMethod(method)
         mapper.SetCostModel(model)
         if model >= 3 and args.termination_size > 0:
@@ -140,11 +141,13 @@ def worker(args):
                 cuts = list(zip(col("FirstSlab"), col("EndSlab")))
                 whole_bytes = 0
                 if last_cuts is not None and int(max(col("Rebalanced"))):
-                    slab_width = math.ceil((ds.dims[2] - 1) / max(1, mapper.GetSlabCosts().GetNumberOfTuples()))
+                    a = args.slab_axis
+                    slab_width = math.ceil((ds.dims[a] - 1) / max(1, mapper.GetSlabCosts().GetNumberOfTuples()))
+                    slice_voxels = ds.dims[0] * ds.dims[1] * ds.dims[2] // ds.dims[a]
                     for now, before in zip(cuts, last_cuts):
                         if now != before and now[1] > now[0]:
-                            slices = min(ds.dims[2], int(now[1] - now[0]) * slab_width + 3)
-                            whole_bytes += slices * ds.dims[0] * ds.dims[1] * (2 if ds.scalar_type == "ushort" else 1)
+                            slices = min(ds.dims[a], int(now[1] - now[0]) * slab_width + 3)
+                            whole_bytes += slices * slice_voxels * (2 if ds.scalar_type == "ushort" else 1)
                 last_cuts = cuts
                 mean = statistics.mean(samples)
                 pmean = statistics.mean(predicted)
@@ -277,6 +280,7 @@ def main():
     p.add_argument("--baseline", default="", help="another build tree, run right after each dataset and N")
     p.add_argument("--baseline-datasets", default="",
                    help="the datasets (name[:level]) the baseline runs for; default: all of --datasets")
+    p.add_argument("--slab-axis", type=int, default=2, choices=(0, 1, 2), help="the mappers' SlabAxis (default 2, z)")
     p.add_argument("--level", type=int, default=-1, help=argparse_hidden())
     p.add_argument("--worker", action="store_true", help=argparse_hidden())
     p.add_argument("--dataset", default="neghip", help=argparse_hidden())
@@ -307,7 +311,7 @@ def main():
                 cmd = bench_common.XVFB + bench_common.mpirun(n) + [
                     sys.executable, os.path.abspath(__file__), "--worker", "--build", build, "--dataset", dataset,
                     "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size),
-                    "--level", str(level), "--label", label] + (["--models", args.models] if args.models else []) + [
+                    "--level", str(level), "--label", label, "--slab-axis", str(args.slab_axis)] + (["--models", args.models] if args.models else []) + [
                     "--termination-size", str(args.termination_size)]
                 t = time.perf_counter()
                 subprocess.run(cmd, env=env, check=True)
