@@ -164,7 +164,7 @@ struct PreIntegratedRay
   std::uint64_t OffsetBits; // Offset: what integer samples are taken relative to
   const CubeOfCell& Cubes;
 
-  // RayGeometry::PieceOffset, as RayIntegrator's.
+  // RayGeometry::RayOffset, as RayIntegrator's.
   float PieceOffset[3] = { 0, 0, 0 };
 
   // Per ray.

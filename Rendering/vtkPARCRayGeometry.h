@@ -146,7 +146,8 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   }
   /// World-space ray through pixel (i, j): origin and unit direction (double precision).
   void WorldRay(int i, int j, double origin[3], double direction[3]) const;
-  /// The same ray in index space: position(t) = origin + t * direction, t in world units.
+  /// The same ray in IndexFromWorld's index space: position(t) = origin + t * direction, t in
+  /// world units (double precision, from the world ray).
   void IndexRay(int i, int j, double origin[3], double direction[3]) const;
   /// World distance along pixel (i, j)'s ray to window depth z in [0, 1] (z-buffer value).
   double DepthToDistance(int i, int j, double z) const;
@@ -154,8 +155,9 @@ struct VTKPARCRENDERING_EXPORT RayGeometry
   bool ProjectIndexPoint(const double p[3], double& x, double& y) const;
 
   /// Derived by Prepare(): the projection in use (NDCFromWorld, or the inverse of
-  /// WorldFromNDC), the projection of index space, and every pixel's index-space ray (origin
-  /// and direction, 3 floats each), which scan conversion and casting share.
+  /// WorldFromNDC), the projection of index space (IndexFromWorld's), and every pixel's ray in
+  /// the rays' index space (WholeIndexFromWorld's where it is set: see RayOffset; origin and
+  /// direction, 3 floats each), which scan conversion and casting share.
   Matrix4 Projection{};
   Matrix4 NDCFromIndex{};
   std::vector<float> Origins, Directions;
