@@ -168,6 +168,7 @@ struct RayIntegrator
   // volume's), then moved into the piece's (exact), so that each piece's are the whole
   // render's bits.
   float PieceOffset[3] = { 0, 0, 0 };
+  bool Moved = false; // whether PieceOffset is not 0
 
   // Per ray.
   float O[3], D[3]; // O in the rays' index space (the whole volume's)
@@ -349,9 +350,6 @@ private:
     const float stop = this->Stop;
     const bool shade = this->Shading.Enabled;
     const double step = this->Step;
-    const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
-    const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
-    const float p0 = this->PieceOffset[0], p1 = this->PieceOffset[1], p2 = this->PieceOffset[2];
     // The sampler's addressing (Sampler::Locate): clamp into the volume, the cell below the
     // last sample, corner offsets of 0 along a flat axis.
     const VolumeSamples<T>& V = this->Volume;
@@ -367,7 +365,6 @@ private:
     // Stored gradients sampled trilinearly: Sampler::Gradient's interpolation inline.
     const float* storedGradient = V.Gradient;
     const bool storedLinear = !Sparse && storedGradient && linear;
-    const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
     const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
     const std::uint64_t* maskWords = Masked ? this->Cells->Words.data() : nullptr;
     // 32-bit word indices (CastRaysWith uses the mask only below 2^31 words), so that the
@@ -395,15 +392,18 @@ private:
     const bool paired = Pairs && linear && dx == 1;
     Pair P[4][Pairs ? Chunk : 1];
 
-    // Where: positions, in the whole volume's index space, moved into the piece's and clamped
-    // into it (Sampler::Locate).
+    // Where: positions, in the rays' index space, moved into the piece's and clamped into it.
     for (int i = 0; i < n; ++i)
     {
-      const float t = static_cast<float>(this->K[i] * step);
-      Tk[i] = t;
-      X[i] = std::min(std::max((o0 + t * d0) - p0, 0.0f), max0);
-      Y[i] = std::min(std::max((o1 + t * d1) - p1, 0.0f), max1);
-      Z[i] = std::min(std::max((o2 + t * d2) - p2, 0.0f), max2);
+      Tk[i] = static_cast<float>(this->K[i] * step);
+    }
+    if (this->Moved)
+    {
+      PlaceSamples<true>(n, Tk, this->O, this->D, this->PieceOffset, grid.Max, X, Y, Z);
+    }
+    else
+    {
+      PlaceSamples<false>(n, Tk, this->O, this->D, this->PieceOffset, grid.Max, X, Y, Z);
     }
     for (int i = 0; i < n; ++i)
     {
@@ -823,6 +823,7 @@ void CastRaysWith(const VolumeSamples<T>& volume, const ClassificationTables& ta
         static_cast<float>(options.EarlyTerminationOpacity), offset.Bits, cells, cubeOfCell.get(),
         bricks, colorRGB1.data());
       std::copy(rayOffset.begin(), rayOffset.end(), ray.PieceOffset);
+      ray.Moved = rayOffset != std::array<float, 3>{ { 0.0f, 0.0f, 0.0f } };
       for (vtkIdType j = j0; j < j1; ++j)
       {
         const std::size_t row = static_cast<std::size_t>(j) * W;

@@ -166,6 +166,7 @@ struct PreIntegratedRay
 
   // RayGeometry::RayOffset, as RayIntegrator's.
   float PieceOffset[3] = { 0, 0, 0 };
+  bool Moved = false;
 
   // Per ray.
   float O[3], D[3]; // O in the rays' index space (the whole volume's)
@@ -394,12 +395,8 @@ private:
   // could otherwise alias the members).
   void Values(int n)
   {
-    const float o0 = this->O[0], o1 = this->O[1], o2 = this->O[2];
-    const float d0 = this->D[0], d1 = this->D[1], d2 = this->D[2];
-    const float p0 = this->PieceOffset[0], p1 = this->PieceOffset[1], p2 = this->PieceOffset[2];
     const SampleGrid& grid = this->S.GetGrid();
     const std::int64_t sy = grid.Sy, sz = grid.Sz, dx = grid.Dx, dy = grid.Dy, dz = grid.Dz;
-    const float max0 = grid.Max[0], max1 = grid.Max[1], max2 = grid.Max[2];
     const int last0 = grid.Last[0], last1 = grid.Last[1], last2 = grid.Last[2];
     const T* data = this->Volume.Data;
     const std::uint64_t offsetBits = this->OffsetBits;
@@ -410,12 +407,13 @@ private:
     float *fx = this->Fx, *fy = this->Fy, *fz = this->Fz, *u = this->U;
     int *xi = this->Xi, *yi = this->Yi, *zi = this->Zi;
     std::int64_t* base = this->Base;
-    for (int i = 0; i < n; ++i)
+    if (this->Moved)
     {
-      const float t = tk[i];
-      fx[i] = std::min(std::max((o0 + t * d0) - p0, 0.0f), max0);
-      fy[i] = std::min(std::max((o1 + t * d1) - p1, 0.0f), max1);
-      fz[i] = std::min(std::max((o2 + t * d2) - p2, 0.0f), max2);
+      PlaceSamples<true>(n, tk, this->O, this->D, this->PieceOffset, grid.Max, fx, fy, fz);
+    }
+    else
+    {
+      PlaceSamples<false>(n, tk, this->O, this->D, this->PieceOffset, grid.Max, fx, fy, fz);
     }
     for (int i = 0; i < n; ++i)
     {

@@ -12,6 +12,7 @@
 #ifndef vtkPARCSampling_h
 #define vtkPARCSampling_h
 
+#include "vtkPARCInstructionSets.h" // for VTKPARC_SIMD_INLINE
 #include "vtkPARCRenderingModule.h" // for export macro
 
 #include <algorithm>
@@ -463,6 +464,28 @@ inline typename SampleValue<T>::Type LoadSample(T v, std::uint64_t offsetBits)
  * neighbour: the reads stay in bounds), the largest coordinate and the last cell's low corner
  * per axis. The samplers, the fast integrator's sample loop and the cell mask share it.
  */
+/**
+ * The positions o + t[i] d of samples i < n, computed in the rays' index space, then moved by
+ * -offset into the samples' (RayGeometry::RayOffset: exact) and clamped into [0, max] as
+ * Sampler::Locate clamps. Moved: whether there is an offset; without one (every serial cast)
+ * the move is not computed at all, the same bits for less work in the per-sample pass.
+ */
+template <bool Moved>
+VTKPARC_SIMD_INLINE void PlaceSamples(int n, const float* t, const float o[3], const float d[3],
+  const float offset[3], const float max[3], float* x, float* y, float* z)
+{
+  const float o0 = o[0], o1 = o[1], o2 = o[2], d0 = d[0], d1 = d[1], d2 = d[2];
+  const float p0 = offset[0], p1 = offset[1], p2 = offset[2];
+  const float m0 = max[0], m1 = max[1], m2 = max[2];
+  for (int i = 0; i < n; ++i)
+  {
+    const float a = o0 + t[i] * d0, b = o1 + t[i] * d1, c = o2 + t[i] * d2;
+    x[i] = std::min(std::max(Moved ? a - p0 : a, 0.0f), m0);
+    y[i] = std::min(std::max(Moved ? b - p1 : b, 0.0f), m1);
+    z[i] = std::min(std::max(Moved ? c - p2 : c, 0.0f), m2);
+  }
+}
+
 struct SampleGrid
 {
   std::int64_t Sy, Sz; ///< strides of y and z (x: 1)
