@@ -88,8 +88,10 @@ void CheckGradientForm(const VolumeSamples<T>& volume)
 {
   if (volume.PackedGradient && !PackedGradients<T>::value)
   {
-    throw std::invalid_argument("vtkparc: packed gradients are for data of at most 8 bits, not " +
-      std::to_string(8 * sizeof(T)));
+    throw std::invalid_argument(
+      "vtkparc: packed gradients are for integer data of at most 16 bits, not " +
+      std::string(std::numeric_limits<T>::is_integer ? "" : "floating-point ") +
+      std::to_string(8 * sizeof(T)) + "-bit data");
   }
 }
 } // anonymous namespace

@@ -19,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -285,16 +286,34 @@ inline void VoxelGradient(
 }
 
 /**
- * Packed stored gradients, for data of at most 8 bits: one 32-bit word a voxel where float
- * gradients take three (4 bytes instead of 12). Field a (10 bits, two's complement, x in the
- * low bits) is the voxel's difference along axis a in units of the interior's span: the
- * central difference as it is, a one-sided difference at the border doubled, 0 along a flat
- * axis. Halving a span doubles its GradientFactor exactly (a power-of-two scale changes no
- * rounding), so GradientComponent(field, the interior factor) is VoxelGradient's component to
- * the bit: a packed store gives the float store's pictures.
+ * Packed stored gradients, for integer data of at most 16 bits: one 32-bit word a voxel where
+ * float gradients take three (4 bytes instead of 12). The word holds the voxel's difference
+ * along each axis in units of the interior's span: the central difference as it is, a one-sided
+ * difference at the border doubled, 0 along a flat axis. Halving a span doubles its
+ * GradientFactor exactly (a power-of-two scale changes no rounding), so GradientComponent(the
+ * difference, the interior factor) is VoxelGradient's component to the bit. Two layouts
+ * (PackedWord):
+ * - 8-bit data (ExactPackedGradients): three 10-bit two's complement fields, x in the low bits,
+ *   each difference (within [-510, 510]) as it is. A packed store gives the float store's
+ *   pictures.
+ * - 16-bit data: differences within [-131070, 131070], which three fields of a word cannot
+ *   hold as they are. The three share an exponent: 9-bit fields q (x in the low bits) and in
+ *   the top 5 bits the smallest e for which every |q| = |d / 2^e|, rounded half away from 0,
+ *   is at most 255; each difference decodes as q 2^e. Exact where every |d| <= 255 (88% of the
+ *   CT head's voxels, the smooth ones); elsewhere a difference is off by at most 2^(e-1), under
+ *   1/255 of the voxel's largest (CT head: normals within 0.35 degrees, 0.018 on average,
+ *   lengths within 0.53%). Close to the float store's pictures, not its bits, so the mapper
+ *   takes it only where float gradients would not fit its memory limit.
  */
 template <typename T>
 struct PackedGradients
+  : std::integral_constant<bool, std::numeric_limits<T>::is_integer && sizeof(T) <= 2>
+{
+};
+
+/// Whether T's packed words (PackedGradients) hold every difference as it is.
+template <typename T>
+struct ExactPackedGradients
   : std::integral_constant<bool, std::numeric_limits<T>::is_integer && sizeof(T) == 1>
 {
 };
@@ -305,21 +324,80 @@ inline int GradientWordsPerVoxel(bool packed)
   return packed ? 1 : 3;
 }
 
-/// The packed word of three differences in interior units (each within [-512, 511]).
+/// The layout of T's packed words (PackedGradients), the one place it is written: Pack() of
+/// three differences in interior units, Difference() of a field as the word decodes it.
+template <typename T, bool Exact = ExactPackedGradients<T>::value>
+struct PackedWord
+{
+  /// 8-bit data: the differences as they are (each within [-512, 511]).
+  static std::uint32_t Pack(const int d[3])
+  {
+    return (static_cast<std::uint32_t>(d[0]) & 1023u) |
+      ((static_cast<std::uint32_t>(d[1]) & 1023u) << 10) |
+      ((static_cast<std::uint32_t>(d[2]) & 1023u) << 20);
+  }
+  /// Field `axis`, sign-extended.
+  static int Difference(std::uint32_t word, int axis)
+  {
+    return static_cast<std::int32_t>(word << (22 - 10 * axis)) >> 22;
+  }
+  /// The fields of four lanes of `word` (a vector of four copies) shifted left by Up[lane] and
+  /// back by Down: sign-extended; lane 3 repeats x (WeightedPackedGradient multiplies it by 0).
+  static constexpr int Up[4] = { 22, 12, 2, 22 };
+  static constexpr int Down = 22;
+  /// The power of two each field is multiplied by: 1.
+  static int Exponent(std::uint32_t) { return 0; }
+};
+
+template <typename T>
+struct PackedWord<T, false>
+{
+  /// 16-bit data: the differences (each within [-131070, 131070]) with a shared exponent.
+  static std::uint32_t Pack(const int d[3])
+  {
+    const int largest = std::max({ std::abs(d[0]), std::abs(d[1]), std::abs(d[2]) });
+    int e = 0;
+    while (Rounded(largest, e) > 255)
+    {
+      ++e;
+    }
+    std::uint32_t word = static_cast<std::uint32_t>(e) << 27;
+    for (int a = 0; a < 3; ++a)
+    {
+      const int q = d[a] < 0 ? -Rounded(-d[a], e) : Rounded(d[a], e);
+      word |= (static_cast<std::uint32_t>(q) & 511u) << (9 * a);
+    }
+    return word;
+  }
+  static int Difference(std::uint32_t word, int axis)
+  {
+    return (static_cast<std::int32_t>(word << (23 - 9 * axis)) >> 23) * (1 << Exponent(word));
+  }
+  static constexpr int Up[4] = { 23, 14, 5, 23 };
+  static constexpr int Down = 23;
+  static int Exponent(std::uint32_t word) { return static_cast<int>(word >> 27); }
+
+private:
+  // |d| / 2^e rounded half away from 0 (m = |d| >= 0).
+  static int Rounded(int m, int e) { return e == 0 ? m : (m + (1 << (e - 1))) >> e; }
+};
+
+/// The packed word of three differences in interior units (PackedWord<T>'s layout).
+template <typename T>
 inline std::uint32_t PackGradient(int e0, int e1, int e2)
 {
-  return (static_cast<std::uint32_t>(e0) & 1023u) |
-    ((static_cast<std::uint32_t>(e1) & 1023u) << 10) |
-    ((static_cast<std::uint32_t>(e2) & 1023u) << 20);
+  const int d[3] = { e0, e1, e2 };
+  return PackedWord<T>::Pack(d);
 }
 
-/// Field `axis` of a packed word, sign-extended.
+/// Field `axis` of a packed word of T's layout, decoded (sign-extended, times its exponent).
+template <typename T>
 inline int PackedDifference(std::uint32_t word, int axis)
 {
-  return static_cast<std::int32_t>(word << (22 - 10 * axis)) >> 22;
+  return PackedWord<T>::Difference(word, axis);
 }
 
-/// VoxelGradient's differences at (x, y, z) packed (PackedGradients; T of at most 8 bits).
+/// VoxelGradient's differences at (x, y, z) packed (PackedGradients; T of at most 16 bits).
 template <typename T>
 inline std::uint32_t PackedVoxelGradient(const VolumeSamples<T>& volume, int x, int y, int z)
 {
@@ -336,36 +414,45 @@ inline std::uint32_t PackedVoxelGradient(const VolumeSamples<T>& volume, int x, 
       static_cast<int>(volume.Data[lo[0] + nx * (lo[1] + ny * lo[2])]);
     e[a] = span == 2 ? d : 2 * d;
   }
-  return PackGradient(e[0], e[1], e[2]);
+  return PackedWord<T>::Pack(e);
 }
 
 /// A packed word decoded: GradientComponent of each field and the interior factors (`factor`:
 /// GradientFactor over two spacings, one per axis; 0 along a flat axis).
+template <typename T>
 inline void UnpackGradient(std::uint32_t word, const double factor[3], float g[3])
 {
   for (int a = 0; a < 3; ++a)
   {
-    g[a] = GradientComponent(PackedDifference(word, a), factor[a]);
+    g[a] = GradientComponent(PackedDifference<T>(word, a), factor[a]);
   }
 }
 
 /**
- * Whether one float multiply decodes every packed field e as GradientComponent(e, factor[a])
- * does: float(e) * float(factor[a]) gives its bits for all e in [-512, 511] and each axis.
- * True for a power-of-two factor (the usual unit spacing: the unit is a power of two); checked
- * exhaustively, so any factor for which it holds qualifies.
+ * Whether one float multiply decodes every packed field of T's layout as GradientComponent(d,
+ * factor[a]) does: float(d) * float(factor[a]) gives its bits for every difference d a word
+ * can hold, on each axis. True for a power-of-two factor (the usual unit spacing: the unit is a
+ * power of two); checked exhaustively, so any factor for which it holds qualifies.
  */
+template <typename T>
 inline bool PackedDecodesInFloat(const double factor[3])
 {
+  const int exponents = ExactPackedGradients<T>::value ? 1 : 11; // 16 bits: e <= 10
+  const int lowest = ExactPackedGradients<T>::value ? -512 : -255;
+  const int highest = ExactPackedGradients<T>::value ? 511 : 255;
   for (int a = 0; a < 3; ++a)
   {
     const float f = static_cast<float>(factor[a]);
-    for (int e = -512; e < 512; ++e)
+    for (int x = 0; x < exponents; ++x)
     {
-      const float fast = static_cast<float>(e) * f, rule = GradientComponent(e, factor[a]);
-      if (std::memcmp(&fast, &rule, sizeof(float)) != 0)
+      for (int q = lowest; q <= highest; ++q)
       {
-        return false;
+        const int d = q * (1 << x);
+        const float fast = static_cast<float>(d) * f, rule = GradientComponent(d, factor[a]);
+        if (std::memcmp(&fast, &rule, sizeof(float)) != 0)
+        {
+          return false;
+        }
       }
     }
   }
@@ -551,7 +638,7 @@ public:
     this->PackedFactor[3] = 0.0;
     if (PackedGradients<T>::value && v.PackedGradient)
     {
-      this->StoreForm = PackedDecodesInFloat(this->PackedFactor)
+      this->StoreForm = PackedDecodesInFloat<T>(this->PackedFactor)
         ? GradientStoreForm::PackedFloatDecode
         : GradientStoreForm::PackedDoubleDecode;
     }
@@ -612,7 +699,7 @@ public:
       {
         std::uint32_t word;
         std::memcpy(&word, G + o, sizeof(word));
-        UnpackGradient(word, this->InteriorFactor, g);
+        UnpackGradient<T>(word, this->InteriorFactor, g);
         return;
       }
       g[0] = G[3 * o];
@@ -737,7 +824,9 @@ private:
     using Lanes = typename PackedFactorLanes<F>::Type;
     const std::int64_t o[8] = { base, base + dx, base + dy, base + dx + dy, base + dz,
       base + dx + dz, base + dy + dz, base + dx + dy + dz };
-    const Word4 up = { 22, 12, 2, 22 }; // lane 3 (never used) decodes x again, times 0
+    using Layout = PackedWord<T>;
+    // Lane 3 (never used) decodes x again, times 0.
+    const Word4 up = { Layout::Up[0], Layout::Up[1], Layout::Up[2], Layout::Up[3] };
     Lanes f;
     std::memcpy(&f, factor, sizeof(f));
     Float4 sum = { 0, 0, 0, 0 };
@@ -745,8 +834,19 @@ private:
     {
       std::uint32_t word;
       std::memcpy(&word, G + o[k], sizeof(word));
-      const Int4 e = reinterpret_cast<Int4>(Word4{ word, word, word, word } << up) >> 22;
-      const Float4 gk = __builtin_convertvector(__builtin_convertvector(e, Lanes) * f, Float4);
+      const Int4 q = reinterpret_cast<Int4>(Word4{ word, word, word, word } << up) >> Layout::Down;
+      Float4 gk;
+      if (ExactPackedGradients<T>::value)
+      {
+        gk = __builtin_convertvector(__builtin_convertvector(q, Lanes) * f, Float4);
+      }
+      else
+      {
+        // The field times 2^e, exact in F (at most 9 + 10 bits), then times the factor: one
+        // rounding, as GradientComponent(q 2^e, factor) has.
+        const F scale = static_cast<F>(1 << Layout::Exponent(word));
+        gk = __builtin_convertvector((__builtin_convertvector(q, Lanes) * scale) * f, Float4);
+      }
       sum += w[k * stride] * gk;
     }
     g[0] = sum[0];

@@ -190,7 +190,7 @@ void CastTyped(const Scene& scene, const ClassificationTables& tables,
   volume.Gradient = gradient;
   if (gradient && packedGradient && !PackedGradients<T>::value)
   {
-    throw std::invalid_argument("packed gradients are for data of at most 8 bits");
+    throw std::invalid_argument("packed gradients are for integer data of at most 16 bits");
   }
   volume.PackedGradient = gradient && packedGradient;
   // No stored gradients but a unit: computed at the samples (see VolumeSamples).
@@ -667,6 +667,18 @@ bool SceneGradientsPack(const Scene& scene)
     switch (scene.Scalars->GetDataType())
     {
       vtkTemplateMacro(return PackedGradients<VTK_TT>::value);
+    }
+  }
+  return false;
+}
+
+bool SceneGradientsPackExactly(const Scene& scene)
+{
+  if (!scene.Sparse && scene.Scalars)
+  {
+    switch (scene.Scalars->GetDataType())
+    {
+      vtkTemplateMacro(return ExactPackedGradients<VTK_TT>::value);
     }
   }
   return false;

@@ -182,9 +182,12 @@ VTKPARCRENDERING_EXPORT std::vector<float> ComputeSceneCubeOpticalDensity(
 VTKPARCRENDERING_EXPORT void ComputeSceneGradients(const Scene& scene, std::vector<float>& gradient,
   double& maxMagnitude, double& unit, const int* maxBox = nullptr, bool store = true,
   bool packed = false);
-/// Whether the scene's gradients can be stored packed (dense data of at most 8 bits:
+/// Whether the scene's gradients can be stored packed (dense integer data of at most 16 bits:
 /// PackedGradients).
 VTKPARCRENDERING_EXPORT bool SceneGradientsPack(const Scene& scene);
+/// Whether they pack to the float store's bits (dense data of 8 bits: ExactPackedGradients);
+/// 16-bit data packs to within 1/255 of each voxel's largest difference.
+VTKPARCRENDERING_EXPORT bool SceneGradientsPackExactly(const Scene& scene);
 /// ComputeGradientSlices of the scene's scalars (see vtkPARCSampling.h): the slices
 /// [first, last] along `axis` in the unit of finite data within [lo, hi], packed or not as
 /// `packed` says.

@@ -2551,12 +2551,24 @@ std::string vtkParallelRayCastMapper::vtkInternals::PrepareVoxels(
       // a voxel would not stay in cache, and where only packed ones fit the limit: packed
       // words take more arithmetic per sample and fewer cache misses. Measured, bench_ab.py,
       // shaded random scenes, 384^2, one thread: engine (100 MB of floats) 0.94-0.96x the
-      // float store's frame time packed, neghip (3 MB) 1.14-1.29x.
+      // float store's frame time packed, neghip (3 MB) 1.14-1.29x. 16-bit data packs to
+      // within 1/255 of each voxel's largest difference, not to the bits (PackedGradients),
+      // so only where floats would not fit the limit: there the other choice is computing
+      // them at the samples, exact but about 2.3 times the casting work per shaded sample.
+      // Because it changes the picture, that choice is the whole volume's, the same on every
+      // rank and in a serial render (N ranks = serial): packed where the whole volume's floats
+      // exceed the limit and its packed words do not (then every piece's fit).
       const double voxels = static_cast<double>(scene.Dims[0]) * scene.Dims[1] * scene.Dims[2];
       const double limit = self->MaximumGradientMemory * 1024 * 1024;
       const double floatBytes = 3 * sizeof(float) * voxels;
-      const bool pack = vtkparc::SceneGradientsPack(scene) &&
-        (floatBytes > PackGradientsAbove || floatBytes > limit);
+      const int* whole =
+        this->Parallel ? this->Layout.WholeExtent.data() : scene.Input->GetExtent();
+      const double wholeVoxels =
+        (whole[1] - whole[0] + 1.0) * (whole[3] - whole[2] + 1.0) * (whole[5] - whole[4] + 1.0);
+      const bool pack = vtkparc::SceneGradientsPackExactly(scene)
+        ? floatBytes > PackGradientsAbove || floatBytes > limit
+        : vtkparc::SceneGradientsPack(scene) && 3 * sizeof(float) * wholeVoxels > limit &&
+          sizeof(float) * wholeVoxels <= limit;
       const int words = vtkparc::GradientWordsPerVoxel(pack);
       const bool store = !scene.Sparse && words * sizeof(float) * voxels <= limit;
       if (needGradient &&

@@ -199,7 +199,12 @@ public:
    * would exceed 32 MB (beyond a cache, where packed words sample faster) or this limit.
    * Beyond the limit (and at 0) it computes the gradients at the samples from the voxels:
    * no memory per voxel, and about 2.3 times the casting work per shaded sample (CT head,
-   * 512^2). All three give the same bits. Default 1024.
+   * 512^2). All three give the same bits. 16-bit integer data whose whole volume would take
+   * more than the limit at 12 bytes per voxel and not at 4 is stored packed too (4 bytes per
+   * voxel), each voxel's three differences sharing an exponent: exact where they are small
+   * (up to 255), elsewhere within 1/255 of the voxel's largest (CT head: normals within 0.35
+   * degrees), so close to the other forms' pictures but not their bits. That choice is made
+   * on the whole volume, so every rank and a serial render make the same. Default 1024.
    */
   vtkSetClampMacro(MaximumGradientMemory, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(MaximumGradientMemory, double);

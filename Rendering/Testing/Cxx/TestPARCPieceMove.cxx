@@ -86,7 +86,7 @@ struct Piece
   std::vector<double> SliceMax;
   double Unit = 0;
   CellMask Mask;
-  bool Packed = false; // gradients stored packed (8-bit data)
+  bool Packed = false; // gradients stored packed (8- and 16-bit data)
 
   VolumeSamples<T> Volume() const
   {
@@ -241,7 +241,7 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
 
     Piece<T> before = Cut(layout, data, dims, f, e, ghost);
     Piece<T> fresh = Cut(layout, data, dims, f2, e2, ghost2);
-    // 8-bit data: packed or float gradients, the same form for all three pieces.
+    // 8- and 16-bit data: packed or float gradients, the same form for all three pieces.
     const bool packed = PackedGradients<T>::value && rng() % 2 == 0;
     before.Packed = fresh.Packed = packed;
     Derive(before, tables, support, lo, hi, axis, store);
@@ -514,6 +514,7 @@ int TestPARCPieceMove(int, char*[])
   std::mt19937 rng(20240611);
   TestSlicesAreTheRule<float>(rng);
   TestSlicesAreTheRule<unsigned char>(rng);
+  TestSlicesAreTheRule<unsigned short>(rng);
   int naiveGradient = 0, naiveMask = 0;
   TestMoves<unsigned short>(rng, 300, naiveGradient, naiveMask);
   TestMoves<unsigned char>(rng, 150, naiveGradient, naiveMask);

@@ -1092,7 +1092,7 @@ void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
   {
     factor[a] = v.Dims[a] > 1 ? GradientFactor(2 * v.Spacing[a], 1.0 / v.GradientUnit) : 0.0;
   }
-  const bool fast = PackedDecodesInFloat(factor);
+  const bool fast = PackedDecodesInFloat<T>(factor);
   inFloat += fast;
   PARC_CHECK(fast || !powers, "case %d: power-of-two factors not decoded in float", n);
   int differ = 0;
@@ -1116,6 +1116,135 @@ void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
     v.Dims[1], v.Dims[2], v.Linear ? "trilinear" : "nearest", differ);
 }
 
+// 16-bit packed gradients (a shared exponent per voxel: PackedWord) on random volumes (full-range
+// noise, or values within a few hundred, where every difference packs as it is; flat and
+// two-sample axes; power-of-two and other spacings): each decoded difference is the exact one
+// where it is small, else within half the exponent's step, under 1/255 of the voxel's largest,
+// with the smallest exponent that holds the fields; a sampler reading the words equals one
+// reading their decoded floats bit for bit (trilinear and nearest), and is within that bound of
+// the gradients at the samples. Returns how many of the volume's voxels decode exactly.
+template <typename T>
+double CheckSharedExponentSampler(std::mt19937& rng, int n, int& inFloat)
+{
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  VolumeSamples<T> v;
+  const bool powers = n % 4 < 2;
+  const bool small = n % 3 == 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    v.Dims[a] = 1 + static_cast<int>(rng() % 6);
+    v.Spacing[a] = powers ? std::ldexp(1.0, static_cast<int>(rng() % 5) - 2) : 0.3 + 3.4 * u(rng);
+  }
+  const std::size_t voxels = static_cast<std::size_t>(v.Dims[0]) * v.Dims[1] * v.Dims[2];
+  std::vector<T> data(voxels);
+  for (T& x : data)
+  {
+    const int r = static_cast<int>(rng() % 10);
+    x = small  ? static_cast<T>(rng() % 120)
+      : r == 0 ? std::numeric_limits<T>::min()
+      : r == 1 ? std::numeric_limits<T>::max()
+               : static_cast<T>(rng());
+  }
+  v.Data = data.data();
+  v.Linear = rng() % 3 != 0;
+  v.PackedGradient = true;
+  std::vector<float> stored;
+  double maxMagnitude = 0, unit = 1;
+  ComputeGradients(v, stored, maxMagnitude, unit);
+  PARC_CHECK(stored.size() == voxels + 1, "16-bit case %d: %zu words for %zu voxels", n,
+    stored.size(), voxels);
+  v.GradientUnit = std::ldexp(unit, static_cast<int>(rng() % 3));
+  double factor[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    factor[a] = v.Dims[a] > 1 ? GradientFactor(2 * v.Spacing[a], 1.0 / v.GradientUnit) : 0.0;
+  }
+  // The words against the exact differences (in interior units, as PackedVoxelGradient takes
+  // them), and decoded into a float store.
+  std::vector<float> decoded(3 * voxels + 1, 0.0f);
+  std::size_t exact = 0;
+  int wrong = 0;
+  for (int z = 0; z < v.Dims[2]; ++z)
+  {
+    for (int y = 0; y < v.Dims[1]; ++y)
+    {
+      for (int x = 0; x < v.Dims[0]; ++x)
+      {
+        const int c[3] = { x, y, z };
+        const std::size_t p = x + v.Dims[0] * (y + static_cast<std::size_t>(v.Dims[1]) * z);
+        std::int64_t d[3], largest = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          int lo[3] = { x, y, z }, hi[3] = { x, y, z };
+          lo[a] = std::max(c[a] - 1, 0);
+          hi[a] = std::min(c[a] + 1, v.Dims[a] - 1);
+          const auto at = [&](const int* i)
+          { return static_cast<std::int64_t>(data[i[0] + v.Dims[0] * (i[1] + v.Dims[1] * i[2])]); };
+          d[a] = (at(hi) - at(lo)) * (hi[a] - lo[a] == 1 ? 2 : 1);
+          largest = std::max<std::int64_t>(largest, d[a] < 0 ? -d[a] : d[a]);
+        }
+        std::uint32_t word;
+        std::memcpy(&word, stored.data() + p, sizeof(word));
+        const int e = static_cast<int>(word >> 27);
+        const std::int64_t step = std::int64_t(1) << e;
+        bool same = true;
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::int64_t off = PackedDifference<T>(word, a) - d[a];
+          same = same && off == 0;
+          // Half a step at most, and under 1/255 of the largest difference.
+          wrong += 2 * std::abs(off) > step || 255 * std::abs(off) > largest;
+        }
+        // The smallest exponent: at e - 1 the largest field would not fit 9 bits.
+        wrong += e > 0 && (largest + step / 4) / (step / 2) <= 255;
+        wrong += e == 0 && !same;
+        exact += same;
+        UnpackGradient<T>(word, factor, decoded.data() + 3 * p);
+      }
+    }
+  }
+  PARC_CHECK(wrong == 0, "16-bit case %d: %d packed differences off their bound", n, wrong);
+  PARC_CHECK(
+    !small || exact == voxels, "16-bit case %d: %zu of %zu small voxels exact", n, exact, voxels);
+  const bool fast = PackedDecodesInFloat<T>(factor);
+  inFloat += fast;
+  PARC_CHECK(fast || !powers, "16-bit case %d: power-of-two factors not decoded in float", n);
+  VolumeSamples<T> floats = v, atSamples = v;
+  v.Gradient = stored.data();
+  floats.PackedGradient = atSamples.PackedGradient = false;
+  floats.Gradient = decoded.data();
+  atSamples.GradientAtSamples = true;
+  const Sampler<T> packed(v), unpacked(floats), computed(atSamples);
+  int differ = 0, far = 0;
+  for (int i = 0; i < 300; ++i)
+  {
+    float p[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = i % 4 == 0 ? std::floor(u(rng) * v.Dims[a]) : u(rng) * (v.Dims[a] - 1);
+      p[a] = static_cast<float>(std::min(x, v.Dims[a] - 1.0));
+    }
+    const Cell c = packed.Locate(p);
+    float a[3], b[3], r[3];
+    packed.Gradient(c, a);
+    unpacked.Gradient(c, b);
+    computed.Gradient(c, r);
+    differ += std::memcmp(a, b, sizeof(a)) != 0;
+    // Each corner off by under 1/255 of its largest difference; the weights sum to 1.
+    const double most = 65535.0 * 2 * std::max({ factor[0], factor[1], factor[2] });
+    for (int k = 0; k < 3; ++k)
+    {
+      far += !(std::fabs(a[k] - r[k]) <= most / 255 * (1 + 1e-5) + 1e-30);
+    }
+  }
+  PARC_CHECK(differ == 0,
+    "16-bit case %d (%d x %d x %d, %s): %d of 300 packed gradients differ from their decoded "
+    "floats",
+    n, v.Dims[0], v.Dims[1], v.Dims[2], v.Linear ? "trilinear" : "nearest", differ);
+  PARC_CHECK(far == 0, "16-bit case %d: %d components beyond the packing's bound", n, far);
+  return static_cast<double>(exact) / voxels;
+}
+
 void TestPackedGradients()
 {
   std::mt19937 rng(20261217);
@@ -1134,22 +1263,38 @@ void TestPackedGradients()
   // Both decodings were taken (half the cases have power-of-two spacings).
   std::printf("packed gradients: %d of 80 random volumes decoded in float\n", inFloat);
   PARC_CHECK(inFloat >= 40 && inFloat < 80, "%d of 80 volumes decoded in float", inFloat);
-  // Packed gradients of wider data are refused, not written as garbage.
+  // 16-bit data: a shared exponent per voxel.
+  int inFloat16 = 0;
+  double exactShare = 0;
+  for (int n = 0; n < 80; ++n)
   {
-    Setup s(3, 0.5);
-    s.Volume.PackedGradient = true;
+    exactShare += n % 2 ? CheckSharedExponentSampler<unsigned short>(rng, n, inFloat16)
+                        : CheckSharedExponentSampler<short>(rng, n, inFloat16);
+  }
+  std::printf("16-bit packed gradients: %d of 80 random volumes decoded in float, %.0f%% of "
+              "voxels exact\n",
+    inFloat16, 100 * exactShare / 80);
+  PARC_CHECK(
+    inFloat16 >= 40 && inFloat16 < 80, "%d of 80 16-bit volumes decoded in float", inFloat16);
+  // Packed gradients of wider or floating-point data are refused, not written as garbage.
+  {
+    std::vector<float> data(27, 1.0f);
+    VolumeSamples<float> v;
+    v.Data = data.data();
+    v.Dims = { { 3, 3, 3 } };
+    v.PackedGradient = true;
     std::vector<float> g;
     double maxMagnitude = 0, unit = 1;
     bool threw = false;
     try
     {
-      ComputeGradients(s.Volume, g, maxMagnitude, unit);
+      ComputeGradients(v, g, maxMagnitude, unit);
     }
     catch (const std::invalid_argument&)
     {
       threw = true;
     }
-    PARC_CHECK(threw && g.empty(), "packed gradients of 16-bit data were not refused");
+    PARC_CHECK(threw && g.empty(), "packed gradients of float data were not refused");
   }
   // Whole shaded casts of the blobs brought to 8 bits (the same cubes and tables).
   for (int variant = 0; variant < 2; ++variant)
@@ -1177,6 +1322,44 @@ void TestPackedGradients()
       "spacing %d: packed gradients' cast differs from the one at the samples (max %g, %lld "
       "visible samples)",
       variant, MaxDifference(c.Stored, c.AtSamples), static_cast<long long>(c.Visible));
+  }
+  // And of the blobs scaled by 40 (16-bit, differences of up to about 9000: most of the
+  // shell's voxels pack with an exponent), close to the exact cast but not its bits.
+  for (int variant = 0; variant < 2; ++variant)
+  {
+    Setup s(3, 0.5, true);
+    std::vector<unsigned short> data16(s.Samples.size());
+    for (std::size_t i = 0; i < data16.size(); ++i)
+    {
+      data16[i] = static_cast<unsigned short>(40 * s.Samples[i]);
+    }
+    VolumeSamples<unsigned short> v;
+    v.Data = data16.data();
+    v.Dims = s.Volume.Dims;
+    v.Spacing =
+      variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
+    v.PackedGradient = true;
+    s.Tables.ScalarMax = 40 * 1300;
+    s.Shading.Enabled = true;
+    std::vector<float> stored;
+    double maxMagnitude = 0, unit = 1;
+    ComputeGradients(v, stored, maxMagnitude, unit);
+    v.GradientUnit = unit;
+    const StoredAndAtSamples c = CastStoredAndAtSamples(v, stored, s);
+    const double most = MaxDifference(c.Stored, c.AtSamples);
+    double sum = 0;
+    for (std::size_t i = 0; i < c.Stored.size(); ++i)
+    {
+      sum += (c.Stored[i] - c.AtSamples[i]) * (c.Stored[i] - c.AtSamples[i]);
+    }
+    const double rms = std::sqrt(sum / c.Stored.size());
+    std::printf("16-bit packed gradients, spacing %d: cast within %.3g (RMS %.3g) of the exact "
+                "one\n",
+      variant, most, rms);
+    PARC_CHECK(c.Visible > 1000 && most > 0 && most < 2e-3 && rms < 1e-4,
+      "spacing %d: 16-bit packed gradients' cast %g (RMS %g) from the one at the samples (%lld "
+      "visible samples)",
+      variant, most, rms, static_cast<long long>(c.Visible));
   }
 }
 

@@ -10,12 +10,13 @@ import sys
 import unittest
 
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkFiltersSources import vtkSphereSource
-from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer, vtkRenderWindow,
-                                         vtkVolume, vtkWindowToImageFilter)
+from vtkmodules.vtkRenderingCore import (vtkActor, vtkColorTransferFunction, vtkPolyDataMapper,
+                                         vtkRenderer, vtkRenderWindow, vtkVolume,
+                                         vtkVolumeProperty, vtkWindowToImageFilter)
 from vtkmodules.vtkTestingRendering import vtkTesting
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
@@ -226,6 +227,53 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         self.assertTrue(np.array_equal(floats, packed))
         self.assertTrue(np.array_equal(floats, at_samples))
         self.assertGreater(floats[:, 3].max(), 0.5)
+
+    def test_packed_gradients_of_16_bit_data(self):
+        # 16-bit data (neghip times 200, differences up to about 50000) keeps 3 floats per voxel
+        # while they fit the limit, and none at a limit where even packed words do not: the same
+        # bits. In between, one packed word per voxel with a shared exponent: close, not equal.
+        src = neghip()
+        values = vtk_to_numpy(src.GetPointData().GetScalars()).astype(np.uint16) * 200
+        data = vtkImageData()
+        data.SetDimensions(src.GetDimensions())
+        data.SetSpacing(src.GetSpacing())
+        array = numpy_to_vtk(values, deep=True)
+        array.SetName("scaled")
+        data.GetPointData().SetScalars(array)
+        curated = neghip_property()
+        prop = vtkVolumeProperty()
+        opacity, color = vtkPiecewiseFunction(), vtkColorTransferFunction()
+        node = [0.0] * 4
+        for i in range(curated.GetScalarOpacity().GetSize()):
+            curated.GetScalarOpacity().GetNodeValue(i, node)
+            opacity.AddPoint(200 * node[0], node[1], node[2], node[3])
+        node = [0.0] * 6
+        for i in range(curated.GetRGBTransferFunction().GetSize()):
+            curated.GetRGBTransferFunction().GetNodeValue(i, node)
+            color.AddRGBPoint(200 * node[0], node[1], node[2], node[3], node[4], node[5])
+        prop.SetScalarOpacity(opacity)
+        prop.SetColor(color)
+        prop.SetInterpolationTypeToLinear()
+        prop.ShadeOn()
+        mapper, ren, rw = scene(data, prop, 160)
+        ren.ResetCamera()
+        ren.GetActiveCamera().Elevation(25)
+        voxels = data.GetNumberOfPoints()
+        floats = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 4 * (3 * voxels + 1))
+        mapper.SetMaximumGradientMemory(2.0)  # MB: 3 MB of floats do not fit, 1 MB packed does
+        packed = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 4 * (voxels + 1))
+        mapper.SetMaximumGradientMemory(0.5)  # neither fits: at the samples
+        at_samples = self.render_rgba(mapper, rw)
+        self.assertEqual(mapper.GetGradientMemory(), 0)
+        self.assertTrue(np.array_equal(floats, at_samples))
+        self.assertGreater(floats[:, 3].max(), 0.5)
+        diff = np.abs(packed - floats)
+        print(f"16-bit packed gradients: max {diff.max():.3g}, RMS {np.sqrt((diff ** 2).mean()):.3g} from floats")
+        self.assertGreater(diff.max(), 0)
+        self.assertLess(diff.max(), 2e-3)
+        self.assertLess(np.sqrt((diff ** 2).mean()), 1e-4)
 
     def test_screenshot_is_the_float_image_over_what_was_drawn(self):
         # Ray (i, j) goes through pixel (i, j)'s centre and the display draws texel (i, j) on
