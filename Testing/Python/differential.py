@@ -174,6 +174,13 @@ def _make_scene(seed, mpi):
     s["slab_axis"] = int(rng.integers(3))
     # Drawn last, so that every other parameter of a seed is what it was before it existed.
     s["pre_integration"] = bool(rng.random() < 0.3)
+    # Drawn after it, for the same reason: the gradient store's form. None: the default limit
+    # (float gradients at these sizes); else MaximumGradientMemory in MB, 8 bytes per voxel of
+    # the whole volume (floats do not fit, packed words do: 8- and 16-bit data pack, 16-bit to
+    # within 1/255 of each voxel's largest difference) or 0 (gradients at the samples).
+    form = rng.random()
+    voxels = int(np.prod(s["dims"]))
+    s["gradient_memory"] = None if form < 0.5 else (0.0 if form < 0.7 else 8.0 * voxels / 2 ** 20)
     return s
 
 
@@ -200,6 +207,8 @@ def describe(s):
     extras.append("linear" if s["linear"] else "nearest")
     if s.get("pre_integration"):
         extras.append("pre-integrated")
+    if s.get("gradient_memory") is not None:
+        extras.append(f"gradient memory {s['gradient_memory']:.3g} MB")
     head = (f"{s['dtype']} {'x'.join(map(str, s['dims']))}, spacing "
             f"{'/'.join(f'{v:.2f}' for v in s['spacing'])}, {', '.join(extras)}, "
             f"{len(s['opacity'])} opacity nodes, {'parallel' if s['parallel'] else 'perspective'} "
@@ -401,6 +410,8 @@ class Render:
         m.SetEarlyRayTermination(s["early_termination"])
         m.SetSlabAxis(s["slab_axis"])
         m.SetPreIntegration(s.get("pre_integration", False))
+        if s.get("gradient_memory") is not None:
+            m.SetMaximumGradientMemory(s["gradient_memory"])
 
     def frame(self):
         """Render; the float RGBA (H, W, 4) and depth (H, W), or (None, None)."""
