@@ -519,7 +519,8 @@ private:
       }
     }
     // What: the value, its table entry and the fraction past it (Lookup's). NaN (a NaN voxel,
-    // or an infinite one in a trilinear cell) stays NaN: entry 0, and a = NaN, dropped below.
+    // or an infinite one in a trilinear cell: FiniteOrNaN) stays NaN: entry 0, and a = NaN,
+    // dropped below.
     const auto entry = [&](int j, ValueType value)
     {
       const float u = std::min(std::max(coordinate(value), 0.0f), sizeLast);
@@ -543,9 +544,9 @@ private:
       for (int j = 0; j < kept; ++j)
       {
         entry(j,
-          Trilinear(load(Raw[0][j]), load(Raw[1][j]), load(Raw[2][j]), load(Raw[3][j]),
-            load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]), fx[j], fy[j],
-            fz[j]));
+          FiniteOrNaN<T>(Trilinear(load(Raw[0][j]), load(Raw[1][j]), load(Raw[2][j]),
+            load(Raw[3][j]), load(Raw[4][j]), load(Raw[5][j]), load(Raw[6][j]), load(Raw[7][j]),
+            fx[j], fy[j], fz[j])));
       }
     }
     else

@@ -433,11 +433,10 @@ private:
       for (int i = 0; i < n; ++i)
       {
         const T* q = data + base[i];
-        u[i] = std::min(std::max(coordinate(Trilinear(load(q[0]), load(q[dx]), load(q[dy]),
-                                   load(q[dx + dy]), load(q[dz]), load(q[dx + dz]),
-                                   load(q[dy + dz]), load(q[dx + dy + dz]), fx[i], fy[i], fz[i])),
-                          0.0f),
-          top); // NaN stays
+        const auto value = FiniteOrNaN<T>(
+          Trilinear(load(q[0]), load(q[dx]), load(q[dy]), load(q[dx + dy]), load(q[dz]),
+            load(q[dx + dz]), load(q[dy + dz]), load(q[dx + dy + dz]), fx[i], fy[i], fz[i]));
+        u[i] = std::min(std::max(coordinate(value), 0.0f), top); // NaN stays
       }
     }
     else

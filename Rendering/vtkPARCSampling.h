@@ -613,6 +613,21 @@ inline V Trilinear(
   return y0 + fz * (y1 - y0);
 }
 
+/**
+ * Trilinear's value as a sample of T data: NaN where a corner is infinite, as where one is NaN
+ * (a transparent sample, the reference integrator's rule). Trilinear alone gives NaN for most
+ * such cells, where the infinite corner meets its own negation in a lerp, but +-Inf where it
+ * lies on the upper side of every lerp (the +x+y+z corner with every fraction above 0); the
+ * table lookups clamped that to a table end, so an opaque end drew those cells. (v - v) + v is
+ * v for finite v and NaN for infinite or NaN v (and +0 for -0, the same table coordinate).
+ * Integer data has no infinite values: it is v as it is.
+ */
+template <typename T, typename V>
+inline V FiniteOrNaN(V v)
+{
+  return std::numeric_limits<T>::is_integer ? v : (v - v) + v;
+}
+
 /// Offset = true (integer T only): values are sampled relative to `offsetBits` (SampleOffset).
 template <typename T, bool Offset = false>
 class Sampler
@@ -677,9 +692,9 @@ public:
       return this->Load(d[o]);
     }
     const std::int64_t dx = this->G.Dx, dy = this->G.Dy, dz = this->G.Dz;
-    return Trilinear(this->Load(d[0]), this->Load(d[dx]), this->Load(d[dy]), this->Load(d[dx + dy]),
-      this->Load(d[dz]), this->Load(d[dx + dz]), this->Load(d[dy + dz]),
-      this->Load(d[dx + dy + dz]), c.F[0], c.F[1], c.F[2]);
+    return FiniteOrNaN<T>(Trilinear(this->Load(d[0]), this->Load(d[dx]), this->Load(d[dy]),
+      this->Load(d[dx + dy]), this->Load(d[dz]), this->Load(d[dx + dz]), this->Load(d[dy + dz]),
+      this->Load(d[dx + dy + dz]), c.F[0], c.F[1], c.F[2]));
   }
 
   inline void Gradient(const Cell& c, float g[3]) const

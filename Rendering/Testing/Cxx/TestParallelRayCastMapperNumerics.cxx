@@ -3,7 +3,9 @@
 // Never crash, never silently wrong: the renderer on numerically hard input.
 //  1. NaN voxels (and denormal or beyond-float ranges) never crash, and a NaN sample is
 //     transparent: NaN where the volume is transparent changes nothing.
-//  2. One ±Inf voxel changes the picture only near that voxel (the tables use the finite range).
+//  2. One ±Inf voxel changes the picture only near that voxel (the tables use the finite range);
+//     trilinear, it is transparent as a NaN voxel is (in the cells of which it is any corner,
+//     also the +x+y+z one, where the lerps alone keep it infinite), plain and pre-integrated.
 //  3. Shading does not depend on the data's magnitude (data and transfer functions scaled by
 //     1e25, 1e-15; doubles by 1e160, 1e-160), in the fast and in the reference integrator.
 //  4. A perspective near plane of 1e-12 gives the picture of a near plane of 1e-9.
@@ -43,6 +45,8 @@ struct View
 struct Options
 {
   bool Reference = false;
+  bool PreIntegration = false;
+  double SampleDistance = 0; // 0: the mapper's default
   int Size = 64;
   int* Width = nullptr; // out: image size
 };
@@ -55,6 +59,11 @@ Image Render(vtkImageData* image, vtkVolumeProperty* property, const View& view,
   mapper->SetInputData(image);
   mapper->SetController(nullptr);
   mapper->SetUseReferenceIntegrator(options.Reference);
+  mapper->SetPreIntegration(options.PreIntegration);
+  if (options.SampleDistance > 0)
+  {
+    mapper->SetSampleDistance(options.SampleDistance);
+  }
   mapper->SetReferenceStep(0.25);
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
@@ -365,6 +374,49 @@ void CaseInf()
   }
 }
 
+// Trilinear, a +-Inf voxel is transparent in each cell it is a corner of, as a NaN voxel is,
+// bit for bit, plain and pre-integrated: 40 random voxels of neghip set to +-Inf against the same
+// voxels set to NaN, seen obliquely at a quarter-voxel step, so that many samples fall in the
+// cells where the infinite voxel is the +x+y+z corner (all three fractions above 0, where the
+// lerps alone keep it infinite and the lookups clamped it to a table end). The property's top
+// end is opaque (0.6) and neghip's 0s make its bottom transparent, so +Inf would show.
+template <typename T>
+void CaseInfTransparent()
+{
+  const bool isDouble = std::is_same<T, double>::value;
+  auto property = Property(1, false);
+  std::mt19937 rng(20261218);
+  for (double sign : { 1.0, -1.0 })
+  {
+    auto inf = Neghip<T>(1);
+    auto nan = Neghip<T>(1);
+    const int* dims = inf->GetDimensions();
+    for (int k = 0; k < 40; ++k)
+    {
+      const std::size_t p =
+        static_cast<std::size_t>(rng() % (static_cast<std::size_t>(dims[0]) * dims[1] * dims[2]));
+      Samples<T>(inf)[p] = static_cast<T>(sign * std::numeric_limits<T>::infinity());
+      Samples<T>(nan)[p] = std::numeric_limits<T>::quiet_NaN();
+    }
+    for (bool pre : { false, true })
+    {
+      Options options;
+      options.Size = 96;
+      options.PreIntegration = pre;
+      options.SampleDistance = 0.25;
+      const Image a = Render(inf, property, View(), options);
+      const Image b = Render(nan, property, View(), options);
+      std::printf("%s%s: 40 %cInf voxels against NaN ones: max difference %g, alpha %g\n",
+        TypeName(isDouble), pre ? " pre-integrated" : "", sign > 0 ? '+' : '-', MaxDifference(a, b),
+        TotalAlpha(b));
+      PARC_CHECK(a == b && TotalAlpha(b) > 10,
+        "%s%s: %cInf voxels are not transparent as NaN voxels are (max difference %g)",
+        TypeName(isDouble), pre ? " pre-integrated" : "", sign > 0 ? '+' : '-',
+        MaxDifference(a, b));
+    }
+  }
+}
+
 //------------------------------------------------------------------------------
 // 3. Shading (with gradient opacity) is the same for the data and transfer functions scaled.
 template <typename T>
@@ -586,6 +638,8 @@ int TestParallelRayCastMapperNumerics(int, char*[])
   {
     CaseInf<float>();
     CaseInf<double>();
+    CaseInfTransparent<float>();
+    CaseInfTransparent<double>();
   }
   if (Run(3, selected))
   {
