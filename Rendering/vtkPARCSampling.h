@@ -849,19 +849,15 @@ private:
     {
       std::uint32_t word;
       std::memcpy(&word, G + o[k], sizeof(word));
-      const Int4 q = reinterpret_cast<Int4>(Word4{ word, word, word, word } << up) >> Layout::Down;
-      Float4 gk;
-      if (ExactPackedGradients<T>::value)
+      Int4 d = reinterpret_cast<Int4>(Word4{ word, word, word, word } << up) >> Layout::Down;
+      if (!ExactPackedGradients<T>::value)
       {
-        gk = __builtin_convertvector(__builtin_convertvector(q, Lanes) * f, Float4);
+        // The field times 2^e, in the integers (at most 9 + 10 bits: exact; shifted unsigned,
+        // which is defined for negative fields), then converted and times the factor as the
+        // exact layout's: one rounding, as GradientComponent(q 2^e, factor) has.
+        d = reinterpret_cast<Int4>(reinterpret_cast<Word4>(d) << Layout::Exponent(word));
       }
-      else
-      {
-        // The field times 2^e, exact in F (at most 9 + 10 bits), then times the factor: one
-        // rounding, as GradientComponent(q 2^e, factor) has.
-        const F scale = static_cast<F>(1 << Layout::Exponent(word));
-        gk = __builtin_convertvector((__builtin_convertvector(q, Lanes) * scale) * f, Float4);
-      }
+      const Float4 gk = __builtin_convertvector(__builtin_convertvector(d, Lanes) * f, Float4);
       sum += w[k * stride] * gk;
     }
     g[0] = sum[0];
