@@ -943,12 +943,19 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
 {
   t.ScalarMin = scalarMin;
   t.ScalarMax = scalarMax;
-  // Integer data: one entry per integer value, so the entries sit exactly on the values the
-  // voxels hold and lookups of voxel values are exact; otherwise 4096 entries.
+  // Integer data: k entries per integer value, so that every k-th entry sits exactly on a value
+  // the voxels hold and lookups of voxel values are exact; otherwise 4096 entries. k is 1 where
+  // the range spans at least 128 integers (8-bit data over most of its range: as many entries as
+  // values), else the most that keep the table within 257 entries: interpolated samples fall
+  // between the integers, and with one entry per integer a transfer function's detail there
+  // (a node at 68.7 on data in [60, 72]) was interpolated away, an error that compounds along
+  // a ray (differential seed 8514: RMSE 0.037 against the reference at every step).
   const int type = scene.Scalars ? scene.Scalars->GetDataType() : VTK_FLOAT;
   const bool integral = type != VTK_FLOAT && type != VTK_DOUBLE;
   const double range = t.ScalarMax - t.ScalarMin;
-  t.Size = integral && range >= 1 && range < 65536 ? static_cast<int>(range) + 1 : 4096;
+  const int perInteger = range >= 1 && range < 256 ? std::max(1, static_cast<int>(256 / range)) : 1;
+  t.Size =
+    integral && range >= 1 && range < 65536 ? static_cast<int>(range) * perInteger + 1 : 4096;
   if (!(t.ScalarMax > t.ScalarMin))
   {
     // Constant volume (or no data); a step that 1e45 + 1 would not make.

@@ -471,8 +471,9 @@ def check_reference(r, s, problems, info, mutate):
     first error. floor = RMSE_FLOOR + table_error(): RMSE_FLOOR = 2e-3 is e0 with room (float32,
     the reference's own step; in the long run no scene with RMSE(h) < 2e-3 had RMSE(h/2) above
     1.9e-3), and table_error() is the RMS error of the tables against the exact functions over
-    the values samples take, which no step removes (large only for integer data with one table
-    entry per integer and transfer-function nodes closer than one integer).
+    the values samples take, which no step removes (large only for integer data over a range of
+    128 or more, one table entry per integer, with transfer-function nodes closer than one
+    integer).
     Plus an absolute bound scaled by the scene's steepness, RMSE(h) <= SLOPE_C * h * K + floor,
     K = the steepest opacity slope per voxel along a ray (opacity per unit scalar, times the
     largest finite data step between neighbouring samples, per unit distance in voxels): it
@@ -532,10 +533,12 @@ def check_reference(r, s, problems, info, mutate):
 
 
 def table_size(s, lo, hi):
-    """The number of table entries the renderer uses (vtkparc::BuildTables): one per integer
-    value of integer data whose range is below 65536, else 4096."""
+    """The number of table entries the renderer uses (vtkparc::BuildTables): for integer data
+    whose range is below 65536, k per integer value (k = 1 from a range of 128 up, else
+    floor(256 / range)), else 4096."""
     span = hi - lo
-    return int(span) + 1 if not s["dtype"].startswith("float") and 1 <= span < 65536 else 4096
+    k = max(1, int(256 / span)) if 1 <= span < 256 else 1
+    return int(span) * k + 1 if not s["dtype"].startswith("float") and 1 <= span < 65536 else 4096
 
 
 def table_error(s, r):
@@ -543,8 +546,9 @@ def table_error(s, r):
     samples take, of the tables' linear interpolation against the exact transfer functions
     (opacity and colour channels). The values: the volume interpolated (linear or nearest, as
     the scene) at 20000 random points, seeded by the scene. Small for 4096 entries and smooth
-    functions; large for integer data, whose tables have one entry per integer value
-    (vtkparc::BuildTables), when a function has nodes closer than one integer."""
+    functions; large for integer data over a range of 128 or more, whose tables have one entry
+    per integer value (vtkparc::BuildTables), when a function has nodes closer than one
+    integer."""
     lo, hi = r.range
     n = table_size(s, lo, hi)
     v = r.values.astype(np.float64)
