@@ -162,6 +162,21 @@ add_test(NAME PARC::Differential-MPI3
     "${Python3_EXECUTABLE}" "${_py}/differential.py" --scenes 48 --seed 1000)
 set_tests_properties(PARC::Differential-MPI3 PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2 TIMEOUT 240
   PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
+# The seeds of the long runs' findings (Benchmarks/results/differential.md), outside the ranges
+# above, strictly: each failed before its fix. Serial: 7 (gradient opacity's correction), 61, 236
+# and 452 (integer precision), 5077 (a pre-integrated exit segment), 7219 and 7322 (+-Inf
+# corners), 154 and 8514 (tables of narrow integer ranges); 3 ranks: 1111 and 1139 (sample
+# positions per piece), 1161 and 1183 (gradient opacity's maximum per piece).
+add_test(NAME PARC::Differential-Findings
+  COMMAND "${Python3_EXECUTABLE}" "${_py}/differential.py" --strict
+    --seeds 7,61,154,236,452,5077,7219,7322,8514)
+set_tests_properties(PARC::Differential-Findings PROPERTIES ENVIRONMENT "${_env}" PROCESSORS 2
+  TIMEOUT 300 PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
+add_test(NAME PARC::Differential-MPI3-Findings
+  COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
+    "${Python3_EXECUTABLE}" "${_py}/differential.py" --strict --seeds 1111,1139,1161,1183)
+set_tests_properties(PARC::Differential-MPI3-Findings PROPERTIES ENVIRONMENT "${_env}"
+  PROCESSORS 2 TIMEOUT 240 PASS_REGULAR_EXPRESSION "(^|\n)[0-9]+ passed, 0 failed" LABELS PARC)
 
 # A pass pattern makes ctest ignore the exit code: a rank that crashes after printing OK (at
 # exit, in a destructor) must still fail the test.

@@ -692,7 +692,7 @@ def run_serial_scene(s, mutate=None, rules="abcd"):
 
 def worker(args):
     """Run scenes seed .. seed+scenes-1 in this process, one JSON line per scene."""
-    for seed in range(args.seed, args.seed + args.scenes):
+    for seed in scene_seeds(args):
         print(json.dumps({"begin": seed}), flush=True)
         t0 = time.time()
         s = make_scene(seed)
@@ -704,13 +704,20 @@ def worker(args):
               flush=True)
 
 
+def scene_seeds(args):
+    """The scenes to run: --seeds, else --scenes from --seed."""
+    if args.seeds:
+        return [int(x) for x in args.seeds.split(",") if x.strip()]
+    return list(range(args.seed, args.seed + args.scenes))
+
+
 def run_serial(args):
-    seeds = list(range(args.seed, args.seed + args.scenes))
+    seeds = scene_seeds(args)
     passed, failed, known_seeds = 0, [], []
     results = []
     t_start = time.time()
     while seeds:
-        cmd = [sys.executable, HERE, "--worker", "--seed", str(seeds[0]), "--scenes", str(len(seeds)),
+        cmd = [sys.executable, HERE, "--worker", "--seeds", ",".join(map(str, seeds)),
                "--rules", args.rules] + (["--strict"] if args.strict else []) + \
             [x for kv in args.set for x in ("--set", kv)] + (["--mutate", args.mutate] if args.mutate else [])
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -825,7 +832,7 @@ def run_mpi(args):
     rank, size = controller.GetLocalProcessId(), controller.GetNumberOfProcesses()
     passed, failed, known_seeds = 0, [], []
     t_start = time.time()
-    for seed in range(args.seed, args.seed + args.scenes):
+    for seed in scene_seeds(args):
         if rank == 0 and args.verbose:
             print(f"begin seed {seed}: {describe(make_scene(seed, mpi=True))}", flush=True)
         t0 = time.time()
@@ -906,6 +913,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seed", type=int, default=1, help="first seed (scene k uses seed + k)")
     ap.add_argument("--scenes", type=int, default=30)
+    ap.add_argument("--seeds", help="comma-separated seeds to run instead (e.g. the findings' seeds)")
     ap.add_argument("--rules", default="abcd", help="serial rules to check (default abcd)")
     ap.add_argument("--timeout", type=float, default=120, help="seconds per scene before it is a hang")
     ap.add_argument("--mutate", choices=["no-opacity-correction"], help="break rule (c) on purpose")
