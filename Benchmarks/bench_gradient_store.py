@@ -20,7 +20,6 @@ float store's bits, and each form's RMSE against the reference integrator. Write
 import csv
 import os
 import statistics
-import sys
 
 import bench_common
 
@@ -36,12 +35,9 @@ def main():
     args = p.parse_args()
     os.environ["VTK_SMP_MAX_THREADS"] = "1"
     bench_common.setup_sys_path(args.build)
-    sys.path.insert(0, bench_common.SCRIPTS)
     import numpy as np
-    from parc_datasets import load_image, scene_property
+    from parc_datasets import load_image, offscreen_scene, scene_property
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
-    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
     import vtkparc
 
     image = load_image("cthead", bench_common.DATA)
@@ -56,15 +52,7 @@ def main():
         mapper.SetController(None)
         mapper.SetInputData(image)
         mapper.SetSampleDistance(0.5 * min(image.GetSpacing()))
-        volume = vtkVolume()
-        volume.SetMapper(mapper)
-        volume.SetProperty(prop)
-        ren = vtkRenderer()
-        ren.AddVolume(volume)
-        rw = vtkRenderWindow()
-        rw.SetSize(args.size, args.size)
-        rw.SetMultiSamples(0)
-        rw.AddRenderer(ren)
+        ren, rw = offscreen_scene(mapper, prop, args.size, args.size)
         cam = ren.GetActiveCamera()
         cam.SetPosition(0, -1, 0)
         cam.SetFocalPoint(0, 0, 0)

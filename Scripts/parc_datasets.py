@@ -154,3 +154,19 @@ def load_image(name, data_dir):
     array.SetName(name)
     image.GetPointData().SetScalars(array)
     return image
+
+
+def offscreen_scene(mapper, prop, width, height):
+    """(renderer, window) with one volume of `mapper` and `prop`, rendering off screen."""
+    from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+    import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    ren = vtkRenderer()
+    ren.AddVolume(volume)
+    rw = vtkRenderWindow()
+    rw.SetSize(width, height)
+    rw.SetOffScreenRendering(1)
+    rw.AddRenderer(ren)
+    return ren, rw

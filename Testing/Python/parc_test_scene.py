@@ -5,11 +5,10 @@ function (both from Scripts/parc_datasets.py), and an off-screen window around a
 import os
 import sys
 
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "Scripts"))
-from parc_datasets import raw_reader, volume_property  # noqa: E402, F401  (re-exported)
+from parc_datasets import offscreen_scene, raw_reader, volume_property  # noqa: E402, F401  (re-exported)
 
 
 def neghip_reader(raw):
@@ -30,16 +29,3 @@ def last_image(mapper):
     depth = vtk_to_numpy(pd.GetArray("Depth")).reshape(h, w).copy()
     return rgba, depth
 
-
-def offscreen_scene(mapper, prop, width, height):
-    """(renderer, window) with one volume of `mapper` and `prop`, rendering off screen."""
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.AddVolume(volume)
-    rw = vtkRenderWindow()
-    rw.SetSize(width, height)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
-    return ren, rw

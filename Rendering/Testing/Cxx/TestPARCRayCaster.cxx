@@ -1056,35 +1056,70 @@ void TestGradientsAtSamples()
 // as a piece of a larger range gets), trilinear and nearest; and so do whole shaded casts, in
 // both instruction sets.
 template <typename T>
-void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
+struct PackedCase
+{
+  VolumeSamples<T> V;
+  std::vector<T> Data;
+  std::vector<float> Stored;
+  double Unit = 1;
+  bool Powers = false;
+
+  // 1 to 6 samples per axis (flat and two-sample axes), spacings of powers of two where
+  // n % 4 < 2 (decoded in float), others otherwise; values full-range noise with 20% at the
+  // type's extremes or (`small`) below 120; trilinear or nearest; the packed store computed.
+  PackedCase(std::mt19937& rng, int n, bool small = false)
+  {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    this->Powers = n % 4 < 2;
+    for (int a = 0; a < 3; ++a)
+    {
+      this->V.Dims[a] = 1 + static_cast<int>(rng() % 6);
+      this->V.Spacing[a] =
+        this->Powers ? std::ldexp(1.0, static_cast<int>(rng() % 5) - 2) : 0.3 + 3.4 * u(rng);
+    }
+    this->Data.resize(
+      static_cast<std::size_t>(this->V.Dims[0]) * this->V.Dims[1] * this->V.Dims[2]);
+    for (T& x : this->Data)
+    {
+      const int r = static_cast<int>(rng() % 10);
+      x = small  ? static_cast<T>(rng() % 120)
+        : r == 0 ? std::numeric_limits<T>::min()
+        : r == 1 ? std::numeric_limits<T>::max()
+                 : static_cast<T>(rng());
+    }
+    this->V.Data = this->Data.data();
+    this->V.Linear = rng() % 3 != 0;
+    this->V.PackedGradient = true;
+    double maxMagnitude = 0;
+    ComputeGradients(this->V, this->Stored, maxMagnitude, this->Unit);
+    PARC_CHECK(this->Stored.size() == this->Data.size() + 1, "case %d: %zu words for %zu voxels", n,
+      this->Stored.size(), this->Data.size());
+  }
+  PackedCase(const PackedCase&) = delete; // V points into Data
+};
+
+// Position i of a packed check's random positions in `v`: every fourth on the voxels (and the
+// border), the rest anywhere in the volume.
+template <typename T>
+void RandomPosition(std::mt19937& rng, const VolumeSamples<T>& v, int i, float p[3])
 {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  VolumeSamples<T> v;
-  const bool powers = n % 4 < 2;
   for (int a = 0; a < 3; ++a)
   {
-    v.Dims[a] = 1 + static_cast<int>(rng() % 6);
-    v.Spacing[a] = powers ? std::ldexp(1.0, static_cast<int>(rng() % 5) - 2) : 0.3 + 3.4 * u(rng);
+    const double x = i % 4 == 0 ? std::floor(u(rng) * v.Dims[a]) : u(rng) * (v.Dims[a] - 1);
+    p[a] = static_cast<float>(std::min(x, v.Dims[a] - 1.0));
   }
-  std::vector<T> data(static_cast<std::size_t>(v.Dims[0]) * v.Dims[1] * v.Dims[2]);
-  for (T& x : data)
-  {
-    const int r = static_cast<int>(rng() % 10);
-    x = r == 0 ? std::numeric_limits<T>::min()
-      : r == 1 ? std::numeric_limits<T>::max()
-               : static_cast<T>(rng());
-  }
-  v.Data = data.data();
-  v.Linear = rng() % 3 != 0;
-  v.PackedGradient = true;
-  std::vector<float> stored;
-  double maxMagnitude = 0, unit = 1;
-  ComputeGradients(v, stored, maxMagnitude, unit);
-  PARC_CHECK(stored.size() == data.size() + 1, "case %d: %zu words for %zu voxels", n,
-    stored.size(), data.size());
+}
+
+template <typename T>
+void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
+{
+  PackedCase<T> pc(rng, n);
+  VolumeSamples<T> v = pc.V;
+  const bool powers = pc.Powers;
   VolumeSamples<T> atSamples = v;
-  v.Gradient = stored.data();
-  v.GradientUnit = atSamples.GradientUnit = std::ldexp(unit, static_cast<int>(rng() % 3));
+  v.Gradient = pc.Stored.data();
+  v.GradientUnit = atSamples.GradientUnit = std::ldexp(pc.Unit, static_cast<int>(rng() % 3));
   atSamples.GradientAtSamples = true;
   const Sampler<T> packed(v), computed(atSamples);
   double factor[3];
@@ -1099,12 +1134,7 @@ void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
   for (int i = 0; i < 300; ++i)
   {
     float p[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      // Some on the voxels and the border, the rest anywhere in the volume.
-      const double x = i % 4 == 0 ? std::floor(u(rng) * v.Dims[a]) : u(rng) * (v.Dims[a] - 1);
-      p[a] = static_cast<float>(std::min(x, v.Dims[a] - 1.0));
-    }
+    RandomPosition(rng, v, i, p);
     const Cell c = packed.Locate(p);
     float a[3], b[3];
     packed.Gradient(c, a);
@@ -1126,34 +1156,14 @@ void CheckPackedSampler(std::mt19937& rng, int n, int& inFloat)
 template <typename T>
 double CheckSharedExponentSampler(std::mt19937& rng, int n, int& inFloat)
 {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  VolumeSamples<T> v;
-  const bool powers = n % 4 < 2;
   const bool small = n % 3 == 0;
-  for (int a = 0; a < 3; ++a)
-  {
-    v.Dims[a] = 1 + static_cast<int>(rng() % 6);
-    v.Spacing[a] = powers ? std::ldexp(1.0, static_cast<int>(rng() % 5) - 2) : 0.3 + 3.4 * u(rng);
-  }
-  const std::size_t voxels = static_cast<std::size_t>(v.Dims[0]) * v.Dims[1] * v.Dims[2];
-  std::vector<T> data(voxels);
-  for (T& x : data)
-  {
-    const int r = static_cast<int>(rng() % 10);
-    x = small  ? static_cast<T>(rng() % 120)
-      : r == 0 ? std::numeric_limits<T>::min()
-      : r == 1 ? std::numeric_limits<T>::max()
-               : static_cast<T>(rng());
-  }
-  v.Data = data.data();
-  v.Linear = rng() % 3 != 0;
-  v.PackedGradient = true;
-  std::vector<float> stored;
-  double maxMagnitude = 0, unit = 1;
-  ComputeGradients(v, stored, maxMagnitude, unit);
-  PARC_CHECK(stored.size() == voxels + 1, "16-bit case %d: %zu words for %zu voxels", n,
-    stored.size(), voxels);
-  v.GradientUnit = std::ldexp(unit, static_cast<int>(rng() % 3));
+  PackedCase<T> pc(rng, n, small);
+  VolumeSamples<T> v = pc.V;
+  const bool powers = pc.Powers;
+  const std::vector<T>& data = pc.Data;
+  const std::vector<float>& stored = pc.Stored;
+  const std::size_t voxels = data.size();
+  v.GradientUnit = std::ldexp(pc.Unit, static_cast<int>(rng() % 3));
   double factor[3];
   for (int a = 0; a < 3; ++a)
   {
@@ -1219,11 +1229,7 @@ double CheckSharedExponentSampler(std::mt19937& rng, int n, int& inFloat)
   for (int i = 0; i < 300; ++i)
   {
     float p[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double x = i % 4 == 0 ? std::floor(u(rng) * v.Dims[a]) : u(rng) * (v.Dims[a] - 1);
-      p[a] = static_cast<float>(std::min(x, v.Dims[a] - 1.0));
-    }
+    RandomPosition(rng, v, i, p);
     const Cell c = packed.Locate(p);
     float a[3], b[3], r[3];
     packed.Gradient(c, a);
@@ -1243,6 +1249,30 @@ double CheckSharedExponentSampler(std::mt19937& rng, int n, int& inFloat)
     n, v.Dims[0], v.Dims[1], v.Dims[2], v.Linear ? "trilinear" : "nearest", differ);
   PARC_CHECK(far == 0, "16-bit case %d: %d components beyond the packing's bound", n, far);
   return static_cast<double>(exact) / voxels;
+}
+
+// The shaded blobs with their samples mapped by `convert` to T (the same cubes; the tables over
+// [0, scalarMax]), unit or (variant 1) anisotropic spacing, cast with packed gradients and with
+// gradients at the samples (CastStoredAndAtSamples).
+template <typename T, typename Convert>
+StoredAndAtSamples CastPackedBlobs(int variant, Convert convert, double scalarMax)
+{
+  Setup s(3, 0.5, true);
+  std::vector<T> data(s.Samples.size());
+  std::transform(s.Samples.begin(), s.Samples.end(), data.begin(), convert);
+  VolumeSamples<T> v;
+  v.Data = data.data();
+  v.Dims = s.Volume.Dims;
+  v.Spacing =
+    variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
+  v.PackedGradient = true;
+  s.Tables.ScalarMax = scalarMax;
+  s.Shading.Enabled = true;
+  std::vector<float> stored;
+  double maxMagnitude = 0, unit = 1;
+  ComputeGradients(v, stored, maxMagnitude, unit);
+  v.GradientUnit = unit;
+  return CastStoredAndAtSamples(v, stored, s);
 }
 
 void TestPackedGradients()
@@ -1299,25 +1329,9 @@ void TestPackedGradients()
   // Whole shaded casts of the blobs brought to 8 bits (the same cubes and tables).
   for (int variant = 0; variant < 2; ++variant)
   {
-    Setup s(3, 0.5, true);
-    std::vector<unsigned char> data8(s.Samples.size());
-    for (std::size_t i = 0; i < data8.size(); ++i)
-    {
-      data8[i] = static_cast<unsigned char>(std::min(255, s.Samples[i] / 5));
-    }
-    VolumeSamples<unsigned char> v;
-    v.Data = data8.data();
-    v.Dims = s.Volume.Dims;
-    v.Spacing =
-      variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
-    v.PackedGradient = true;
-    s.Tables.ScalarMax = 260;
-    s.Shading.Enabled = true;
-    std::vector<float> stored;
-    double maxMagnitude = 0, unit = 1;
-    ComputeGradients(v, stored, maxMagnitude, unit);
-    v.GradientUnit = unit;
-    const StoredAndAtSamples c = CastStoredAndAtSamples(v, stored, s);
+    const StoredAndAtSamples c = CastPackedBlobs<unsigned char>(
+      variant, [](unsigned short x) { return static_cast<unsigned char>(std::min(255, x / 5)); },
+      260);
     PARC_CHECK(c.Same() && c.Visible > 1000,
       "spacing %d: packed gradients' cast differs from the one at the samples (max %g, %lld "
       "visible samples)",
@@ -1327,25 +1341,8 @@ void TestPackedGradients()
   // shell's voxels pack with an exponent), close to the exact cast but not its bits.
   for (int variant = 0; variant < 2; ++variant)
   {
-    Setup s(3, 0.5, true);
-    std::vector<unsigned short> data16(s.Samples.size());
-    for (std::size_t i = 0; i < data16.size(); ++i)
-    {
-      data16[i] = static_cast<unsigned short>(40 * s.Samples[i]);
-    }
-    VolumeSamples<unsigned short> v;
-    v.Data = data16.data();
-    v.Dims = s.Volume.Dims;
-    v.Spacing =
-      variant ? std::array<double, 3>{ { 0.7, 1.3, 2.0 } } : std::array<double, 3>{ { 1, 1, 1 } };
-    v.PackedGradient = true;
-    s.Tables.ScalarMax = 40 * 1300;
-    s.Shading.Enabled = true;
-    std::vector<float> stored;
-    double maxMagnitude = 0, unit = 1;
-    ComputeGradients(v, stored, maxMagnitude, unit);
-    v.GradientUnit = unit;
-    const StoredAndAtSamples c = CastStoredAndAtSamples(v, stored, s);
+    const StoredAndAtSamples c = CastPackedBlobs<unsigned short>(
+      variant, [](unsigned short x) { return static_cast<unsigned short>(40 * x); }, 40 * 1300);
     const double most = MaxDifference(c.Stored, c.AtSamples);
     double sum = 0;
     for (std::size_t i = 0; i < c.Stored.size(); ++i)

@@ -201,6 +201,23 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         self.assertTrue(np.array_equal(stored, self.render_rgba(mapper, rw)))
         self.assertGreater(mapper.GetGradientMemory(), 0)
 
+    def render_gradient_forms(self, data, prop, none_limit):
+        """A 64^3 volume (3 MB of float gradients) rendered with its gradients in the three
+        forms the memory limit chooses: floats (the default limit), packed words (2 MB: 3 MB
+        of floats do not fit, 1 MB packed does) and at the samples (`none_limit` MB); the
+        memory each keeps checked. Their float RGBA images."""
+        mapper, ren, rw = scene(data, prop, 160)
+        ren.ResetCamera()
+        ren.GetActiveCamera().Elevation(25)
+        voxels = data.GetNumberOfPoints()
+        images = []
+        for limit, words in ((None, 3 * voxels + 1), (2.0, voxels + 1), (none_limit, 0)):
+            if limit is not None:
+                mapper.SetMaximumGradientMemory(limit)
+            images.append(self.render_rgba(mapper, rw))
+            self.assertEqual(mapper.GetGradientMemory(), 4 * words)
+        return images
+
     def test_packed_gradients_of_8_bit_data(self):
         # 8-bit data keeps 3 floats per voxel while they stay in cache (neghip's 3 MB), one
         # packed word (4 bytes, not 12) where only that fits the memory limit, and none at a
@@ -212,18 +229,7 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         gradient.AddPoint(0, 0.3)
         gradient.AddPoint(40, 1.0)
         prop.SetGradientOpacity(gradient)
-        mapper, ren, rw = scene(data, prop, 160)
-        ren.ResetCamera()
-        ren.GetActiveCamera().Elevation(25)
-        voxels = data.GetNumberOfPoints()
-        floats = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 4 * (3 * voxels + 1))
-        mapper.SetMaximumGradientMemory(2.0)  # MB: 3 MB of floats do not fit, 1 MB packed does
-        packed = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 4 * (voxels + 1))
-        mapper.SetMaximumGradientMemory(0)
-        at_samples = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 0)
+        floats, packed, at_samples = self.render_gradient_forms(data, prop, 0)
         self.assertTrue(np.array_equal(floats, packed))
         self.assertTrue(np.array_equal(floats, at_samples))
         self.assertGreater(floats[:, 3].max(), 0.5)
@@ -255,18 +261,7 @@ class TestParallelRayCastMapperPy(unittest.TestCase):
         prop.SetColor(color)
         prop.SetInterpolationTypeToLinear()
         prop.ShadeOn()
-        mapper, ren, rw = scene(data, prop, 160)
-        ren.ResetCamera()
-        ren.GetActiveCamera().Elevation(25)
-        voxels = data.GetNumberOfPoints()
-        floats = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 4 * (3 * voxels + 1))
-        mapper.SetMaximumGradientMemory(2.0)  # MB: 3 MB of floats do not fit, 1 MB packed does
-        packed = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 4 * (voxels + 1))
-        mapper.SetMaximumGradientMemory(0.5)  # neither fits: at the samples
-        at_samples = self.render_rgba(mapper, rw)
-        self.assertEqual(mapper.GetGradientMemory(), 0)
+        floats, packed, at_samples = self.render_gradient_forms(data, prop, 0.5)  # neither fits
         self.assertTrue(np.array_equal(floats, at_samples))
         self.assertGreater(floats[:, 3].max(), 0.5)
         diff = np.abs(packed - floats)
