@@ -945,8 +945,8 @@ void BuildTables(const Scene& scene, double scalarMin, double scalarMax, Classif
   t.ScalarMax = scalarMax;
   // Integer data: k entries per integer value, so that every k-th entry sits exactly on a value
   // the voxels hold and lookups of voxel values are exact; otherwise 4096 entries. k is 1 where
-  // the range spans at least 128 integers (8-bit data over most of its range: as many entries as
-  // values), else the most that keep the table within 257 entries: interpolated samples fall
+  // the range exceeds 128 (8-bit data over most of its range: as many entries as values), else
+  // floor(256 / range), the most that keep the table within 257 entries: interpolated samples fall
   // between the integers, and with one entry per integer a transfer function's detail there
   // (a node at 68.7 on data in [60, 72]) was interpolated away, an error that compounds along
   // a ray (differential seed 8514: RMSE 0.037 against the reference at every step).

@@ -471,8 +471,8 @@ def check_reference(r, s, problems, info, mutate):
     first error. floor = RMSE_FLOOR + table_error(): RMSE_FLOOR = 2e-3 is e0 with room (float32,
     the reference's own step; in the long run no scene with RMSE(h) < 2e-3 had RMSE(h/2) above
     1.9e-3), and table_error() is the RMS error of the tables against the exact functions over
-    the values samples take, which no step removes (large only for integer data over a range of
-    128 or more, one table entry per integer, with transfer-function nodes closer than one
+    the values samples take, which no step removes (large only for integer data over a range
+    above 128, one table entry per integer, with transfer-function nodes closer than one
     integer).
     Plus an absolute bound scaled by the scene's steepness, RMSE(h) <= SLOPE_C * h * K + floor,
     K = the steepest opacity slope per voxel along a ray (opacity per unit scalar, times the
@@ -534,7 +534,7 @@ def check_reference(r, s, problems, info, mutate):
 
 def table_size(s, lo, hi):
     """The number of table entries the renderer uses (vtkparc::BuildTables): for integer data
-    whose range is below 65536, k per integer value (k = 1 from a range of 128 up, else
+    whose range is below 65536, k per integer value (k = 1 for a range above 128, else
     floor(256 / range)), else 4096."""
     span = hi - lo
     k = max(1, int(256 / span)) if 1 <= span < 256 else 1
@@ -546,7 +546,7 @@ def table_error(s, r):
     samples take, of the tables' linear interpolation against the exact transfer functions
     (opacity and colour channels). The values: the volume interpolated (linear or nearest, as
     the scene) at 20000 random points, seeded by the scene. Small for 4096 entries and smooth
-    functions; large for integer data over a range of 128 or more, whose tables have one entry
+    functions; large for integer data over a range above 128, whose tables have one entry
     per integer value (vtkparc::BuildTables), when a function has nodes closer than one
     integer."""
     lo, hi = r.range
