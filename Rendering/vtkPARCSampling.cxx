@@ -216,9 +216,14 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
           double* slot = axis == 0 ? m - first : m + (axis == 1 ? y - first : 0);
           const int slotStep = axis == 0 ? 1 : 0;
           const std::size_t row = nx * (y + static_cast<std::size_t>(ny) * z);
-          const auto keep = [&](int x, const float g[3])
+          // `word`: the voxel's packed word where the caller has it (the interior), else null.
+          const auto keep = [&](int x, const float g[3], const std::uint32_t* word = nullptr)
           {
-            if (store)
+            if (store && word)
+            {
+              std::memcpy(gradient + row + x, word, sizeof(*word));
+            }
+            else if (store)
             {
               StoreGradient(volume, packed, x, y, z, row + x, g, gradient);
             }
@@ -242,12 +247,27 @@ void ComputeGradientSlices(const VolumeSamples<T>& volume, double lo, double hi,
             keep(x, g);
           }
           const T* d = volume.Data + row;
+          // Packed, the interior's differences are the central ones as they are (span 2, or 0
+          // along a flat axis, whose offset is 0): PackedVoxelGradient's word without its
+          // bounds per axis, which cost a packed store about twice the float store's time.
+          const bool packHere = PackedGradients<T>::value && packed && store;
           for (int x = xa; x <= xb; ++x)
           {
             const float g[3] = { GradientComponent(Difference(d[x + 1], d[x - 1]), factor[0]),
               GradientComponent(Difference(d[x + offsetY], d[x - offsetY]), factor[1]),
               GradientComponent(Difference(d[x + offsetZ], d[x - offsetZ]), factor[2]) };
-            keep(x, g);
+            if (packHere)
+            {
+              const int e[3] = { static_cast<int>(d[x + 1]) - static_cast<int>(d[x - 1]),
+                static_cast<int>(d[x + offsetY]) - static_cast<int>(d[x - offsetY]),
+                static_cast<int>(d[x + offsetZ]) - static_cast<int>(d[x - offsetZ]) };
+              const std::uint32_t word = PackedWord<T>::Pack(e);
+              keep(x, g, &word);
+            }
+            else
+            {
+              keep(x, g);
+            }
           }
           for (int x = std::max(xb + 1, xa); x <= sub[1]; ++x)
           {
