@@ -382,14 +382,6 @@ private:
   static int Rounded(int m, int e) { return e == 0 ? m : (m + (1 << (e - 1))) >> e; }
 };
 
-/// The packed word of three differences in interior units (PackedWord<T>'s layout).
-template <typename T>
-inline std::uint32_t PackGradient(int e0, int e1, int e2)
-{
-  const int d[3] = { e0, e1, e2 };
-  return PackedWord<T>::Pack(d);
-}
-
 /// Field `axis` of a packed word of T's layout, decoded (sign-extended, times its exponent).
 template <typename T>
 inline int PackedDifference(std::uint32_t word, int axis)
