@@ -50,12 +50,22 @@ int AutomaticLevel(const int sampleDims[3], int cellsPerCube)
 }
 
 //------------------------------------------------------------------------------
-SlabLayout SlabLayout::FromLevel(const int wholeExtent[6], int level, int axis)
+SlabLayout SlabLayout::FromLevel(const int wholeExtent[6], int level, int axis, int minimumSlabs)
 {
   int dims[3];
   Dimensions(wholeExtent, axis, dims);
-  return Make(
-    wholeExtent, axis, CubeLattice::FromLevel(dims, level < 0 ? AutomaticLevel(dims) : level));
+  const CubeLattice lattice =
+    CubeLattice::FromLevel(dims, level < 0 ? AutomaticLevel(dims) : level);
+  const int cells = dims[axis] - 1;
+  if (level >= 0 || lattice.CubeDims[axis] >= minimumSlabs || cells < 1)
+  {
+    return Make(wholeExtent, axis, lattice);
+  }
+  // The widest slabs that still make minimumSlabs (>= 2 here, as the lattice has a slab):
+  // ceil(cells / w) >= m holds for w <= (cells - 1) / (m - 1).
+  int size[3] = { lattice.CubeSize[0], lattice.CubeSize[1], lattice.CubeSize[2] };
+  size[axis] = std::max(1, (cells - 1) / (minimumSlabs - 1));
+  return Make(wholeExtent, axis, CubeLattice::FromCubeSize(dims, size));
 }
 
 SlabLayout SlabLayout::FromCubeSize(const int wholeExtent[6], const int cubeSize[3], int axis)

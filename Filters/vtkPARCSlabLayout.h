@@ -31,6 +31,16 @@ namespace vtkparc
  */
 VTKPARCFILTERS_EXPORT int AutomaticLevel(const int sampleDims[3], int cellsPerCube = 4);
 
+/**
+ * The fewest slabs per rank a parallel render's automatic lattice holds (SlabLayout::FromLevel's
+ * `minimumSlabs`): a rank's cost moves by whole slabs, so with a few slabs per rank the balance
+ * stays coarse whatever the cost model. Measured (bench_balance.py, 16 views, samples max/mean,
+ * median): neghip's automatic 16 slabs at 8 ranks 1.66 (CUBES) and 1.55 (TERMINATION re-balanced
+ * every frame); at 32 slabs 1.28 and 1.26; at 63 slabs 1.19 and 1.11. Beyond 8 per rank the
+ * gains are small (CT head at 4 ranks, 14 to 28 per rank: 1.29 to 1.28, 1.12 to 1.10).
+ */
+constexpr int MinimumSlabsPerRank = 8;
+
 struct VTKPARCFILTERS_EXPORT SlabLayout
 {
   CubeLattice Lattice;
@@ -38,10 +48,13 @@ struct VTKPARCFILTERS_EXPORT SlabLayout
   int Axis = 2;
 
   /**
-   * The layout of `wholeExtent` at `level` (< 0: AutomaticLevel) along `axis`. Throws
-   * std::invalid_argument for an empty extent, a bad level or an axis outside 0..2.
+   * The layout of `wholeExtent` at `level` (< 0: AutomaticLevel) along `axis`. With an
+   * automatic level, `minimumSlabs` thins the cubes along the axis (to no less than one cell)
+   * until the axis holds at least that many slabs, or one per cell; the other axes keep the
+   * automatic cube size. Throws std::invalid_argument for an empty extent, a bad level or an
+   * axis outside 0..2.
    */
-  static SlabLayout FromLevel(const int wholeExtent[6], int level, int axis);
+  static SlabLayout FromLevel(const int wholeExtent[6], int level, int axis, int minimumSlabs = 0);
 
   /// The same with explicit cells per cube (each >= 1).
   static SlabLayout FromCubeSize(const int wholeExtent[6], const int cubeSize[3], int axis);

@@ -18,6 +18,7 @@ vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_SIZE, Integer
 vtkInformationKeyRestrictedMacro(vtkPARCSparseVolume, REQUEST_CUBE_EXTENT, IntegerVector, 6);
 vtkInformationKeyMacro(vtkPARCSparseVolume, REQUEST_LOAD_SUPPORT, DoubleVector);
 vtkInformationKeyMacro(vtkPARCSparseVolume, REQUEST_BRICK_APRON, Integer);
+vtkInformationKeyMacro(vtkPARCSparseVolume, SPARSE_SOURCE, Integer);
 vtkInformationKeyMacro(vtkPARCSparseVolume, DATA_OBJECT, ObjectBase);
 
 vtkPARCSparseVolume::vtkPARCSparseVolume() = default;

@@ -63,6 +63,13 @@ public:
   vtkTypeMacro(vtkPARCSparseVolume, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /**
+   * Information key (an integer, set by a source in RequestInformation on its output
+   * information): the source answers REQUEST_CUBE_SIZE with a sparse volume, whose cubes are its
+   * bricks. A consumer then keeps the automatic cube size it would ask for (a parallel mapper
+   * does not thin its slabs for such a source: thinner bricks would take more memory per voxel).
+   */
+  static vtkInformationIntegerKey* SPARSE_SOURCE();
   /// Request key (3 ints, on a producer's output information): the consumer's cube size.
   static vtkInformationIntegerVectorKey* REQUEST_CUBE_SIZE();
   /**

@@ -450,6 +450,15 @@ int vtkPARCOpenVDBReader::RequestInformation(
   outInfo->Set(vtkDataObject::ORIGIN(), in.Map.Origin, 3);
   outInfo->Set(vtkDataObject::SPACING(), in.Map.Spacing, 3);
   vtkDataObject::SetPointDataActiveScalarInfo(outInfo, in.IsDouble ? VTK_DOUBLE : VTK_FLOAT, 1);
+  // Whether a sparse request is answered sparse (RequestData): consumers keep their cube size.
+  if (this->SparseOutput && !in.IsDouble)
+  {
+    outInfo->Set(vtkPARCSparseVolume::SPARSE_SOURCE(), 1);
+  }
+  else
+  {
+    outInfo->Remove(vtkPARCSparseVolume::SPARSE_SOURCE());
+  }
   return 1;
 }
 

@@ -79,6 +79,17 @@ using Clock = std::chrono::steady_clock;
 // four (both forms in one process, frames alternating).
 constexpr double PackGradientsAbove = 32.0 * 1024 * 1024;
 
+// The fewest slabs the slab layout of a render over `ranks` ranks holds (SlabLayout::FromLevel
+// thins an automatic lattice's slabs to reach it): MinimumSlabsPerRank per rank, except for a
+// source that answers sparse (its cubes are its bricks) and serially (nothing to balance).
+// `input`: the producer's output information, the same on every rank.
+int MinimumSlabs(vtkInformation* input, int ranks)
+{
+  const bool sparse = input && input->Has(vtkPARCSparseVolume::SPARSE_SOURCE()) &&
+    input->Get(vtkPARCSparseVolume::SPARSE_SOURCE()) != 0;
+  return ranks > 1 && !sparse ? vtkparc::MinimumSlabsPerRank * ranks : 0;
+}
+
 double Milliseconds(Clock::time_point a)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
@@ -528,10 +539,11 @@ vtkTypeBool vtkParallelRayCastMapper::ProcessRequest(
       info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
       try
       {
-        const auto layout = vtkparc::SlabLayout::FromLevel(whole, this->PARCLevel, this->SlabAxis);
+        const int ranks = this->Controller->GetNumberOfProcesses();
+        const auto layout = vtkparc::SlabLayout::FromLevel(
+          whole, this->PARCLevel, this->SlabAxis, MinimumSlabs(info, ranks));
         int first, end;
-        layout.EvenSlabs(this->Controller->GetLocalProcessId(),
-          this->Controller->GetNumberOfProcesses(), first, end);
+        layout.EvenSlabs(this->Controller->GetLocalProcessId(), ranks, first, end);
         RequestExtentOf(layout, first, end, 1, in.RequestExtent);
         layout.SampleExtent(first, end, 0, in.RequestCubeExtent);
         in.HaveRequest = true;
@@ -1868,8 +1880,8 @@ bool vtkParallelRayCastMapper::vtkInternals::ReadWholeExtent(std::string& proble
   }
   try
   {
-    const auto layout =
-      vtkparc::SlabLayout::FromLevel(wholeExtent, self->PARCLevel, self->SlabAxis);
+    const auto layout = vtkparc::SlabLayout::FromLevel(wholeExtent, self->PARCLevel, self->SlabAxis,
+      MinimumSlabs(self->GetInputInformation(), this->Ranks));
     if (!this->HaveLayout || layout != this->Layout ||
       this->Cuts.size() != static_cast<std::size_t>(this->Ranks + 1))
     {

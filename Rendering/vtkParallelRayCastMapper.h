@@ -137,7 +137,9 @@ public:
   ///@{
   /**
    * PARC lattice level (2^L cubes per axis); -1 (default) picks cubes of about 4 cells along
-   * the longest axis.
+   * the longest axis. Over several ranks the default also thins the cubes along SlabAxis until
+   * every rank has at least vtkparc::MinimumSlabsPerRank (8) slabs, where the axis has the
+   * cells (a rank's work moves by whole slabs); a source that answers sparse keeps its cubes.
    */
   vtkSetClampMacro(PARCLevel, int, -1, 12);
   vtkGetMacro(PARCLevel, int);

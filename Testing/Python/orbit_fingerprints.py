@@ -55,10 +55,15 @@ def orbit(centre, radius):
 
 
 def scenes():
+    """(name, source, centre, radius, PARC level). neghip at level 4, its automatic level's
+    lattice (16 slabs), which its frames were recorded on: over 3 and 4 ranks the automatic
+    lattice now has thinner slabs (MinimumSlabsPerRank), which moves the pieces' cuts and so
+    the compositing's rounding, not the picture (MPI-render-N* checks it against serial).
+    The CT head's automatic lattice (56 slabs) is the same at N <= 4."""
     neghip = raw_reader("neghip", os.path.join(data_dir, "neghip_64x64x64_uint8.raw"))
-    yield "neghip", neghip, (31.5, 31.5, 31.5), 150
+    yield "neghip", neghip, (31.5, 31.5, 31.5), 150, 4
     cthead = load_image("cthead", data_dir)
-    yield "cthead", cthead, (127.5, 127.5, 112), 500
+    yield "cthead", cthead, (127.5, 127.5, 112), 500, -1
 
 
 def fingerprint(mapper):
@@ -69,10 +74,11 @@ def fingerprint(mapper):
 
 
 found = {}
-for name, source, centre, radius in scenes():
+for name, source, centre, radius, level in scenes():
     for method in methods:
         mapper = vtkparc.vtkParallelRayCastMapper()
         mapper.SetController(controller if size > 1 else None)
+        mapper.SetPARCLevel(level)
         if hasattr(source, "GetOutputPort"):
             mapper.SetInputConnection(source.GetOutputPort())
         else:

@@ -3,7 +3,8 @@
 // The slab layout against the lattice it is made of: for random whole extents, levels, axes
 // and slab runs, the sample extent covers exactly the samples the run's cubes read (plus the
 // ghost layer, clamped), runs that meet share one plane, even slabs match the naive
-// partition, and bad layouts are refused.
+// partition, a fewest number of slabs thins only the automatic lattice's slab axis, and bad
+// layouts are refused.
 #include "PARCTestCheck.h"
 #include "vtkPARCSlabLayout.h"
 #include "vtkPARCSlabPartition.h"
@@ -29,7 +30,9 @@ void TestAgainstLattice()
     }
     const int axis = static_cast<int>(rng() % 3);
     const int level = static_cast<int>(rng() % 7) - 1;
-    const auto layout = vtkparc::SlabLayout::FromLevel(whole, level, axis);
+    // Half the layouts with a fewest number of slabs (thinner slabs at the automatic level).
+    const int minimumSlabs = rng() % 2 ? static_cast<int>(rng() % 48) : 0;
+    const auto layout = vtkparc::SlabLayout::FromLevel(whole, level, axis, minimumSlabs);
     const int n = layout.GetNumberOfSlabs();
     const int lo = whole[2 * axis], hi = whole[2 * axis + 1];
     for (int k = 0; k < 8; ++k)
@@ -108,6 +111,49 @@ void TestAutomaticLevel()
   }
 }
 
+void TestMinimumSlabs()
+{
+  // An automatic lattice thinned along the slab axis only, to the widest slabs that make the
+  // fewest asked for (one per cell at most); explicit levels and enough slabs left as they are.
+  std::mt19937 rng(11);
+  int thinned = 0;
+  for (int trial = 0; trial < 2000; ++trial)
+  {
+    int whole[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      whole[2 * a] = static_cast<int>(rng() % 9) - 4;
+      whole[2 * a + 1] = whole[2 * a] + static_cast<int>(rng() % (trial % 2 ? 300 : 40));
+    }
+    const int axis = static_cast<int>(rng() % 3);
+    const int level = rng() % 4 ? -1 : static_cast<int>(rng() % 8);
+    const int minimumSlabs = static_cast<int>(rng() % 130);
+    const auto plain = vtkparc::SlabLayout::FromLevel(whole, level, axis);
+    const auto layout = vtkparc::SlabLayout::FromLevel(whole, level, axis, minimumSlabs);
+    const int cells = whole[2 * axis + 1] - whole[2 * axis];
+    if (level >= 0 || plain.GetNumberOfSlabs() >= minimumSlabs || cells < 1)
+    {
+      PARC_CHECK(layout == plain, "trial %d: a layout that needs no thinning changed", trial);
+      continue;
+    }
+    ++thinned;
+    for (int a = 0; a < 3; ++a)
+    {
+      PARC_CHECK(a == axis || layout.Lattice.CubeSize[a] == plain.Lattice.CubeSize[a],
+        "trial %d: axis %d is not the slab axis but its cubes changed", trial, a);
+    }
+    const int width = layout.GetSlabWidth(), slabs = layout.GetNumberOfSlabs();
+    PARC_CHECK(width >= 1 && slabs >= std::min(minimumSlabs, cells),
+      "trial %d: %d slabs of %d cells for at least %d over %d cells", trial, slabs, width,
+      minimumSlabs, cells);
+    // The widest such slabs: one more cell each would make too few.
+    const int wider = (cells + width) / (width + 1);
+    PARC_CHECK(
+      width == 1 || wider < minimumSlabs, "trial %d: %d-cell slabs were enough", trial, width + 1);
+  }
+  PARC_CHECK(thinned > 200, "only %d of the layouts were thinned", thinned);
+}
+
 void TestBadLayouts()
 {
   const int empty[6] = { 0, 4, 0, -1, 0, 4 };
@@ -146,6 +192,7 @@ int TestPARCSlabLayout(int, char*[])
 {
   TestAgainstLattice();
   TestAutomaticLevel();
+  TestMinimumSlabs();
   TestBadLayouts();
   std::printf("%d failures\n", parctest::Failures());
   return parctest::Failures() == 0 ? 0 : 1;

@@ -9,12 +9,14 @@ image equals the serial (sparse) render of the whole grid in the same run (early
 off: to 1e-5 per channel) on grids pyopenvdb writes here (a narrow-band level set whose inside
 is an inactive tile, blobs with a constant active tile and a non-unit voxel size), several views
 with seeded random transfer functions (parc_datasets; some shaded, one with gradient opacity),
-a transfer function that makes the background visible, the dense path (SparseOutput off) once,
+a transfer function that makes the background visible, the dense path (SparseOutput off) once
+(its slabs thinned to 8 per rank; a moved dense piece keeps its slices and reads the rest),
 and the view-dependent cost model (slabs move with the camera: a sparse piece that moves is
 read again). Checked on every rank, every case: its sparse volume covers its slab plus at most
 one ghost sample, with cube ranges over its slab alone, it holds fewer bricks than the serial
 volume and the ranks together under 3/4 of N times as many (a rank that read the whole grid
-fails), and the non-empty cubes summed over the ranks are the serial count. Prints OK on rank 0."""
+fails), and the sparse cases' non-empty cubes summed over the ranks are the serial count (a sparse
+source keeps its cubes). Prints OK on rank 0."""
 import os
 import random
 import sys
@@ -143,7 +145,7 @@ for n, (grid, sparse, direction, tf, cost) in enumerate(cases):
             "sparse": volume is not None,
             "bricks": volume.GetNumberOfBricks() if volume is not None else 0,
             "cube extent": list(volume.GetCubeExtent()) if volume is not None else None,
-            "cubes": counts[0]}
+            "cubes": counts[0], "slabs": pmapper.GetSlabCosts().GetNumberOfTuples()}
     ranks = comm.gather(mine, root=0)
     if rank == 0:
         err = float(np.abs(images[0] - images[1]).max())
@@ -151,9 +153,16 @@ for n, (grid, sparse, direction, tf, cost) in enumerate(cases):
         serial = vtkparc.vtkPARCSparseVolume.GetData(scenes[key][1][0].GetOutput())
         serial_bricks = serial.GetNumberOfBricks() if serial is not None else 0
         problems = []
-        if sum(r["cubes"] for r in ranks) != counts[1]:
+        # A sparse source keeps its cubes, so the ranks count the serial render's; a dense
+        # input's slabs are thinned to MinimumSlabsPerRank (8) per rank, or one per cell.
+        if sparse and sum(r["cubes"] for r in ranks) != counts[1]:
             problems.append(f"non-empty cubes {[r['cubes'] for r in ranks]} sum to "
                             f"{sum(r['cubes'] for r in ranks)}, serial {counts[1]}")
+        box = preader.GetActiveBoundingBox()
+        whole_cells = box[2 * axis + 1] - box[2 * axis]
+        if not sparse and ranks[0]["slabs"] < min(8 * size, whole_cells):
+            problems.append(f"{ranks[0]['slabs']} slabs of the dense input over {whole_cells} cells "
+                            f"for {size} ranks")
         for i, r in enumerate(ranks):
             p, e = r["piece"], r["extent"]
             if p[2 * axis] > p[2 * axis + 1]:
@@ -161,8 +170,15 @@ for n, (grid, sparse, direction, tf, cost) in enumerate(cases):
             if sparse != r["sparse"] or (sparse and r["arrays"] != 0) or (sparse and serial is None):
                 problems.append(f"rank {i}: sparse {r['sparse']} (asked {sparse}), "
                                 f"{r['arrays']} point arrays")
-            if not (p[2 * axis] - 1 <= e[2 * axis] <= p[2 * axis] and
-                    p[2 * axis + 1] <= e[2 * axis + 1] <= p[2 * axis + 1] + 1):
+            if sparse and not (p[2 * axis] - 1 <= e[2 * axis] <= p[2 * axis] and
+                               p[2 * axis + 1] <= e[2 * axis + 1] <= p[2 * axis + 1] + 1):
+                problems.append(f"rank {i}: read {e} for its piece {p}")
+            # A dense piece that moved keeps the slices it held and reads only those it lacks
+            # (KeepHeldSlices): the last read meets the piece and its ghost layer and is no more
+            # than twice an even share of the grid, never the whole grid.
+            share = 2 * (whole_cells + 1) // size + 2
+            if not sparse and not (e[2 * axis] <= p[2 * axis + 1] + 1 and p[2 * axis] - 1 <= e[2 * axis + 1]
+                                   and e[2 * axis + 1] - e[2 * axis] + 1 <= share):
                 problems.append(f"rank {i}: read {e} for its piece {p}")
             if sparse and r["cube extent"] != p:
                 problems.append(f"rank {i}: cube ranges over {r['cube extent']}, piece {p}")
