@@ -160,19 +160,24 @@ void CopySlices(const void* from, const std::array<int, 3>& fromDims, int fromOr
 }
 
 //------------------------------------------------------------------------------
-void CarryCubeRanges(const PieceMove& move, const CubeRanges& from, CubeRanges& to,
+namespace
+{
+// The new piece's per-cube values: where both lattices are the pieces' (the old one's slabs,
+// the same cubes across the axis) and the pieces share slabs, copy(first, last) copies the
+// kept cube slabs [first, last] (whole-lattice indices); compute(begin, end) fills the others
+// (the new lattice's cube slabs [begin, end)). `fromFilled`: whether the old values are there.
+void CarryCubeSlabs(const PieceMove& move, const CubeLattice& from, bool fromFilled,
+  const CubeLattice& to, const std::function<void(int, int)>& copy,
   const std::function<void(int, int)>& compute)
 {
   const int a = move.Axis;
   const int slabs = move.NewEndSlab - move.NewFirstSlab;
   std::array<int, 2> kept = move.KeptSlabs();
-  bool fits = from.Lattice.CubeDims[a] == move.OldEndSlab - move.OldFirstSlab &&
-    to.Lattice.CubeDims[a] == slabs &&
-    from.Minimum.size() == static_cast<std::size_t>(from.Lattice.GetNumberOfCubes()) &&
-    to.Minimum.size() == static_cast<std::size_t>(to.Lattice.GetNumberOfCubes());
+  bool fits = fromFilled && from.CubeDims[a] == move.OldEndSlab - move.OldFirstSlab &&
+    to.CubeDims[a] == slabs;
   for (int b = 0; fits && b < 3; ++b)
   {
-    fits = b == a || from.Lattice.CubeDims[b] == to.Lattice.CubeDims[b];
+    fits = b == a || from.CubeDims[b] == to.CubeDims[b];
   }
   if (!fits || kept[0] >= kept[1])
   {
@@ -182,10 +187,7 @@ void CarryCubeRanges(const PieceMove& move, const CubeRanges& from, CubeRanges& 
     }
     return;
   }
-  CopySlices(from.Minimum.data(), from.Lattice.CubeDims, move.OldFirstSlab, to.Minimum.data(),
-    to.Lattice.CubeDims, move.NewFirstSlab, a, kept[0], kept[1] - 1, sizeof(double));
-  CopySlices(from.Maximum.data(), from.Lattice.CubeDims, move.OldFirstSlab, to.Maximum.data(),
-    to.Lattice.CubeDims, move.NewFirstSlab, a, kept[0], kept[1] - 1, sizeof(double));
+  copy(kept[0], kept[1] - 1);
   if (kept[0] > move.NewFirstSlab)
   {
     compute(0, kept[0] - move.NewFirstSlab);
@@ -194,6 +196,42 @@ void CarryCubeRanges(const PieceMove& move, const CubeRanges& from, CubeRanges& 
   {
     compute(kept[1] - move.NewFirstSlab, slabs);
   }
+}
+} // anonymous namespace
+
+void CarryCubeRanges(const PieceMove& move, const CubeRanges& from, CubeRanges& to,
+  const std::function<void(int, int)>& compute)
+{
+  const bool filled =
+    from.Minimum.size() == static_cast<std::size_t>(from.Lattice.GetNumberOfCubes()) &&
+    to.Minimum.size() == static_cast<std::size_t>(to.Lattice.GetNumberOfCubes());
+  CarryCubeSlabs(
+    move, from.Lattice, filled, to.Lattice,
+    [&](int first, int last)
+    {
+      CopySlices(from.Minimum.data(), from.Lattice.CubeDims, move.OldFirstSlab, to.Minimum.data(),
+        to.Lattice.CubeDims, move.NewFirstSlab, move.Axis, first, last, sizeof(double));
+      CopySlices(from.Maximum.data(), from.Lattice.CubeDims, move.OldFirstSlab, to.Maximum.data(),
+        to.Lattice.CubeDims, move.NewFirstSlab, move.Axis, first, last, sizeof(double));
+    },
+    compute);
+}
+
+//------------------------------------------------------------------------------
+void CarryCubeValues(const PieceMove& move, const CubeLattice& fromLattice,
+  const std::vector<float>& from, const CubeLattice& toLattice, std::vector<float>& to,
+  const std::function<void(int, int)>& compute)
+{
+  to.assign(static_cast<std::size_t>(toLattice.GetNumberOfCubes()), 0.0f);
+  const bool filled = from.size() == static_cast<std::size_t>(fromLattice.GetNumberOfCubes());
+  CarryCubeSlabs(
+    move, fromLattice, filled, toLattice,
+    [&](int first, int last)
+    {
+      CopySlices(from.data(), fromLattice.CubeDims, move.OldFirstSlab, to.data(),
+        toLattice.CubeDims, move.NewFirstSlab, move.Axis, first, last, sizeof(float));
+    },
+    compute);
 }
 
 //------------------------------------------------------------------------------

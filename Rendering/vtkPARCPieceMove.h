@@ -96,6 +96,16 @@ VTKPARCRENDERING_EXPORT void CarryCubeRanges(const PieceMove& move, const CubeRa
   CubeRanges& to, const std::function<void(int, int)>& compute);
 
 /**
+ * A per-cube value of the new piece (`to`, sized here to `toLattice`'s cubes, zero where
+ * nothing is written): the kept slabs copied from `from` (the old piece's, on `fromLattice`),
+ * the others computed by `compute(begin, end)`, which fills the cube slabs [begin, end) of
+ * `to`'s lattice along the axis (all of them when `from` does not fit its lattice).
+ */
+VTKPARCRENDERING_EXPORT void CarryCubeValues(const PieceMove& move, const CubeLattice& fromLattice,
+  const std::vector<float>& from, const CubeLattice& toLattice, std::vector<float>& to,
+  const std::function<void(int, int)>& compute);
+
+/**
  * Gradients of the new input (`to`: `voxelBytes` per sample from its sample 0, as
  * GradientWordsPerVoxel gives them, or null when they are not stored) and their largest magnitude
  * per slice along the axis (`toSliceMax`, one per slice of the new input, sized by the caller): the

@@ -282,8 +282,8 @@ std::int64_t CellMaskTyped(const Scene& scene, const ClassificationTables& table
 }
 
 template <typename T>
-std::vector<float> CubeDensityTyped(
-  const Scene& scene, const ClassificationTables& t, const Occupancy& occupancy)
+void CubeDensityTyped(const Scene& scene, const ClassificationTables& t, const Occupancy& occupancy,
+  int axis, int firstSlab, int endSlab, std::vector<float>& out)
 {
   const T* data = static_cast<const T*>(scene.Scalars->GetVoidPointer(0));
   // -ln(1 - alpha) per table entry, looked up as the opacity is; alpha clamped below 1, where
@@ -299,12 +299,14 @@ std::vector<float> CubeDensityTyped(
   const double range = t.ScalarMax - t.ScalarMin;
   const double scale = range > 0 ? (t.Size - 1) / range : 0.0;
   const double offset = t.ScalarMin;
-  return CubeOpticalDensity(occupancy, scene.Dims,
+  CubeOpticalDensity(
+    occupancy, scene.Dims,
     [&](std::int64_t i)
     {
       const float d = Lookup(depth.data(), t.Size, static_cast<float>((data[i] - offset) * scale));
       return d > 0 ? d * perUnit : 0.0; // NaN samples are transparent
-    });
+    },
+    axis, firstSlab, endSlab, out);
 }
 
 template <typename T>
@@ -646,18 +648,35 @@ std::int64_t BuildSceneCellMask(const Scene& scene, const ClassificationTables& 
   return 0;
 }
 
-std::vector<float> ComputeSceneCubeOpticalDensity(
-  const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy)
+bool ComputeSceneCubeOpticalDensity(const Scene& scene, const ClassificationTables& tables,
+  const Occupancy& occupancy, int axis, int firstSlab, int endSlab, std::vector<float>& density)
 {
-  if (scene.Sparse || !scene.Scalars || !scene.Property || tables.Size < 2)
+  if (scene.Sparse || !scene.Scalars || !scene.Property || tables.Size < 2 ||
+    density.size() != occupancy.NonEmpty.size() ||
+    occupancy.NonEmpty.size() != static_cast<std::size_t>(occupancy.Lattice.GetNumberOfCubes()))
   {
-    return {};
+    return false;
   }
   switch (scene.Scalars->GetDataType())
   {
-    vtkTemplateMacro(return CubeDensityTyped<VTK_TT>(scene, tables, occupancy));
+    vtkTemplateMacro(
+      CubeDensityTyped<VTK_TT>(scene, tables, occupancy, axis, firstSlab, endSlab, density));
+    default:
+      return false;
   }
-  return {};
+  return true;
+}
+
+std::vector<float> ComputeSceneCubeOpticalDensity(
+  const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy)
+{
+  std::vector<float> density(occupancy.NonEmpty.size(), 0.0f);
+  if (!ComputeSceneCubeOpticalDensity(
+        scene, tables, occupancy, 2, 0, occupancy.Lattice.CubeDims[2], density))
+  {
+    return {};
+  }
+  return density;
 }
 
 bool SceneGradientsPack(const Scene& scene)

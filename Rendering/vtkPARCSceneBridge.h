@@ -175,6 +175,11 @@ VTKPARCRENDERING_EXPORT std::int64_t BuildSceneCellMask(const Scene& scene,
  */
 VTKPARCRENDERING_EXPORT std::vector<float> ComputeSceneCubeOpticalDensity(
   const Scene& scene, const ClassificationTables& tables, const Occupancy& occupancy);
+/// The same for the cube slabs [firstSlab, endSlab) along `axis` only, into `density` (one value
+/// per cube of `occupancy`'s lattice); false (nothing written) where it would be empty.
+VTKPARCRENDERING_EXPORT bool ComputeSceneCubeOpticalDensity(const Scene& scene,
+  const ClassificationTables& tables, const Occupancy& occupancy, int axis, int firstSlab,
+  int endSlab, std::vector<float>& density);
 /// Per-voxel gradients of the scene's scalars, in units of `unit`, and their largest magnitude
 /// over `maxBox` (the samples a piece owns; null: all); without `store` only the magnitude and
 /// the unit (see ComputeGradients); `packed`: one packed word per voxel

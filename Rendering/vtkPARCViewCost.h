@@ -86,29 +86,37 @@ struct VTKPARCRENDERING_EXPORT SlabImages
 /**
  * Per non-empty cube the mean over its samples of -ln(1 - alpha) / unitDistance, alpha the
  * scalar opacity at the sample's value (alpha clamped below 1): the optical depth per world
- * unit of the cube's voxels. `depth(i)` gives that of the voxel at linear index i of a volume
- * of `dims`; `occupancy`'s lattice and origin place the cubes. Zero for empty cubes. Every
- * other sample along each axis (and the last) stands for the cube: a quarter to an eighth of
- * the voxels, for an estimate whose pixels are coarser than a cube anyway.
+ * unit of the cube's voxels, written into `out` (one value per cube of the lattice, sized by
+ * the caller) for the cube slabs [firstSlab, endSlab) along `axis`; zero for their empty cubes.
+ * `depth(i)` gives that of the voxel at linear index i of a volume of `dims`; `occupancy`'s
+ * lattice and origin place the cubes. Every other sample along each axis (and the last) stands
+ * for the cube: a quarter to an eighth of the voxels, for an estimate whose pixels are coarser
+ * than a cube anyway. A cube's value reads only its own samples, so a piece that keeps cubes
+ * keeps their values (CarryCubeValues).
  */
 template <typename Depth>
-std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth)
+void CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth, int axis,
+  int firstSlab, int endSlab, std::vector<float>& out)
 {
   const CubeLattice& L = occupancy.Lattice;
-  std::vector<float> out(occupancy.NonEmpty.size(), 0.0f);
-  if (occupancy.NonEmpty.size() != static_cast<std::size_t>(L.GetNumberOfCubes()))
+  if (occupancy.NonEmpty.size() != static_cast<std::size_t>(L.GetNumberOfCubes()) ||
+    out.size() != occupancy.NonEmpty.size())
   {
-    return out;
+    return;
   }
-  for (int k = 0; k < L.CubeDims[2]; ++k)
+  int begin[3] = { 0, 0, 0 }, end[3] = { L.CubeDims[0], L.CubeDims[1], L.CubeDims[2] };
+  begin[axis] = std::max(0, firstSlab);
+  end[axis] = std::min(end[axis], endSlab);
+  for (int k = begin[2]; k < end[2]; ++k)
   {
-    for (int j = 0; j < L.CubeDims[1]; ++j)
+    for (int j = begin[1]; j < end[1]; ++j)
     {
-      for (int i = 0; i < L.CubeDims[0]; ++i)
+      for (int i = begin[0]; i < end[0]; ++i)
       {
         const std::int64_t c = L.CubeIndex(i, j, k);
         if (!occupancy.NonEmpty[c])
         {
+          out[c] = 0.0f;
           continue;
         }
         int lo[3], hi[3];
@@ -136,6 +144,14 @@ std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims
       }
     }
   }
+}
+
+/// CubeOpticalDensity of every cube (zero for empty ones; empty where the flags do not fit).
+template <typename Depth>
+std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth)
+{
+  std::vector<float> out(occupancy.NonEmpty.size(), 0.0f);
+  CubeOpticalDensity(occupancy, dims, depth, 2, 0, occupancy.Lattice.CubeDims[2], out);
   return out;
 }
 

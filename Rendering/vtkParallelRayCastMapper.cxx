@@ -425,6 +425,9 @@ public:
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
   /// TERMINATION's estimate of `cubes` for the prepared view, and its coarse image's pixels
   /// (the same on every rank: the same image and options).
+  // The cubes the casting samples, whose costs the view estimates: the classified ones, or
+  // (`all`, filled here) every cube where every cube is sampled.
+  const vtkparc::Occupancy& DensityCubes(vtkparc::Occupancy& all) const;
   vtkparc::SlabImages EstimateImages(const vtkparc::Occupancy& cubes,
     const std::vector<float>& density, const vtkparc::ViewCostOptions& options) const;
   std::size_t CoarsePixels() const;
@@ -1305,6 +1308,20 @@ vtkparc::SlabImages vtkParallelRayCastMapper::vtkInternals::EstimateImages(
 }
 
 //------------------------------------------------------------------------------
+const vtkparc::Occupancy& vtkParallelRayCastMapper::vtkInternals::DensityCubes(
+  vtkparc::Occupancy& all) const
+{
+  const vtkParallelRayCastMapper* self = this->Self;
+  if (self->SkipEmptySpace && !self->UseReferenceIntegrator)
+  {
+    return this->Occupancy;
+  }
+  all = this->Occupancy;
+  std::fill(all.NonEmpty.begin(), all.NonEmpty.end(), 1);
+  return all;
+}
+
+//------------------------------------------------------------------------------
 vtkparc::Occupancy vtkParallelRayCastMapper::vtkInternals::OccupancyFromFlags(
   const vtkparc::CubeLattice& lattice, const std::vector<std::uint8_t>& flags) const
 {
@@ -1430,14 +1447,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
     {
       options.FirstSlab = first;
       options.ClippingPlanes = this->IndexClippingPlanes(vol);
-      cubes = &this->Occupancy;
-      if (!self->SkipEmptySpace || self->UseReferenceIntegrator)
-      {
-        // Every cube is sampled then.
-        all = this->Occupancy;
-        std::fill(all.NonEmpty.begin(), all.NonEmpty.end(), 1);
-        cubes = &all;
-      }
+      cubes = &this->DensityCubes(all);
       if (this->CubeDensity.size() != cubes->NonEmpty.size())
       {
         this->CubeDensity =
@@ -2744,11 +2754,27 @@ void vtkParallelRayCastMapper::vtkInternals::ClassifyVoxels(
       const auto support = vtkparc::VisibleValues(t);
       vtkparc::CellMask heldMask = std::move(this->Occupancy.Cells);
       this->Occupancy.Cells = vtkparc::CellMask();
+      const vtkparc::CubeLattice heldLattice = this->Occupancy.Lattice;
+      std::vector<float> heldDensity = std::move(this->CubeDensity);
+      this->CubeDensity.clear();
       this->Occupancy.Lattice = this->Ranges.Lattice;
       this->Occupancy.Origin = this->RangesOrigin;
       self->NumberOfNonEmptyCubes = vtkparc::ClassifyCubes(
         scene.Sparse ? scene.Sparse->Ranges : this->Ranges, support, this->Occupancy.NonEmpty);
-      this->CubeDensity.clear();
+      // TERMINATION's cube densities (RebalanceTerminated computes what is missing): a move
+      // keeps those of the cubes it keeps, which read the same voxels under the same tables.
+      if (carryMask && !tablesStale && !heldDensity.empty())
+      {
+        vtkparc::Occupancy all;
+        const vtkparc::Occupancy& cubes = this->DensityCubes(all);
+        vtkparc::CarryCubeValues(this->Move, heldLattice, heldDensity, cubes.Lattice,
+          this->CubeDensity,
+          [&](int begin, int end)
+          {
+            vtkparc::ComputeSceneCubeOpticalDensity(
+              scene, t, cubes, this->Layout.Axis, begin, end, this->CubeDensity);
+          });
+      }
       this->Occupancy.BuildFaces();
       // A move keeps the old mask's planes that nothing but kept cubes reaches.
       auto build = [&](vtkparc::Occupancy& cubes, int first, int last)

@@ -15,6 +15,7 @@
 #include "vtkPARCPieceMove.h"
 #include "vtkPARCSampling.h"
 #include "vtkPARCSlabLayout.h"
+#include "vtkPARCViewCost.h"
 
 #include <algorithm>
 #include <array>
@@ -269,6 +270,32 @@ void TestMoves(std::mt19937& rng, int cases, int& naiveGradientDiffers, int& nai
       "case %d: %d slabs computed, not the %d new ones", n, computedSlabs,
       (e2 - f2) - std::max(0, kept[1] - kept[0]));
     ClassifyCubes(moved.Ranges, support, moved.Cubes.NonEmpty);
+
+    // TERMINATION's cube densities: the kept cubes' carried, the new slabs' computed, as the
+    // new piece's own (a per-voxel depth from the value; NaN and infinite voxels count 0).
+    const auto density = [](const Piece<T>& p, int axis, int b, int end, std::vector<float>& out)
+    {
+      const auto depth = [&p](std::int64_t i)
+      {
+        const double v = static_cast<double>(p.Data[i]);
+        return std::isfinite(v) ? std::fabs(v) * 1e-3 : 0.0;
+      };
+      CubeOpticalDensity(p.Cubes, p.Dims.data(), depth, axis, b, end, out);
+    };
+    std::vector<float> beforeDensity(before.Cubes.NonEmpty.size()),
+      freshDensity(fresh.Cubes.NonEmpty.size()), movedDensity;
+    density(before, axis, 0, before.Cubes.Lattice.CubeDims[axis], beforeDensity);
+    density(fresh, axis, 0, fresh.Cubes.Lattice.CubeDims[axis], freshDensity);
+    int densitySlabs = 0;
+    CarryCubeValues(move, before.Cubes.Lattice, beforeDensity, moved.Cubes.Lattice, movedDensity,
+      [&](int b, int end)
+      {
+        densitySlabs += end - b;
+        density(moved, axis, b, end, movedDensity);
+      });
+    PARC_CHECK(movedDensity == freshDensity && densitySlabs == computedSlabs,
+      "case %d: carried cube densities differ (or %d slabs computed, not %d)", n, densitySlabs,
+      computedSlabs);
 
     moved.Packed = packed;
     moved.Gradient.assign(store ? GradientWordsPerVoxel(packed) * moved.Data.size() : 0, 0.0f);
