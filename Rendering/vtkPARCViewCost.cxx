@@ -477,12 +477,13 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   // Pixel-major (a pixel's slabs together, for the walks of TerminatedSlabCosts).
   const std::size_t pixelStride = static_cast<std::size_t>(im.NumberOfSlabs) * SlabImages::Values;
   // The two vertex planes of a slab, each vertex projected once (cubes share corners, which are
-  // lattice vertices: c +- h of integer bounds is exact).
+  // lattice vertices: c +- h of integer bounds is exact), and a slab's far plane kept as the
+  // next slab's near one: two buffers, by the plane's parity.
   const int n1 = L.CubeDims[a1] + 1, n2 = L.CubeDims[a2] + 1;
   struct Vertex
   {
     double U, V;
-    int Slab = -1; // the slab it was projected for
+    int Plane = -1; // the vertex plane along the axis it was projected for
     bool Projected;
   };
   std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
@@ -535,14 +536,14 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
         for (int o = 0; o < 8 && projected; ++o)
         {
           int v[3] = { idx[0] + (o & 1), idx[1] + ((o >> 1) & 1), idx[2] + ((o >> 2) & 1) };
-          Vertex& x = vertices[((o >> axis) & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
+          Vertex& x = vertices[(v[axis] & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
             static_cast<std::size_t>(n1) * v[a2]];
-          if (x.Slab != sl)
+          if (x.Plane != v[axis])
           {
             const double p[3] = { static_cast<double>(vertexAt(0, v[0])),
               static_cast<double>(vertexAt(1, v[1])), static_cast<double>(vertexAt(2, v[2])) };
             x.Projected = g.ProjectIndexPoint(p, x.U, x.V);
-            x.Slab = sl;
+            x.Plane = v[axis];
           }
           cu[o] = x.U;
           cv[o] = x.V;
@@ -584,7 +585,11 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
             for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
             {
               const double level = im.Depth * k / SlabImages::Knots;
-              if (v[1 + k] == unset && v[1] + tau >= level)
+              if (!(v[1] + tau >= level))
+              {
+                break; // the levels rise with k: none further is reached either
+              }
+              if (v[1 + k] == unset)
               {
                 v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
               }
