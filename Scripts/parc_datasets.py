@@ -130,6 +130,10 @@ def raw_reader(name, path):
         reader.SetDataScalarTypeToUnsignedChar()
     reader.SetDataByteOrderToBigEndian() if ds.big_endian else reader.SetDataByteOrderToLittleEndian()
     reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
+    # The files have no header. Said explicitly: otherwise vtkImageReader2 works it out from the
+    # file's size, with a stat() of the file for every row it seeks to (2% of a re-balancing
+    # orbit's time at 8 ranks).
+    reader.SetHeaderSize(0)
     reader.SetDataSpacing(*ds.spacing)
     reader.FileLowerLeftOn()  # the files store the first row at the bottom
     return reader
