@@ -3,7 +3,7 @@
 """Load balance of the cost models over an orbit (issue 10).
 
     python3 Benchmarks/bench_balance.py [--build build] [--out Benchmarks/results]
-        [--datasets neghip:5,neghip:6,cthead,engine] [--ranks 4,8] [--frames 16] [--size 256]
+        [--datasets neghip,neghip:6,cthead,engine] [--ranks 4,8] [--frames 16] [--size 256]
         [--baseline BUILD] [--slab-axis 2]
 
 For each dataset and number of ranks N (one mpirun, one thread per rank, binary swap, early
@@ -211,7 +211,8 @@ def plot(rows, configs, out):
                             "k^", ms=4, label=None if marked else "re-balanced")
                     marked = True
             ax.axhline(1.10, color="r", ls=":", lw=1)
-            ax.set_title(f"{dataset}{'' if level < 0 else f' level {level}'} ({mine[0]['slabs']} slabs), N = {n}")
+            slabs = next(r["slabs"] for r in mine if int(r["ranks"]) == n)  # the automatic level's depend on N
+            ax.set_title(f"{dataset}{'' if level < 0 else f' level {level}'} ({slabs} slabs), N = {n}")
             ax.set_xlabel("orbit frame")
             ax.set_ylabel("per-rank samples max/mean")
             ax.legend(fontsize=7)
@@ -270,7 +271,7 @@ def summarize(rows, configs):
 
 def main():
     p = bench_common.parser(__doc__)
-    p.add_argument("--datasets", default="neghip:5,neghip:6,cthead,engine")
+    p.add_argument("--datasets", default="neghip,neghip:6,cthead,engine")
     p.add_argument("--ranks", default="4,8")
     p.add_argument("--frames", type=int, default=16)
     p.add_argument("--termination-size", type=int, default=0,
