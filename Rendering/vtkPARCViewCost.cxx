@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCViewCost.h"
 
+#include "vtkSMPTools.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -486,129 +488,135 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
     int Plane = -1; // the vertex plane along the axis it was projected for
     bool Projected;
   };
-  std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
   auto vertexAt = [&](int a, int i)
   {
     const int n = L.CubeDims[a];
     return occupancy.Origin[a] + (i < n ? L.FirstSample(a, i) : L.LastSample(a, n - 1));
   };
-  for (int sl = 0; sl < L.CubeDims[axis]; ++sl)
-  {
-    float* slab =
-      im.Data.data() + static_cast<std::size_t>(options.FirstSlab + sl) * SlabImages::Values;
-    for (std::size_t q = 0; q < pixels; ++q)
+  // Slabs in parallel: a slab's values are its own cubes' alone, whatever thread makes them.
+  // Each run of slabs keeps its own vertex planes.
+  vtkSMPTools::For(0, L.CubeDims[axis],
+    [&](vtkIdType firstSlab, vtkIdType endSlab)
     {
-      std::fill(slab + q * pixelStride + 2, slab + q * pixelStride + SlabImages::Values, unset);
-    }
-    for (int i2 : order2)
-    {
-      for (int i1 : order1)
+      std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
+      for (int sl = static_cast<int>(firstSlab); sl < endSlab; ++sl)
       {
-        int idx[3];
-        idx[axis] = sl;
-        idx[a1] = i1;
-        idx[a2] = i2;
-        const std::int64_t cube = L.CubeIndex(idx[0], idx[1], idx[2]);
-        if (!occupancy.NonEmpty[cube])
+        float* slab =
+          im.Data.data() + static_cast<std::size_t>(options.FirstSlab + sl) * SlabImages::Values;
+        for (std::size_t q = 0; q < pixels; ++q)
         {
-          continue;
+          std::fill(slab + q * pixelStride + 2, slab + q * pixelStride + SlabImages::Values, unset);
         }
-        double c[3], h[3];
-        for (int a = 0; a < 3; ++a)
+        for (int i2 : order2)
         {
-          const double lo = occupancy.Origin[a] + L.FirstSample(a, idx[a]);
-          const double hi = occupancy.Origin[a] + L.LastSample(a, idx[a]);
-          c[a] = 0.5 * (lo + hi);
-          h[a] = 0.5 * (hi - lo);
-        }
-        bool take = true;
-        for (const ClipPlane& q : options.ClippingPlanes)
-        {
-          take = take && !(q[0] * c[0] + q[1] * c[1] + q[2] * c[2] + q[3] < 0);
-        }
-        if (!take)
-        {
-          continue;
-        }
-        double cu[8], cv[8];
-        double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
-        bool projected = true;
-        for (int o = 0; o < 8 && projected; ++o)
-        {
-          int v[3] = { idx[0] + (o & 1), idx[1] + ((o >> 1) & 1), idx[2] + ((o >> 2) & 1) };
-          Vertex& x = vertices[(v[axis] & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
-            static_cast<std::size_t>(n1) * v[a2]];
-          if (x.Plane != v[axis])
+          for (int i1 : order1)
           {
-            const double p[3] = { static_cast<double>(vertexAt(0, v[0])),
-              static_cast<double>(vertexAt(1, v[1])), static_cast<double>(vertexAt(2, v[2])) };
-            x.Projected = g.ProjectIndexPoint(p, x.U, x.V);
-            x.Plane = v[axis];
-          }
-          cu[o] = x.U;
-          cv[o] = x.V;
-          projected = x.Projected;
-          uMin = std::min(uMin, x.U);
-          uMax = std::max(uMax, x.U);
-          vMin = std::min(vMin, x.V);
-          vMax = std::max(vMax, x.V);
-        }
-        if (!projected)
-        {
-          continue; // astride or behind the eye: no footprint to spread over (rare)
-        }
-        const double u0 = std::max(0.0, (uMin + 0.5) * su);
-        const double u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
-        const double v0 = std::max(0.0, (vMin + 0.5) * sv);
-        const double v1 = std::min(1.0 * im.Height, (vMax + 0.5) * sv);
-        if (!(u1 > u0) || !(v1 > v0))
-        {
-          continue;
-        }
-        const double samples = box.SamplesOf(c, h, 4, cu, cv, projected);
-        if (!(samples > 0))
-        {
-          continue;
-        }
-        const double perArea = samples / ((u1 - u0) * (v1 - v0));
-        const double depthPerSample =
-          haveDensity ? density[cube] * options.SampleDistance / raysPerPixel : 0.0;
-        for (int y = static_cast<int>(v0); y < im.Height && y < v1; ++y)
-        {
-          const double oy = std::min(v1, y + 1.0) - std::max(v0, 1.0 * y);
-          for (int x = static_cast<int>(u0); x < im.Width && x < u1; ++x)
-          {
-            const double ox = std::min(u1, x + 1.0) - std::max(u0, 1.0 * x);
-            const double s = perArea * ox * oy;
-            const double tau = s * depthPerSample;
-            float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * pixelStride;
-            for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
+            int idx[3];
+            idx[axis] = sl;
+            idx[a1] = i1;
+            idx[a2] = i2;
+            const std::int64_t cube = L.CubeIndex(idx[0], idx[1], idx[2]);
+            if (!occupancy.NonEmpty[cube])
             {
-              const double level = im.Depth * k / SlabImages::Knots;
-              if (!(v[1] + tau >= level))
+              continue;
+            }
+            double c[3], h[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              const double lo = occupancy.Origin[a] + L.FirstSample(a, idx[a]);
+              const double hi = occupancy.Origin[a] + L.LastSample(a, idx[a]);
+              c[a] = 0.5 * (lo + hi);
+              h[a] = 0.5 * (hi - lo);
+            }
+            bool take = true;
+            for (const ClipPlane& q : options.ClippingPlanes)
+            {
+              take = take && !(q[0] * c[0] + q[1] * c[1] + q[2] * c[2] + q[3] < 0);
+            }
+            if (!take)
+            {
+              continue;
+            }
+            double cu[8], cv[8];
+            double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
+            bool projected = true;
+            for (int o = 0; o < 8 && projected; ++o)
+            {
+              int v[3] = { idx[0] + (o & 1), idx[1] + ((o >> 1) & 1), idx[2] + ((o >> 2) & 1) };
+              Vertex& x = vertices[(v[axis] & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
+                static_cast<std::size_t>(n1) * v[a2]];
+              if (x.Plane != v[axis])
               {
-                break; // the levels rise with k: none further is reached either
+                const double p[3] = { static_cast<double>(vertexAt(0, v[0])),
+                  static_cast<double>(vertexAt(1, v[1])), static_cast<double>(vertexAt(2, v[2])) };
+                x.Projected = g.ProjectIndexPoint(p, x.U, x.V);
+                x.Plane = v[axis];
               }
-              if (v[1 + k] == unset)
+              cu[o] = x.U;
+              cv[o] = x.V;
+              projected = x.Projected;
+              uMin = std::min(uMin, x.U);
+              uMax = std::max(uMax, x.U);
+              vMin = std::min(vMin, x.V);
+              vMax = std::max(vMax, x.V);
+            }
+            if (!projected)
+            {
+              continue; // astride or behind the eye: no footprint to spread over (rare)
+            }
+            const double u0 = std::max(0.0, (uMin + 0.5) * su);
+            const double u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
+            const double v0 = std::max(0.0, (vMin + 0.5) * sv);
+            const double v1 = std::min(1.0 * im.Height, (vMax + 0.5) * sv);
+            if (!(u1 > u0) || !(v1 > v0))
+            {
+              continue;
+            }
+            const double samples = box.SamplesOf(c, h, 4, cu, cv, projected);
+            if (!(samples > 0))
+            {
+              continue;
+            }
+            const double perArea = samples / ((u1 - u0) * (v1 - v0));
+            const double depthPerSample =
+              haveDensity ? density[cube] * options.SampleDistance / raysPerPixel : 0.0;
+            for (int y = static_cast<int>(v0); y < im.Height && y < v1; ++y)
+            {
+              const double oy = std::min(v1, y + 1.0) - std::max(v0, 1.0 * y);
+              for (int x = static_cast<int>(u0); x < im.Width && x < u1; ++x)
               {
-                v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
+                const double ox = std::min(u1, x + 1.0) - std::max(u0, 1.0 * x);
+                const double s = perArea * ox * oy;
+                const double tau = s * depthPerSample;
+                float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * pixelStride;
+                for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
+                {
+                  const double level = im.Depth * k / SlabImages::Knots;
+                  if (!(v[1] + tau >= level))
+                  {
+                    break; // the levels rise with k: none further is reached either
+                  }
+                  if (v[1 + k] == unset)
+                  {
+                    v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
+                  }
+                }
+                v[0] = static_cast<float>(v[0] + s);
+                v[1] = static_cast<float>(v[1] + tau);
               }
             }
-            v[0] = static_cast<float>(v[0] + s);
-            v[1] = static_cast<float>(v[1] + tau);
+          }
+        }
+        for (std::size_t q = 0; q < pixels; ++q)
+        {
+          float* v = slab + q * pixelStride;
+          for (int k = 1; k <= SlabImages::Knots; ++k)
+          {
+            v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
           }
         }
       }
-    }
-    for (std::size_t q = 0; q < pixels; ++q)
-    {
-      float* v = slab + q * pixelStride;
-      for (int k = 1; k <= SlabImages::Knots; ++k)
-      {
-        v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
-      }
-    }
-  }
+    });
   return im;
 }
 

@@ -4,10 +4,12 @@
 // sampled at t = k SampleDistance inside the non-empty cubes, counted per slab), on seeded
 // random occupancies and views from outside, inside, along and across the slab axis, and with
 // part of the volume off screen; and the partition the estimate gives against the best one.
+// The slab images are the same bits whatever the number of threads.
 #include "PARCTestCheck.h"
 #include "PARCTestGeometry.h"
 #include "vtkPARCSlabPartition.h"
 #include "vtkPARCViewCost.h"
+#include "vtkSMPTools.h"
 
 #include <algorithm>
 #include <cmath>
@@ -314,7 +316,17 @@ void TestTermination()
     options.SampleDistance = step;
     options.Axis = axis;
     options.NumberOfSlabs = slabs;
+    vtkSMPTools::SetBackend("Sequential");
     const SlabImages images = EstimateSlabImages(occ, density, g, options, 32, true, opacity);
+    // Slabs in threads: the same images, bit for bit.
+    vtkSMPTools::SetBackend("STDThread");
+    for (int threads : { 2, 5 })
+    {
+      vtkSMPTools::Initialize(threads);
+      const SlabImages threaded = EstimateSlabImages(occ, density, g, options, 32, true, opacity);
+      PARC_CHECK(threaded.Data == images.Data && threaded.Direction == images.Direction,
+        "case %d: slab images with %d threads differ from one thread's", t, threads);
+    }
     const std::vector<double> plain = EstimateSlabSamples(occ, g, options);
     const int pieces = 4;
     // Random partitions: the largest piece error, relative to the largest true piece.
