@@ -493,9 +493,28 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
     const int n = L.CubeDims[a];
     return occupancy.Origin[a] + (i < n ? L.FirstSample(a, i) : L.LastSample(a, n - 1));
   };
+  // This rank's slabs of each pixel, in one run per pixel: their levels are first unset.
+  const int slabs = L.CubeDims[axis];
+  const std::size_t ownFirst = static_cast<std::size_t>(options.FirstSlab) * SlabImages::Values;
+  auto eachPixel = [&](auto f)
+  {
+    vtkSMPTools::For(0, static_cast<vtkIdType>(pixels),
+      [&](vtkIdType q0, vtkIdType q1)
+      {
+        for (vtkIdType q = q0; q < q1; ++q)
+        {
+          float* v = im.Data.data() + q * pixelStride + ownFirst;
+          for (int s = 0; s < slabs; ++s, v += SlabImages::Values)
+          {
+            f(v);
+          }
+        }
+      });
+  };
+  eachPixel([unset](float* v) { std::fill(v + 2, v + SlabImages::Values, unset); });
   // Slabs in parallel: a slab's values are its own cubes' alone, whatever thread makes them.
   // Each run of slabs keeps its own vertex planes.
-  vtkSMPTools::For(0, L.CubeDims[axis],
+  vtkSMPTools::For(0, slabs,
     [&](vtkIdType firstSlab, vtkIdType endSlab)
     {
       std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
@@ -503,10 +522,6 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
       {
         float* slab =
           im.Data.data() + static_cast<std::size_t>(options.FirstSlab + sl) * SlabImages::Values;
-        for (std::size_t q = 0; q < pixels; ++q)
-        {
-          std::fill(slab + q * pixelStride + 2, slab + q * pixelStride + SlabImages::Values, unset);
-        }
         for (int i2 : order2)
         {
           for (int i1 : order1)
@@ -607,14 +622,15 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
             }
           }
         }
-        for (std::size_t q = 0; q < pixels; ++q)
-        {
-          float* v = slab + q * pixelStride;
-          for (int k = 1; k <= SlabImages::Knots; ++k)
-          {
-            v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
-          }
-        }
+      }
+    });
+  // A level a pixel's rays do not reach within the slab: all its samples.
+  eachPixel(
+    [unset](float* v)
+    {
+      for (int k = 1; k <= SlabImages::Knots; ++k)
+      {
+        v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
       }
     });
   return im;
