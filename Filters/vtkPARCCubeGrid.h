@@ -146,18 +146,18 @@ inline std::uint8_t BoundaryFaceMask(
   const CubeLattice& lattice, const std::vector<std::uint8_t>& nonEmpty, int i, int j, int k)
 {
   const CubeLattice& L = lattice;
-  auto filled = [&](int ni, int nj, int nk)
-  {
-    return ni >= 0 && nj >= 0 && nk >= 0 && ni < L.CubeDims[0] && nj < L.CubeDims[1] &&
-      nk < L.CubeDims[2] && nonEmpty[L.CubeIndex(ni, nj, nk)] != 0;
-  };
-  if (!nonEmpty[L.CubeIndex(i, j, k)])
+  const std::uint8_t* cube = nonEmpty.data() + L.CubeIndex(i, j, k);
+  if (!*cube)
   {
     return 0;
   }
-  return static_cast<std::uint8_t>((!filled(i - 1, j, k) << 0) | (!filled(i + 1, j, k) << 1) |
-    (!filled(i, j - 1, k) << 2) | (!filled(i, j + 1, k) << 3) | (!filled(i, j, k - 1) << 4) |
-    (!filled(i, j, k + 1) << 5));
+  // The neighbours by their index strides (CubeIndex), each tested inside the lattice first.
+  const std::int64_t sy = L.CubeDims[0], sz = sy * L.CubeDims[1];
+  const bool open[6] = { i == 0 || !cube[-1], i + 1 >= L.CubeDims[0] || !cube[1],
+    j == 0 || !cube[-sy], j + 1 >= L.CubeDims[1] || !cube[sy], k == 0 || !cube[-sz],
+    k + 1 >= L.CubeDims[2] || !cube[sz] };
+  return static_cast<std::uint8_t>(
+    open[0] | (open[1] << 1) | (open[2] << 2) | (open[3] << 3) | (open[4] << 4) | (open[5] << 5));
 }
 
 /**

@@ -279,19 +279,22 @@ void Occupancy::BuildFaces()
   const CubeLattice& L = this->Lattice;
   const std::int64_t n = L.GetNumberOfCubes();
   std::vector<std::uint8_t> masks(static_cast<std::size_t>(n), 0);
+  std::size_t cube = 0; // CubeIndex order: x fastest
   for (int k = 0; k < L.CubeDims[2]; ++k)
   {
     for (int j = 0; j < L.CubeDims[1]; ++j)
     {
-      for (int i = 0; i < L.CubeDims[0]; ++i)
+      for (int i = 0; i < L.CubeDims[0]; ++i, ++cube)
       {
-        masks[L.CubeIndex(i, j, k)] = BoundaryFaceMask(L, this->NonEmpty, i, j, k);
+        masks[cube] = BoundaryFaceMask(L, this->NonEmpty, i, j, k);
       }
     }
   }
   // Walk each line of cubes along a side's first in-plane axis u and merge its runs into
   // strips; a strip with the same start and length as one of the line before (along v) grows
-  // that one's rectangle instead.
+  // that one's rectangle instead. Cube indices step by the axes' strides (CubeIndex).
+  const std::int64_t stride[3] = { 1, L.CubeDims[0],
+    static_cast<std::int64_t>(L.CubeDims[0]) * L.CubeDims[1] };
   this->Faces.clear();
   struct Open
   {
@@ -302,28 +305,31 @@ void Occupancy::BuildFaces()
   for (int side = 0; side < 6; ++side)
   {
     const int u = (side / 2 + 1) % 3, v = (u + 1) % 3, w = (u + 2) % 3;
-    int c[3];
-    for (c[w] = 0; c[w] < L.CubeDims[w]; ++c[w])
+    const std::uint8_t bit = static_cast<std::uint8_t>(1u << side);
+    const std::int64_t su = stride[u];
+    const int nu = L.CubeDims[u];
+    for (int cw = 0; cw < L.CubeDims[w]; ++cw)
     {
       before.clear();
-      for (c[v] = 0; c[v] < L.CubeDims[v]; ++c[v])
+      for (int cv = 0; cv < L.CubeDims[v]; ++cv)
       {
         now.clear();
+        const std::uint8_t* line = masks.data() + cw * stride[w] + cv * stride[v];
         std::size_t match = 0; // `before` is ordered by Start
-        for (c[u] = 0; c[u] < L.CubeDims[u];)
+        for (int cu = 0; cu < nu;)
         {
-          if (!((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
+          if (!(line[cu * su] & bit))
           {
-            ++c[u];
+            ++cu;
             continue;
           }
-          const int start = c[u];
-          const std::int64_t first = L.CubeIndex(c[0], c[1], c[2]);
+          const int start = cu;
+          const std::int64_t first = (line - masks.data()) + cu * su;
           int count = 0;
-          while (c[u] < L.CubeDims[u] && ((masks[L.CubeIndex(c[0], c[1], c[2])] >> side) & 1))
+          while (cu < nu && (line[cu * su] & bit))
           {
             ++count;
-            ++c[u];
+            ++cu;
           }
           while (match < before.size() && before[match].Start < start)
           {

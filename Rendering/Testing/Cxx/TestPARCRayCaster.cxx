@@ -301,6 +301,44 @@ void TestScanConversionBounds()
       c = std::uniform_real_distribution<double>(0, 1)(rng) < density;
     }
     occ.BuildFaces();
+    // The strips tile the boundary faces (BoundaryFaces) exactly once, in (cube, side) order.
+    {
+      std::vector<int> covered(6 * static_cast<std::size_t>(L.GetNumberOfCubes()), 0);
+      bool inside = true, ordered = true;
+      for (std::size_t f = 0; f < occ.Faces.size(); ++f)
+      {
+        const FaceStrip& strip = occ.Faces[f];
+        const int u = (strip.Side / 2 + 1) % 3, v = (strip.Side / 2 + 2) % 3;
+        int c[3] = { static_cast<int>(strip.Cube % L.CubeDims[0]),
+          static_cast<int>(strip.Cube / L.CubeDims[0] % L.CubeDims[1]),
+          static_cast<int>(strip.Cube / L.CubeDims[0] / L.CubeDims[1]) };
+        for (int r = 0; r < strip.Rows; ++r)
+        {
+          for (int q = 0; q < strip.Count; ++q)
+          {
+            int at[3] = { c[0], c[1], c[2] };
+            at[u] += q;
+            at[v] += r;
+            inside = inside && at[u] < L.CubeDims[u] && at[v] < L.CubeDims[v];
+            if (inside)
+            {
+              ++covered[6 * L.CubeIndex(at[0], at[1], at[2]) + strip.Side];
+            }
+          }
+        }
+        ordered = ordered &&
+          (f == 0 ||
+            std::make_pair(occ.Faces[f - 1].Cube, occ.Faces[f - 1].Side) <
+              std::make_pair(strip.Cube, strip.Side));
+      }
+      std::vector<int> expected(covered.size(), 0);
+      for (const auto& face : BoundaryFaces(L, occ.NonEmpty))
+      {
+        expected[6 * face.first + face.second] = 1;
+      }
+      PARC_CHECK(inside && ordered && covered == expected,
+        "round %d: the face strips do not tile the boundary faces once each, in order", round);
+    }
     std::uniform_real_distribution<double> unit(-1, 1);
     const double target[3] = { 20 + 8 * unit(rng), 17 + 6 * unit(rng), 14 + 5 * unit(rng) };
     double dir[3] = { unit(rng), unit(rng), unit(rng) };
