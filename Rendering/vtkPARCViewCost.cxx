@@ -195,6 +195,21 @@ void CheckViewCostOptions(const Occupancy& occupancy, const ViewCostOptions& opt
   }
 }
 
+// The centre `c` and half size `h` (the occupancy's index space) of the box of the cubes
+// first..last (inclusive along each axis).
+void CubeBox(
+  const Occupancy& occupancy, const int first[3], const int last[3], double c[3], double h[3])
+{
+  const CubeLattice& L = occupancy.Lattice;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = occupancy.Origin[a] + L.FirstSample(a, first[a]);
+    const double hi = occupancy.Origin[a] + L.LastSample(a, last[a]);
+    c[a] = 0.5 * (lo + hi);
+    h[a] = 0.5 * (hi - lo);
+  }
+}
+
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -258,13 +273,7 @@ std::vector<double> EstimateSlabSamples(
     int last[3] = { first[0], first[1], first[2] };
     last[r] += length - 1;
     double c[3], h[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double lo = occupancy.Origin[a] + L.FirstSample(a, first[a]);
-      const double hi = occupancy.Origin[a] + L.LastSample(a, last[a]);
-      c[a] = 0.5 * (lo + hi);
-      h[a] = 0.5 * (hi - lo);
-    }
+    CubeBox(occupancy, first, last, c, h);
     if (length > 1 && g.Perspective)
     {
       // Near a perspective eye the projection varies over a run: its cubes one by one there
@@ -536,13 +545,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
               continue;
             }
             double c[3], h[3];
-            for (int a = 0; a < 3; ++a)
-            {
-              const double lo = occupancy.Origin[a] + L.FirstSample(a, idx[a]);
-              const double hi = occupancy.Origin[a] + L.LastSample(a, idx[a]);
-              c[a] = 0.5 * (lo + hi);
-              h[a] = 0.5 * (hi - lo);
-            }
+            CubeBox(occupancy, idx, idx, c, h);
             bool take = true;
             for (const ClipPlane& q : options.ClippingPlanes)
             {
