@@ -423,11 +423,11 @@ public:
     vtkparc::SlabPartition& partition);
   bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
+  /// The cubes the casting samples, whose costs the view estimates: the classified ones, or
+  /// (`all`, filled here) every cube where every cube is sampled.
+  const vtkparc::Occupancy& DensityCubes(vtkparc::Occupancy& all) const;
   /// TERMINATION's estimate of `cubes` for the prepared view, and its coarse image's pixels
   /// (the same on every rank: the same image and options).
-  // The cubes the casting samples, whose costs the view estimates: the classified ones, or
-  // (`all`, filled here) every cube where every cube is sampled.
-  const vtkparc::Occupancy& DensityCubes(vtkparc::Occupancy& all) const;
   vtkparc::SlabImages EstimateImages(const vtkparc::Occupancy& cubes,
     const std::vector<float>& density, const vtkparc::ViewCostOptions& options) const;
   std::size_t CoarsePixels() const;
