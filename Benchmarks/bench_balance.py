@@ -4,7 +4,7 @@
 
     python3 Benchmarks/bench_balance.py [--build build] [--out Benchmarks/results]
         [--datasets neghip,neghip:6,cthead,engine] [--ranks 4,8] [--frames 16] [--size 256]
-        [--baseline BUILD] [--slab-axis 2]
+        [--baseline BUILD] [--slab-axis 2] [--seed S]
 
 For each dataset and number of ranks N (one mpirun, one thread per rank, binary swap, early
 termination on): an orbit of --frames views rendered with each cost model, naive (equal slab
@@ -15,7 +15,9 @@ allowed whatever it costs, and what moving costs). Per frame: per-rank samples m
 shared machine), the predicted against the actual samples, whether the frame re-balanced, the
 slices and bytes it read and the milliseconds that took, and the frame's time on rank 0.
 A dataset is name[:level] (the PARC level, so its number of slabs; without it the mapper's
-choice). With --baseline, each dataset and N is run with that build too, right after (rows
+choice). --seed S renders every dataset with seeded random transfer function S
+(parc_datasets.random_transfer_function over the data's scalar range) instead of its curated
+one. With --baseline, each dataset and N is run with that build too, right after (rows
 tagged "baseline"; the others "current"), so that times are compared within the same minutes
 of a shared machine. Writes balance.csv (one row per frame, model, N, dataset, build),
 balance_summary.csv (median and worst over the orbit; a move's milliseconds: the stage on
@@ -62,7 +64,7 @@ def worker(args):
     from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
     import vtkparc
-    from parc_datasets import DATASETS, raw_reader, volume_property
+    from parc_datasets import DATASETS, raw_reader, scene_property
 
     controller = vtkMPIController()
     controller.Initialize()
@@ -79,6 +81,14 @@ def worker(args):
             os.replace(raw + ".part", raw)
         controller.Barrier()
         path = raw
+    scalar_range = None  # a random transfer function's (rank 0 reads the file once)
+    if args.seed >= 0:
+        if rank == 0:
+            import numpy as np
+            dtype = np.dtype(">u2" if ds.big_endian else "<u2") if ds.scalar_type == "ushort" else np.uint8
+            values = np.fromfile(path, dtype=dtype)
+            scalar_range = (float(values.min()), float(values.max()))
+        scalar_range = MPI.COMM_WORLD.bcast(scalar_range, root=0)
     rows = []
     centre = [0.5 * (d - 1) * s for d, s in zip(ds.dims, ds.spacing)]
     radius = 1.2 * max((d - 1) * s for d, s in zip(ds.dims, ds.spacing))
@@ -104,7 +114,7 @@ def worker(args):
             mapper.SetRebalanceHorizon(hysteresis[1])
         volume = vtkVolume()
         volume.SetMapper(mapper)
-        volume.SetProperty(volume_property(args.dataset))
+        volume.SetProperty(scene_property(args.dataset, args.seed, scalar_range))
         ren = vtkRenderer()
         ren.AddVolume(volume)
         rw = vtkRenderWindow()
@@ -282,6 +292,8 @@ def main():
     p.add_argument("--baseline-datasets", default="",
                    help="the datasets (name[:level]) the baseline runs for; default: all of --datasets")
     p.add_argument("--slab-axis", type=int, default=2, choices=(0, 1, 2), help="the mappers' SlabAxis (default 2, z)")
+    p.add_argument("--seed", type=int, default=-1,
+                   help="a seeded random transfer function for every dataset (default: the curated ones)")
     p.add_argument("--level", type=int, default=-1, help=argparse_hidden())
     p.add_argument("--worker", action="store_true", help=argparse_hidden())
     p.add_argument("--dataset", default="neghip", help=argparse_hidden())
@@ -312,7 +324,8 @@ def main():
                 cmd = bench_common.XVFB + bench_common.mpirun(n) + [
                     sys.executable, os.path.abspath(__file__), "--worker", "--build", build, "--dataset", dataset,
                     "--rows", part, "--scratch", scratch, "--frames", str(args.frames), "--size", str(args.size),
-                    "--level", str(level), "--label", label, "--slab-axis", str(args.slab_axis)] + (["--models", args.models] if args.models else []) + [
+                    "--level", str(level), "--label", label, "--slab-axis", str(args.slab_axis),
+                    "--seed", str(args.seed)] + (["--models", args.models] if args.models else []) + [
                     "--termination-size", str(args.termination_size)]
                 t = time.perf_counter()
                 subprocess.run(cmd, env=env, check=True)
