@@ -430,6 +430,102 @@ double SamplesToDepth(const float* v, double depth, double stop)
   }
   return v[0];
 }
+
+// A footprint [Lo, Hi) along one axis of the coarse image and the sub-rays (SubRays per pixel,
+// sub-ray i's centre at (i + 0.5) / SubRays) whose centres it holds: [First, End).
+struct SubRaySpan
+{
+  double Lo, Hi;
+  int First, End;
+  SubRaySpan(double lo, double hi)
+    : Lo(lo)
+    , Hi(hi)
+  {
+    // The first centre at or after x is ceil(x SubRays - 0.5) = ceil(x SubRays + 0.5) - 1, a
+    // ceiling of a non-negative value (footprints lie in [0, size]).
+    auto ceiling = [](double v)
+    {
+      const int t = static_cast<int>(v);
+      return t + (t < v);
+    };
+    this->First = ceiling(lo * SlabImages::SubRays + 0.5) - 1;
+    this->End = ceiling(hi * SlabImages::SubRays + 0.5) - 1;
+  }
+  // Pixel x's covered sub-rays as bits 0..SubRays-1, or, where the footprint holds none of its
+  // centres (narrower than a sub-ray there), the one holding the middle of the footprint's part
+  // of the pixel: every pixel a footprint gives samples has a covering sub-ray.
+  unsigned Bits(int x) const
+  {
+    constexpr int n = SlabImages::SubRays;
+    const int first = std::max(this->First - n * x, 0), end = std::min(this->End - n * x, n);
+    if (end > first)
+    {
+      return ((1u << end) - 1) & ~((1u << first) - 1);
+    }
+    const double middle = 0.5 * (std::max(this->Lo, 1.0 * x) + std::min(this->Hi, x + 1.0)) - x;
+    return 1u << std::min(n - 1, static_cast<int>(middle * n));
+  }
+};
+
+// The mask (bit x + SubRays y) of the sub-rays in the given columns and rows: the columns
+// repeated in each row present (bit r of the rows moved to bit SubRays r; no carries, as the
+// columns are below 2^SubRays).
+unsigned SubRayMask(unsigned columns, unsigned rows)
+{
+  static_assert(SlabImages::SubRays == 4, "the spread of the rows is written for 4 sub-rays");
+  return columns * ((rows & 1u) | (rows & 2u) << 3 | (rows & 4u) << 6 | (rows & 8u) << 9);
+}
+
+// The number of set bits of a sub-ray mask (below 2^16), by a table of bytes.
+struct BitCounts
+{
+  unsigned char Of[256];
+  BitCounts()
+  {
+    for (int i = 0; i < 256; ++i)
+    {
+      int n = 0;
+      for (int b = i; b; b &= b - 1)
+      {
+        ++n;
+      }
+      Of[i] = static_cast<unsigned char>(n);
+    }
+  }
+};
+const BitCounts Bits;
+
+int CountBits(unsigned mask)
+{
+  return Bits.Of[mask & 255u] + Bits.Of[mask >> 8 & 255u];
+}
+
+constexpr unsigned AllSubRays = (1u << (SlabImages::SubRays * SlabImages::SubRays)) - 1;
+
+// Per number n of covering sub-rays, all of them over n: a pixel's mean over its rays over the
+// mean over the covering ones.
+struct SubRayShares
+{
+  double Of[SlabImages::SubRays * SlabImages::SubRays + 1];
+  SubRayShares()
+  {
+    Of[0] = 0;
+    for (int n = 1; n <= SlabImages::SubRays * SlabImages::SubRays; ++n)
+    {
+      Of[n] = static_cast<double>(SlabImages::SubRays * SlabImages::SubRays) / n;
+    }
+  }
+};
+const SubRayShares SubRayShare;
+
+// A non-empty cube's footprint in a slab image: its coarse pixel rectangle [U0, U1) x [V0, V1),
+// its samples per coarse pixel area and the optical depth per sample over the pixel's rays.
+struct Footprint
+{
+  double U0, U1, V0, V1;
+  double PerArea;
+  double DepthPerSample;
+};
 } // anonymous namespace
 
 SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& density,
@@ -520,13 +616,14 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
         }
       });
   };
-  eachPixel([unset](float* v) { std::fill(v + 2, v + SlabImages::Values, unset); });
+  eachPixel([unset](float* v) { std::fill(v + 2, v + 2 + SlabImages::Knots, unset); });
   // Slabs in parallel: a slab's values are its own cubes' alone, whatever thread makes them.
   // Each run of slabs keeps its own vertex planes.
   vtkSMPTools::For(0, slabs,
     [&](vtkIdType firstSlab, vtkIdType endSlab)
     {
       std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
+      std::vector<Footprint> feet; // one slab's, front to back
       for (int sl = static_cast<int>(firstSlab); sl < endSlab; ++sl)
       {
         float* slab =
@@ -595,36 +692,53 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
             {
               continue;
             }
-            const double perArea = samples / ((u1 - u0) * (v1 - v0));
-            const double depthPerSample =
-              haveDensity ? density[cube] * options.SampleDistance / raysPerPixel : 0.0;
+            feet.push_back({ u0, u1, v0, v1, samples / ((u1 - u0) * (v1 - v0)),
+              haveDensity ? density[cube] * options.SampleDistance / raysPerPixel : 0.0 });
+            // The coverage first: the optical depth is per covering ray.
+            const SubRaySpan across(u0, u1), down(v0, v1);
             for (int y = static_cast<int>(v0); y < im.Height && y < v1; ++y)
             {
-              const double oy = std::min(v1, y + 1.0) - std::max(v0, 1.0 * y);
+              const unsigned rows = down.Bits(y);
               for (int x = static_cast<int>(u0); x < im.Width && x < u1; ++x)
               {
-                const double ox = std::min(u1, x + 1.0) - std::max(u0, 1.0 * x);
-                const double s = perArea * ox * oy;
-                const double tau = s * depthPerSample;
                 float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * pixelStride;
-                for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
-                {
-                  const double level = im.Depth * k / SlabImages::Knots;
-                  if (!(v[1] + tau >= level))
-                  {
-                    break; // the levels rise with k: none further is reached either
-                  }
-                  if (v[1 + k] == unset)
-                  {
-                    v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
-                  }
-                }
-                v[0] = static_cast<float>(v[0] + s);
-                v[1] = static_cast<float>(v[1] + tau);
+                v[SlabImages::Coverage] =
+                  static_cast<float>(static_cast<unsigned>(v[SlabImages::Coverage]) |
+                    SubRayMask(across.Bits(x), rows));
               }
             }
           }
         }
+        for (const Footprint& f : feet)
+        {
+          for (int y = static_cast<int>(f.V0); y < im.Height && y < f.V1; ++y)
+          {
+            const double oy = std::min(f.V1, y + 1.0) - std::max(f.V0, 1.0 * y);
+            for (int x = static_cast<int>(f.U0); x < im.Width && x < f.U1; ++x)
+            {
+              const double ox = std::min(f.U1, x + 1.0) - std::max(f.U0, 1.0 * x);
+              const double s = f.PerArea * ox * oy;
+              float* v = slab + (x + static_cast<std::size_t>(im.Width) * y) * pixelStride;
+              const double tau = s * f.DepthPerSample *
+                SubRayShare.Of[CountBits(static_cast<unsigned>(v[SlabImages::Coverage]))];
+              for (int k = 1; k <= SlabImages::Knots && tau > 0; ++k)
+              {
+                const double level = im.Depth * k / SlabImages::Knots;
+                if (!(v[1] + tau >= level))
+                {
+                  break; // the levels rise with k: none further is reached either
+                }
+                if (v[1 + k] == unset)
+                {
+                  v[1 + k] = static_cast<float>(v[0] + s * std::max(0.0, level - v[1]) / tau);
+                }
+              }
+              v[0] = static_cast<float>(v[0] + s);
+              v[1] = static_cast<float>(v[1] + tau);
+            }
+          }
+        }
+        feet.clear();
       }
     });
   // A level a pixel's rays do not reach within the slab: all its samples.
@@ -650,14 +764,25 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
   {
     throw std::invalid_argument("vtkparc: slab images of the wrong size");
   }
+  // Per pixel, its sub-rays in groups that have crossed the same optical depth in the piece so
+  // far (disjoint masks; one group while every slab covers the whole pixel), and those stopped.
+  struct RayGroup
+  {
+    unsigned Mask;
+    double Depth;
+  };
+  constexpr int subRays = SlabImages::SubRays * SlabImages::SubRays;
+  std::array<RayGroup, subRays> groups;
   for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
   {
     const int a = std::max(0, cuts[p]), b = std::min(n, cuts[p + 1]);
     for (std::size_t q = 0; q < pixels; ++q)
     {
       const bool up = images.Direction[q] >= 0;
-      double left = images.Depth; // the optical depth the rays may still cross
-      for (int t = 0; t < b - a && left > 0; ++t)
+      int count = 1;
+      groups[0] = { AllSubRays, 0.0 };
+      unsigned stopped = 0;
+      for (int t = 0; t < b - a && stopped != AllSubRays; ++t)
       {
         const int s = up ? a + t : b - 1 - t;
         const float* v = images.Data.data() + (q * n + s) * SlabImages::Values;
@@ -665,15 +790,51 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
         {
           continue;
         }
-        if (!(v[1] > left))
+        unsigned covered = static_cast<unsigned>(v[SlabImages::Coverage]) & AllSubRays;
+        covered = covered ? covered : AllSubRays;
+        const double perRay = v[0] / CountBits(covered);
+        const int before = count;
+        bool emptied = false;
+        for (int i = 0; i < before; ++i)
         {
-          costs[s] += v[0];
-          left -= v[1];
+          RayGroup& group = groups[i];
+          const unsigned in = group.Mask & covered;
+          if (!in)
+          {
+            continue;
+          }
+          const double left = images.Depth - group.Depth; // what its rays may still cross
+          double after = images.Depth;
+          if (!(v[1] > left))
+          {
+            costs[s] += perRay * CountBits(in);
+            after = group.Depth + v[1];
+          }
+          else
+          {
+            costs[s] += SamplesToDepth(v, left, images.Depth) / CountBits(covered) * CountBits(in);
+          }
+          if (!(after < images.Depth))
+          {
+            stopped |= in;
+            group.Mask &= ~in;
+            emptied = emptied || !group.Mask;
+          }
+          else if (in == group.Mask)
+          {
+            group.Depth = after;
+          }
+          else
+          {
+            group.Mask &= ~in;
+            groups[count++] = { in, after };
+          }
         }
-        else
+        if (emptied)
         {
-          costs[s] += SamplesToDepth(v, left, images.Depth);
-          left = 0;
+          count = static_cast<int>(std::remove_if(groups.begin(), groups.begin() + count,
+                                     [](const RayGroup& g) { return !g.Mask; }) -
+            groups.begin());
         }
       }
     }

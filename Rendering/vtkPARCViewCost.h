@@ -60,24 +60,32 @@ VTKPARCRENDERING_EXPORT std::vector<double> EstimateSlabSamples(
  * transparent at the front of its piece and stop once their opacity reaches the termination
  * opacity: the samples a piece takes depend on the opacity in front of each sample within the
  * piece, so on the partition itself. What the estimate keeps per slab and coarse pixel is
- * enough to evaluate any partition: the samples of the slab's non-empty cubes there, their
- * optical depth along the rays (mean per ray) and, for Knots levels of optical depth, the
- * samples taken until the rays' optical depth within the slab reaches it (the cubes splatted
- * front to back within the slab). A piece's cost is then, per coarse pixel, a walk over its
- * slabs front to back, each slab entered with the optical depth the piece's earlier slabs left
- * (TerminatedSlabCosts). Within a coarse pixel the rays are taken alike (their mean optical
- * depth), and within a slab and pixel the samples between two levels linear in optical depth.
+ * enough to evaluate any partition: the samples of the slab's non-empty cubes there, which of
+ * the pixel's SubRays x SubRays sub-rays cross them (the coverage: a sub-ray's centre in a
+ * cube's footprint), their optical depth along those rays (mean per covering ray) and, for
+ * Knots levels of optical depth, the samples taken until the covering rays' optical depth
+ * within the slab reaches it (the cubes splatted front to back within the slab). A piece's
+ * cost is then, per coarse pixel, a walk over its slabs front to back, each slab's covering
+ * sub-rays entering it with the optical depth the piece's earlier slabs left on them
+ * (TerminatedSlabCosts). The coverage is what keeps slabs seen edge-on apart: there a coarse
+ * pixel's rays cross different slabs, and each starts transparent. Within a slab, pixel and
+ * sub-ray the rays are taken alike, and the samples between two levels linear in optical
+ * depth.
  */
 struct VTKPARCRENDERING_EXPORT SlabImages
 {
-  static constexpr int Knots = 4;          ///< levels of optical depth, Depth k / Knots, k >= 1
-  static constexpr int Values = 2 + Knots; ///< per slab and pixel: samples, depth, knots
+  static constexpr int Knots = 4;            ///< levels of optical depth, Depth k / Knots, k >= 1
+  static constexpr int SubRays = 4;          ///< sub-rays per coarse pixel along each image axis
+  static constexpr int Coverage = 2 + Knots; ///< the index of the sub-ray mask in Values
+  static constexpr int Values = 3 + Knots;   ///< per slab and pixel: samples, depth, knots, mask
   int NumberOfSlabs = 0;
   int Width = 0, Height = 0; ///< the coarse image
   /// The optical depth at which a ray stops: -ln(1 - termination opacity) (infinite: never).
   double Depth = 0;
-  /// Values per pixel (pixel-major), then slab: samples, optical depth, samples at each level
-  /// (the slab's samples where the level is not reached).
+  /// Values per pixel (pixel-major), then slab: samples, optical depth per covering ray,
+  /// samples at each level (the slab's samples where the level is not reached), and the
+  /// sub-rays that cross the slab's cubes (bit x + SubRays y, an integer below 2^16 held
+  /// exactly; 0 where the slab has no samples in the pixel).
   std::vector<float> Data;
   /// Per pixel, +1 where its rays cross the slabs in increasing order, -1 in decreasing order.
   std::vector<float> Direction;
@@ -146,22 +154,13 @@ void CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth dep
   }
 }
 
-/// CubeOpticalDensity of every cube (zero for empty ones; empty where the flags do not fit).
-template <typename Depth>
-std::vector<float> CubeOpticalDensity(const Occupancy& occupancy, const int dims[3], Depth depth)
-{
-  std::vector<float> out(occupancy.NonEmpty.size(), 0.0f);
-  CubeOpticalDensity(occupancy, dims, depth, 2, 0, occupancy.Lattice.CubeDims[2], out);
-  return out;
-}
-
 /**
  * The slab images (SlabImages) of this rank's slabs for the rays of `geometry`: each
  * non-empty cube's samples (as EstimateSlabSamples counts them) spread over the coarse pixels
- * its projection covers, its optical depth `density` (per world unit, per cube: from
- * CubeOpticalDensity) times the samples per ray times the sample distance. `coarse`: the
- * coarse image's width and height (at most the image's). `terminationOpacity` >= 1 or
- * `termination` false: rays never stop.
+ * its projection covers (and its sub-rays), its optical depth `density` (per world unit, per
+ * cube: from CubeOpticalDensity) times the samples per covering ray times the sample
+ * distance. `coarse`: the coarse image's width and height (at most the image's).
+ * `terminationOpacity` >= 1 or `termination` false: rays never stop.
  */
 VTKPARCRENDERING_EXPORT SlabImages EstimateSlabImages(const Occupancy& occupancy,
   const std::vector<float>& density, const RayGeometry& geometry, const ViewCostOptions& options,

@@ -1494,10 +1494,11 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
       {
         for (int s = first; s < end; ++s)
         {
-          // The samples and the samples at each depth level; the optical depth stays.
+          // The samples and the samples at each depth level; the optical depth and the
+          // coverage stay.
           float* v = images.Data.data() + (q * slabs + s) * vtkparc::SlabImages::Values;
           v[0] = static_cast<float>(v[0] * ratio);
-          for (int k = 2; k < vtkparc::SlabImages::Values; ++k)
+          for (int k = 2; k < 2 + vtkparc::SlabImages::Knots; ++k)
           {
             v[k] = static_cast<float>(v[k] * ratio);
           }

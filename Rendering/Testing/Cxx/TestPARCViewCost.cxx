@@ -23,16 +23,15 @@ namespace
 {
 using namespace vtkparc;
 
-// Blobs of non-empty cubes (a few spheres in cube space), seeded.
-Occupancy RandomOccupancy(std::mt19937& rng, const int cubeDims[3], int cubeSize)
+// Blobs of non-empty cubes (a few spheres in cube space), seeded; cubes of `size` samples.
+Occupancy RandomOccupancy(std::mt19937& rng, const int cubeDims[3], const int size[3])
 {
   Occupancy occ;
   int samples[3];
   for (int a = 0; a < 3; ++a)
   {
-    samples[a] = cubeDims[a] * cubeSize + 1;
+    samples[a] = cubeDims[a] * size[a] + 1;
   }
-  const int size[3] = { cubeSize, cubeSize, cubeSize };
   occ.Lattice = CubeLattice::FromCubeSize(samples, size);
   occ.NonEmpty.assign(static_cast<std::size_t>(occ.Lattice.GetNumberOfCubes()), 0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -57,6 +56,12 @@ Occupancy RandomOccupancy(std::mt19937& rng, const int cubeDims[3], int cubeSize
     }
   }
   return occ;
+}
+
+Occupancy RandomOccupancy(std::mt19937& rng, const int cubeDims[3], int cubeSize)
+{
+  const int size[3] = { cubeSize, cubeSize, cubeSize };
+  return RandomOccupancy(rng, cubeDims, size);
 }
 
 // Every pixel's samples at t = k step inside the lattice box and a non-empty cube, per slab.
@@ -257,19 +262,28 @@ std::vector<double> CountTerminatedSamples(const Occupancy& occ, const std::vect
 // opacities (thin and opaque media, shells), views from outside along, across and oblique to
 // the slab axis: the pieces' costs for random partitions, and the partition it chooses; the
 // estimate without termination (EstimateSlabSamples) is measured alike, and must be worse.
-void TestTermination()
+// `edgeOn`: slabs one sample thin, seen edge-on (the view across the slab axis, tilted by at
+// most 0.02) at 256 x 256 rays, 8 x 8 per coarse pixel: there a coarse pixel's rays cross
+// different slabs, each starting transparent, which the coverage keeps apart.
+void TestTermination(bool edgeOn)
 {
-  std::mt19937 rng(20261217);
+  std::mt19937 rng(edgeOn ? 20261218 : 20261217);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worstPiece = 0, worstPieceView = 0, sumPiece = 0, sumPieceView = 0;
   double worstImbalance = 0, sumImbalance = 0, sumImbalanceView = 0;
   const int cases = 16;
   for (int t = 0; t < cases; ++t)
   {
-    const int cubeDims[3] = { 10 + static_cast<int>(rng() % 6), 8 + static_cast<int>(rng() % 6),
+    int cubeDims[3] = { 10 + static_cast<int>(rng() % 6), 8 + static_cast<int>(rng() % 6),
       14 + static_cast<int>(rng() % 8) };
     const int axis = static_cast<int>(rng() % 3);
-    Occupancy occ = RandomOccupancy(rng, cubeDims, 3);
+    int cubeSize[3] = { 3, 3, 3 };
+    if (edgeOn)
+    {
+      cubeDims[axis] = 24 + static_cast<int>(rng() % 17);
+      cubeSize[axis] = 1;
+    }
+    Occupancy occ = RandomOccupancy(rng, cubeDims, cubeSize);
     // Per cube: thin (0.002 .. 0.05 per unit) or opaque (0.5 .. 5): opaque on one side of a
     // seeded plane (a wall some rays meet first and others last) and in a seeded share of the
     // other cubes, all scaled so that some scenes let many rays through.
@@ -294,11 +308,21 @@ void TestTermination()
         }
       }
     }
-    const double centre[3] = { 1.5 * cubeDims[0], 1.5 * cubeDims[1], 1.5 * cubeDims[2] };
-    const int view = t % 3;
+    double centre[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      centre[a] = 0.5 * cubeDims[a] * cubeSize[a];
+    }
+    const int view = edgeOn ? 2 : t % 3;
     const double angle = 0.7 + 0.4 * t;
     double dir[3] = { std::cos(angle), 0.4, std::sin(angle) };
-    if (view > 0)
+    if (edgeOn)
+    {
+      dir[axis] = 0.02 * (2 * u(rng) - 1);
+      dir[(axis + 1) % 3] = std::cos(angle);
+      dir[(axis + 2) % 3] = std::sin(angle);
+    }
+    else if (view > 0)
     {
       dir[0] = dir[1] = dir[2] = 0;
       dir[view == 1 ? axis : (axis + 1) % 3] = t % 2 ? 1 : -1;
@@ -309,7 +333,7 @@ void TestTermination()
     {
       eye[a] = centre[a] + 90.0 * dir[a];
     }
-    const RayGeometry g = parctest::MakeGeometry(t % 4 != 1, eye, centre, 128);
+    const RayGeometry g = parctest::MakeGeometry(t % 4 != 1, eye, centre, edgeOn ? 256 : 128);
     const double step = 0.5, opacity = 0.999;
     const int slabs = cubeDims[axis];
     ViewCostOptions options;
@@ -397,15 +421,20 @@ void TestTermination()
   PARC_CHECK(sumPiece < 0.5 * sumPieceView,
     "termination does not improve the pieces' costs: mean error %.3f vs %.3f without",
     sumPiece / (2 * cases), sumPieceView / (2 * cases));
+  // Edge-on, without the coverage (a coarse pixel's rays taken as one ray through all its
+  // slabs) the mean was 0.053.
+  PARC_CHECK(!edgeOn || sumPiece / (2 * cases) < 0.045,
+    "thin slabs edge-on: the pieces' mean error %.3f of the largest", sumPiece / (2 * cases));
   PARC_CHECK(sumImbalance < sumImbalanceView - 0.02 * cases,
     "termination does not improve the partition: mean "
     "max/mean %.3f vs %.3f without",
     sumImbalance / cases, sumImbalanceView / cases);
-  std::printf("termination: %d cases; largest piece error mean %.4f worst %.4f (without "
+  std::printf("termination%s: %d cases; largest piece error mean %.4f worst %.4f (without "
               "termination %.4f, %.4f); partition samples max/mean mean %.4f worst %.4f (from the "
               "estimate without termination: mean %.4f)\n",
-    cases, sumPiece / (2 * cases), worstPiece, sumPieceView / (2 * cases), worstPieceView,
-    sumImbalance / cases, worstImbalance, sumImbalanceView / cases);
+    edgeOn ? " (thin slabs edge-on)" : "", cases, sumPiece / (2 * cases), worstPiece,
+    sumPieceView / (2 * cases), worstPieceView, sumImbalance / cases, worstImbalance,
+    sumImbalanceView / cases);
 }
 
 void TestOffScreenAndOffsets()
@@ -547,7 +576,8 @@ void TestPlanRebalance()
 int TestPARCViewCost(int, char*[])
 {
   TestAgainstCounts();
-  TestTermination();
+  TestTermination(false);
+  TestTermination(true);
   TestOffScreenAndOffsets();
   TestScaleToMeasured();
   TestPlanRebalance();
