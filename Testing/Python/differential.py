@@ -15,7 +15,9 @@ colour nodes inside, outside and on the scalar range, steep ramps, gradient opac
 shading with random ambient/diffuse/specular, linear or nearest, random unit distance); a random
 camera (perspective or parallel, outside or inside the volume, random view angle) and window; and
 random mapper settings (PARC level -1..5, sample distance 0.2..2 voxels, image sample distance,
-early termination, slab axis, pre-integrated classification in 30% of the scenes).
+early termination, slab axis, pre-integrated classification in 30% of the scenes, the gradient
+store's form; under MPI the cost model, half the time a view-dependent one that moves the slabs
+between frames).
 
 Rules, serial (each scene in a worker process; a crash or a hang fails that scene, the worker is
 restarted after it):
@@ -45,6 +47,8 @@ import numpy as np
 
 HERE = os.path.abspath(__file__)
 VTK_STRING = 13  # vtkmodules.util.vtkConstants.VTK_STRING: error events carry their message
+
+COST_MODELS = ("CUBES", "VIEW", "MEASURED", "TERMINATION", "MEASURED_TERMINATION")
 
 DTYPES = ("int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64", "float32",
           "float64")
@@ -181,6 +185,13 @@ def _make_scene(seed, mpi):
     form = rng.random()
     voxels = int(np.prod(s["dims"]))
     s["gradient_memory"] = None if form < 0.5 else (0.0 if form < 0.7 else 8.0 * voxels / 2 ** 20)
+    # Drawn after it, for the same reason: the cost model the ranks balance (CUBES half the
+    # time; the view-dependent ones move the slabs between the frames of the MPI rule, more so
+    # with a RebalanceThreshold of 0 and an endless horizon, drawn half the time: a move for any
+    # predicted gain).
+    # Serial renders ignore it.
+    s["cost_model"] = int(rng.choice([0, 0, 0, 0, 1, 2, 3, 4]))
+    s["rebalance_threshold"] = 0.0 if rng.random() < 0.5 else None
     return s
 
 
@@ -209,6 +220,10 @@ def describe(s):
         extras.append("pre-integrated")
     if s.get("gradient_memory") is not None:
         extras.append(f"gradient memory {s['gradient_memory']:.3g} MB")
+    if s.get("cost_model"):
+        extras.append(f"cost model {COST_MODELS[s['cost_model']]} (under MPI)")
+        if s.get("rebalance_threshold") is not None:
+            extras.append(f"rebalance threshold {s['rebalance_threshold']:g}")
     head = (f"{s['dtype']} {'x'.join(map(str, s['dims']))}, spacing "
             f"{'/'.join(f'{v:.2f}' for v in s['spacing'])}, {', '.join(extras)}, "
             f"{len(s['opacity'])} opacity nodes, {'parallel' if s['parallel'] else 'perspective'} "
@@ -412,6 +427,12 @@ class Render:
         m.SetPreIntegration(s.get("pre_integration", False))
         if s.get("gradient_memory") is not None:
             m.SetMaximumGradientMemory(s["gradient_memory"])
+        if not serial:
+            m.SetCostModel(s.get("cost_model", 0))
+            if s.get("rebalance_threshold") is not None:
+                # A move for any predicted gain, whatever it costs.
+                m.SetRebalanceThreshold(s["rebalance_threshold"])
+                m.SetRebalanceHorizon(1e6)
 
     def frame(self):
         """Render; the float RGBA (H, W, 4) and depth (H, W), or (None, None)."""
@@ -847,9 +868,21 @@ def run_mpi(args):
             ref, ref_depth = ser.frame()
             problems += valid(ref, "serial")
         worst = 0.0
-        for method in (0, 1, 2):
+        moves = 0  # frames whose slabs moved (a view-dependent cost model's re-balance)
+        # With a view-dependent cost model the camera turns 50 degrees between the frames (the
+        # serial image rendered anew for each), so that the slabs move and the rule holds
+        # across the moves too.
+        turn = 50.0 if s.get("cost_model") else 0.0
+        for k, method in enumerate((0, 1, 2)):
+            if k > 0 and turn:
+                for r in [par] + ([ser] if rank == 0 else []):
+                    r.ren.GetActiveCamera().Azimuth(turn)
+                if rank == 0:
+                    ref, ref_depth = ser.frame()
+                    problems += valid(ref, f"serial, turned {k * turn:g} degrees")
             par.mapper.SetCompositeMethod(method)
             rgba, depth = par.frame()
+            moves += int(par.mapper.GetLastFrameRebalanced())
             if rank != 0:
                 continue
             name = par.mapper.GetCompositeMethodAsString()
@@ -887,7 +920,8 @@ def run_mpi(args):
             else:
                 passed += 1
                 print(f"pass seed {seed} ({msg['time']:.2f} s): {s['dtype']} {'x'.join(map(str, s['dims']))}, "
-                      f"{'shaded' if s['shade'] else 'unshaded'}, {size} ranks vs serial max diff {worst:.2g}",
+                      f"{'shaded' if s['shade'] else 'unshaded'}, {size} ranks vs serial max diff {worst:.2g}, "
+                      f"cost model {COST_MODELS[s['cost_model']]}, {moves} of 3 frames moved the slabs",
                       flush=True)
         del par
         if rank == 0:
