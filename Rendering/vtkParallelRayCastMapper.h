@@ -350,7 +350,7 @@ public:
   /**
    * With TERMINATION, the width and height of the coarse image the slabs' samples and optical
    * depths are estimated over (default 32; at most the image's): finer follows the opacity
-   * better, at the price of a larger exchange per frame (slabs x size^2 x 6 floats).
+   * better, at the price of a larger exchange per frame (slabs x size^2 x 7 floats).
    */
   vtkSetClampMacro(TerminationImageSize, int, 1, 1024);
   vtkGetMacro(TerminationImageSize, int);
