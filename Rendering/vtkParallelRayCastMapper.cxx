@@ -417,7 +417,7 @@ public:
   bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol);
   void GatherSlabImages(vtkparc::SlabImages& images, int first, int end, bool valid,
-    std::size_t pixels, double agreed[3]);
+    std::size_t pixels, double agreed[3], double scale = 1, std::vector<double>* scales = nullptr);
   bool TerminatedPartitionFromFlags(const std::vector<std::uint8_t>& flags,
     const std::vector<float>& density, int first, int end, std::string& problem,
     vtkparc::SlabPartition& partition);
@@ -1349,25 +1349,30 @@ std::size_t vtkParallelRayCastMapper::vtkInternals::CoarsePixels() const
 // (TERMINATION) One gather: the slab images of every rank's own slabs [first, end) of the
 // current cuts (each rank's `images` hold only those), with its rates, whether it is `valid`
 // and its rays' directions; on return every rank's `images` hold every slab and the directions
-// every rank takes, and `agreed` the largest rates and failure flag. Collective.
-void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(
-  vtkparc::SlabImages& images, int first, int end, bool valid, std::size_t pixels, double agreed[3])
+// every rank takes, and `agreed` the largest rates and failure flag. `scale`: what this rank
+// scaled its slabs' samples by (MEASURED_TERMINATION), every rank's in `scales` where given.
+// Collective.
+void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(vtkparc::SlabImages& images,
+  int first, int end, bool valid, std::size_t pixels, double agreed[3], double scale,
+  std::vector<double>* scales)
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkMultiProcessController* controller = self->Controller;
   const int slabs = this->Layout.GetNumberOfSlabs();
   const std::size_t values = vtkparc::SlabImages::Values;
-  // One gather: from every rank its rates, whether it failed and its rays' directions (alike on
-  // every rank but for rounding), then the slab images of its own slabs (slab-major; each value
-  // is only its owner's). Every rank then takes the largest rates and directions, as all do.
-  const std::size_t head = 3 + pixels, block = pixels * values; // block: one slab
+  // One gather: from every rank its rates, whether it failed, its scale and its rays'
+  // directions (alike on every rank but for rounding), then the slab images of its own slabs
+  // (slab-major; each value is only its owner's). Every rank then takes the largest rates and
+  // directions, as all do.
+  const std::size_t head = 4 + pixels, block = pixels * values; // block: one slab
   std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
   own[0] = static_cast<float>(this->MsPerSample);
   own[1] = static_cast<float>(this->MsPerSlab);
   own[2] = valid ? 0.0f : 1.0f;
+  own[3] = static_cast<float>(scale);
   for (std::size_t q = 0; q < pixels && valid; ++q)
   {
-    own[3 + q] = images.Direction[q];
+    own[4 + q] = images.Direction[q];
     for (int s = first; s < end; ++s)
     {
       std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
@@ -1386,12 +1391,20 @@ void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(
     own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
   self->RebalanceWaitTime += Milliseconds(waitStart);
   agreed[0] = agreed[1] = agreed[2] = 0;
+  if (scales)
+  {
+    scales->assign(this->Ranks, 1.0);
+  }
   for (int r = 0; r < this->Ranks; ++r)
   {
     const float* from = all.data() + offsets[r];
     for (int i = 0; i < 3; ++i)
     {
       agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
+    }
+    if (scales)
+    {
+      (*scales)[r] = from[3];
     }
   }
   if (agreed[2] == 0)
@@ -1401,7 +1414,7 @@ void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(
       float d = -1;
       for (int r = 0; r < this->Ranks; ++r)
       {
-        d = std::max(d, all[offsets[r] + 3 + q]);
+        d = std::max(d, all[offsets[r] + 4 + q]);
       }
       images.Direction[q] = d;
     }
@@ -1474,40 +1487,33 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
     }
   }
   // MEASURED_TERMINATION: this rank's slabs scaled by what its cast took in the last frame over
-  // what the estimate gave it, where the partition stayed (the piece's own estimate needs only its
-  // own slabs: every piece's rays start at its front).
-  double ownEstimate = -1;
-  if (valid && self->CostModel == MEASURED_TERMINATION && first < end)
+  // what the estimate gave its piece then, where the partition is still the one it cast (the
+  // piece's own estimate needs only its own slabs: every piece's rays start at its front).
+  double scale = 1;
+  if (valid && self->CostModel == MEASURED_TERMINATION && first < end &&
+    this->LastCastSamples >= 0 && this->TerminatedCuts == this->Cuts && this->LastOwnEstimate > 0)
   {
-    const std::vector<double> own = vtkparc::TerminatedSlabCosts(images, this->Cuts);
-    ownEstimate = 0;
-    for (int s = first; s < end; ++s)
+    scale = this->LastCastSamples / this->LastOwnEstimate;
+    const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
+    for (std::size_t q = 0; q < pixels; ++q)
     {
-      ownEstimate += own[s];
-    }
-    if (this->LastCastSamples >= 0 && this->TerminatedCuts == this->Cuts &&
-      this->LastOwnEstimate > 0)
-    {
-      const double ratio = this->LastCastSamples / this->LastOwnEstimate;
-      const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
-      for (std::size_t q = 0; q < pixels; ++q)
+      for (int s = first; s < end; ++s)
       {
-        for (int s = first; s < end; ++s)
+        // The samples and the samples at each depth level; the optical depth and the
+        // coverage stay.
+        float* v = images.Data.data() + (q * slabs + s) * vtkparc::SlabImages::Values;
+        v[0] = static_cast<float>(v[0] * scale);
+        for (int k = 2; k < 2 + vtkparc::SlabImages::Knots; ++k)
         {
-          // The samples and the samples at each depth level; the optical depth and the
-          // coverage stay.
-          float* v = images.Data.data() + (q * slabs + s) * vtkparc::SlabImages::Values;
-          v[0] = static_cast<float>(v[0] * ratio);
-          for (int k = 2; k < 2 + vtkparc::SlabImages::Knots; ++k)
-          {
-            v[k] = static_cast<float>(v[k] * ratio);
-          }
+          v[k] = static_cast<float>(v[k] * scale);
         }
       }
     }
   }
   double agreed[3] = { 0, 0, 0 };
-  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
+  std::vector<double> scales;
+  this->GatherSlabImages(images, first, end, valid, pixels, agreed, scale, &scales);
+  const std::vector<int> gatheredCuts = this->Cuts;
   if (agreed[2] != 0)
   {
     vtkErrorWithObjectMacro(self, << ViewCostFailure(problem, valid));
@@ -1529,15 +1535,32 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   {
     return false;
   }
-  // A moved piece has no estimate of its own yet: the next frame is not corrected.
-  this->TerminatedCuts = plan.Rebalance ? std::vector<int>() : this->Cuts;
-  this->LastOwnEstimate = ownEstimate;
   this->ViewEstimate.clear(); // MEASURED's, should the model change
   // The costs of the partition in use (the piece fronts are its own).
   this->ViewCosts = vtkparc::TerminatedSlabCosts(images, this->Cuts);
   for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
   {
     self->PredictedCost += this->ViewCosts[s];
+  }
+  // (MEASURED_TERMINATION) What the estimate gives the piece this rank casts now, moved or not:
+  // its slabs' costs each over the scale its owner at the gather applied (a slab's terminated
+  // samples are linear in it: its samples and levels scale, its optical depth does not).
+  this->TerminatedCuts = this->Cuts;
+  this->LastOwnEstimate = 0;
+  for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
+  {
+    const int owner = static_cast<int>(
+      std::upper_bound(gatheredCuts.begin(), gatheredCuts.end(), s) - gatheredCuts.begin() - 1);
+    const double f = owner >= 0 && owner < this->Ranks ? scales[owner] : 0.0;
+    if (f > 0)
+    {
+      this->LastOwnEstimate += this->ViewCosts[s] / f;
+    }
+    else if (this->ViewCosts[s] > 0)
+    {
+      this->LastOwnEstimate = -1; // scaled by nothing: not known, the next frame not corrected
+      break;
+    }
   }
   self->RebalanceTime = Milliseconds(start);
   return true;

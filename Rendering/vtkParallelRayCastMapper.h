@@ -333,8 +333,9 @@ public:
    * EarlyTerminationOpacity (vtkPARCViewCost.h: SlabImages); the partition is chosen for those
    * costs, which depend on it (PartitionTerminated). MEASURED_TERMINATION: TERMINATION with
    * MEASURED's correction, each rank's slabs scaled by the samples its cast took in the last
-   * frame over its estimate then, where the partition did not move in between. The first
-   * balance of a transfer function is VIEW's for both.
+   * frame over the estimate of the piece it cast, also when that frame moved the slabs (the
+   * piece's estimate is taken after the move). The first balance of a transfer function is
+   * VIEW's for both.
    */
   vtkSetClampMacro(CostModel, int, CUBES, MEASURED_TERMINATION);
   vtkGetMacro(CostModel, int);
