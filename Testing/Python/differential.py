@@ -26,8 +26,9 @@ restarted after it):
   (c) fast integrator (early termination off) ~ reference integrator: see check_reference();
   (d) no crash, no error or warning, RGBA finite and 0 <= colour <= alpha <= 1 (premultiplied).
 Under mpirun (N > 1 ranks): N ranks == serial on rank 0 (early termination off) within 1e-5 per
-channel, with equal depth, for every compositing method (binary swap, direct send, pipeline),
-and (d) for every image.
+channel, with equal depth, for every compositing method (binary swap, direct send, pipeline; one
+frame each, the camera turned 50 degrees between them where the cost model is view-dependent,
+so that the slabs move), and (d) for every image.
 
 The closing line is "N passed, M failed"; the exit status is 1 when any failed.
 `--mutate no-opacity-correction` renders the fast images without opacity correction (the unit
@@ -188,8 +189,7 @@ def _make_scene(seed, mpi):
     # Drawn after it, for the same reason: the cost model the ranks balance (CUBES half the
     # time; the view-dependent ones move the slabs between the frames of the MPI rule, more so
     # with a RebalanceThreshold of 0 and an endless horizon, drawn half the time: a move for any
-    # predicted gain).
-    # Serial renders ignore it.
+    # predicted gain). Serial renders ignore both.
     s["cost_model"] = int(rng.choice([0, 0, 0, 0, 1, 2, 3, 4]))
     s["rebalance_threshold"] = 0.0 if rng.random() < 0.5 else None
     return s
@@ -921,7 +921,7 @@ def run_mpi(args):
                 passed += 1
                 print(f"pass seed {seed} ({msg['time']:.2f} s): {s['dtype']} {'x'.join(map(str, s['dims']))}, "
                       f"{'shaded' if s['shade'] else 'unshaded'}, {size} ranks vs serial max diff {worst:.2g}, "
-                      f"cost model {COST_MODELS[s['cost_model']]}, {moves} of 3 frames moved the slabs",
+                      f"cost model {COST_MODELS[s.get('cost_model', 0)]}, {moves} of 3 frames moved the slabs",
                       flush=True)
         del par
         if rank == 0:
