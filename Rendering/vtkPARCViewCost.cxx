@@ -754,7 +754,8 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
 }
 
 //------------------------------------------------------------------------------
-std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vector<int>& cuts)
+std::vector<double> TerminatedSlabCosts(
+  const SlabImages& images, const std::vector<int>& cuts, int offset, int stride)
 {
   const int n = images.NumberOfSlabs;
   std::vector<double> costs(n, 0.0);
@@ -763,6 +764,11 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
     images.Direction.size() != pixels)
   {
     throw std::invalid_argument("vtkparc: slab images of the wrong size");
+  }
+  if (stride < 1 || offset < 0 || offset >= stride)
+  {
+    throw std::invalid_argument("vtkparc: pixel share " + std::to_string(offset) + " of " +
+      std::to_string(stride) + " does not exist");
   }
   // Per pixel, its sub-rays in groups that have crossed the same optical depth in the piece so
   // far (disjoint masks; one group while every slab covers the whole pixel), and those stopped.
@@ -776,7 +782,7 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
   for (std::size_t p = 0; p + 1 < cuts.size(); ++p)
   {
     const int a = std::max(0, cuts[p]), b = std::min(n, cuts[p + 1]);
-    for (std::size_t q = 0; q < pixels; ++q)
+    for (std::size_t q = offset; q < pixels; q += stride)
     {
       const bool up = images.Direction[q] >= 0;
       int count = 1;
@@ -845,16 +851,19 @@ std::vector<double> TerminatedSlabCosts(const SlabImages& images, const std::vec
 //------------------------------------------------------------------------------
 namespace
 {
-// PartitionTerminated with the terminated slab costs of `start` given.
-SlabPartition PartitionTerminatedFrom(const SlabImages& images, const std::vector<int>& start,
-  std::vector<double> slab, PartitionMethod method, int iterations)
+// PartitionTerminated with the terminated slab costs of `start` given (`slab`); `bestSlab`
+// receives those of the partition returned.
+SlabPartition PartitionTerminatedFrom(const TerminatedCostFunction& costs,
+  const std::vector<int>& start, std::vector<double> slab, PartitionMethod method, int iterations,
+  std::vector<double>& bestSlab)
 {
   const int pieces = static_cast<int>(start.size()) - 1;
   if (method == PartitionMethod::Naive)
   {
     SlabPartition out;
-    out.Cuts = PartitionSlabs(std::vector<double>(images.NumberOfSlabs, 0.0), pieces, method).Cuts;
-    out.PieceCosts = PieceCostsOf(TerminatedSlabCosts(images, out.Cuts), out.Cuts);
+    out.Cuts = PartitionSlabs(std::vector<double>(start.back(), 0.0), pieces, method).Cuts;
+    bestSlab = costs(out.Cuts);
+    out.PieceCosts = PieceCostsOf(bestSlab, out.Cuts);
     return out;
   }
   auto objective = [&](const SlabPartition& p)
@@ -865,6 +874,7 @@ SlabPartition PartitionTerminatedFrom(const SlabImages& images, const std::vecto
   SlabPartition best;
   best.Cuts = start;
   best.PieceCosts = PieceCostsOf(slab, start);
+  bestSlab = slab;
   std::vector<int> cuts = start;
   for (int it = 0; it < iterations; ++it)
   {
@@ -873,31 +883,66 @@ SlabPartition PartitionTerminatedFrom(const SlabImages& images, const std::vecto
     {
       break; // a fixed point: its own costs ask for it again
     }
-    slab = TerminatedSlabCosts(images, next);
+    slab = costs(next);
     SlabPartition candidate;
     candidate.Cuts = next;
     candidate.PieceCosts = PieceCostsOf(slab, next);
     if (objective(candidate) < objective(best))
     {
       best = std::move(candidate);
+      bestSlab = slab;
     }
     cuts = next;
   }
   return best;
 }
+
+// The slab images' cost function, after the check that `cuts` cut their slabs.
+TerminatedCostFunction CostsOfImages(const SlabImages& images, const std::vector<int>& cuts)
+{
+  if (cuts.size() < 2 || cuts.front() != 0 || cuts.back() != images.NumberOfSlabs)
+  {
+    throw std::invalid_argument("vtkparc: the partition does not cut the " +
+      std::to_string(images.NumberOfSlabs) + " slabs");
+  }
+  return [&images](const std::vector<int>& c) { return TerminatedSlabCosts(images, c); };
+}
+
+// The start of a terminated partition and its costs, checked: every slab cut, a cost per slab.
+std::vector<double> StartCosts(const TerminatedCostFunction& costs, const std::vector<int>& start)
+{
+  if (start.size() < 2 || start.front() != 0 || start.back() < 0)
+  {
+    throw std::invalid_argument("vtkparc: the starting partition does not cut the slabs");
+  }
+  std::vector<double> slab = costs(start);
+  if (slab.size() != static_cast<std::size_t>(start.back()))
+  {
+    throw std::invalid_argument("vtkparc: the starting partition does not cut the " +
+      std::to_string(slab.size()) + " slabs");
+  }
+  return slab;
+}
 } // anonymous namespace
+
+SlabPartition PartitionTerminated(const TerminatedCostFunction& costs,
+  const std::vector<int>& start, PartitionMethod method, int iterations,
+  std::vector<double>* slabCosts)
+{
+  std::vector<double> bestSlab;
+  SlabPartition out = PartitionTerminatedFrom(
+    costs, start, StartCosts(costs, start), method, iterations, bestSlab);
+  if (slabCosts)
+  {
+    *slabCosts = std::move(bestSlab);
+  }
+  return out;
+}
 
 SlabPartition PartitionTerminated(
   const SlabImages& images, const std::vector<int>& start, PartitionMethod method, int iterations)
 {
-  const int pieces = static_cast<int>(start.size()) - 1;
-  if (pieces < 1 || start.front() != 0 || start.back() != images.NumberOfSlabs)
-  {
-    throw std::invalid_argument("vtkparc: the starting partition does not cut the " +
-      std::to_string(images.NumberOfSlabs) + " slabs");
-  }
-  return PartitionTerminatedFrom(
-    images, start, TerminatedSlabCosts(images, start), method, iterations);
+  return PartitionTerminated(CostsOfImages(images, start), start, method, iterations);
 }
 
 //------------------------------------------------------------------------------
@@ -981,24 +1026,30 @@ RebalancePlan PlanRebalance(const std::vector<double>& costs, const std::vector<
 }
 
 //------------------------------------------------------------------------------
-RebalancePlan PlanTerminatedRebalance(const SlabImages& images, const std::vector<int>& current,
-  PartitionMethod method, double threshold, double msPerCost, double msPerSlab, double horizon)
+RebalancePlan PlanTerminatedRebalance(const TerminatedCostFunction& costs,
+  const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
+  double msPerSlab, double horizon)
 {
   RebalancePlan plan;
-  const int pieces = static_cast<int>(current.size()) - 1;
-  if (pieces < 1 || current.back() != images.NumberOfSlabs)
-  {
-    throw std::invalid_argument("vtkparc: the current partition does not cut the " +
-      std::to_string(images.NumberOfSlabs) + " slabs");
-  }
-  const std::vector<double> slab = TerminatedSlabCosts(images, current);
+  const std::vector<double> slab = StartCosts(costs, current);
   const std::vector<double> now = PieceCostsOf(slab, current);
-  const SlabPartition next = PartitionTerminatedFrom(images, current, slab, method, 4);
+  std::vector<double> nextSlab;
+  const SlabPartition next =
+    PartitionTerminatedFrom(costs, current, slab, method, 4, nextSlab);
   plan.Cuts = next.Cuts;
   plan.CurrentMax = *std::max_element(now.begin(), now.end());
   plan.NewMax = next.GetMaximumCost();
   DecideRebalance(current, threshold, msPerCost, msPerSlab, horizon, plan);
+  plan.SlabCosts = plan.Rebalance ? std::move(nextSlab) : slab;
   return plan;
+}
+
+//------------------------------------------------------------------------------
+RebalancePlan PlanTerminatedRebalance(const SlabImages& images, const std::vector<int>& current,
+  PartitionMethod method, double threshold, double msPerCost, double msPerSlab, double horizon)
+{
+  return PlanTerminatedRebalance(CostsOfImages(images, current), current, method, threshold,
+    msPerCost, msPerSlab, horizon);
 }
 
 } // namespace vtkparc

@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace vtkparc
@@ -169,17 +170,33 @@ VTKPARCRENDERING_EXPORT SlabImages EstimateSlabImages(const Occupancy& occupancy
 /**
  * Per slab, the samples the slab's rays take when the slabs are cut into pieces at `cuts`
  * (every piece's rays start transparent at its front and stop at the images' Depth). Their sum
- * over a piece is its estimated cost.
+ * over a piece is its estimated cost. With `stride` > 1, only the coarse pixels q with
+ * q % stride == `offset` are walked: one rank's share when the ranks split the walk (a pixel's
+ * walk needs only that pixel's values); the shares of offsets 0 .. stride - 1 sum to the whole
+ * (up to the order of the additions).
  */
 VTKPARCRENDERING_EXPORT std::vector<double> TerminatedSlabCosts(
-  const SlabImages& images, const std::vector<int>& cuts);
+  const SlabImages& images, const std::vector<int>& cuts, int offset = 0, int stride = 1);
+
+/**
+ * The terminated slab costs of a partition, given its cuts: TerminatedSlabCosts of one set of
+ * slab images, or the sum over ranks of each rank's share. The partitioning below calls it in
+ * the same order on every rank that reaches it with the same costs, so it may be collective.
+ */
+using TerminatedCostFunction = std::function<std::vector<double>(const std::vector<int>& cuts)>;
 
 /**
  * A partition for the terminated costs, which depend on the partition: starting from
  * `start`, partition (`method`) the slab costs that the last partition gives, a few times,
  * and keep the partition whose largest terminated piece cost is least (ties: the earlier).
- * Returns that partition with its terminated piece costs.
+ * Returns that partition with its terminated piece costs, and, where `slabCosts` is given, its
+ * terminated slab costs.
  */
+VTKPARCRENDERING_EXPORT SlabPartition PartitionTerminated(const TerminatedCostFunction& costs,
+  const std::vector<int>& start, PartitionMethod method, int iterations = 4,
+  std::vector<double>* slabCosts = nullptr);
+
+/// PartitionTerminated over the slab costs of `images` (TerminatedSlabCosts).
 VTKPARCRENDERING_EXPORT SlabPartition PartitionTerminated(const SlabImages& images,
   const std::vector<int>& start, PartitionMethod method, int iterations = 4);
 
@@ -205,6 +222,9 @@ struct VTKPARCRENDERING_EXPORT RebalancePlan
   double NewMax = 0;     ///< that of the new one
   int MostNewSlabs = 0;  ///< the largest number of slabs one piece must read
   int NewSlabs = 0;      ///< slabs read over all pieces
+  /// (PlanTerminatedRebalance) The terminated slab costs of the partition the plan leaves in
+  /// use: Cuts where it re-balances, the current partition where it does not.
+  std::vector<double> SlabCosts;
 };
 
 /**
@@ -219,7 +239,12 @@ VTKPARCRENDERING_EXPORT RebalancePlan PlanRebalance(const std::vector<double>& c
   const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
   double msPerSlab, double horizon);
 
-/// PlanRebalance for the terminated costs of `images` (PartitionTerminated from `current`).
+/// PlanRebalance for the terminated costs `costs` (PartitionTerminated from `current`).
+VTKPARCRENDERING_EXPORT RebalancePlan PlanTerminatedRebalance(const TerminatedCostFunction& costs,
+  const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
+  double msPerSlab, double horizon);
+
+/// PlanTerminatedRebalance over the slab costs of `images` (TerminatedSlabCosts).
 VTKPARCRENDERING_EXPORT RebalancePlan PlanTerminatedRebalance(const SlabImages& images,
   const std::vector<int>& current, PartitionMethod method, double threshold, double msPerCost,
   double msPerSlab, double horizon);

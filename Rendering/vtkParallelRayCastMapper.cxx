@@ -421,6 +421,9 @@ public:
   bool TerminatedPartitionFromFlags(const std::vector<std::uint8_t>& flags,
     const std::vector<float>& density, int first, int end, std::string& problem,
     vtkparc::SlabPartition& partition);
+  /// The terminated slab costs of gathered `images` as a cost function whose every call walks
+  /// this rank's share of the coarse pixels and sums the shares over the ranks. Collective.
+  vtkparc::TerminatedCostFunction SharedTerminatedCosts(const vtkparc::SlabImages& images);
   bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
   std::vector<double> EstimateOwnSlabs(vtkVolume* vol);
   /// The cubes the casting samples, whose costs the view estimates: the classified ones, or
@@ -1434,6 +1437,41 @@ void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(vtkparc::SlabImage
 }
 
 //------------------------------------------------------------------------------
+// Every rank holds every pixel's slab values after the gather, but a pixel's walk needs only its
+// own, so the ranks split the walk: every Ranks-th pixel from this rank's (interleaved, so that
+// the image's busy middle is shared too), then one gather of the per-slab sums, added up in rank
+// order on every rank, so that every rank holds the same bits and plans alike. The shares'
+// sizes are the same on every rank (the gathered images are), so a call throws on every rank
+// or on none.
+vtkparc::TerminatedCostFunction vtkParallelRayCastMapper::vtkInternals::SharedTerminatedCosts(
+  const vtkparc::SlabImages& images)
+{
+  return [this, &images](const std::vector<int>& cuts)
+  {
+    vtkParallelRayCastMapper* self = this->Self;
+    std::vector<double> own = vtkparc::TerminatedSlabCosts(images, cuts, this->Rank, this->Ranks);
+    if (this->Ranks < 2)
+    {
+      return own;
+    }
+    const std::size_t n = own.size();
+    std::vector<double> shares(n * this->Ranks);
+    const auto waitStart = Clock::now();
+    self->Controller->AllGather(own.data(), shares.data(), static_cast<vtkIdType>(n));
+    self->RebalanceWaitTime += Milliseconds(waitStart);
+    std::fill(own.begin(), own.end(), 0.0);
+    for (int r = 0; r < this->Ranks; ++r)
+    {
+      for (std::size_t s = 0; s < n; ++s)
+      {
+        own[s] += shares[r * n + s];
+      }
+    }
+    return own;
+  };
+}
+
+//------------------------------------------------------------------------------
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
 // termination: the rates, whether a rank failed, the rays' directions and the slab images of its
 // own slabs gathered from every rank, in one collective; then on every rank the same plan from
@@ -1522,7 +1560,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   vtkparc::RebalancePlan plan;
   try
   {
-    plan = vtkparc::PlanTerminatedRebalance(images, this->Cuts,
+    plan = vtkparc::PlanTerminatedRebalance(this->SharedTerminatedCosts(images), this->Cuts,
       static_cast<vtkparc::PartitionMethod>(self->PartitionMethod), self->RebalanceThreshold,
       agreed[0], agreed[1], self->RebalanceHorizon);
   }
@@ -1536,8 +1574,8 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
     return false;
   }
   this->ViewEstimate.clear(); // MEASURED's, should the model change
-  // The costs of the partition in use (the piece fronts are its own).
-  this->ViewCosts = vtkparc::TerminatedSlabCosts(images, this->Cuts);
+  // The costs of the partition in use (the piece fronts are its own), which the plan walked.
+  this->ViewCosts = std::move(plan.SlabCosts);
   for (int s = this->Cuts[this->Rank]; s < this->Cuts[this->Rank + 1]; ++s)
   {
     self->PredictedCost += this->ViewCosts[s];
@@ -1704,14 +1742,16 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
   }
   try
   {
-    partition = vtkparc::PartitionTerminated(
-      images, this->Cuts, static_cast<vtkparc::PartitionMethod>(self->PartitionMethod));
+    partition = vtkparc::PartitionTerminated(this->SharedTerminatedCosts(images), this->Cuts,
+      static_cast<vtkparc::PartitionMethod>(self->PartitionMethod));
   }
   catch (const std::exception& e)
   {
+    self->RebalanceWaitTime = wait;
     problem = std::string("Cannot balance: ") + e.what();
     return false;
   }
+  self->RebalanceWaitTime = wait;
   return true;
 }
 

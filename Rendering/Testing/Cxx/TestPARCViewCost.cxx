@@ -12,6 +12,7 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -399,6 +400,49 @@ void TestTermination(bool edgeOn)
         plan.NewMax == chosen.GetMaximumCost() &&
         plan.Rebalance == (plan.NewSlabs > 0 && plan.NewMax < 0.95 * plan.CurrentMax),
       "case %d: plan %d for %g -> %g", t, plan.Rebalance, plan.CurrentMax, plan.NewMax);
+    PARC_CHECK(plan.SlabCosts == TerminatedSlabCosts(images, plan.Rebalance ? plan.Cuts : naive),
+      "case %d: the plan's slab costs are not those of the partition it leaves in use", t);
+    // The walk split over ranks: every stride-th pixel per share, the shares summed in order
+    // (as the mapper's ranks do) give the whole walk, and the partition made from them is the
+    // one made from the whole walk.
+    const int stride = 1 + t % 7;
+    auto shared = [&](const std::vector<int>& cuts)
+    {
+      std::vector<double> sum(slabs, 0.0);
+      for (int r = 0; r < stride; ++r)
+      {
+        const std::vector<double> share = TerminatedSlabCosts(images, cuts, r, stride);
+        for (int s = 0; s < slabs; ++s)
+        {
+          sum[s] += share[s];
+        }
+      }
+      return sum;
+    };
+    const std::vector<double> whole = TerminatedSlabCosts(images, naive), split = shared(naive);
+    double splitError = 0;
+    for (int s = 0; s < slabs; ++s)
+    {
+      splitError = std::max(splitError, std::fabs(split[s] - whole[s]) / std::max(1.0, whole[s]));
+    }
+    const SlabPartition sharedChosen = PartitionTerminated(shared, naive, PartitionMethod::MinMax);
+    PARC_CHECK(splitError < 1e-12 && sharedChosen.Cuts == chosen.Cuts,
+      "case %d: %d pixel shares sum to the whole walk within %g, partition %s", t, stride,
+      splitError, sharedChosen.Cuts == chosen.Cuts ? "the same" : "another");
+    for (const std::array<int, 2>& share : { std::array<int, 2>{ 0, 0 },
+           std::array<int, 2>{ -1, 3 }, std::array<int, 2>{ 3, 3 } })
+    {
+      bool threw = false;
+      try
+      {
+        TerminatedSlabCosts(images, naive, share[0], share[1]);
+      }
+      catch (const std::invalid_argument&)
+      {
+        threw = true;
+      }
+      PARC_CHECK(threw, "pixel share %d of %d accepted", share[0], share[1]);
+    }
     const std::vector<int> fromView = PartitionSlabs(plain, pieces, PartitionMethod::MinMax).Cuts;
     auto imbalance = [&](const std::vector<int>& cuts)
     {
