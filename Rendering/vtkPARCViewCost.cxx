@@ -532,11 +532,20 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   const RayGeometry& g, const ViewCostOptions& options, int coarse, bool termination,
   double terminationOpacity)
 {
+  SlabImages im;
+  EstimateSlabImages(
+    occupancy, density, g, options, coarse, termination, terminationOpacity, im);
+  return im;
+}
+
+void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& density,
+  const RayGeometry& g, const ViewCostOptions& options, int coarse, bool termination,
+  double terminationOpacity, SlabImages& im)
+{
   // The same checks and counting as EstimateSlabSamples.
   CheckViewCostOptions(occupancy, options);
   const CubeLattice& L = occupancy.Lattice;
   const int axis = options.Axis;
-  SlabImages im;
   im.NumberOfSlabs = options.NumberOfSlabs;
   im.Width = std::max(1, std::min(coarse, g.Width));
   im.Height = std::max(1, std::min(coarse, g.Height));
@@ -548,7 +557,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   im.Direction.assign(pixels, 1.0f);
   if (g.Width < 1 || g.Height < 1)
   {
-    return im;
+    return;
   }
   for (int y = 0; y < im.Height; ++y)
   {
@@ -567,7 +576,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   {
     if (!haveCubes || !(L.LastSample(a, 0) > L.FirstSample(a, 0)))
     {
-      return im;
+      return;
     }
   }
   const BoxCost box = BoxCost::For(g, options.SampleDistance);
@@ -750,7 +759,6 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
         v[1 + k] = v[1 + k] == unset ? v[0] : v[1 + k];
       }
     });
-  return im;
 }
 
 //------------------------------------------------------------------------------

@@ -167,6 +167,12 @@ VTKPARCRENDERING_EXPORT SlabImages EstimateSlabImages(const Occupancy& occupancy
   const std::vector<float>& density, const RayGeometry& geometry, const ViewCostOptions& options,
   int coarse, bool termination, double terminationOpacity);
 
+/// EstimateSlabImages into `images`, whose storage is reused (a frame's images are megabytes,
+/// which a fresh allocation would take from the system, page by page, every frame).
+VTKPARCRENDERING_EXPORT void EstimateSlabImages(const Occupancy& occupancy,
+  const std::vector<float>& density, const RayGeometry& geometry, const ViewCostOptions& options,
+  int coarse, bool termination, double terminationOpacity, SlabImages& images);
+
 /**
  * Per slab, the samples the slab's rays take when the slabs are cut into pieces at `cuts`
  * (every piece's rays start transparent at its front and stop at the images' Depth). Their sum

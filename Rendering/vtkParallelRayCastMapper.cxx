@@ -381,6 +381,10 @@ public:
   // (TERMINATION) the optical depth per world unit of this piece's cubes, for the occupancy it
   // was computed for (cleared when the cubes are classified again)
   std::vector<float> CubeDensity;
+  // (TERMINATION) the frame's slab images and the gather's buffers, kept so that their
+  // megabytes are not taken from the system again, page by page, every frame
+  vtkparc::SlabImages SlabImageBuffer;
+  std::vector<float> GatherOwn, GatherAll;
   vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
@@ -431,8 +435,8 @@ public:
   const vtkparc::Occupancy& DensityCubes(vtkparc::Occupancy& all) const;
   /// TERMINATION's estimate of `cubes` for the prepared view, and its coarse image's pixels
   /// (the same on every rank: the same image and options).
-  vtkparc::SlabImages EstimateImages(const vtkparc::Occupancy& cubes,
-    const std::vector<float>& density, const vtkparc::ViewCostOptions& options) const;
+  void EstimateImages(const vtkparc::Occupancy& cubes, const std::vector<float>& density,
+    const vtkparc::ViewCostOptions& options, vtkparc::SlabImages& images) const;
   std::size_t CoarsePixels() const;
   /// The whole lattice's occupancy from cube `flags` (NonEmpty), placed in the input's index
   /// space as the caster's is.
@@ -1300,14 +1304,16 @@ bool vtkParallelRayCastMapper::vtkInternals::ApplyRebalance(
 }
 
 //------------------------------------------------------------------------------
-vtkparc::SlabImages vtkParallelRayCastMapper::vtkInternals::EstimateImages(
-  const vtkparc::Occupancy& cubes, const std::vector<float>& density,
-  const vtkparc::ViewCostOptions& options) const
+void vtkParallelRayCastMapper::vtkInternals::EstimateImages(const vtkparc::Occupancy& cubes,
+  const std::vector<float>& density, const vtkparc::ViewCostOptions& options,
+  vtkparc::SlabImages& images) const
 {
   const vtkParallelRayCastMapper* self = this->Self;
-  return vtkparc::EstimateSlabImages(cubes, density, this->Geometry, options,
+  images.Data.clear(); // nothing of the last frame's, should the estimate throw
+  images.Direction.clear();
+  vtkparc::EstimateSlabImages(cubes, density, this->Geometry, options,
     self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
-    self->EarlyTerminationOpacity);
+    self->EarlyTerminationOpacity, images);
 }
 
 //------------------------------------------------------------------------------
@@ -1368,7 +1374,8 @@ void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(vtkparc::SlabImage
   // (slab-major; each value is only its owner's). Every rank then takes the largest rates and
   // directions, as all do.
   const std::size_t head = 4 + pixels, block = pixels * values; // block: one slab
-  std::vector<float> own(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
+  std::vector<float>& own = this->GatherOwn;
+  own.assign(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
   own[0] = static_cast<float>(this->MsPerSample);
   own[1] = static_cast<float>(this->MsPerSlab);
   own[2] = valid ? 0.0f : 1.0f;
@@ -1388,7 +1395,8 @@ void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(vtkparc::SlabImage
     lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
     offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
   }
-  std::vector<float> all(static_cast<std::size_t>(offsets.back() + lengths.back()));
+  std::vector<float>& all = this->GatherAll;
+  all.resize(static_cast<std::size_t>(offsets.back() + lengths.back()));
   const auto waitStart = Clock::now();
   controller->AllGatherV(
     own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
@@ -1484,7 +1492,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   const int slabs = this->Layout.GetNumberOfSlabs();
   const int first = this->Cuts[this->Rank], end = this->Cuts[this->Rank + 1];
   std::string problem;
-  vtkparc::SlabImages images;
+  vtkparc::SlabImages& images = this->SlabImageBuffer;
   vtkparc::ViewCostOptions options;
   options.SampleDistance = self->SampleDistanceInUse;
   options.Axis = this->Layout.Axis;
@@ -1505,7 +1513,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
           vtkparc::ComputeSceneCubeOpticalDensity(this->Scene, this->Tables, *cubes);
       }
     }
-    images = this->EstimateImages(*cubes, this->CubeDensity, options);
+    this->EstimateImages(*cubes, this->CubeDensity, options, images);
   }
   catch (const std::exception& e)
   {
@@ -1696,7 +1704,9 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
 {
   vtkParallelRayCastMapper* self = this->Self;
   const int slabs = this->Layout.GetNumberOfSlabs();
-  vtkparc::SlabImages images;
+  vtkparc::SlabImages& images = this->SlabImageBuffer;
+  images.Data.clear();
+  images.Direction.clear();
   if (problem.empty() && this->Renderer && this->Volume && this->Scene.Input)
   {
     problem = this->PrepareView(this->Renderer, this->Volume);
@@ -1711,7 +1721,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
       options.Axis = this->Layout.Axis;
       options.NumberOfSlabs = slabs;
       options.ClippingPlanes = this->IndexClippingPlanes(this->Volume);
-      images = this->EstimateImages(occupancy, density, options);
+      this->EstimateImages(occupancy, density, options, images);
     }
     catch (const std::exception& e)
     {
