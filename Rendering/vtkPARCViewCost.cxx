@@ -607,6 +607,18 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
     const int n = L.CubeDims[a];
     return occupancy.Origin[a] + (i < n ? L.FirstSample(a, i) : L.LastSample(a, n - 1));
   };
+  // Corner o of a cube (at c + (+-h) per bit of o, bit a along axis a): its vertex plane past
+  // the cube's near one, and its place in the plane past the cube's first vertex (i1, i2), the
+  // same for every cube.
+  int cornerPlane[8];
+  std::size_t cornerOffset[8];
+  for (int o = 0; o < 8; ++o)
+  {
+    cornerPlane[o] = (o >> axis) & 1;
+    cornerOffset[o] = static_cast<std::size_t>((o >> a1) & 1) +
+      static_cast<std::size_t>(n1) * static_cast<std::size_t>((o >> a2) & 1);
+  }
+  const std::size_t planeSize = static_cast<std::size_t>(n1) * n2;
   // This rank's slabs of each pixel, in one run per pixel: their levels are first unset.
   const int slabs = L.CubeDims[axis];
   const std::size_t ownFirst = static_cast<std::size_t>(options.FirstSlab) * SlabImages::Values;
@@ -631,7 +643,7 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
   vtkSMPTools::For(0, slabs,
     [&](vtkIdType firstSlab, vtkIdType endSlab)
     {
-      std::vector<Vertex> vertices(2 * static_cast<std::size_t>(n1) * n2);
+      std::vector<Vertex> vertices(2 * planeSize);
       std::vector<Footprint> feet; // one slab's, front to back
       for (int sl = static_cast<int>(firstSlab); sl < endSlab; ++sl)
       {
@@ -664,17 +676,20 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
             double cu[8], cv[8];
             double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
             bool projected = true;
+            const std::size_t first = i1 + static_cast<std::size_t>(n1) * i2;
             for (int o = 0; o < 8 && projected; ++o)
             {
-              int v[3] = { idx[0] + (o & 1), idx[1] + ((o >> 1) & 1), idx[2] + ((o >> 2) & 1) };
-              Vertex& x = vertices[(v[axis] & 1) * static_cast<std::size_t>(n1) * n2 + v[a1] +
-                static_cast<std::size_t>(n1) * v[a2]];
-              if (x.Plane != v[axis])
+              const int plane = sl + cornerPlane[o];
+              const std::size_t at = first + cornerOffset[o];
+              Vertex& x = vertices[(plane & 1) * planeSize + at];
+              if (x.Plane != plane)
               {
-                const double p[3] = { static_cast<double>(vertexAt(0, v[0])),
-                  static_cast<double>(vertexAt(1, v[1])), static_cast<double>(vertexAt(2, v[2])) };
+                double p[3];
+                p[axis] = vertexAt(axis, plane);
+                p[a1] = vertexAt(a1, i1 + static_cast<int>((o >> a1) & 1));
+                p[a2] = vertexAt(a2, i2 + static_cast<int>((o >> a2) & 1));
                 x.Projected = g.ProjectIndexPoint(p, x.U, x.V);
-                x.Plane = v[axis];
+                x.Plane = plane;
               }
               cu[o] = x.U;
               cv[o] = x.V;
