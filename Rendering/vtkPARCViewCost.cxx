@@ -86,9 +86,11 @@ struct BoxCost
     return this->SamplesOf(c, h, depth, cu, cv, projected);
   }
 
-  // Samples() with the corners projected (corner o at c + (+-h) per bit of o).
+  // Samples() with the corners projected (corner o at c + (+-h) per bit of o); `bounds`, where
+  // given, their uMin, uMax, vMin, vMax (projected corners are finite, so the bounds are the
+  // same bits whoever takes them).
   double SamplesOf(const double c[3], const double h[3], int depth, const double cu[8],
-    const double cv[8], bool projected) const
+    const double cv[8], bool projected, const double* bounds = nullptr) const
   {
     double volume = 8 * h[0] * h[1] * h[2];
     if (!(volume > 0))
@@ -136,12 +138,22 @@ struct BoxCost
       return holds ? pixels * halfWorld / std::sqrt(3.0) / this->Step : 0;
     }
     double uMin = cu[0], uMax = cu[0], vMin = cv[0], vMax = cv[0];
-    for (int o = 1; o < 8; ++o)
+    if (bounds)
     {
-      uMin = std::min(uMin, cu[o]);
-      uMax = std::max(uMax, cu[o]);
-      vMin = std::min(vMin, cv[o]);
-      vMax = std::max(vMax, cv[o]);
+      uMin = bounds[0];
+      uMax = bounds[1];
+      vMin = bounds[2];
+      vMax = bounds[3];
+    }
+    else
+    {
+      for (int o = 1; o < 8; ++o)
+      {
+        uMin = std::min(uMin, cu[o]);
+        uMax = std::max(uMax, cu[o]);
+        vMin = std::min(vMin, cv[o]);
+        vMax = std::max(vMax, cv[o]);
+      }
     }
     const double lu = std::max(uMin, -0.5), hu = std::min(uMax, this->G.Width - 0.5);
     const double lv = std::max(vMin, -0.5), hv = std::min(vMax, this->G.Height - 0.5);
@@ -674,10 +686,10 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
               continue;
             }
             double cu[8], cv[8];
-            double uMin = 1e300, uMax = -1e300, vMin = 1e300, vMax = -1e300;
             bool projected = true;
             const std::size_t first = i1 + static_cast<std::size_t>(n1) * i2;
-            for (int o = 0; o < 8 && projected; ++o)
+            // All eight corners, then their bounds: a loop of fixed length the compiler unrolls.
+            for (int o = 0; o < 8; ++o)
             {
               const int plane = sl + cornerPlane[o];
               const std::size_t at = first + cornerOffset[o];
@@ -693,16 +705,21 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
               }
               cu[o] = x.U;
               cv[o] = x.V;
-              projected = x.Projected;
-              uMin = std::min(uMin, x.U);
-              uMax = std::max(uMax, x.U);
-              vMin = std::min(vMin, x.V);
-              vMax = std::max(vMax, x.V);
+              projected = projected && x.Projected;
             }
             if (!projected)
             {
               continue; // astride or behind the eye: no footprint to spread over (rare)
             }
+            double uMin = cu[0], uMax = cu[0], vMin = cv[0], vMax = cv[0];
+            for (int o = 1; o < 8; ++o)
+            {
+              uMin = std::min(uMin, cu[o]);
+              uMax = std::max(uMax, cu[o]);
+              vMin = std::min(vMin, cv[o]);
+              vMax = std::max(vMax, cv[o]);
+            }
+            const double bounds[4] = { uMin, uMax, vMin, vMax };
             const double u0 = std::max(0.0, (uMin + 0.5) * su);
             const double u1 = std::min(1.0 * im.Width, (uMax + 0.5) * su);
             const double v0 = std::max(0.0, (vMin + 0.5) * sv);
@@ -711,7 +728,7 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
             {
               continue;
             }
-            const double samples = box.SamplesOf(c, h, 4, cu, cv, projected);
+            const double samples = box.SamplesOf(c, h, 4, cu, cv, projected, bounds);
             if (!(samples > 0))
             {
               continue;
