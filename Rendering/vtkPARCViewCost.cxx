@@ -545,8 +545,7 @@ SlabImages EstimateSlabImages(const Occupancy& occupancy, const std::vector<floa
   double terminationOpacity)
 {
   SlabImages im;
-  EstimateSlabImages(
-    occupancy, density, g, options, coarse, termination, terminationOpacity, im);
+  EstimateSlabImages(occupancy, density, g, options, coarse, termination, terminationOpacity, im);
   return im;
 }
 
@@ -942,8 +941,8 @@ TerminatedCostFunction CostsOfImages(const SlabImages& images, const std::vector
 {
   if (cuts.size() < 2 || cuts.front() != 0 || cuts.back() != images.NumberOfSlabs)
   {
-    throw std::invalid_argument("vtkparc: the partition does not cut the " +
-      std::to_string(images.NumberOfSlabs) + " slabs");
+    throw std::invalid_argument(
+      "vtkparc: the partition does not cut the " + std::to_string(images.NumberOfSlabs) + " slabs");
   }
   return [&images](const std::vector<int>& c) { return TerminatedSlabCosts(images, c); };
 }
@@ -958,8 +957,8 @@ std::vector<double> StartCosts(const TerminatedCostFunction& costs, const std::v
   std::vector<double> slab = costs(start);
   if (slab.size() != static_cast<std::size_t>(start.back()))
   {
-    throw std::invalid_argument("vtkparc: the starting partition does not cut the " +
-      std::to_string(slab.size()) + " slabs");
+    throw std::invalid_argument(
+      "vtkparc: the starting partition does not cut the " + std::to_string(slab.size()) + " slabs");
   }
   return slab;
 }
@@ -970,8 +969,8 @@ SlabPartition PartitionTerminated(const TerminatedCostFunction& costs,
   std::vector<double>* slabCosts)
 {
   std::vector<double> bestSlab;
-  SlabPartition out = PartitionTerminatedFrom(
-    costs, start, StartCosts(costs, start), method, iterations, bestSlab);
+  SlabPartition out =
+    PartitionTerminatedFrom(costs, start, StartCosts(costs, start), method, iterations, bestSlab);
   if (slabCosts)
   {
     *slabCosts = std::move(bestSlab);
@@ -1074,8 +1073,7 @@ RebalancePlan PlanTerminatedRebalance(const TerminatedCostFunction& costs,
   const std::vector<double> slab = StartCosts(costs, current);
   const std::vector<double> now = PieceCostsOf(slab, current);
   std::vector<double> nextSlab;
-  const SlabPartition next =
-    PartitionTerminatedFrom(costs, current, slab, method, 4, nextSlab);
+  const SlabPartition next = PartitionTerminatedFrom(costs, current, slab, method, 4, nextSlab);
   plan.Cuts = next.Cuts;
   plan.CurrentMax = *std::max_element(now.begin(), now.end());
   plan.NewMax = next.GetMaximumCost();
@@ -1088,8 +1086,8 @@ RebalancePlan PlanTerminatedRebalance(const TerminatedCostFunction& costs,
 RebalancePlan PlanTerminatedRebalance(const SlabImages& images, const std::vector<int>& current,
   PartitionMethod method, double threshold, double msPerCost, double msPerSlab, double horizon)
 {
-  return PlanTerminatedRebalance(CostsOfImages(images, current), current, method, threshold,
-    msPerCost, msPerSlab, horizon);
+  return PlanTerminatedRebalance(
+    CostsOfImages(images, current), current, method, threshold, msPerCost, msPerSlab, horizon);
 }
 
 } // namespace vtkparc

@@ -1311,9 +1311,9 @@ void vtkParallelRayCastMapper::vtkInternals::EstimateImages(const vtkparc::Occup
   const vtkParallelRayCastMapper* self = this->Self;
   images.Data.clear(); // nothing of the last frame's, should the estimate throw
   images.Direction.clear();
-  vtkparc::EstimateSlabImages(cubes, density, this->Geometry, options,
-    self->TerminationImageSize, self->EarlyRayTermination && !self->UseReferenceIntegrator,
-    self->EarlyTerminationOpacity, images);
+  vtkparc::EstimateSlabImages(cubes, density, this->Geometry, options, self->TerminationImageSize,
+    self->EarlyRayTermination && !self->UseReferenceIntegrator, self->EarlyTerminationOpacity,
+    images);
 }
 
 //------------------------------------------------------------------------------

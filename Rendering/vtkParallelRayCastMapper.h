@@ -331,10 +331,11 @@ public:
    * scalar opacity of their voxels, computed when they are classified), exchanged among the
    * ranks, and every piece's rays started transparent at its front and stopped at
    * EarlyTerminationOpacity (vtkPARCViewCost.h: SlabImages); the partition is chosen for those
-   * costs, which depend on it (PartitionTerminated). MEASURED_TERMINATION: TERMINATION with
-   * MEASURED's correction, each rank's slabs scaled by the samples its cast took in the last
-   * frame over the estimate of the piece it cast, also when that frame moved the slabs (the
-   * piece's estimate is taken after the move). The first balance of a transfer function is
+   * costs, which depend on it (PartitionTerminated; the ranks share its walks, each walking
+   * every N-th coarse pixel, the per-slab sums added up in rank order). MEASURED_TERMINATION:
+   * TERMINATION with MEASURED's correction, each rank's slabs scaled by the samples its cast took
+   * in the last frame over the estimate of the piece it cast, also when that frame moved the slabs
+   * (the piece's estimate is taken after the move). The first balance of a transfer function is
    * VIEW's for both.
    */
   vtkSetClampMacro(CostModel, int, CUBES, MEASURED_TERMINATION);

@@ -429,8 +429,8 @@ void TestTermination(bool edgeOn)
     PARC_CHECK(splitError < 1e-12 && sharedChosen.Cuts == chosen.Cuts,
       "case %d: %d pixel shares sum to the whole walk within %g, partition %s", t, stride,
       splitError, sharedChosen.Cuts == chosen.Cuts ? "the same" : "another");
-    for (const std::array<int, 2>& share : { std::array<int, 2>{ 0, 0 },
-           std::array<int, 2>{ -1, 3 }, std::array<int, 2>{ 3, 3 } })
+    for (const std::array<int, 2>& share :
+      { std::array<int, 2>{ 0, 0 }, std::array<int, 2>{ -1, 3 }, std::array<int, 2>{ 3, 3 } })
     {
       bool threw = false;
       try
