@@ -87,8 +87,7 @@ struct BoxCost
   }
 
   // Samples() with the corners projected (corner o at c + (+-h) per bit of o); `bounds`, where
-  // given, their uMin, uMax, vMin, vMax (projected corners are finite, so the bounds are the
-  // same bits whoever takes them).
+  // given, their uMin, uMax, vMin, vMax as the loop below takes them (the caller has them).
   double SamplesOf(const double c[3], const double h[3], int depth, const double cu[8],
     const double cv[8], bool projected, const double* bounds = nullptr) const
   {
@@ -965,17 +964,11 @@ std::vector<double> StartCosts(const TerminatedCostFunction& costs, const std::v
 } // anonymous namespace
 
 SlabPartition PartitionTerminated(const TerminatedCostFunction& costs,
-  const std::vector<int>& start, PartitionMethod method, int iterations,
-  std::vector<double>* slabCosts)
+  const std::vector<int>& start, PartitionMethod method, int iterations)
 {
   std::vector<double> bestSlab;
-  SlabPartition out =
-    PartitionTerminatedFrom(costs, start, StartCosts(costs, start), method, iterations, bestSlab);
-  if (slabCosts)
-  {
-    *slabCosts = std::move(bestSlab);
-  }
-  return out;
+  return PartitionTerminatedFrom(
+    costs, start, StartCosts(costs, start), method, iterations, bestSlab);
 }
 
 SlabPartition PartitionTerminated(

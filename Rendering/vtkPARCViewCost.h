@@ -195,12 +195,10 @@ using TerminatedCostFunction = std::function<std::vector<double>(const std::vect
  * A partition for the terminated costs, which depend on the partition: starting from
  * `start`, partition (`method`) the slab costs that the last partition gives, a few times,
  * and keep the partition whose largest terminated piece cost is least (ties: the earlier).
- * Returns that partition with its terminated piece costs, and, where `slabCosts` is given, its
- * terminated slab costs.
+ * Returns that partition with its terminated piece costs.
  */
 VTKPARCRENDERING_EXPORT SlabPartition PartitionTerminated(const TerminatedCostFunction& costs,
-  const std::vector<int>& start, PartitionMethod method, int iterations = 4,
-  std::vector<double>* slabCosts = nullptr);
+  const std::vector<int>& start, PartitionMethod method, int iterations = 4);
 
 /// PartitionTerminated over the slab costs of `images` (TerminatedSlabCosts).
 VTKPARCRENDERING_EXPORT SlabPartition PartitionTerminated(const SlabImages& images,
