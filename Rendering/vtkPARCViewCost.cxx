@@ -889,6 +889,74 @@ std::vector<double> TerminatedSlabCosts(
 //------------------------------------------------------------------------------
 namespace
 {
+// The pixels q < pixels of share `offset` of `stride` (q % stride == offset).
+std::size_t PixelsOfShare(std::size_t pixels, int offset, int stride)
+{
+  if (stride < 1 || offset < 0 || offset >= stride)
+  {
+    throw std::invalid_argument("vtkparc: pixel share " + std::to_string(offset) + " of " +
+      std::to_string(stride) + " does not exist");
+  }
+  const std::size_t o = static_cast<std::size_t>(offset), n = static_cast<std::size_t>(stride);
+  return o < pixels ? (pixels - o + n - 1) / n : 0;
+}
+
+// PixelsOfShare of the images' pixels, after the slabs' and the images' checks.
+std::size_t PixelsOfShare(const SlabImages& images, int first, int end, int offset, int stride)
+{
+  const std::size_t pixels = static_cast<std::size_t>(images.Width) * images.Height;
+  const std::size_t share = PixelsOfShare(pixels, offset, stride);
+  if (first < 0 || end < first || end > images.NumberOfSlabs ||
+    images.Data.size() != pixels * images.NumberOfSlabs * SlabImages::Values ||
+    images.Direction.size() != pixels)
+  {
+    throw std::invalid_argument("vtkparc: slabs [" + std::to_string(first) + ", " +
+      std::to_string(end) + ") of slab images of " + std::to_string(images.NumberOfSlabs) +
+      " slabs, or images of the wrong size");
+  }
+  return share;
+}
+} // anonymous namespace
+
+std::size_t PixelShareLength(std::size_t pixels, int slabs, int offset, int stride)
+{
+  return PixelsOfShare(pixels, offset, stride) *
+    (1 + static_cast<std::size_t>(std::max(0, slabs)) * SlabImages::Values);
+}
+
+float* PackPixelShare(
+  const SlabImages& images, int first, int end, int offset, int stride, float* out)
+{
+  const std::size_t share = PixelsOfShare(images, first, end, offset, stride);
+  const std::size_t run = static_cast<std::size_t>(end - first) * SlabImages::Values;
+  for (std::size_t i = 0, q = offset; i < share; ++i, q += stride)
+  {
+    *out++ = images.Direction[q];
+    // A pixel's slabs are contiguous (pixel-major), so one copy.
+    const float* v = images.Data.data() + (q * images.NumberOfSlabs + first) * SlabImages::Values;
+    out = std::copy_n(v, run, out);
+  }
+  return out;
+}
+
+const float* UnpackPixelShare(
+  const float* in, int first, int end, int offset, int stride, SlabImages& images)
+{
+  const std::size_t share = PixelsOfShare(images, first, end, offset, stride);
+  const std::size_t run = static_cast<std::size_t>(end - first) * SlabImages::Values;
+  for (std::size_t i = 0, q = offset; i < share; ++i, q += stride)
+  {
+    images.Direction[q] = std::max(images.Direction[q], *in++);
+    std::copy_n(
+      in, run, images.Data.data() + (q * images.NumberOfSlabs + first) * SlabImages::Values);
+    in += run;
+  }
+  return in;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
 // PartitionTerminated with the terminated slab costs of `start` given (`slab`); `bestSlab`
 // receives those of the partition returned.
 SlabPartition PartitionTerminatedFrom(const TerminatedCostFunction& costs,

@@ -185,6 +185,27 @@ VTKPARCRENDERING_EXPORT std::vector<double> TerminatedSlabCosts(
   const SlabImages& images, const std::vector<int>& cuts, int offset = 0, int stride = 1);
 
 /**
+ * The ranks' exchange of slab images (each rank estimates its own slabs [first, end); the walk
+ * of pixel share `offset` of `stride`, as TerminatedSlabCosts takes it, needs that share's
+ * values of every slab). A message from the owner of slabs [first, end) to the walker of
+ * share `offset`: per pixel q of the share (q % stride == offset, in order), its ray direction
+ * and its values of those slabs. PixelShareLength: the message's floats, for `pixels` coarse
+ * pixels and `slabs` slabs (end - first); PackPixelShare writes
+ * it and returns the end of what it wrote; UnpackPixelShare puts one into `images` (sized for
+ * every slab) and returns the end of what it read: the values into the slabs [first, end) of
+ * the share's pixels, each direction the larger of the one held and the one sent (so that
+ * every rank takes the same from the same messages, whatever their rounding; set a share's
+ * directions to -1 before the first message). Throws std::invalid_argument for a share that
+ * does not exist or slabs that are not the images'.
+ */
+VTKPARCRENDERING_EXPORT std::size_t PixelShareLength(
+  std::size_t pixels, int slabs, int offset, int stride);
+VTKPARCRENDERING_EXPORT float* PackPixelShare(
+  const SlabImages& images, int first, int end, int offset, int stride, float* out);
+VTKPARCRENDERING_EXPORT const float* UnpackPixelShare(
+  const float* in, int first, int end, int offset, int stride, SlabImages& images);
+
+/**
  * The terminated slab costs of a partition, given its cuts: TerminatedSlabCosts of one set of
  * slab images, or the sum over ranks of each rank's share. The partitioning below calls it in
  * the same order on every rank that reaches it with the same costs, so it may be collective.

@@ -381,10 +381,10 @@ public:
   // (TERMINATION) the optical depth per world unit of this piece's cubes, for the occupancy it
   // was computed for (cleared when the cubes are classified again)
   std::vector<float> CubeDensity;
-  // (TERMINATION) the frame's slab images and the gather's buffers, kept so that their
+  // (TERMINATION) the frame's slab images and the exchange's buffers, kept so that their
   // megabytes are not taken from the system again, page by page, every frame
   vtkparc::SlabImages SlabImageBuffer;
-  std::vector<float> GatherOwn, GatherAll;
+  std::vector<float> ExchangeSend, ExchangeReceived;
   vtkNew<vtkDoubleArray> SlabCostArray;
   vtkSmartPointer<vtkTable> RankStatistics;
 
@@ -420,12 +420,12 @@ public:
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceForView(vtkRenderer* ren, vtkVolume* vol);
   bool RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol);
-  void GatherSlabImages(vtkparc::SlabImages& images, int first, int end, bool valid,
+  void ExchangeSlabImages(vtkparc::SlabImages& images, int first, int end, bool valid,
     std::size_t pixels, double agreed[3], double scale = 1, std::vector<double>* scales = nullptr);
   bool TerminatedPartitionFromFlags(const std::vector<std::uint8_t>& flags,
     const std::vector<float>& density, int first, int end, std::string& problem,
     vtkparc::SlabPartition& partition);
-  /// The terminated slab costs of gathered `images` as a cost function whose every call walks
+  /// The terminated slab costs of exchanged `images` as a cost function whose every call walks
   /// this rank's share of the coarse pixels and sums the shares over the ranks. Collective.
   vtkparc::TerminatedCostFunction SharedTerminatedCosts(const vtkparc::SlabImages& images);
   bool ApplyRebalance(vtkRenderer* ren, vtkVolume* vol, const vtkparc::RebalancePlan& plan);
@@ -1355,102 +1355,115 @@ std::size_t vtkParallelRayCastMapper::vtkInternals::CoarsePixels() const
 }
 
 //------------------------------------------------------------------------------
-// (TERMINATION) One gather: the slab images of every rank's own slabs [first, end) of the
+// (TERMINATION) One exchange: the slab images of every rank's own slabs [first, end) of the
 // current cuts (each rank's `images` hold only those), with its rates, whether it is `valid`
-// and its rays' directions; on return every rank's `images` hold every slab and the directions
-// every rank takes, and `agreed` the largest rates and failure flag. `scale`: what this rank
-// scaled its slabs' samples by (MEASURED_TERMINATION), every rank's in `scales` where given.
-// Collective.
-void vtkParallelRayCastMapper::vtkInternals::GatherSlabImages(vtkparc::SlabImages& images,
+// and its rays' directions; on return every rank's `images` hold every slab of the coarse
+// pixels it walks (every Ranks-th from its rank, SharedTerminatedCosts' share; the others'
+// values are stale) and their directions as every rank takes them, and `agreed` the largest
+// rates and failure flag. `scale`: what this rank scaled its slabs' samples by
+// (MEASURED_TERMINATION), every rank's in `scales` where given. Collective.
+//
+// A pixel's walk needs only its own values, so a rank is sent only the pixels it walks: an
+// all-to-all, as one scatter from each rank in turn (vtkMultiProcessController has no
+// all-to-all). Every rank receives a Ranks-th of what a gather of every image to every rank
+// would move, and copies a Ranks-th of it into place.
+void vtkParallelRayCastMapper::vtkInternals::ExchangeSlabImages(vtkparc::SlabImages& images,
   int first, int end, bool valid, std::size_t pixels, double agreed[3], double scale,
   std::vector<double>* scales)
 {
   vtkParallelRayCastMapper* self = this->Self;
   vtkMultiProcessController* controller = self->Controller;
-  const int slabs = this->Layout.GetNumberOfSlabs();
-  const std::size_t values = vtkparc::SlabImages::Values;
-  // One gather: from every rank its rates, whether it failed, its scale and its rays'
-  // directions (alike on every rank but for rounding), then the slab images of its own slabs
-  // (slab-major; each value is only its owner's). Every rank then takes the largest rates and
-  // directions, as all do.
-  const std::size_t head = 4 + pixels, block = pixels * values; // block: one slab
-  std::vector<float>& own = this->GatherOwn;
-  own.assign(head + static_cast<std::size_t>(std::max(0, end - first)) * block, 0.0f);
-  own[0] = static_cast<float>(this->MsPerSample);
-  own[1] = static_cast<float>(this->MsPerSlab);
-  own[2] = valid ? 0.0f : 1.0f;
-  own[3] = static_cast<float>(scale);
-  for (std::size_t q = 0; q < pixels && valid; ++q)
+  const int ranks = this->Ranks;
+  // From a rank owning `count` slabs to rank t: its rates, whether it failed and its scale,
+  // then the slab values of t's pixel share (vtkparc::PackPixelShare).
+  constexpr std::size_t head = 4;
+  auto lengthTo = [pixels, ranks](int t, int count)
+  { return head + vtkparc::PixelShareLength(pixels, count, t, ranks); };
+  std::vector<float>& send = this->ExchangeSend;
+  std::vector<vtkIdType> lengths(ranks), offsets(ranks);
+  std::size_t total = 0;
+  for (int t = 0; t < ranks; ++t)
   {
-    own[4 + q] = images.Direction[q];
-    for (int s = first; s < end; ++s)
+    lengths[t] = static_cast<vtkIdType>(lengthTo(t, end - first));
+    offsets[t] = static_cast<vtkIdType>(total);
+    total += lengths[t];
+  }
+  send.assign(total, 0.0f);
+  for (int t = 0; t < ranks; ++t)
+  {
+    float* out = send.data() + offsets[t];
+    out[0] = static_cast<float>(this->MsPerSample);
+    out[1] = static_cast<float>(this->MsPerSlab);
+    out[2] = valid ? 0.0f : 1.0f;
+    out[3] = static_cast<float>(scale);
+    if (valid)
     {
-      std::copy_n(images.Data.data() + (q * slabs + s) * values, values,
-        own.data() + head + (s - first) * block + q * values);
+      vtkparc::PackPixelShare(images, first, end, t, ranks, out + head);
     }
   }
-  std::vector<vtkIdType> lengths(this->Ranks), offsets(this->Ranks);
-  for (int r = 0; r < this->Ranks; ++r)
+  // Round r: rank r scatters; every rank receives its part into its own run of `received`.
+  std::vector<float>& received = this->ExchangeReceived;
+  std::vector<std::size_t> from(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r)
   {
-    lengths[r] = static_cast<vtkIdType>(head + (this->Cuts[r + 1] - this->Cuts[r]) * block);
-    offsets[r] = r == 0 ? 0 : offsets[r - 1] + lengths[r - 1];
+    from[r + 1] = from[r] + lengthTo(this->Rank, this->Cuts[r + 1] - this->Cuts[r]);
   }
-  std::vector<float>& all = this->GatherAll;
-  all.resize(static_cast<std::size_t>(offsets.back() + lengths.back()));
+  received.resize(from[ranks]);
   const auto waitStart = Clock::now();
-  controller->AllGatherV(
-    own.data(), all.data(), static_cast<vtkIdType>(own.size()), lengths.data(), offsets.data());
+  for (int r = 0; r < ranks; ++r)
+  {
+    controller->ScatterV(send.data(), received.data() + from[r], lengths.data(), offsets.data(),
+      static_cast<vtkIdType>(from[r + 1] - from[r]), r);
+    if (r + 1 < ranks)
+    {
+      // The next root's lengths (only the root's are read, and every rank knows them).
+      for (int t = 0; t < ranks; ++t)
+      {
+        lengths[t] = static_cast<vtkIdType>(lengthTo(t, this->Cuts[r + 2] - this->Cuts[r + 1]));
+        offsets[t] = t == 0 ? 0 : offsets[t - 1] + lengths[t - 1];
+      }
+    }
+  }
   self->RebalanceWaitTime += Milliseconds(waitStart);
   agreed[0] = agreed[1] = agreed[2] = 0;
   if (scales)
   {
-    scales->assign(this->Ranks, 1.0);
+    scales->assign(ranks, 1.0);
   }
-  for (int r = 0; r < this->Ranks; ++r)
+  for (int r = 0; r < ranks; ++r)
   {
-    const float* from = all.data() + offsets[r];
+    const float* in = received.data() + from[r];
     for (int i = 0; i < 3; ++i)
     {
-      agreed[i] = std::max(agreed[i], static_cast<double>(from[i]));
+      agreed[i] = std::max(agreed[i], static_cast<double>(in[i]));
     }
     if (scales)
     {
-      (*scales)[r] = from[3];
+      (*scales)[r] = in[3];
     }
   }
-  if (agreed[2] == 0)
+  if (agreed[2] != 0)
   {
-    for (std::size_t q = 0; q < pixels; ++q)
-    {
-      float d = -1;
-      for (int r = 0; r < this->Ranks; ++r)
-      {
-        d = std::max(d, all[offsets[r] + 4 + q]);
-      }
-      images.Direction[q] = d;
-    }
-    for (int r = 0; r < this->Ranks; ++r)
-    {
-      const float* from = all.data() + offsets[r] + head;
-      for (int s = this->Cuts[r]; s < this->Cuts[r + 1]; ++s)
-      {
-        for (std::size_t q = 0; q < pixels; ++q)
-        {
-          std::copy_n(from + (s - this->Cuts[r]) * block + q * values, values,
-            images.Data.data() + (q * slabs + s) * values);
-        }
-      }
-    }
+    return;
+  }
+  for (std::size_t q = this->Rank; q < pixels; q += ranks)
+  {
+    images.Direction[q] = -1;
+  }
+  for (int r = 0; r < ranks; ++r)
+  {
+    vtkparc::UnpackPixelShare(received.data() + from[r] + head, this->Cuts[r], this->Cuts[r + 1],
+      this->Rank, ranks, images);
   }
 }
 
 //------------------------------------------------------------------------------
-// Every rank holds every pixel's slab values after the gather, but a pixel's walk needs only its
-// own, so the ranks split the walk: every Ranks-th pixel from this rank's (interleaved, so that
-// the image's busy middle is shared too), then one gather of the per-slab sums, added up in rank
+// A pixel's walk needs only its own slab values, so the ranks split the walk: every Ranks-th
+// pixel from this rank's (interleaved, so that the image's busy middle is shared too; the
+// pixels ExchangeSlabImages gave it), then one gather of the per-slab sums, added up in rank
 // order on every rank, so that every rank holds the same bits and plans alike. The shares'
-// sizes are the same on every rank (the gathered images are), so a call throws on every rank
-// or on none.
+// sizes are the same on every rank (the exchanged images' sizes are), so a call throws on
+// every rank or on none.
 vtkparc::TerminatedCostFunction vtkParallelRayCastMapper::vtkInternals::SharedTerminatedCosts(
   const vtkparc::SlabImages& images)
 {
@@ -1482,7 +1495,8 @@ vtkparc::TerminatedCostFunction vtkParallelRayCastMapper::vtkInternals::SharedTe
 //------------------------------------------------------------------------------
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
 // termination: the rates, whether a rank failed, the rays' directions and the slab images of its
-// own slabs gathered from every rank, in one collective; then on every rank the same plan from
+// own slabs exchanged between the ranks (each gets the pixels it walks); then on every rank the
+// same plan from
 // the same numbers, and the terminated slab costs of the partition in use. Collective.
 bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
 {
@@ -1558,7 +1572,7 @@ bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* re
   }
   double agreed[3] = { 0, 0, 0 };
   std::vector<double> scales;
-  this->GatherSlabImages(images, first, end, valid, pixels, agreed, scale, &scales);
+  this->ExchangeSlabImages(images, first, end, valid, pixels, agreed, scale, &scales);
   const std::vector<int> gatheredCuts = this->Cuts;
   if (agreed[2] != 0)
   {
@@ -1695,7 +1709,7 @@ std::vector<double> vtkParallelRayCastMapper::vtkInternals::ViewCostsFromFlags(
 //------------------------------------------------------------------------------
 // (Balancing with TERMINATION) The partition for the frame's view from the whole lattice's cube
 // flags and optical depths of this rank's slabs [first, end) (CountSlabCubes), in the index
-// space of the input it holds now: its slab images, gathered, partitioned (PartitionTerminated)
+// space of the input it holds now: its slab images, exchanged, partitioned (PartitionTerminated)
 // from the cuts in use. The sample distance is not known yet; it scales every sample alike,
 // and the optical depths not at all, so one unit stands for it. Collective.
 bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
@@ -1738,7 +1752,7 @@ bool vtkParallelRayCastMapper::vtkInternals::TerminatedPartitionFromFlags(
   double agreed[3];
   // Not the view-cost stage's wait (that stage follows, and reports its own).
   const double wait = self->RebalanceWaitTime;
-  this->GatherSlabImages(images, first, end, valid, pixels, agreed);
+  this->ExchangeSlabImages(images, first, end, valid, pixels, agreed);
   self->RebalanceWaitTime = wait;
   if (agreed[2] != 0)
   {

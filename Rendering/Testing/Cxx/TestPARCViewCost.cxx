@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -442,6 +443,91 @@ void TestTermination(bool edgeOn)
         threw = true;
       }
       PARC_CHECK(threw, "pixel share %d of %d accepted", share[0], share[1]);
+    }
+    // The ranks' exchange (as the mapper's): `stride` ranks own the slabs of a random
+    // partition, each holding only its own slabs' values (the others stale: NaN here) and its
+    // rays' directions; each packs every rank's pixel share, and each unpacks the messages
+    // for its own share from every rank. Then each rank's walk of its share is the walk of the
+    // whole images', bit for bit.
+    std::vector<int> owned(stride + 1, 0);
+    std::mt19937 cutsRng(7 * t + (edgeOn ? 1 : 0)); // not the case's: its later draws stay
+    for (int r = 1; r < stride; ++r)
+    {
+      owned[r] = static_cast<int>(cutsRng() % (slabs + 1));
+    }
+    owned[stride] = slabs;
+    std::sort(owned.begin(), owned.end());
+    const std::size_t pixels = images.Direction.size();
+    std::vector<SlabImages> held(stride, images);
+    std::vector<std::vector<float>> sent(stride); // sent[r]: rank r's messages, to 0 .. stride - 1
+    for (int r = 0; r < stride; ++r)
+    {
+      for (std::size_t q = 0; q < pixels; ++q)
+      {
+        for (int s = 0; s < slabs; ++s)
+        {
+          if (s < owned[r] || s >= owned[r + 1])
+          {
+            std::fill_n(held[r].Data.data() + (q * slabs + s) * SlabImages::Values,
+              SlabImages::Values, std::numeric_limits<float>::quiet_NaN());
+          }
+        }
+      }
+      if (r == stride - 1 && stride > 1)
+      {
+        // The last rank's rays go the other way at some pixels (its rounding): every rank
+        // takes the larger direction, whichever rank's message comes last.
+        for (std::size_t q = 0; q < pixels; q += 3)
+        {
+          held[r].Direction[q] = -1;
+        }
+      }
+      for (int to = 0; to < stride; ++to)
+      {
+        const std::size_t at = sent[r].size();
+        sent[r].resize(at + PixelShareLength(pixels, owned[r + 1] - owned[r], to, stride));
+        float* end = PackPixelShare(held[r], owned[r], owned[r + 1], to, stride, &sent[r][at]);
+        PARC_CHECK(end == sent[r].data() + sent[r].size(),
+          "case %d: rank %d's message to %d is not PixelShareLength long", t, r, to);
+      }
+    }
+    for (int to = 0; to < stride; ++to)
+    {
+      for (std::size_t q = to; q < pixels; q += stride)
+      {
+        held[to].Direction[q] = -1;
+      }
+      for (int r = 0; r < stride; ++r)
+      {
+        const float* in = sent[r].data();
+        for (int before = 0; before < to; ++before)
+        {
+          in += PixelShareLength(pixels, owned[r + 1] - owned[r], before, stride);
+        }
+        const float* end = UnpackPixelShare(in, owned[r], owned[r + 1], to, stride, held[to]);
+        PARC_CHECK(end == in + PixelShareLength(pixels, owned[r + 1] - owned[r], to, stride),
+          "case %d: rank %d read past its message from %d", t, to, r);
+      }
+      const std::vector<double> mine = TerminatedSlabCosts(held[to], naive, to, stride);
+      PARC_CHECK(mine == TerminatedSlabCosts(images, naive, to, stride),
+        "case %d: rank %d of %d walks other costs after the exchange", t, to, stride);
+    }
+    for (const std::array<int, 4>& bad :
+      { std::array<int, 4>{ 0, 0, 0, 0 }, std::array<int, 4>{ 0, 0, 2, 2 },
+        std::array<int, 4>{ 1, 0, 0, 1 }, std::array<int, 4>{ 0, slabs + 1, 0, 1 } })
+    {
+      bool threw = false;
+      std::vector<float> out(PixelShareLength(pixels, slabs + 1, 0, 1));
+      try
+      {
+        PackPixelShare(images, bad[0], bad[1], bad[2], bad[3], out.data());
+      }
+      catch (const std::invalid_argument&)
+      {
+        threw = true;
+      }
+      PARC_CHECK(
+        threw, "slabs [%d, %d), pixel share %d of %d packed", bad[0], bad[1], bad[2], bad[3]);
     }
     const std::vector<int> fromView = PartitionSlabs(plain, pieces, PartitionMethod::MinMax).Cuts;
     auto imbalance = [&](const std::vector<int>& cuts)
