@@ -332,7 +332,8 @@ public:
    * ranks, and every piece's rays started transparent at its front and stopped at
    * EarlyTerminationOpacity (vtkPARCViewCost.h: SlabImages); the partition is chosen for those
    * costs, which depend on it (PartitionTerminated; the ranks share its walks, each walking
-   * every N-th coarse pixel, the per-slab sums added up in rank order). MEASURED_TERMINATION:
+   * every N-th coarse pixel, and is sent only those pixels' values; the per-slab sums are
+   * added up in rank order). MEASURED_TERMINATION:
    * TERMINATION with MEASURED's correction, each rank's slabs scaled by the samples its cast took
    * in the last frame over the estimate of the piece it cast, also when that frame moved the slabs
    * (the piece's estimate is taken after the move). The first balance of a transfer function is
