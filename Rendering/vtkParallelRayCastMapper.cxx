@@ -1379,16 +1379,19 @@ void vtkParallelRayCastMapper::vtkInternals::ExchangeSlabImages(vtkparc::SlabIma
   constexpr std::size_t head = 4;
   auto lengthTo = [pixels, ranks](int t, int count)
   { return head + vtkparc::PixelShareLength(pixels, count, t, ranks); };
-  std::vector<float>& send = this->ExchangeSend;
+  // A sender's messages, one after the other in rank order: their lengths and offsets.
   std::vector<vtkIdType> lengths(ranks), offsets(ranks);
-  std::size_t total = 0;
-  for (int t = 0; t < ranks; ++t)
+  auto layoutFor = [&](int count)
   {
-    lengths[t] = static_cast<vtkIdType>(lengthTo(t, end - first));
-    offsets[t] = static_cast<vtkIdType>(total);
-    total += lengths[t];
-  }
-  send.assign(total, 0.0f);
+    for (int t = 0; t < ranks; ++t)
+    {
+      lengths[t] = static_cast<vtkIdType>(lengthTo(t, count));
+      offsets[t] = t == 0 ? 0 : offsets[t - 1] + lengths[t - 1];
+    }
+    return static_cast<std::size_t>(offsets[ranks - 1] + lengths[ranks - 1]);
+  };
+  std::vector<float>& send = this->ExchangeSend;
+  send.assign(layoutFor(end - first), 0.0f);
   for (int t = 0; t < ranks; ++t)
   {
     float* out = send.data() + offsets[t];
@@ -1412,17 +1415,9 @@ void vtkParallelRayCastMapper::vtkInternals::ExchangeSlabImages(vtkparc::SlabIma
   const auto waitStart = Clock::now();
   for (int r = 0; r < ranks; ++r)
   {
+    layoutFor(this->Cuts[r + 1] - this->Cuts[r]); // the root's (only the root reads them)
     controller->ScatterV(send.data(), received.data() + from[r], lengths.data(), offsets.data(),
       static_cast<vtkIdType>(from[r + 1] - from[r]), r);
-    if (r + 1 < ranks)
-    {
-      // The next root's lengths (only the root's are read, and every rank knows them).
-      for (int t = 0; t < ranks; ++t)
-      {
-        lengths[t] = static_cast<vtkIdType>(lengthTo(t, this->Cuts[r + 2] - this->Cuts[r + 1]));
-        offsets[t] = t == 0 ? 0 : offsets[t - 1] + lengths[t - 1];
-      }
-    }
   }
   self->RebalanceWaitTime += Milliseconds(waitStart);
   agreed[0] = agreed[1] = agreed[2] = 0;
