@@ -792,6 +792,20 @@ void EstimateSlabImages(const Occupancy& occupancy, const std::vector<float>& de
 }
 
 //------------------------------------------------------------------------------
+namespace
+{
+// Pixel share `offset` of `stride`: the pixels q with q % stride == offset, one rank's when the
+// ranks split the walk.
+void CheckPixelShare(int offset, int stride)
+{
+  if (stride < 1 || offset < 0 || offset >= stride)
+  {
+    throw std::invalid_argument("vtkparc: pixel share " + std::to_string(offset) + " of " +
+      std::to_string(stride) + " does not exist");
+  }
+}
+} // anonymous namespace
+
 std::vector<double> TerminatedSlabCosts(
   const SlabImages& images, const std::vector<int>& cuts, int offset, int stride)
 {
@@ -803,11 +817,7 @@ std::vector<double> TerminatedSlabCosts(
   {
     throw std::invalid_argument("vtkparc: slab images of the wrong size");
   }
-  if (stride < 1 || offset < 0 || offset >= stride)
-  {
-    throw std::invalid_argument("vtkparc: pixel share " + std::to_string(offset) + " of " +
-      std::to_string(stride) + " does not exist");
-  }
+  CheckPixelShare(offset, stride);
   // Per pixel, its sub-rays in groups that have crossed the same optical depth in the piece so
   // far (disjoint masks; one group while every slab covers the whole pixel), and those stopped.
   struct RayGroup
@@ -892,11 +902,7 @@ namespace
 // The pixels q < pixels of share `offset` of `stride` (q % stride == offset).
 std::size_t PixelsOfShare(std::size_t pixels, int offset, int stride)
 {
-  if (stride < 1 || offset < 0 || offset >= stride)
-  {
-    throw std::invalid_argument("vtkparc: pixel share " + std::to_string(offset) + " of " +
-      std::to_string(stride) + " does not exist");
-  }
+  CheckPixelShare(offset, stride);
   const std::size_t o = static_cast<std::size_t>(offset), n = static_cast<std::size_t>(stride);
   return o < pixels ? (pixels - o + n - 1) / n : 0;
 }

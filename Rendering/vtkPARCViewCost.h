@@ -190,13 +190,13 @@ VTKPARCRENDERING_EXPORT std::vector<double> TerminatedSlabCosts(
  * values of every slab). A message from the owner of slabs [first, end) to the walker of
  * share `offset`: per pixel q of the share (q % stride == offset, in order), its ray direction
  * and its values of those slabs. PixelShareLength: the message's floats, for `pixels` coarse
- * pixels and `slabs` slabs (end - first); PackPixelShare writes
- * it and returns the end of what it wrote; UnpackPixelShare puts one into `images` (sized for
- * every slab) and returns the end of what it read: the values into the slabs [first, end) of
- * the share's pixels, each direction the larger of the one held and the one sent (so that
- * every rank takes the same from the same messages, whatever their rounding; set a share's
- * directions to -1 before the first message). Throws std::invalid_argument for a share that
- * does not exist or slabs that are not the images'.
+ * pixels and `slabs` slabs (end - first); PackPixelShare writes it and returns the end of what
+ * it wrote; UnpackPixelShare puts one into `images` (sized for every slab) and returns the end
+ * of what it read: the values into the slabs [first, end) of the share's pixels, each
+ * direction the larger of the one held and the one sent (so that every rank takes the same
+ * from the same messages, whatever their rounding; set a share's directions to -1 before the
+ * first message). Throws std::invalid_argument for a share that does not exist or slabs that
+ * are not the images'.
  */
 VTKPARCRENDERING_EXPORT std::size_t PixelShareLength(
   std::size_t pixels, int slabs, int offset, int stride);
