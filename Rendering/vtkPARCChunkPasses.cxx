@@ -85,6 +85,79 @@ int ClassifyPaired8(const std::uint8_t* data, int dy, int dz, const int* base, c
   }
   return j;
 }
+
+// For each 8-bit mask of kept lanes, the kept lanes' numbers in order, 4 bits each from the
+// low end: the permutation that packs them to the front. A static table, built once (Highway's
+// own CompressStore copies its table onto the stack at each call under GCC 12: 1 KiB per store).
+struct PackOrder
+{
+  std::uint32_t Lanes[256];
+  constexpr PackOrder()
+    : Lanes()
+  {
+    for (int m = 0; m < 256; ++m)
+    {
+      std::uint32_t order = 0;
+      int k = 0;
+      for (int lane = 0; lane < 8; ++lane)
+      {
+        if (m & (1 << lane))
+        {
+          order |= static_cast<std::uint32_t>(lane) << (4 * k++);
+        }
+      }
+      Lanes[m] = order;
+    }
+  }
+};
+
+// The positions whose cell is set in the cell mask, packed to the front in blocks of 8: each
+// position's bit read from the mask as 32-bit words (the 64-bit word's low half first, as the
+// mask is laid out on a little-endian CPU), then the kept lanes' index, fractions and corner
+// offset permuted to the front and stored whole (a block's 8 lanes, the kept ones first).
+int KeepSetCells8(const std::uint64_t* maskWords, const int* word, const int* xi, const float* x,
+  const float* y, const float* z, const int* base, int n, int* kept, float* fx, float* fy,
+  float* fz, int* keptBase, int* keptCount)
+{
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  if (hn::Lanes(df) != 8)
+  {
+    *keptCount = 0;
+    return 0;
+  }
+  static constexpr PackOrder order{};
+  const std::int32_t* halves = reinterpret_cast<const std::int32_t*>(maskWords);
+  const auto one = hn::Set(di, 1);
+  const auto low5 = hn::Set(di, 31);
+  const auto lane = hn::Iota(di, 0);
+  const auto nibble = hn::ShiftLeft<2>(lane); // 0, 4, ..., 28
+  const auto seven = hn::Set(di, 7);
+  int count = 0;
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+  {
+    const auto cx = hn::LoadU(di, xi + i);
+    const auto half =
+      hn::Add(hn::ShiftLeft<1>(hn::LoadU(di, word + i)), hn::And(hn::ShiftRight<5>(cx), one));
+    const auto bits = hn::GatherIndex(di, halves, half);
+    const auto keep = hn::Ne(hn::And(hn::Shr(bits, hn::And(cx, low5)), one), hn::Zero(di));
+    std::uint8_t m = 0;
+    hn::StoreMaskBits(di, keep, &m);
+    const auto lanes =
+      hn::And(hn::Shr(hn::Set(di, static_cast<std::int32_t>(order.Lanes[m])), nibble), seven);
+    const auto toFront = hn::IndicesFromVec(di, lanes);
+    const auto toFrontF = hn::IndicesFromVec(df, lanes);
+    hn::StoreU(hn::TableLookupLanes(hn::Add(lane, hn::Set(di, i)), toFront), di, kept + count);
+    hn::StoreU(hn::TableLookupLanes(hn::LoadU(df, x + i), toFrontF), df, fx + count);
+    hn::StoreU(hn::TableLookupLanes(hn::LoadU(df, y + i), toFrontF), df, fy + count);
+    hn::StoreU(hn::TableLookupLanes(hn::LoadU(df, z + i), toFrontF), df, fz + count);
+    hn::StoreU(hn::TableLookupLanes(hn::LoadU(di, base + i), toFront), di, keptBase + count);
+    count += __builtin_popcount(m);
+  }
+  *keptCount = count;
+  return i;
+}
 } // namespace HWY_NAMESPACE
 } // namespace vtkparc
 HWY_AFTER_NAMESPACE();
@@ -114,6 +187,21 @@ int ClassifyPairedAVX2(const std::uint8_t* data, int dy, int dz, const int* base
 #else
   (void)data, (void)dy, (void)dz, (void)base, (void)fx, (void)fy, (void)fz, (void)n;
   (void)lookup, (void)entry, (void)fraction, (void)opacity;
+  return 0;
+#endif
+}
+
+int KeepSetCellsAVX2(const std::uint64_t* maskWords, const int* word, const int* xi, const float* x,
+  const float* y, const float* z, const int* base, int n, int* kept, float* fx, float* fy,
+  float* fz, int* keptBase, int* keptCount)
+{
+#if VTKPARC_CHUNK_PASSES_AVX2 && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  return N_AVX2::KeepSetCells8(
+    maskWords, word, xi, x, y, z, base, n, kept, fx, fy, fz, keptBase, keptCount);
+#else
+  (void)maskWords, (void)word, (void)xi, (void)x, (void)y, (void)z, (void)base, (void)n;
+  (void)kept, (void)fx, (void)fy, (void)fz, (void)keptBase;
+  *keptCount = 0;
   return 0;
 #endif
 }

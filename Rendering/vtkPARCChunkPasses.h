@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vtkPARCChunkPasses.h
- * @brief  A fast integrator pass written with explicit SIMD (Google Highway), for the AVX2 copy
+ * @brief  Fast integrator passes written with explicit SIMD (Google Highway), for the AVX2 copy
  *         of a chunk's passes.
  *
  * The compiler vectorises most of a chunk's passes by itself, but not the classification of
@@ -11,8 +11,14 @@
  * samples at a time. Measured against the compiler's scalar loop in the same process
  * (single-threaded cast time, 384^2, curated and seeded random scenes): 2-7% faster on the
  * 8-bit datasets unshaded, 0-1.3% shaded. The same gathers lost 6% on 16-bit data (whose pairs the
- * compiler already gathers with element inserts) and were neutral for the cell-mask test, so those
- * stay the compiler's.
+ * compiler already gathers with element inserts), so 16-bit data stays the compiler's.
+ *
+ * The cell-mask test packs the positions it keeps to the front of the chunk's arrays, a store
+ * whose address depends on the previous position's bit, so the compiler leaves it scalar (about
+ * 17 instructions per position with the packing). KeepSetCellsAVX2 tests 8 positions with one
+ * gather and packs them with one permutation per array: neghip curated, 512^2, one thread,
+ * 959 M -> 886 M instructions in the cast (callgrind; half of its 10.7 M positions are dropped
+ * by the mask). Gathering the bits alone, with the packing left scalar, had been neutral.
  *
  * It does the scalar loop's arithmetic operation for operation, in the same order and without
  * fused multiply-adds (the file is compiled with -ffp-contract=off), so the picture is the same
@@ -49,6 +55,19 @@ struct PairedLookup
 int ClassifyPairedAVX2(const std::uint8_t* data, int dy, int dz, const int* base, const float* fx,
   const float* fy, const float* fz, int n, const PairedLookup& lookup, int* entry, float* fraction,
   float* opacity);
+
+/**
+ * The cell-mask test of positions i < n and their packing: position i is kept when bit
+ * `xi[i] & 63` of `maskWords[word[i]]` is set, and the kept positions' index i, fractions x, y,
+ * z and corner offset `base` are written to the front of `kept`, `fx`, `fy`, `fz`, `keptBase`
+ * in order, as the fast integrator's scalar passes write them. Handles blocks of 8 from i = 0,
+ * sets `keptCount` to the positions it kept and returns how many it tested; the caller takes
+ * the rest. Every array holds at least n entries (a block's packing writes 8 lanes); the mask
+ * has fewer than 2^30 words (it is read as 32-bit halves with 32-bit indices).
+ */
+int KeepSetCellsAVX2(const std::uint64_t* maskWords, const int* word, const int* xi, const float* x,
+  const float* y, const float* z, const int* base, int n, int* kept, float* fx, float* fy,
+  float* fz, int* keptBase, int* keptCount);
 } // namespace vtkparc
 
 #endif

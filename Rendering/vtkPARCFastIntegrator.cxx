@@ -146,6 +146,9 @@ struct RayIntegrator
     // The gathering pass (the AVX2 copy, 8-bit data sampled trilinearly from memory).
     this->GatherPairs = avx2 && HaveChunkPassesAVX2() && std::is_same<T, std::uint8_t>::value &&
       !Offset && !Sparse && volume.Linear;
+    // The packing pass (the AVX2 copy, the cell mask read as 32-bit halves with 32-bit indices).
+    this->PackKept = avx2 && HaveChunkPassesAVX2() && !Sparse && cells &&
+      cells->Words.size() < (std::size_t{ 1 } << 30);
   }
 
   // Per cast.
@@ -164,6 +167,7 @@ struct RayIntegrator
   const BrickSampling* Bricks; // Sparse: where the samples are
   const float* ColorRGB1;      // the colour table as (r, g, b, 1) per entry (PadColors)
   bool GatherPairs;            // the AVX2 copy classifies x pairs with ClassifyPairedAVX2
+  bool PackKept;               // the AVX2 copy tests the cell mask with KeepSetCellsAVX2
   // RayGeometry::RayOffset: positions are computed in the rays' index space (the whole
   // volume's), then moved into the piece's (exact), so that each piece's are the whole
   // render's bits.
@@ -426,10 +430,19 @@ private:
         Base32[i] = Xi[i] + sy32 * Yi[i] + sz32 * Zi[i];
       }
     }
-    // Which: a clear bit means every value of the cell is transparent (the kept indices are
-    // written unconditionally and advanced when kept: no branch).
+    // Which: a clear bit means every value of the cell is transparent. The packing pass tests
+    // and packs whole blocks of 8 (AVX2, narrow offsets); the loop below tests the rest (the
+    // kept indices are written unconditionally and advanced when kept: no branch), and the
+    // packing loop after it packs what the pass did not.
     int kept = 0;
-    for (int i = 0; i < n; ++i)
+    int tested = 0;
+    if (Gathers && Masked && narrow && this->PackKept)
+    {
+      tested = KeepSetCellsAVX2(
+        maskWords, Word, Xi, X, Y, Z, Base32, n, Kept, Fx, Fy, Fz, Packed32, &kept);
+    }
+    const int packed = kept;
+    for (int i = tested; i < n; ++i)
     {
       const bool keep = !Masked || ((maskWords[Word[i]] >> (Xi[i] & 63)) & 1u);
       Kept[kept] = i;
@@ -445,7 +458,7 @@ private:
     const int* base32 = inPlace ? Base32 : Packed32;
     if (!inPlace)
     {
-      for (int j = 0; j < kept; ++j)
+      for (int j = packed; j < kept; ++j)
       {
         const int i = Kept[j];
         Fx[j] = X[i];
