@@ -1491,8 +1491,8 @@ vtkparc::TerminatedCostFunction vtkParallelRayCastMapper::vtkInternals::SharedTe
 // (Parallel, CostModel TERMINATION or MEASURED_TERMINATION) RebalanceForView with early
 // termination: the rates, whether a rank failed, the rays' directions and the slab images of its
 // own slabs exchanged between the ranks (each gets the pixels it walks); then on every rank the
-// same plan from
-// the same numbers, and the terminated slab costs of the partition in use. Collective.
+// same plan from the same numbers, and the terminated slab costs of the partition in use.
+// Collective.
 bool vtkParallelRayCastMapper::vtkInternals::RebalanceTerminated(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkParallelRayCastMapper* self = this->Self;
