@@ -2,6 +2,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPARCChunkPasses.h"
 
+#include <cstring>
+#include <type_traits>
+
 #if VTKPARC_HAVE_HIGHWAY
 // Highway compiles the pass below once per target (foreach_target.h includes this file again
 // per target); only the AVX2 copy is called, from the fast integrator's AVX2 copy of a chunk.
@@ -20,6 +23,65 @@ namespace HWY_NAMESPACE
 {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// A gather by one load per lane: element index[k] of `array` into lane k (of type T, the lanes'
+// type). The hardware gathers are the slower way on many CPUs in use: with the Gather Data
+// Sampling mitigation (Intel's microcode since 2023) an 8-lane vgatherdps took 14 ns on the
+// 2.0 GHz Xeon this was measured on, 8 loads through memory 7.5 ns (the same results).
+template <class D, class VI>
+hn::Vec<D> LoadLanes(D d, const hn::TFromD<D>* array, VI index)
+{
+  using T = hn::TFromD<D>;
+  const hn::RebindToSigned<D> di;
+  HWY_ALIGN std::int32_t at[hn::MaxLanes(di)];
+  hn::Store(index, di, at);
+#if HWY_TARGET == HWY_AVX2
+  // Lane by lane into registers: 8 scalar stores read back as one vector would not be
+  // forwarded from the store buffer.
+  if constexpr (std::is_same<T, float>::value)
+  {
+    return hn::Vec<D>{ _mm256_setr_ps(array[at[0]], array[at[1]], array[at[2]], array[at[3]],
+      array[at[4]], array[at[5]], array[at[6]], array[at[7]]) };
+  }
+  else
+  {
+    return hn::Vec<D>{ _mm256_setr_epi32(array[at[0]], array[at[1]], array[at[2]], array[at[3]],
+      array[at[4]], array[at[5]], array[at[6]], array[at[7]]) };
+  }
+#else
+  HWY_ALIGN T lanes[hn::MaxLanes(d)];
+  for (std::size_t k = 0; k < hn::Lanes(d); ++k)
+  {
+    lanes[k] = array[at[k]];
+  }
+  return hn::Load(d, lanes);
+#endif
+}
+
+// LoadLanes with byte offsets: the 32-bit value at byte offset[k] of `bytes` into lane k.
+template <class DI, class VI>
+VI LoadLanesAtBytes(DI di, const std::uint8_t* bytes, VI offset)
+{
+  HWY_ALIGN std::int32_t at[hn::MaxLanes(di)];
+  hn::Store(offset, di, at);
+  const auto word = [&](std::size_t k)
+  {
+    std::int32_t w;
+    std::memcpy(&w, bytes + at[k], sizeof(w));
+    return w;
+  };
+#if HWY_TARGET == HWY_AVX2
+  return VI{ _mm256_setr_epi32(
+    word(0), word(1), word(2), word(3), word(4), word(5), word(6), word(7)) };
+#else
+  HWY_ALIGN std::int32_t lanes[hn::MaxLanes(di)];
+  for (std::size_t k = 0; k < hn::Lanes(di); ++k)
+  {
+    lanes[k] = word(k);
+  }
+  return hn::Load(di, lanes);
+#endif
+}
+
 // Samples of 8-bit data in blocks of lanes: each cell's four x pairs gathered as the 32 bits
 // that end with the pair (the bytes at corner - 2 .. corner + 1; reading from the pair on would
 // pass the end of the array at its last cell), so a block with a corner below voxel 2 ends the
@@ -34,7 +96,6 @@ int ClassifyPaired8(const std::uint8_t* data, int dy, int dz, const int* base, c
   using VF = hn::Vec<decltype(df)>;
   using VI = hn::Vec<decltype(di)>;
   const int lanes = static_cast<int>(hn::Lanes(df));
-  const std::int32_t* words = reinterpret_cast<const std::int32_t*>(data);
   const auto byte = hn::Set(du, 0xff);
   const auto low = [&](VI p)
   {
@@ -61,10 +122,10 @@ int ClassifyPaired8(const std::uint8_t* data, int dy, int dz, const int* base, c
       break;
     }
     const auto at = hn::Sub(b, lead);
-    const auto p0 = hn::GatherOffset(di, words, at);
-    const auto p1 = hn::GatherOffset(di, words, hn::Add(at, toY));
-    const auto p2 = hn::GatherOffset(di, words, hn::Add(at, toZ));
-    const auto p3 = hn::GatherOffset(di, words, hn::Add(hn::Add(at, toY), toZ));
+    const auto p0 = LoadLanesAtBytes(di, data, at);
+    const auto p1 = LoadLanesAtBytes(di, data, hn::Add(at, toY));
+    const auto p2 = LoadLanesAtBytes(di, data, hn::Add(at, toZ));
+    const auto p3 = LoadLanesAtBytes(di, data, hn::Add(hn::Add(at, toY), toZ));
     // Trilinear: x first, then y, then z.
     const auto x = hn::LoadU(df, fx + j);
     const auto x00 = lerp(low(p0), high(p0), x), x10 = lerp(low(p1), high(p1), x);
@@ -79,9 +140,8 @@ int ClassifyPaired8(const std::uint8_t* data, int dy, int dz, const int* base, c
     const auto f = hn::Sub(u, hn::ConvertTo(df, e));
     hn::StoreU(e, di, entry + j);
     hn::StoreU(f, df, fraction + j);
-    hn::StoreU(
-      lerp(hn::GatherIndex(df, lookup.Opacity, e), hn::GatherIndex(df, lookup.Opacity + 1, e), f),
-      df, opacity + j);
+    hn::StoreU(lerp(LoadLanes(df, lookup.Opacity, e), LoadLanes(df, lookup.Opacity + 1, e), f), df,
+      opacity + j);
   }
   return j;
 }
@@ -140,7 +200,7 @@ int KeepSetCells8(const std::uint64_t* maskWords, const int* word, const int* xi
     const auto cx = hn::LoadU(di, xi + i);
     const auto half =
       hn::Add(hn::ShiftLeft<1>(hn::LoadU(di, word + i)), hn::And(hn::ShiftRight<5>(cx), one));
-    const auto bits = hn::GatherIndex(di, halves, half);
+    const auto bits = LoadLanes(di, halves, half);
     const auto keep = hn::Ne(hn::And(hn::Shr(bits, hn::And(cx, low5)), one), hn::Zero(di));
     std::uint8_t m = 0;
     hn::StoreMaskBits(di, keep, &m);

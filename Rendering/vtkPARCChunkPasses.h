@@ -7,11 +7,11 @@
  *
  * The compiler vectorises most of a chunk's passes by itself, but not the classification of
  * 8-bit data: it has no 16-bit gather for the cells' x pairs, so the trilinear value, the table
- * entry and the opacity stay scalar there. ClassifyPairedAVX2 is that pass with AVX2 gathers, 8
- * samples at a time. Measured against the compiler's scalar loop in the same process
- * (single-threaded cast time, 384^2, curated and seeded random scenes): 2-7% faster on the
- * 8-bit datasets unshaded, 0-1.3% shaded. The same gathers lost 6% on 16-bit data (whose pairs the
- * compiler already gathers with element inserts), so 16-bit data stays the compiler's.
+ * entry and the opacity stay scalar there. ClassifyPairedAVX2 is that pass, 8 samples at a time.
+ * Measured against the compiler's scalar loop in the same process (single-threaded cast time,
+ * 384^2, curated and seeded random scenes, with AVX2 gathers then): 2-7% faster on the 8-bit
+ * datasets unshaded, 0-1.3% shaded. The same gathers lost 6% on 16-bit data (whose pairs the
+ * compiler already reads with element inserts), so 16-bit data stays the compiler's.
  *
  * The cell-mask test packs the positions it keeps to the front of the chunk's arrays, a store
  * whose address depends on the previous position's bit, so the compiler leaves it scalar (about
@@ -19,6 +19,13 @@
  * gather and packs them with one permutation per array: neghip curated, 512^2, one thread,
  * 959 M -> 886 M instructions in the cast (callgrind; half of its 10.7 M positions are dropped
  * by the mask). Gathering the bits alone, with the packing left scalar, had been neutral.
+ *
+ * Both passes read their lanes with one load per lane (LoadLanes), not with AVX2's gather
+ * instructions, which are the slower way on many CPUs in use (Intel's Gather Data Sampling
+ * mitigation, in microcode since 2023): on the 2.0 GHz Xeon measured, an 8-lane gather of floats
+ * took 14 ns against 7.5 ns for 8 loads, and the cast time (one thread, 512^2, the least of 9
+ * casts per view, two views, same run) fell by 4-26% on 8 curated and seeded random scenes of
+ * all four datasets, 8- and 16-bit, with the loads by lane instead of the gathers.
  *
  * It does the scalar loop's arithmetic operation for operation, in the same order and without
  * fused multiply-adds (the file is compiled with -ffp-contract=off), so the picture is the same

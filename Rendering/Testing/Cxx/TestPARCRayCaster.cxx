@@ -991,12 +991,14 @@ void TestCellMask()
       }
     }
     std::vector<unsigned char> u8(n);
-    std::vector<short> i16(n); // far from zero against its range: the offset path
+    std::vector<unsigned short> u16(n); // 12 bits, as CT scanners store them
+    std::vector<short> i16(n);          // far from zero against its range: the offset path
     std::vector<float> f32(n);
     std::vector<double> f64(n);
     for (std::size_t i = 0; i < n; ++i)
     {
       u8[i] = static_cast<unsigned char>(255 * field[i]);
+      u16[i] = static_cast<unsigned short>(4095 * field[i]);
       i16[i] = static_cast<short>(30000 + 300 * field[i]);
       f32[i] = static_cast<float>(1e6 + 3 * field[i]); // float far from zero, rounded
       f64[i] = -2e-3 * field[i];
@@ -1007,6 +1009,7 @@ void TestCellMask()
       f32[rng() % n] = k % 3 == 0 ? NAN : (k % 3 == 1 ? INFINITY : -INFINITY);
     }
     CheckCellMask("uint8", u8, dims, 0, 255, rng);
+    CheckCellMask("uint16", u16, dims, 0, 4095, rng);
     CheckCellMask("int16 offset", i16, dims, 30000, 30300, rng);
     CheckCellMask("float far from zero", f32, dims, 1e6, 1e6 + 3, rng);
     CheckCellMask("double", f64, dims, -2e-3, 0, rng);
