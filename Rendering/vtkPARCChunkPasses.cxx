@@ -3,7 +3,6 @@
 #include "vtkPARCChunkPasses.h"
 
 #include <cstring>
-#include <type_traits>
 
 #if VTKPARC_HAVE_HIGHWAY
 // Highway compiles the pass below once per target (foreach_target.h includes this file again
@@ -23,32 +22,36 @@ namespace HWY_NAMESPACE
 {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// A gather by one load per lane: element index[k] of `array` into lane k (of type T, the lanes'
-// type). The hardware gathers are the slower way on many CPUs in use: with the Gather Data
-// Sampling mitigation (Intel's microcode since 2023) an 8-lane vgatherdps took 14 ns on the
-// 2.0 GHz Xeon this was measured on, 8 loads through memory 7.5 ns (the same results).
+#if HWY_TARGET == HWY_AVX2
+// LoadLanes' 8 lanes, loaded one by one into registers: 8 scalar stores read back as one vector
+// would not be forwarded from the store buffer.
+inline __m256 SetLanes(const float* array, const std::int32_t* at)
+{
+  return _mm256_setr_ps(array[at[0]], array[at[1]], array[at[2]], array[at[3]], array[at[4]],
+    array[at[5]], array[at[6]], array[at[7]]);
+}
+inline __m256i SetLanes(const std::int32_t* array, const std::int32_t* at)
+{
+  return _mm256_setr_epi32(array[at[0]], array[at[1]], array[at[2]], array[at[3]], array[at[4]],
+    array[at[5]], array[at[6]], array[at[7]]);
+}
+#endif
+
+// A gather by one load per lane: element index[k] of `array` into lane k (of the lanes' type).
+// The hardware gathers are the slower way on many CPUs in use: with the Gather Data Sampling
+// mitigation (Intel's microcode since 2023) an 8-lane vgatherdps took 14 ns on the 2.0 GHz Xeon
+// this was measured on, 8 loads 7.5 ns (the same results).
 template <class D, class VI>
 hn::Vec<D> LoadLanes(D d, const hn::TFromD<D>* array, VI index)
 {
-  using T = hn::TFromD<D>;
   const hn::RebindToSigned<D> di;
   HWY_ALIGN std::int32_t at[hn::MaxLanes(di)];
   hn::Store(index, di, at);
 #if HWY_TARGET == HWY_AVX2
-  // Lane by lane into registers: 8 scalar stores read back as one vector would not be
-  // forwarded from the store buffer.
-  if constexpr (std::is_same<T, float>::value)
-  {
-    return hn::Vec<D>{ _mm256_setr_ps(array[at[0]], array[at[1]], array[at[2]], array[at[3]],
-      array[at[4]], array[at[5]], array[at[6]], array[at[7]]) };
-  }
-  else
-  {
-    return hn::Vec<D>{ _mm256_setr_epi32(array[at[0]], array[at[1]], array[at[2]], array[at[3]],
-      array[at[4]], array[at[5]], array[at[6]], array[at[7]]) };
-  }
+  (void)d;
+  return hn::Vec<D>{ SetLanes(array, at) };
 #else
-  HWY_ALIGN T lanes[hn::MaxLanes(d)];
+  HWY_ALIGN hn::TFromD<D> lanes[hn::MaxLanes(d)];
   for (std::size_t k = 0; k < hn::Lanes(d); ++k)
   {
     lanes[k] = array[at[k]];
