@@ -23,66 +23,63 @@ namespace HWY_NAMESPACE
 namespace hn = hwy::HWY_NAMESPACE;
 
 #if HWY_TARGET == HWY_AVX2
-// LoadLanes' 8 lanes, loaded one by one into registers: 8 scalar stores read back as one vector
-// would not be forwarded from the store buffer.
-inline __m256 SetLanes(const float* array, const std::int32_t* at)
+// LoadEachLane's 8 lanes, element(at[k]) set one by one in registers: 8 scalar stores read back
+// as one vector would not be forwarded from the store buffer.
+template <class Element>
+__m256 SetLanes(float, const std::int32_t* at, Element element)
 {
-  return _mm256_setr_ps(array[at[0]], array[at[1]], array[at[2]], array[at[3]], array[at[4]],
-    array[at[5]], array[at[6]], array[at[7]]);
+  return _mm256_setr_ps(element(at[0]), element(at[1]), element(at[2]), element(at[3]),
+    element(at[4]), element(at[5]), element(at[6]), element(at[7]));
 }
-inline __m256i SetLanes(const std::int32_t* array, const std::int32_t* at)
+template <class Element>
+__m256i SetLanes(std::int32_t, const std::int32_t* at, Element element)
 {
-  return _mm256_setr_epi32(array[at[0]], array[at[1]], array[at[2]], array[at[3]], array[at[4]],
-    array[at[5]], array[at[6]], array[at[7]]);
+  return _mm256_setr_epi32(element(at[0]), element(at[1]), element(at[2]), element(at[3]),
+    element(at[4]), element(at[5]), element(at[6]), element(at[7]));
 }
 #endif
 
-// A gather by one load per lane: element index[k] of `array` into lane k (of the lanes' type).
-// The hardware gathers are the slower way on many CPUs in use: with the Gather Data Sampling
-// mitigation (Intel's microcode since 2023) an 8-lane vgatherdps took 14 ns on the 2.0 GHz Xeon
-// this was measured on, 8 loads 7.5 ns (the same results).
-template <class D, class VI>
-hn::Vec<D> LoadLanes(D d, const hn::TFromD<D>* array, VI index)
+// A gather by one load per lane: element(index[k]) into lane k. The hardware gathers are the
+// slower way on many CPUs in use: with the Gather Data Sampling mitigation (Intel's microcode
+// since 2023) an 8-lane vgatherdps took 14 ns on the 2.0 GHz Xeon this was measured on, 8 loads
+// 7.5 ns (the same results).
+template <class D, class VI, class Element>
+hn::Vec<D> LoadEachLane(D d, VI index, Element element)
 {
   const hn::RebindToSigned<D> di;
   HWY_ALIGN std::int32_t at[hn::MaxLanes(di)];
   hn::Store(index, di, at);
 #if HWY_TARGET == HWY_AVX2
   (void)d;
-  return hn::Vec<D>{ SetLanes(array, at) };
+  return hn::Vec<D>{ SetLanes(hn::TFromD<D>(), at, element) };
 #else
   HWY_ALIGN hn::TFromD<D> lanes[hn::MaxLanes(d)];
   for (std::size_t k = 0; k < hn::Lanes(d); ++k)
   {
-    lanes[k] = array[at[k]];
+    lanes[k] = element(at[k]);
   }
   return hn::Load(d, lanes);
 #endif
 }
 
-// LoadLanes with byte offsets: the 32-bit value at byte offset[k] of `bytes` into lane k.
+// Element index[k] of `array` into lane k.
+template <class D, class VI>
+hn::Vec<D> LoadLanes(D d, const hn::TFromD<D>* array, VI index)
+{
+  return LoadEachLane(d, index, [array](std::int32_t i) { return array[i]; });
+}
+
+// The 32 bits at byte offset[k] of `bytes` into lane k.
 template <class DI, class VI>
 VI LoadLanesAtBytes(DI di, const std::uint8_t* bytes, VI offset)
 {
-  HWY_ALIGN std::int32_t at[hn::MaxLanes(di)];
-  hn::Store(offset, di, at);
-  const auto word = [&](std::size_t k)
-  {
-    std::int32_t w;
-    std::memcpy(&w, bytes + at[k], sizeof(w));
-    return w;
-  };
-#if HWY_TARGET == HWY_AVX2
-  return VI{ _mm256_setr_epi32(
-    word(0), word(1), word(2), word(3), word(4), word(5), word(6), word(7)) };
-#else
-  HWY_ALIGN std::int32_t lanes[hn::MaxLanes(di)];
-  for (std::size_t k = 0; k < hn::Lanes(di); ++k)
-  {
-    lanes[k] = word(k);
-  }
-  return hn::Load(di, lanes);
-#endif
+  return LoadEachLane(di, offset,
+    [bytes](std::int32_t i)
+    {
+      std::int32_t w;
+      std::memcpy(&w, bytes + i, sizeof(w));
+      return w;
+    });
 }
 
 // Samples of 8-bit data in blocks of lanes: each cell's four x pairs gathered as the 32 bits
